@@ -1,0 +1,236 @@
+//! Render whole frames of the app with no window and no display: the same
+//! app code and viewport renderer as the window, into an offscreen texture.
+
+use egui_wgpu::wgpu;
+use image::RgbaImage;
+
+use crate::app::GfxApp;
+
+/// Give up waiting for the GPU after this long (a software rasteriser on a
+/// busy machine can be slow, but never this slow).
+const WAIT_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(20);
+/// egui settles its layout within a few frames; never run more than this.
+const MAX_FRAMES: usize = 8;
+
+#[derive(Debug, thiserror::Error)]
+pub enum HeadlessError {
+    #[error("no graphics adapter could be opened for offscreen rendering: {0}")]
+    NoAdapter(String),
+    #[error("the image size {0}\u{00d7}{1} is not allowed (each side must be 16 to 8192 pixels)")]
+    BadSize(u32, u32),
+    #[error("rendering failed: {0}")]
+    Render(String),
+}
+
+/// Create a wgpu render state without any window or display connection.
+pub fn create_render_state() -> Result<egui_wgpu::RenderState, HeadlessError> {
+    let mut setup = egui_wgpu::WgpuSetupCreateNew::without_display_handle();
+    setup
+        .instance_descriptor
+        .backends
+        .remove(wgpu::Backends::BROWSER_WEBGPU);
+    let setup = egui_wgpu::WgpuSetup::CreateNew(setup);
+    let instance = pollster::block_on(setup.new_instance());
+    let config = egui_wgpu::WgpuConfiguration {
+        wgpu_setup: setup,
+        ..Default::default()
+    };
+    pollster::block_on(egui_wgpu::RenderState::create(
+        &config,
+        &instance,
+        None,
+        egui_wgpu::RendererOptions::PREDICTABLE,
+    ))
+    .map_err(|e| HeadlessError::NoAdapter(e.to_string()))
+}
+
+/// Run the app for a few frames at `size` (pixels) and return the last frame.
+pub fn render_frames(
+    app: &mut GfxApp,
+    ctx: &egui::Context,
+    render_state: &egui_wgpu::RenderState,
+    size: [u32; 2],
+) -> Result<RgbaImage, HeadlessError> {
+    if !(16..=8192).contains(&size[0]) || !(16..=8192).contains(&size[1]) {
+        return Err(HeadlessError::BadSize(size[0], size[1]));
+    }
+    let pixels_per_point = 1.0;
+    let screen = egui::Rect::from_min_size(
+        egui::Pos2::ZERO,
+        egui::vec2(size[0] as f32, size[1] as f32) / pixels_per_point,
+    );
+    let mut output = None;
+    for frame in 0..MAX_FRAMES {
+        let input = egui::RawInput {
+            screen_rect: Some(screen),
+            time: Some(frame as f64 / 60.0),
+            ..Default::default()
+        };
+        let mut full = ctx.run_ui(input, |ui| app.frame_ui(ui));
+        apply_textures(render_state, &mut full.textures_delta);
+        let settled = frame >= 1 && !ctx.has_requested_repaint();
+        output = Some(full);
+        if settled {
+            break;
+        }
+    }
+    let output = output.ok_or_else(|| HeadlessError::Render("no frame was produced".to_owned()))?;
+    let primitives = ctx.tessellate(output.shapes, output.pixels_per_point);
+    paint(render_state, &primitives, size, output.pixels_per_point)
+}
+
+fn apply_textures(render_state: &egui_wgpu::RenderState, delta: &mut egui::TexturesDelta) {
+    let mut renderer = render_state.renderer.write();
+    // Order does not matter: each texture id is set independently.
+    #[expect(clippy::iter_over_hash_type)]
+    for (id, images) in delta.set.drain() {
+        for image in images {
+            renderer.update_texture(&render_state.device, &render_state.queue, id, &image);
+        }
+    }
+    #[expect(clippy::iter_over_hash_type)]
+    for id in delta.free.drain() {
+        renderer.free_texture(&id);
+    }
+}
+
+fn paint(
+    render_state: &egui_wgpu::RenderState,
+    primitives: &[egui::ClippedPrimitive],
+    size: [u32; 2],
+    pixels_per_point: f32,
+) -> Result<RgbaImage, HeadlessError> {
+    let device = &render_state.device;
+    let queue = &render_state.queue;
+    let screen = egui_wgpu::ScreenDescriptor {
+        size_in_pixels: size,
+        pixels_per_point,
+    };
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("headless frame"),
+        size: wgpu::Extent3d {
+            width: size[0],
+            height: size[1],
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: render_state.target_format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    });
+    let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+        label: Some("headless frame"),
+    });
+    let mut renderer = render_state.renderer.write();
+    let user_buffers = renderer.update_buffers(device, queue, &mut encoder, primitives, &screen);
+    {
+        let mut pass = encoder
+            .begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("headless frame"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &view,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                        store: wgpu::StoreOp::Store,
+                    },
+                    depth_slice: None,
+                })],
+                ..Default::default()
+            })
+            .forget_lifetime();
+        renderer.render(&mut pass, primitives, &screen);
+    }
+    drop(renderer);
+    queue.submit(
+        user_buffers
+            .into_iter()
+            .chain(std::iter::once(encoder.finish())),
+    );
+    read_texture(device, queue, &texture, render_state.target_format)
+}
+
+/// Copy a 2D colour texture back to the CPU.
+pub fn read_texture(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+    format: wgpu::TextureFormat,
+) -> Result<RgbaImage, HeadlessError> {
+    let width = texture.width();
+    let height = texture.height();
+    let unpadded = width as usize * 4;
+    let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT as usize;
+    let padded = unpadded.div_ceil(align) * align;
+    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("frame read-back"),
+        size: (padded * height as usize) as u64,
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+        label: Some("frame read-back"),
+    });
+    encoder.copy_texture_to_buffer(
+        texture.as_image_copy(),
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buffer,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(padded as u32),
+                rows_per_image: None,
+            },
+        },
+        wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
+    );
+    let submission = queue.submit(std::iter::once(encoder.finish()));
+    let (sender, receiver) = std::sync::mpsc::channel();
+    let slice = buffer.slice(..);
+    slice.map_async(wgpu::MapMode::Read, move |result| {
+        let _ = sender.send(result);
+    });
+    device
+        .poll(wgpu::PollType::Wait {
+            submission_index: Some(submission),
+            timeout: Some(WAIT_TIMEOUT),
+        })
+        .map_err(|e| HeadlessError::Render(format!("waiting for the GPU: {e}")))?;
+    receiver
+        .recv()
+        .map_err(|e| HeadlessError::Render(e.to_string()))?
+        .map_err(|e| HeadlessError::Render(e.to_string()))?;
+    let data = slice
+        .get_mapped_range()
+        .map_err(|e| HeadlessError::Render(e.to_string()))?;
+    let mut pixels = Vec::with_capacity(unpadded * height as usize);
+    for row in data.chunks_exact(padded) {
+        pixels.extend_from_slice(row.get(..unpadded).unwrap_or(row));
+    }
+    drop(data);
+    buffer.unmap();
+    if format == wgpu::TextureFormat::Bgra8Unorm {
+        for px in pixels.chunks_exact_mut(4) {
+            px.swap(0, 2);
+        }
+    }
+    RgbaImage::from_raw(width, height, pixels)
+        .ok_or_else(|| HeadlessError::Render("read-back size mismatch".to_owned()))
+}
+
+/// Convenience for one-off figures: a fresh context and render state.
+pub fn render_app_once(
+    build: impl FnOnce(&egui::Context, egui_wgpu::RenderState) -> GfxApp,
+    size: [u32; 2],
+) -> Result<RgbaImage, HeadlessError> {
+    let render_state = create_render_state()?;
+    let ctx = egui::Context::default();
+    let mut app = build(&ctx, render_state.clone());
+    render_frames(&mut app, &ctx, &render_state, size)
+}

@@ -1,0 +1,3 @@
+//! One module per topic.
+
+pub mod viewer;

@@ -1,0 +1,837 @@
+//! The viewport's wgpu renderer: draws a [`Scene`] into its own multisampled
+//! colour + depth textures and resolves into a single-sample texture that egui
+//! shows as an image. The same path runs in the window, in kittest and in the
+//! headless screenshot command (kittest's own pass has no depth attachment).
+
+use std::collections::{HashMap, HashSet};
+use std::num::NonZeroU64;
+use std::sync::Arc;
+
+use bytemuck::{Pod, Zeroable};
+use egui::Color32;
+use egui_wgpu::wgpu::{self, util::DeviceExt as _};
+use gfxlab_core::Mesh;
+use glam::{Mat4, Vec3};
+
+use super::camera::OrbitCamera;
+use super::scene::{Depth, LineStyle, MeshColors, Scene, SceneMesh, Shading, Surface};
+
+/// Colour format of the viewport image. egui treats it as gamma-encoded,
+/// so the shaders encode to sRGB themselves.
+pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// Multisampling used when the adapter supports it (lavapipe does).
+const WANTED_SAMPLES: u32 = 4;
+/// Largest viewport image side; bigger requests are clamped.
+pub const MAX_SIDE: u32 = 8192;
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct Globals {
+    clip_from_world: [[f32; 4]; 4],
+    eye: [f32; 4],
+    light_dir: [f32; 4],
+    viewport: [f32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct MeshParams {
+    wire_color: [f32; 4],
+    params: [f32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct MeshVertex {
+    position: [f32; 3],
+    normal: [f32; 3],
+    color: [f32; 4],
+    bary: [f32; 3],
+    hide: [f32; 3],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct LineInstance {
+    p0: [f32; 3],
+    p1: [f32; 3],
+    color: [f32; 4],
+    params: [f32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct PointInstance {
+    position: [f32; 3],
+    color: [f32; 4],
+    params: [f32; 4],
+}
+
+/// Linear RGBA (straight alpha) from an egui colour.
+pub fn linear_rgba(color: Color32) -> [f32; 4] {
+    let [r, g, b, a] = color.to_srgba_unmultiplied();
+    [
+        egui::ecolor::linear_f32_from_gamma_u8(r),
+        egui::ecolor::linear_f32_from_gamma_u8(g),
+        egui::ecolor::linear_f32_from_gamma_u8(b),
+        f32::from(a) / 255.0,
+    ]
+}
+
+/// Pipelines and layouts, built once per device and shared by every viewport.
+pub struct Pipelines {
+    samples: u32,
+    globals_layout: wgpu::BindGroupLayout,
+    mesh_layout: wgpu::BindGroupLayout,
+    mesh_opaque: wgpu::RenderPipeline,
+    mesh_blended: wgpu::RenderPipeline,
+    lines_tested: wgpu::RenderPipeline,
+    lines_on_top: wgpu::RenderPipeline,
+    points_tested: wgpu::RenderPipeline,
+    points_on_top: wgpu::RenderPipeline,
+}
+
+fn uniform_layout(device: &wgpu::Device, label: &str, size: u64) -> wgpu::BindGroupLayout {
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some(label),
+        entries: &[wgpu::BindGroupLayoutEntry {
+            binding: 0,
+            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: false,
+                min_binding_size: NonZeroU64::new(size),
+            },
+            count: None,
+        }],
+    })
+}
+
+struct PipelineSpec<'a> {
+    label: &'a str,
+    vertex_entry: &'a str,
+    fragment_entry: &'a str,
+    buffer: wgpu::VertexBufferLayout<'a>,
+    depth: Depth,
+    depth_write: bool,
+    blend: Option<wgpu::BlendState>,
+    layout: &'a wgpu::PipelineLayout,
+}
+
+impl Pipelines {
+    pub fn new(device: &wgpu::Device, adapter: &wgpu::Adapter) -> Self {
+        let samples = if adapter
+            .get_texture_format_features(COLOR_FORMAT)
+            .flags
+            .sample_count_supported(WANTED_SAMPLES)
+            && adapter
+                .get_texture_format_features(DEPTH_FORMAT)
+                .flags
+                .sample_count_supported(WANTED_SAMPLES)
+        {
+            WANTED_SAMPLES
+        } else {
+            1
+        };
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("gfxlab viewport shader"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("viewport.wgsl").into()),
+        });
+        let globals_layout =
+            uniform_layout(device, "viewport globals", size_of::<Globals>() as u64);
+        let mesh_layout = uniform_layout(device, "viewport mesh", size_of::<MeshParams>() as u64);
+        let mesh_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("viewport mesh layout"),
+            bind_group_layouts: &[Some(&globals_layout), Some(&mesh_layout)],
+            immediate_size: 0,
+        });
+        let overlay_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("viewport overlay layout"),
+            bind_group_layouts: &[Some(&globals_layout)],
+            immediate_size: 0,
+        });
+
+        let mesh_attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4, 3 => Float32x3, 4 => Float32x3];
+        let mesh_buffer = wgpu::VertexBufferLayout {
+            array_stride: size_of::<MeshVertex>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &mesh_attributes,
+        };
+        let line_attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4, 3 => Float32x4];
+        let line_buffer = wgpu::VertexBufferLayout {
+            array_stride: size_of::<LineInstance>() as u64,
+            step_mode: wgpu::VertexStepMode::Instance,
+            attributes: &line_attributes,
+        };
+        let point_attributes =
+            wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x4, 2 => Float32x4];
+        let point_buffer = wgpu::VertexBufferLayout {
+            array_stride: size_of::<PointInstance>() as u64,
+            step_mode: wgpu::VertexStepMode::Instance,
+            attributes: &point_attributes,
+        };
+
+        let build = |spec: PipelineSpec<'_>| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(spec.label),
+                layout: Some(spec.layout),
+                vertex: wgpu::VertexState {
+                    module: &shader,
+                    entry_point: Some(spec.vertex_entry),
+                    compilation_options: wgpu::PipelineCompilationOptions::default(),
+                    buffers: &[Some(spec.buffer)],
+                },
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::TriangleList,
+                    front_face: wgpu::FrontFace::Ccw,
+                    cull_mode: None,
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(spec.depth_write),
+                    depth_compare: Some(match spec.depth {
+                        Depth::Tested => wgpu::CompareFunction::LessEqual,
+                        Depth::OnTop => wgpu::CompareFunction::Always,
+                    }),
+                    stencil: wgpu::StencilState::default(),
+                    bias: wgpu::DepthBiasState::default(),
+                }),
+                multisample: wgpu::MultisampleState {
+                    count: samples,
+                    mask: !0,
+                    alpha_to_coverage_enabled: false,
+                },
+                fragment: Some(wgpu::FragmentState {
+                    module: &shader,
+                    entry_point: Some(spec.fragment_entry),
+                    compilation_options: wgpu::PipelineCompilationOptions::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: COLOR_FORMAT,
+                        blend: spec.blend,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        // Straight alpha over an opaque background; destination alpha stays 1.
+        let over = wgpu::BlendState {
+            color: wgpu::BlendComponent {
+                src_factor: wgpu::BlendFactor::SrcAlpha,
+                dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha,
+                operation: wgpu::BlendOperation::Add,
+            },
+            alpha: wgpu::BlendComponent {
+                src_factor: wgpu::BlendFactor::One,
+                dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha,
+                operation: wgpu::BlendOperation::Add,
+            },
+        };
+        let mesh = |label, depth_write, blend| {
+            build(PipelineSpec {
+                label,
+                vertex_entry: "vs_mesh",
+                fragment_entry: "fs_mesh",
+                buffer: mesh_buffer.clone(),
+                depth: Depth::Tested,
+                depth_write,
+                blend,
+                layout: &mesh_pipeline_layout,
+            })
+        };
+        let overlay = |label, vertex_entry, fragment_entry, buffer, depth| {
+            build(PipelineSpec {
+                label,
+                vertex_entry,
+                fragment_entry,
+                buffer,
+                depth,
+                depth_write: depth == Depth::Tested,
+                blend: Some(over),
+                layout: &overlay_layout,
+            })
+        };
+        Self {
+            samples,
+            mesh_opaque: mesh("viewport mesh (opaque)", true, None),
+            mesh_blended: mesh("viewport mesh (blended)", false, Some(over)),
+            lines_tested: overlay(
+                "viewport lines",
+                "vs_line",
+                "fs_line",
+                line_buffer.clone(),
+                Depth::Tested,
+            ),
+            lines_on_top: overlay(
+                "viewport lines on top",
+                "vs_line",
+                "fs_line",
+                line_buffer,
+                Depth::OnTop,
+            ),
+            points_tested: overlay(
+                "viewport points",
+                "vs_point",
+                "fs_point",
+                point_buffer.clone(),
+                Depth::Tested,
+            ),
+            points_on_top: overlay(
+                "viewport points on top",
+                "vs_point",
+                "fs_point",
+                point_buffer,
+                Depth::OnTop,
+            ),
+            globals_layout,
+            mesh_layout,
+        }
+    }
+
+    /// The shared pipelines of this render state, built on first use.
+    pub fn shared(render_state: &egui_wgpu::RenderState) -> Arc<Self> {
+        let mut renderer = render_state.renderer.write();
+        if let Some(existing) = renderer.callback_resources.get::<Arc<Self>>() {
+            return Arc::clone(existing);
+        }
+        let built = Arc::new(Self::new(&render_state.device, &render_state.adapter));
+        renderer.callback_resources.insert(Arc::clone(&built));
+        built
+    }
+
+    pub fn samples(&self) -> u32 {
+        self.samples
+    }
+}
+
+struct Target {
+    size: [u32; 2],
+    multisampled: Option<wgpu::TextureView>,
+    resolved: wgpu::Texture,
+    resolved_view: wgpu::TextureView,
+    depth: wgpu::TextureView,
+}
+
+impl Target {
+    fn new(device: &wgpu::Device, size: [u32; 2], samples: u32) -> Self {
+        let extent = wgpu::Extent3d {
+            width: size[0],
+            height: size[1],
+            depth_or_array_layers: 1,
+        };
+        let texture = |label, format, sample_count, usage| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: extent,
+                mip_level_count: 1,
+                sample_count,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let resolved = texture(
+            "viewport colour",
+            COLOR_FORMAT,
+            1,
+            wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::TEXTURE_BINDING
+                | wgpu::TextureUsages::COPY_SRC,
+        );
+        let multisampled = (samples > 1).then(|| {
+            texture(
+                "viewport colour (multisampled)",
+                COLOR_FORMAT,
+                samples,
+                wgpu::TextureUsages::RENDER_ATTACHMENT,
+            )
+            .create_view(&wgpu::TextureViewDescriptor::default())
+        });
+        let depth = texture(
+            "viewport depth",
+            DEPTH_FORMAT,
+            samples,
+            wgpu::TextureUsages::RENDER_ATTACHMENT,
+        )
+        .create_view(&wgpu::TextureViewDescriptor::default());
+        let resolved_view = resolved.create_view(&wgpu::TextureViewDescriptor::default());
+        Self {
+            size,
+            multisampled,
+            resolved,
+            resolved_view,
+            depth,
+        }
+    }
+}
+
+struct GpuMesh {
+    vertices: wgpu::Buffer,
+    vertex_count: u32,
+    params: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+}
+
+/// Grows on demand; never shrinks.
+struct InstanceBuffer {
+    buffer: Option<wgpu::Buffer>,
+    capacity: u64,
+    label: &'static str,
+}
+
+impl InstanceBuffer {
+    fn new(label: &'static str) -> Self {
+        Self {
+            buffer: None,
+            capacity: 0,
+            label,
+        }
+    }
+
+    fn upload(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, bytes: &[u8]) {
+        let needed = bytes.len() as u64;
+        if needed == 0 {
+            return;
+        }
+        if self.buffer.is_none() || self.capacity < needed {
+            let capacity = needed.next_power_of_two().max(4096);
+            self.buffer = Some(device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(self.label),
+                size: capacity,
+                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }));
+            self.capacity = capacity;
+        }
+        if let Some(buffer) = &self.buffer {
+            queue.write_buffer(buffer, 0, bytes);
+        }
+    }
+}
+
+/// One viewport's GPU side: its target textures, cached meshes and buffers.
+pub struct ViewportRenderer {
+    pipelines: Arc<Pipelines>,
+    target: Option<Target>,
+    texture_id: Option<egui::TextureId>,
+    globals: wgpu::Buffer,
+    globals_bind_group: wgpu::BindGroup,
+    meshes: HashMap<(u64, Shading), GpuMesh>,
+    lines: InstanceBuffer,
+    points: InstanceBuffer,
+}
+
+/// Everything a frame needs besides the scene.
+pub struct FrameSpec {
+    pub size: [u32; 2],
+    pub camera: OrbitCamera,
+    pub background: Color32,
+}
+
+impl ViewportRenderer {
+    pub fn new(render_state: &egui_wgpu::RenderState) -> Self {
+        let pipelines = Pipelines::shared(render_state);
+        let device = &render_state.device;
+        let globals = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("viewport globals"),
+            size: size_of::<Globals>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let globals_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("viewport globals"),
+            layout: &pipelines.globals_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: globals.as_entire_binding(),
+            }],
+        });
+        Self {
+            pipelines,
+            target: None,
+            texture_id: None,
+            globals,
+            globals_bind_group,
+            meshes: HashMap::new(),
+            lines: InstanceBuffer::new("viewport lines"),
+            points: InstanceBuffer::new("viewport points"),
+        }
+    }
+
+    /// Render `scene` and return the egui texture that shows the result.
+    pub fn render(
+        &mut self,
+        render_state: &egui_wgpu::RenderState,
+        frame: &FrameSpec,
+        scene: &Scene,
+    ) -> egui::TextureId {
+        let device = &render_state.device;
+        let queue = &render_state.queue;
+        let size = [
+            frame.size[0].clamp(1, MAX_SIDE),
+            frame.size[1].clamp(1, MAX_SIDE),
+        ];
+        self.ensure_target(render_state, size);
+
+        let aspect = size[0] as f32 / size[1] as f32;
+        let camera = frame.camera;
+        let (right, up) = camera.right_up();
+        // Key light from the upper left behind the viewer.
+        let light = (camera.backward() * 0.6 + up * 0.7 - right * 0.4).normalize_or_zero();
+        let globals = Globals {
+            clip_from_world: camera.clip_from_world(aspect).to_cols_array_2d(),
+            eye: camera.eye().extend(1.0).to_array(),
+            light_dir: light.extend(0.0).to_array(),
+            viewport: [
+                size[0] as f32,
+                size[1] as f32,
+                1.0 / size[0] as f32,
+                1.0 / size[1] as f32,
+            ],
+        };
+        queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
+
+        self.sync_meshes(device, queue, scene);
+        let (line_draws, line_bytes) = line_instances(scene);
+        self.lines.upload(device, queue, &line_bytes);
+        let (point_draws, point_bytes) = point_instances(scene);
+        self.points.upload(device, queue, &point_bytes);
+
+        let Some(target) = &self.target else {
+            return egui::TextureId::default();
+        };
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("viewport"),
+        });
+        {
+            let background = linear_rgba(frame.background);
+            let (view, resolve_target) = match &target.multisampled {
+                Some(ms) => (ms, Some(&target.resolved_view)),
+                None => (&target.resolved_view, None),
+            };
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("viewport"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    resolve_target,
+                    ops: wgpu::Operations {
+                        // The shaders encode to sRGB, so the clear colour is given encoded too.
+                        load: wgpu::LoadOp::Clear(srgb_clear(background)),
+                        store: wgpu::StoreOp::Store,
+                    },
+                    depth_slice: None,
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &target.depth,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_bind_group(0, &self.globals_bind_group, &[]);
+
+            let draw_meshes = |pass: &mut wgpu::RenderPass<'_>, blended: bool| {
+                for scene_mesh in &scene.meshes {
+                    let is_blended = !matches!(scene_mesh.surface, Surface::Opaque);
+                    if is_blended != blended {
+                        continue;
+                    }
+                    let Some(gpu) = self.meshes.get(&(scene_mesh.key, scene_mesh.shading)) else {
+                        continue;
+                    };
+                    pass.set_pipeline(if blended {
+                        &self.pipelines.mesh_blended
+                    } else {
+                        &self.pipelines.mesh_opaque
+                    });
+                    pass.set_bind_group(1, &gpu.bind_group, &[]);
+                    pass.set_vertex_buffer(0, gpu.vertices.slice(..));
+                    pass.draw(0..gpu.vertex_count, 0..1);
+                }
+            };
+            let draw_instances =
+                |pass: &mut wgpu::RenderPass<'_>,
+                 buffer: &InstanceBuffer,
+                 draws: &[(Depth, std::ops::Range<u32>)],
+                 depth: Depth,
+                 pipeline: &wgpu::RenderPipeline| {
+                    let Some(buffer) = &buffer.buffer else { return };
+                    for (draw_depth, range) in draws {
+                        if *draw_depth != depth || range.is_empty() {
+                            continue;
+                        }
+                        pass.set_pipeline(pipeline);
+                        pass.set_vertex_buffer(0, buffer.slice(..));
+                        pass.draw(0..6, range.clone());
+                    }
+                };
+
+            draw_meshes(&mut pass, false);
+            draw_instances(
+                &mut pass,
+                &self.lines,
+                &line_draws,
+                Depth::Tested,
+                &self.pipelines.lines_tested,
+            );
+            draw_instances(
+                &mut pass,
+                &self.points,
+                &point_draws,
+                Depth::Tested,
+                &self.pipelines.points_tested,
+            );
+            draw_meshes(&mut pass, true);
+            draw_instances(
+                &mut pass,
+                &self.lines,
+                &line_draws,
+                Depth::OnTop,
+                &self.pipelines.lines_on_top,
+            );
+            draw_instances(
+                &mut pass,
+                &self.points,
+                &point_draws,
+                Depth::OnTop,
+                &self.pipelines.points_on_top,
+            );
+        }
+        queue.submit(std::iter::once(encoder.finish()));
+        self.texture_id.unwrap_or_default()
+    }
+
+    /// The resolved colour texture of the last frame (for read-back in tests).
+    pub fn color_texture(&self) -> Option<&wgpu::Texture> {
+        self.target.as_ref().map(|t| &t.resolved)
+    }
+
+    fn ensure_target(&mut self, render_state: &egui_wgpu::RenderState, size: [u32; 2]) {
+        if self.target.as_ref().is_some_and(|t| t.size == size) {
+            return;
+        }
+        let target = Target::new(&render_state.device, size, self.pipelines.samples);
+        let mut renderer = render_state.renderer.write();
+        match self.texture_id {
+            Some(id) => renderer.update_egui_texture_from_wgpu_texture(
+                &render_state.device,
+                &target.resolved_view,
+                wgpu::FilterMode::Linear,
+                id,
+            ),
+            None => {
+                self.texture_id = Some(renderer.register_native_texture(
+                    &render_state.device,
+                    &target.resolved_view,
+                    wgpu::FilterMode::Linear,
+                ));
+            }
+        }
+        self.target = Some(target);
+    }
+
+    fn sync_meshes(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, scene: &Scene) {
+        let wanted: HashSet<(u64, Shading)> =
+            scene.meshes.iter().map(|m| (m.key, m.shading)).collect();
+        self.meshes.retain(|key, _| wanted.contains(key));
+        for scene_mesh in &scene.meshes {
+            let key = (scene_mesh.key, scene_mesh.shading);
+            if !self.meshes.contains_key(&key) {
+                let vertices =
+                    mesh_vertices(&scene_mesh.mesh, scene_mesh.shading, &scene_mesh.colors);
+                let gpu = self.upload_mesh(device, &vertices);
+                self.meshes.insert(key, gpu);
+            }
+            if let Some(gpu) = self.meshes.get(&key) {
+                queue.write_buffer(&gpu.params, 0, bytemuck::bytes_of(&mesh_params(scene_mesh)));
+            }
+        }
+    }
+
+    fn upload_mesh(&self, device: &wgpu::Device, vertices: &[MeshVertex]) -> GpuMesh {
+        let vertex_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("viewport mesh vertices"),
+            contents: bytemuck::cast_slice(vertices),
+            usage: wgpu::BufferUsages::VERTEX,
+        });
+        let params = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("viewport mesh params"),
+            size: size_of::<MeshParams>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("viewport mesh params"),
+            layout: &self.pipelines.mesh_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: params.as_entire_binding(),
+            }],
+        });
+        GpuMesh {
+            vertices: vertex_buffer,
+            vertex_count: vertices.len() as u32,
+            params,
+            bind_group,
+        }
+    }
+
+    /// Free the egui texture this viewport registered.
+    pub fn free(&mut self, render_state: &egui_wgpu::RenderState) {
+        if let Some(id) = self.texture_id.take() {
+            render_state.renderer.write().free_texture(&id);
+        }
+    }
+}
+
+/// The clear colour: `LoadOp::Clear` writes its value as is, and the target
+/// holds sRGB-encoded values.
+fn srgb_clear(linear: [f32; 4]) -> wgpu::Color {
+    let encode = |c: f32| f64::from(egui::ecolor::gamma_from_linear(c));
+    wgpu::Color {
+        r: encode(linear[0]),
+        g: encode(linear[1]),
+        b: encode(linear[2]),
+        a: 1.0,
+    }
+}
+
+fn mesh_params(scene_mesh: &SceneMesh) -> MeshParams {
+    let (opacity, visible) = match scene_mesh.surface {
+        Surface::Opaque => (1.0, 1.0),
+        Surface::Translucent(alpha) => (alpha.clamp(0.0, 1.0), 1.0),
+        Surface::Hidden => (0.0, 0.0),
+    };
+    let (wire_color, width) = match scene_mesh.wireframe {
+        Some(wire) => (linear_rgba(wire.color), wire.width_px.clamp(0.0, 32.0)),
+        None => ([0.0; 4], 0.0),
+    };
+    MeshParams {
+        wire_color,
+        params: [width, opacity, visible, 0.0],
+    }
+}
+
+/// One vertex per triangle corner, so flat normals, per-face colours and the
+/// barycentric wireframe all work without extra buffers.
+fn mesh_vertices(mesh: &Mesh, shading: Shading, colors: &MeshColors) -> Vec<MeshVertex> {
+    let triangles = mesh.fan_triangles();
+    let face_normals = mesh.face_normals();
+    let vertex_normals = match shading {
+        Shading::Smooth => mesh.vertex_normals(),
+        Shading::Flat => Vec::new(),
+    };
+    let positions = mesh.positions();
+    let fallback = linear_rgba(Color32::GRAY);
+    let uniform = match colors {
+        MeshColors::Uniform(c) => linear_rgba(*c),
+        _ => fallback,
+    };
+    let mut out = Vec::with_capacity(triangles.len() * 3);
+    for triangle in &triangles {
+        let face = triangle.face as usize;
+        let face_normal = face_normals.get(face).copied().unwrap_or(Vec3::ZERO);
+        // Triangle edge k runs from corner k to corner k+1; the barycentric
+        // coordinate that vanishes on it is that of corner k+2.
+        let mut hide = [0.0f32; 3];
+        for (k, h) in [(0usize, 2usize), (1, 0), (2, 1)] {
+            if triangle.edge_mask & (1 << k) == 0 {
+                hide[h] = 1.0;
+            }
+        }
+        for (corner_index, &vertex) in triangle.corners.iter().enumerate() {
+            let v = vertex as usize;
+            let position = positions.get(v).copied().unwrap_or(Vec3::ZERO);
+            let normal = match shading {
+                Shading::Flat => face_normal,
+                Shading::Smooth => vertex_normals.get(v).copied().unwrap_or(face_normal),
+            };
+            let color = match colors {
+                MeshColors::Uniform(_) => uniform,
+                MeshColors::PerVertex(list) => list.get(v).map_or(fallback, |c| linear_rgba(*c)),
+                MeshColors::PerFace(list) => list.get(face).map_or(fallback, |c| linear_rgba(*c)),
+            };
+            let mut bary = [0.0f32; 3];
+            bary[corner_index] = 1.0;
+            out.push(MeshVertex {
+                position: position.to_array(),
+                normal: normal.to_array(),
+                color,
+                bary,
+                hide,
+            });
+        }
+    }
+    out
+}
+
+fn line_instances(scene: &Scene) -> (Vec<(Depth, std::ops::Range<u32>)>, Vec<u8>) {
+    let mut instances: Vec<LineInstance> = Vec::new();
+    let mut draws = Vec::new();
+    for set in &scene.lines {
+        let start = instances.len() as u32;
+        let color = linear_rgba(set.color);
+        let (dash, gap) = match set.style {
+            LineStyle::Solid => (0.0, 0.0),
+            LineStyle::Dashed { dash_px, gap_px } => (dash_px.max(0.0), gap_px.max(0.0)),
+        };
+        for [a, b] in &set.segments {
+            if !(a.is_finite() && b.is_finite()) {
+                continue;
+            }
+            instances.push(LineInstance {
+                p0: a.to_array(),
+                p1: b.to_array(),
+                color,
+                params: [set.width_px.clamp(0.5, 64.0), dash, gap, 0.0],
+            });
+        }
+        draws.push((set.depth, start..instances.len() as u32));
+    }
+    (draws, bytemuck::cast_slice(&instances).to_vec())
+}
+
+fn point_instances(scene: &Scene) -> (Vec<(Depth, std::ops::Range<u32>)>, Vec<u8>) {
+    let mut instances: Vec<PointInstance> = Vec::new();
+    let mut draws = Vec::new();
+    for set in &scene.points {
+        let start = instances.len() as u32;
+        let color = linear_rgba(set.color);
+        for p in &set.points {
+            if !p.is_finite() {
+                continue;
+            }
+            instances.push(PointInstance {
+                position: p.to_array(),
+                color,
+                params: [set.radius_px.clamp(1.0, 64.0), 0.0, 0.0, 0.0],
+            });
+        }
+        draws.push((set.depth, start..instances.len() as u32));
+    }
+    (draws, bytemuck::cast_slice(&instances).to_vec())
+}
+
+/// Project a world point to viewport pixels (origin top-left), if in front of the camera.
+pub fn project_to_pixels(
+    clip_from_world: &Mat4,
+    point: Vec3,
+    size: egui::Vec2,
+) -> Option<egui::Pos2> {
+    let clip = *clip_from_world * point.extend(1.0);
+    if clip.w <= 1e-6 || clip.z < 0.0 {
+        return None;
+    }
+    let ndc = clip.truncate() / clip.w;
+    let pos = egui::pos2((ndc.x + 1.0) * 0.5 * size.x, (1.0 - ndc.y) * 0.5 * size.y);
+    (pos.x.is_finite() && pos.y.is_finite()).then_some(pos)
+}

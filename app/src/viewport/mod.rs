@@ -1,0 +1,306 @@
+//! The shared 3D viewport: any topic hands it a [`Scene`] of plain data and
+//! gets back what the user did (camera gestures are handled here; handle
+//! drags are reported so the topic can move its own data).
+
+pub mod camera;
+pub mod gpu;
+pub mod scene;
+
+use egui::{Color32, Pos2, Rect, Sense, Vec2};
+use glam::{Mat4, Vec3};
+
+pub use camera::{OrbitCamera, WorldRay};
+use gpu::{FrameSpec, ViewportRenderer, project_to_pixels};
+pub use scene::{
+    Depth, Framing, Label, LineSet, LineStyle, MeshColors, PointSet, Scene, SceneMesh, Shading,
+    Surface, Wireframe,
+};
+
+/// How close (in points) the pointer must be to grab a handle.
+pub const HANDLE_PICK_RADIUS: f32 = 8.0;
+
+/// A handle drag in progress: where the handle should move to now.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HandleDrag {
+    pub index: usize,
+    pub position: Vec3,
+}
+
+/// What happened in the viewport this frame.
+pub struct ViewportResponse {
+    pub response: egui::Response,
+    /// Screen rect of the image.
+    pub rect: Rect,
+    pub clip_from_world: Mat4,
+    /// The world-space ray under the pointer, when the pointer is over the viewport.
+    pub pointer_ray: Option<WorldRay>,
+    /// The handle under the pointer (within [`HANDLE_PICK_RADIUS`]).
+    pub hovered_handle: Option<usize>,
+    /// The handle being dragged and where it goes.
+    pub handle_drag: Option<HandleDrag>,
+}
+
+impl ViewportResponse {
+    /// Screen position (egui points) of a world point, if in front of the camera.
+    pub fn project(&self, point: Vec3) -> Option<Pos2> {
+        project_to_pixels(&self.clip_from_world, point, self.rect.size())
+            .map(|p| p + self.rect.min.to_vec2())
+    }
+}
+
+/// The nearest of `points` to `pointer` within `max_distance` (screen points).
+pub fn nearest_on_screen(
+    clip_from_world: &Mat4,
+    rect: Rect,
+    points: &[Vec3],
+    pointer: Pos2,
+    max_distance: f32,
+) -> Option<usize> {
+    points
+        .iter()
+        .enumerate()
+        .filter_map(|(i, p)| {
+            let screen = project_to_pixels(clip_from_world, *p, rect.size())? + rect.min.to_vec2();
+            let d = screen.distance(pointer);
+            (d <= max_distance).then_some((i, d))
+        })
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(i, _)| i)
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Grab {
+    index: usize,
+    /// Plane the handle moves in: through its start position, facing the camera.
+    plane_point: Vec3,
+    plane_normal: Vec3,
+    /// Handle position minus the pointer ray's hit when the grab started.
+    offset: Vec3,
+}
+
+/// Camera, GPU target and gesture state of one 3D view.
+pub struct Viewport {
+    pub camera: OrbitCamera,
+    pub background: Color32,
+    renderer: Option<ViewportRenderer>,
+    grab: Option<Grab>,
+    /// Frame the scene on the next draw (after a new mesh was opened).
+    frame_pending: bool,
+}
+
+impl Default for Viewport {
+    fn default() -> Self {
+        Self::new(OrbitCamera::default())
+    }
+}
+
+impl Viewport {
+    pub fn new(camera: OrbitCamera) -> Self {
+        Self {
+            camera: camera.sanitized(),
+            background: Color32::from_rgb(30, 32, 38),
+            renderer: None,
+            grab: None,
+            frame_pending: false,
+        }
+    }
+
+    /// Frame the scene on the next draw.
+    pub fn request_frame(&mut self) {
+        self.frame_pending = true;
+    }
+
+    /// Draw `scene` filling the available space. `handles` are the points a
+    /// user may drag; `render_state` is `None` when no GPU adapter exists.
+    pub fn ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        render_state: Option<&egui_wgpu::RenderState>,
+        scene: &Scene,
+        handles: &[Vec3],
+    ) -> ViewportResponse {
+        let size = ui.available_size().max(Vec2::splat(16.0));
+        let (rect, response) = ui.allocate_exact_size(size, Sense::click_and_drag());
+        response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Canvas, true, "3D viewport"));
+        let aspect = rect.width() / rect.height().max(1.0);
+
+        if self.frame_pending {
+            self.frame_pending = false;
+            if let Some(bounds) = scene.bounds() {
+                self.camera.frame(&bounds);
+            }
+        }
+
+        // Camera gestures.
+        let pointer = response
+            .hover_pos()
+            .or_else(|| response.interact_pointer_pos());
+        let ray_at = |camera: &OrbitCamera, pos: Pos2| {
+            let uv = (pos - rect.min) / rect.size();
+            camera.ray_through(glam::Vec2::new(uv.x, uv.y), aspect)
+        };
+        let clip_before = self.camera.clip_from_world(aspect);
+        let hovered_handle = pointer
+            .and_then(|p| nearest_on_screen(&clip_before, rect, handles, p, HANDLE_PICK_RADIUS));
+
+        if response.drag_started_by(egui::PointerButton::Primary) {
+            self.grab = hovered_handle.and_then(|index| {
+                let start = *handles.get(index)?;
+                let pos = response.interact_pointer_pos()?;
+                let ray = ray_at(&self.camera, pos);
+                let normal = self.camera.backward();
+                let hit = ray.hit_plane(start, normal)?;
+                Some(Grab {
+                    index,
+                    plane_point: start,
+                    plane_normal: normal,
+                    offset: start - hit,
+                })
+            });
+        }
+        if !response.dragged() {
+            self.grab = None;
+        }
+        let mut handle_drag = None;
+        if let Some(grab) = self.grab {
+            if let Some(pos) = response.interact_pointer_pos() {
+                let ray = ray_at(&self.camera, pos);
+                if let Some(hit) = ray.hit_plane(grab.plane_point, grab.plane_normal) {
+                    let position = hit + grab.offset;
+                    if position.is_finite() {
+                        handle_drag = Some(HandleDrag {
+                            index: grab.index,
+                            position,
+                        });
+                    }
+                }
+            }
+        } else {
+            let delta = response.drag_delta();
+            let delta = glam::Vec2::new(delta.x, delta.y);
+            let panning = response.dragged_by(egui::PointerButton::Secondary)
+                || response.dragged_by(egui::PointerButton::Middle)
+                || (response.dragged_by(egui::PointerButton::Primary)
+                    && ui.input(|i| i.modifiers.shift));
+            if panning {
+                self.camera.pan(delta, rect.height());
+            } else if response.dragged_by(egui::PointerButton::Primary) {
+                self.camera.orbit(delta);
+            }
+        }
+        if response.hovered() {
+            let scroll = ui.input(|i| i.smooth_scroll_delta.y + i.zoom_delta().ln() * 400.0);
+            if scroll.abs() > 0.0 {
+                let factor = (-scroll * 0.002).exp();
+                let toward = pointer.and_then(|p| {
+                    ray_at(&self.camera, p).hit_plane(self.camera.target, self.camera.backward())
+                });
+                self.camera.zoom_toward(factor, toward);
+            }
+        }
+        let keys_free = !ui.ctx().egui_wants_keyboard_input();
+        let frame_now =
+            response.double_clicked() || (keys_free && ui.input(|i| i.key_pressed(egui::Key::F)));
+        if frame_now && let Some(bounds) = scene.bounds() {
+            self.camera.frame(&bounds);
+        }
+        if keys_free && ui.input(|i| i.key_pressed(egui::Key::R)) {
+            self.camera.reset(scene.bounds().as_ref());
+        }
+
+        let clip_from_world = self.camera.clip_from_world(aspect);
+        let pointer_ray = response.hover_pos().map(|p| ray_at(&self.camera, p));
+
+        // Draw.
+        let painter = ui.painter_at(rect);
+        if let Some(render_state) = render_state {
+            let renderer = self
+                .renderer
+                .get_or_insert_with(|| ViewportRenderer::new(render_state));
+            let ppp = ui.ctx().pixels_per_point();
+            let size_px = [
+                (rect.width() * ppp).round().max(1.0) as u32,
+                (rect.height() * ppp).round().max(1.0) as u32,
+            ];
+            let texture = renderer.render(
+                render_state,
+                &FrameSpec {
+                    size: size_px,
+                    camera: self.camera,
+                    background: self.background,
+                },
+                scene,
+            );
+            painter.image(
+                texture,
+                rect,
+                Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
+                Color32::WHITE,
+            );
+        } else {
+            painter.rect_filled(rect, 0.0, self.background);
+            painter.text(
+                    rect.center(),
+                    egui::Align2::CENTER_CENTER,
+                    "The 3D view needs a graphics adapter (Vulkan, Metal, DirectX or OpenGL),\nand none was found.",
+                    egui::FontId::proportional(14.0),
+                    Color32::LIGHT_GRAY,
+                );
+        }
+
+        let result = ViewportResponse {
+            response,
+            rect,
+            clip_from_world,
+            pointer_ray,
+            hovered_handle: self.grab.map(|g| g.index).or(hovered_handle),
+            handle_drag,
+        };
+        draw_labels(&painter, &result, scene);
+        draw_axes_gizmo(&painter, rect, &self.camera);
+        result
+    }
+}
+
+fn draw_labels(painter: &egui::Painter, viewport: &ViewportResponse, scene: &Scene) {
+    let font = egui::FontId::proportional(13.0);
+    for label in &scene.labels {
+        let Some(pos) = viewport.project(label.position) else {
+            continue;
+        };
+        let pos = pos + egui::vec2(6.0, -6.0);
+        let galley = painter.layout_no_wrap(label.text.clone(), font.clone(), label.color);
+        let text_rect = egui::Align2::LEFT_BOTTOM.anchor_size(pos, galley.size());
+        painter.rect_filled(text_rect.expand(2.0), 3.0, Color32::from_black_alpha(150));
+        painter.galley(text_rect.min, galley, label.color);
+    }
+}
+
+/// Small X/Y/Z axes in the bottom-left corner showing the camera's orientation.
+fn draw_axes_gizmo(painter: &egui::Painter, rect: Rect, camera: &OrbitCamera) {
+    let centre = rect.left_bottom() + egui::vec2(34.0, -34.0);
+    let view = camera.view_from_world();
+    let mut axes = [
+        (Vec3::X, Color32::from_rgb(230, 80, 80), "X"),
+        (Vec3::Y, Color32::from_rgb(110, 200, 90), "Y"),
+        (Vec3::Z, Color32::from_rgb(90, 140, 240), "Z"),
+    ];
+    // Draw the axis pointing away from the viewer first.
+    axes.sort_by(|a, b| {
+        let za = view.transform_vector3(a.0).z;
+        let zb = view.transform_vector3(b.0).z;
+        za.total_cmp(&zb)
+    });
+    for (axis, color, name) in axes {
+        let v = view.transform_vector3(axis);
+        let tip = centre + egui::vec2(v.x, -v.y) * 24.0;
+        painter.line_segment([centre, tip], egui::Stroke::new(2.0, color));
+        painter.text(
+            tip + egui::vec2(v.x, -v.y) * 6.0,
+            egui::Align2::CENTER_CENTER,
+            name,
+            egui::FontId::proportional(11.0),
+            color,
+        );
+    }
+}

@@ -1,0 +1,254 @@
+//! Wavefront OBJ import: positions and polygon faces, quads and n-gons kept.
+//!
+//! Only `v` (position) and `f` (face) lines matter for the mesh. Before the
+//! text is handed to `tobj`, it is reduced to exactly those: each `v` keeps
+//! its three coordinates (checked to be finite numbers here, so the message
+//! can name the line), each face corner keeps only its vertex number
+//! (`7/2/5` → `7`). Texture coordinates, normals, groups and materials are
+//! dropped — so no material file is ever opened, and `tobj` never sees the
+//! index forms it handles less carefully.
+
+use glam::Vec3;
+
+use super::ImportReason;
+use crate::mesh::{MAX_ELEMENTS, Mesh};
+
+pub(super) fn import(bytes: &[u8]) -> Result<Mesh, ImportReason> {
+    let text = std::str::from_utf8(bytes).map_err(|e| {
+        ImportReason::Obj(format!(
+            "it is not plain text (invalid UTF-8 at byte {})",
+            e.valid_up_to()
+        ))
+    })?;
+    let cleaned = clean(text)?;
+    let options = tobj::LoadOptions {
+        single_index: false,
+        triangulate: false,
+        ignore_points: true,
+        ignore_lines: true,
+    };
+    let (models, _materials) = tobj::load_obj_buf(&mut cleaned.as_bytes(), &options, |_| {
+        Err(tobj::LoadError::OpenFileFailed)
+    })
+    .map_err(|e| ImportReason::Obj(explain(e).to_owned()))?;
+
+    let mut positions = Vec::new();
+    let mut sizes = Vec::new();
+    let mut indices = Vec::new();
+    for model in models {
+        let mesh = model.mesh;
+        let base = positions.len() as u32;
+        positions.extend(
+            mesh.positions
+                .chunks_exact(3)
+                .map(|c| Vec3::new(c[0], c[1], c[2])),
+        );
+        if mesh.face_arities.is_empty() {
+            // tobj leaves the arities empty when every face is a triangle.
+            sizes.extend(std::iter::repeat_n(3, mesh.indices.len() / 3));
+        } else {
+            sizes.extend_from_slice(&mesh.face_arities);
+        }
+        indices.extend(mesh.indices.iter().map(|&i| base.saturating_add(i)));
+    }
+    if sizes.is_empty() {
+        return Err(ImportReason::NoTriangles);
+    }
+    Ok(Mesh::from_flat(positions, &sizes, indices)?)
+}
+
+/// Keeps only `v x y z` and `f a b c …` (vertex numbers only).
+fn clean(text: &str) -> Result<String, ImportReason> {
+    let mut out = String::with_capacity(text.len() / 2);
+    let mut vertices = 0usize;
+    for (n, line) in text.lines().enumerate() {
+        let line_no = n + 1;
+        let mut words = line.split_whitespace();
+        match words.next() {
+            Some("v") => {
+                vertices += 1;
+                if vertices > MAX_ELEMENTS {
+                    return Err(ImportReason::TooLarge {
+                        what: "the number of vertices".into(),
+                        count: vertices as u64,
+                        limit: MAX_ELEMENTS as u64,
+                    });
+                }
+                out.push('v');
+                for _ in 0..3 {
+                    let Some(word) = words.next() else {
+                        return Err(ImportReason::Obj(format!(
+                            "line {line_no}: a vertex needs three numbers (v x y z)"
+                        )));
+                    };
+                    let value: f32 = word.parse().map_err(|_| {
+                        ImportReason::Obj(format!("line {line_no}: {word:?} is not a number"))
+                    })?;
+                    if !value.is_finite() {
+                        return Err(ImportReason::Obj(format!(
+                            "line {line_no}: vertex {vertices} has a coordinate that is not a \
+                             finite number (NaN or infinity)"
+                        )));
+                    }
+                    out.push(' ');
+                    out.push_str(word);
+                }
+                out.push('\n');
+            }
+            Some("f") => {
+                out.push('f');
+                for word in words {
+                    let vertex = word.split('/').next().unwrap_or("");
+                    if vertex.is_empty() {
+                        return Err(ImportReason::Obj(format!(
+                            "line {line_no}: the face corner {word:?} has no vertex number"
+                        )));
+                    }
+                    out.push(' ');
+                    out.push_str(vertex);
+                }
+                out.push('\n');
+            }
+            _ => {}
+        }
+    }
+    Ok(out)
+}
+
+fn explain(e: tobj::LoadError) -> &'static str {
+    use tobj::LoadError as E;
+    match e {
+        E::PositionParseError => "a vertex line (v) does not hold three numbers",
+        E::FaceParseError => "a face line (f) holds something that is not a vertex number",
+        E::InvalidPolygon => "a face has too few corners",
+        E::FaceVertexOutOfBounds => "a face refers to a vertex number that does not exist",
+        E::ReadError => "the text could not be read",
+        _ => "the file could not be understood",
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+    use crate::io::load_mesh_bytes;
+    use crate::stats::MeshStats;
+
+    const CUBE: &str = "\
+# a cube of quads, with the extras many exporters write
+mtllib cube.mtl
+o Cube
+v -1 -1 -1
+v  1 -1 -1
+v  1  1 -1
+v -1  1 -1
+v -1 -1  1
+v  1 -1  1
+v  1  1  1
+v -1  1  1
+vt 0 0
+vn 0 0 1
+usemtl Material
+s off
+f 5/1/1 6/1/1 7/1/1 8/1/1
+f 2 1 4 3
+g side
+f 1 5 8 4
+f 6 2 3 7
+f 8 7 3 4
+f 1//1 2//1 6//1 5//1
+";
+
+    fn reason(bytes: &[u8]) -> ImportReason {
+        match load_mesh_bytes("test.obj", bytes, None) {
+            Ok(m) => panic!("expected an error, got {} faces", m.face_count()),
+            Err(e) => e.reason,
+        }
+    }
+
+    #[test]
+    fn cube_quads_are_kept() {
+        let m = load_mesh_bytes("cube.obj", CUBE.as_bytes(), None).unwrap();
+        let s = MeshStats::of(&m);
+        assert_eq!((s.vertices, s.edges, s.faces), (8, 12, 6));
+        assert_eq!((s.quads, s.triangles), (6, 0));
+        assert_eq!(s.euler_characteristic, 2);
+        assert_eq!(s.boundary_edges, 0, "groups must not split the surface");
+        // Faces point outwards.
+        for (face, n) in m.faces().zip(m.face_normals()) {
+            let c: Vec3 = face.iter().map(|&i| m.positions()[i as usize]).sum();
+            assert!(n.dot(c) > 0.0, "{face:?}");
+        }
+    }
+
+    #[test]
+    fn triangles_ngons_and_negative_indices() {
+        let text = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2 2 0\n\
+                    f 1 2 3\nf -6 -4 -3\nf 2 5 6 3 -3\n";
+        let m = load_mesh_bytes("t.obj", text.as_bytes(), None).unwrap();
+        let s = MeshStats::of(&m);
+        assert_eq!((s.triangles, s.quads, s.ngons), (2, 0, 1));
+        assert_eq!(s.vertices, 6);
+        // All triangles: tobj reports no arities.
+        let tri = load_mesh_bytes("t.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", None).unwrap();
+        assert_eq!(tri.face_count(), 1);
+    }
+
+    #[test]
+    fn errors() {
+        assert_eq!(
+            reason(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n"),
+            ImportReason::Obj("a face refers to a vertex number that does not exist".into())
+        );
+        assert_eq!(
+            reason(b"v 0 0 0\nv 1 nan 0\nv 0 1 0\nf 1 2 3\n"),
+            ImportReason::Obj(
+                "line 2: vertex 2 has a coordinate that is not a finite number (NaN or infinity)"
+                    .into()
+            )
+        );
+        assert_eq!(
+            reason(b"v 0 0\n"),
+            ImportReason::Obj("line 1: a vertex needs three numbers (v x y z)".into())
+        );
+        assert_eq!(
+            reason(b"v 0 zero 0\n"),
+            ImportReason::Obj("line 1: \"zero\" is not a number".into())
+        );
+        assert_eq!(
+            reason(b"v 0 0 0\nv 1 0 0\nl 1 2\np 1\n"),
+            ImportReason::NoTriangles
+        );
+        assert_eq!(
+            reason(b"v 0 0 0\nv 1 0 0\nf 1 2\n"),
+            ImportReason::NoTriangles
+        );
+        assert!(matches!(
+            reason(b"v 0 0 0\nf 1 x 1\n"),
+            ImportReason::Obj(_)
+        ));
+        assert!(matches!(
+            reason(b"v 0 0 0\nf /1 1 1\n"),
+            ImportReason::Obj(_)
+        ));
+        assert!(matches!(reason(b"\xff\xfe binary"), ImportReason::Obj(_)));
+        // Garbage must give an error, never a crash.
+        for garbage in [
+            &b"f 0 0 0\n"[..],
+            b"f 99999999999999999999 1 2\n",
+            b"v 1 2 3\nf -9223372036854775808 1 1\n",
+            b"f\n",
+            b"v 0 0 0\nf 1 1 1 1 1\n",
+            b"o\ng\nv\n",
+        ] {
+            let _ = load_mesh_bytes("g.obj", garbage, None);
+        }
+        let e =
+            load_mesh_bytes("a.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", None).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "cannot open a.obj: the OBJ text is broken: a face refers to a vertex number that \
+             does not exist"
+        );
+    }
+}

@@ -1,0 +1,27 @@
+//! # gfxlab-core
+//!
+//! The maths and geometry behind **gfxlab**, a desktop app for learning
+//! computer graphics. Nothing here knows about the GUI: every computation the
+//! app shows can be tested on its own.
+//!
+//! * [`mesh`] — the polygon [`Mesh`] (triangles, quads and n-gons kept as
+//!   they are), normals, edges and fan triangulation.
+//! * [`stats`] — [`MeshStats`]: counts, boundary and non-manifold edges,
+//!   Euler characteristic and the valence histogram.
+//! * [`io`] — import of glTF (`.gltf`, `.glb`) and Wavefront OBJ files with
+//!   strict checks on untrusted input, and export to GLB.
+//! * [`shapes`] — generated teaching meshes (cube, torus, grid, patches
+//!   around extraordinary vertices, a quad sphere).
+//! * [`assets`] — the built-in meshes shipped inside the app.
+//!
+//! Conventions: right-handed coordinates, Y up, counter-clockwise front faces.
+
+pub mod assets;
+pub mod io;
+pub mod mesh;
+pub mod shapes;
+pub mod stats;
+
+pub use io::{ImportError, MeshFormat, load_mesh_bytes, load_mesh_file};
+pub use mesh::{Aabb, Mesh, MeshError};
+pub use stats::MeshStats;

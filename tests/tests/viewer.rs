@@ -1,0 +1,205 @@
+//! Screenshot tests of the mesh viewer driving the real app.
+
+use egui_kittest::kittest::Queryable as _;
+use gfxlab::AppState;
+use gfxlab::topics::viewer::{MeshSource, ViewerOptions, ViewerState};
+use gfxlab::viewport::Shading;
+use gfxlab_tests::{WINDOW_SIZE, app_harness, data_path, snapshot_options};
+
+/// A file dropped on the window, as the windowing integration hands it over.
+#[derive(Debug)]
+struct TestFile(std::path::PathBuf);
+
+impl egui::DroppedFile for TestFile {
+    fn path(&self) -> &std::path::Path {
+        &self.0
+    }
+
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
+
+fn state_for(source: MeshSource) -> AppState {
+    AppState {
+        viewer: ViewerState {
+            source,
+            options: ViewerOptions {
+                shading: Shading::Smooth,
+                wireframe: true,
+                ..ViewerOptions::default()
+            },
+            camera: None,
+        },
+        ..AppState::default()
+    }
+}
+
+/// One screenshot of each built-in asset, smooth shaded with the wireframe.
+fn asset_snapshot(id: &str) {
+    let mut harness = app_harness(state_for(MeshSource::Asset(id.to_owned())), WINDOW_SIZE);
+    harness.run();
+    let app = harness.state();
+    assert!(
+        app.notices().list().is_empty(),
+        "{id}: {:?}",
+        app.notices().list()
+    );
+    assert_eq!(app.viewer().source(), &MeshSource::Asset(id.to_owned()));
+    harness.snapshot_options(format!("viewer_{id}"), &snapshot_options());
+}
+
+macro_rules! asset_tests {
+    ($($name:ident),* $(,)?) => {
+        $(
+            #[test]
+            fn $name() {
+                asset_snapshot(stringify!($name));
+            }
+        )*
+
+        #[test]
+        fn every_builtin_asset_has_a_screenshot_test() {
+            let tested = [$(stringify!($name)),*];
+            let shipped: Vec<&str> = gfxlab_core::assets::ASSETS.iter().map(|a| a.id).collect();
+            assert_eq!(shipped, tested, "add the new asset to asset_tests!");
+        }
+    };
+}
+
+asset_tests!(cube, torus, grid, patch_v3, patch_v5, patch_v6, icosa_quads);
+
+#[test]
+fn flat_shading_with_points_and_normals() {
+    let mut state = state_for(MeshSource::Asset("torus".to_owned()));
+    state.viewer.options = ViewerOptions {
+        shading: Shading::Flat,
+        wireframe: false,
+        vertex_points: true,
+        face_normals: true,
+        ground_grid: true,
+    };
+    let mut harness = app_harness(state, WINDOW_SIZE);
+    harness.run();
+    harness.snapshot_options("viewer_torus_flat_points_normals", &snapshot_options());
+}
+
+#[test]
+fn light_theme() {
+    let mut state = state_for(MeshSource::Asset("cube".to_owned()));
+    state.theme = gfxlab::ThemeChoice::Light;
+    let mut harness = app_harness(state, WINDOW_SIZE);
+    harness.run();
+    harness.snapshot_options("viewer_cube_light", &snapshot_options());
+}
+
+#[test]
+fn dragging_in_the_viewport_rotates_the_camera() {
+    let mut harness = app_harness(state_for(MeshSource::Asset("cube".to_owned())), WINDOW_SIZE);
+    harness.run();
+    let before_camera = harness.state().viewer().viewport.camera;
+    let before = harness.render().expect("render before drag");
+
+    let viewport = harness.get_by_label("3D viewport");
+    let centre = viewport.rect().center();
+    harness.hover_at(centre);
+    harness.drag_at(centre);
+    harness.step();
+    for i in 1..=10 {
+        harness.hover_at(centre + egui::vec2(i as f32 * 12.0, i as f32 * 4.0));
+        harness.step();
+    }
+    harness.drop_at(centre + egui::vec2(120.0, 40.0));
+    harness.run();
+
+    let after_camera = harness.state().viewer().viewport.camera;
+    assert!(
+        (after_camera.yaw - before_camera.yaw).abs() > 0.5,
+        "yaw should change by about 1.2 rad: {} -> {}",
+        before_camera.yaw,
+        after_camera.yaw
+    );
+    assert!(after_camera.pitch > before_camera.pitch);
+    assert_eq!(
+        after_camera.target, before_camera.target,
+        "a rotation keeps the target"
+    );
+    let after = harness.render().expect("render after drag");
+    let changed = before
+        .pixels()
+        .zip(after.pixels())
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(
+        changed > 5_000,
+        "the view should change visibly; {changed} pixels changed"
+    );
+    harness.snapshot_options("viewer_cube_after_drag", &snapshot_options());
+}
+
+#[test]
+fn opening_a_file_shows_it_with_its_quads() {
+    let mut harness = app_harness(state_for(MeshSource::Asset("cube".to_owned())), WINDOW_SIZE);
+    harness.run();
+    let path = data_path("quad_pyramid.obj");
+    harness.state_mut().open_path(path.clone());
+    harness.run();
+    let app = harness.state();
+    assert!(
+        app.notices().list().is_empty(),
+        "{:?}",
+        app.notices().list()
+    );
+    assert_eq!(app.viewer().source(), &MeshSource::File(path));
+    let stats = app.viewer().stats();
+    assert_eq!((stats.vertices, stats.edges, stats.faces), (5, 8, 5));
+    assert_eq!((stats.triangles, stats.quads), (4, 1));
+    assert_eq!(stats.euler_characteristic, 2);
+    harness.snapshot_options("viewer_opened_obj", &snapshot_options());
+}
+
+#[test]
+fn dropping_a_file_on_the_window_opens_it() {
+    let mut harness = app_harness(state_for(MeshSource::Asset("cube".to_owned())), WINDOW_SIZE);
+    harness.run();
+    let path = data_path("quad_pyramid.obj");
+    harness
+        .input_mut()
+        .dropped_files
+        .push(std::sync::Arc::new(TestFile(path.clone())));
+    harness.run();
+    assert_eq!(harness.state().viewer().source(), &MeshSource::File(path));
+    assert_eq!(harness.state().viewer().stats().faces, 5);
+}
+
+#[test]
+fn a_malformed_file_is_refused_with_a_notice_and_the_mesh_stays() {
+    let mut harness = app_harness(
+        state_for(MeshSource::Asset("torus".to_owned())),
+        WINDOW_SIZE,
+    );
+    harness.run();
+    let faces_before = harness.state().viewer().stats().faces;
+    harness.state_mut().open_path(data_path("truncated.glb"));
+    harness.run();
+    let app = harness.state();
+    assert_eq!(
+        app.viewer().source(),
+        &MeshSource::Asset("torus".to_owned())
+    );
+    assert_eq!(app.viewer().stats().faces, faces_before);
+    let notices = app.notices().list();
+    assert_eq!(notices.len(), 1, "{notices:?}");
+    assert!(
+        notices[0].text.contains("truncated.glb"),
+        "the message names the file: {}",
+        notices[0].text
+    );
+    harness.snapshot_options("viewer_malformed_file_notice", &snapshot_options());
+
+    // Dismissing the notice leaves the mesh as it was.
+    harness.get_by_label("Dismiss").click();
+    harness.run();
+    assert!(harness.state().notices().list().is_empty());
+    assert_eq!(harness.state().viewer().stats().faces, faces_before);
+}
