@@ -59,6 +59,14 @@ enum Background {
     },
 }
 
+/// The state saved last time, or the defaults when there is none or it
+/// cannot be read (a corrupt or older file never stops the app from starting).
+pub fn restore_state(storage: Option<&dyn eframe::Storage>) -> AppState {
+    storage
+        .and_then(|storage| eframe::get_value::<AppState>(storage, eframe::APP_KEY))
+        .unwrap_or_default()
+}
+
 pub struct GfxApp {
     theme: ThemeChoice,
     current: usize,
@@ -72,11 +80,11 @@ pub struct GfxApp {
 impl GfxApp {
     /// Called by eframe: restore the saved state if there is one.
     pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
-        let state = cc
-            .storage
-            .and_then(|storage| eframe::get_value::<AppState>(storage, eframe::APP_KEY))
-            .unwrap_or_default();
-        Self::from_state(&cc.egui_ctx, cc.wgpu_render_state.clone(), state)
+        Self::from_state(
+            &cc.egui_ctx,
+            cc.wgpu_render_state.clone(),
+            restore_state(cc.storage),
+        )
     }
 
     /// Build the app from a given state (used by the headless renderer and tests too).
@@ -450,5 +458,123 @@ impl eframe::App for GfxApp {
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         eframe::set_value(storage, eframe::APP_KEY, &self.state());
+    }
+
+    /// Save often: a crash loses at most a few seconds of view changes.
+    fn auto_save_interval(&self) -> std::time::Duration {
+        std::time::Duration::from_secs(5)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::collections::HashMap;
+
+    use super::*;
+    use crate::topics::viewer::{MeshSource, ViewerOptions};
+    use crate::viewport::{OrbitCamera, Shading};
+
+    #[derive(Default)]
+    struct MemoryStorage(HashMap<String, String>);
+
+    impl eframe::Storage for MemoryStorage {
+        fn get_string(&self, key: &str) -> Option<String> {
+            self.0.get(key).cloned()
+        }
+
+        fn set_string(&mut self, key: &str, value: String) {
+            self.0.insert(key.to_owned(), value);
+        }
+
+        fn remove_string(&mut self, key: &str) {
+            self.0.remove(key);
+        }
+
+        fn flush(&mut self) {}
+    }
+
+    fn custom_state() -> AppState {
+        AppState {
+            theme: ThemeChoice::Light,
+            topic: "viewer".to_owned(),
+            viewer: ViewerState {
+                source: MeshSource::Asset("grid".to_owned()),
+                options: ViewerOptions {
+                    shading: Shading::Flat,
+                    wireframe: false,
+                    vertex_points: true,
+                    face_normals: true,
+                    ground_grid: false,
+                },
+                camera: Some(OrbitCamera {
+                    target: glam::Vec3::new(0.5, -1.0, 2.0),
+                    yaw: 1.0,
+                    pitch: -0.3,
+                    distance: 7.5,
+                    ..OrbitCamera::default()
+                }),
+            },
+        }
+    }
+
+    #[test]
+    fn saved_state_comes_back_on_the_next_start() {
+        let ctx = egui::Context::default();
+        let mut app = GfxApp::from_state(&ctx, None, custom_state());
+        let mut storage = MemoryStorage::default();
+        eframe::App::save(&mut app, &mut storage);
+
+        let restored = restore_state(Some(&storage));
+        assert_eq!(restored, custom_state());
+        let app = GfxApp::from_state(&ctx, None, restored);
+        assert_eq!(app.viewer().source(), &MeshSource::Asset("grid".to_owned()));
+        assert_eq!(
+            app.viewer().viewport.camera,
+            custom_state().viewer.camera.unwrap()
+        );
+        assert_eq!(ctx.theme(), egui::Theme::Light);
+    }
+
+    #[test]
+    fn corrupt_saved_state_gives_the_defaults() {
+        let mut storage = MemoryStorage::default();
+        eframe::Storage::set_string(&mut storage, eframe::APP_KEY, "(theme: Purple, ".to_owned());
+        assert_eq!(restore_state(Some(&storage)), AppState::default());
+        assert_eq!(restore_state(None), AppState::default());
+    }
+
+    #[test]
+    fn a_missing_file_from_last_time_falls_back_with_a_notice() {
+        let ctx = egui::Context::default();
+        let mut state = custom_state();
+        state.viewer.source = MeshSource::File("/nonexistent/mesh.glb".into());
+        let app = GfxApp::from_state(&ctx, None, state);
+        assert_eq!(
+            app.viewer().source(),
+            &MeshSource::Asset(crate::topics::viewer::DEFAULT_ASSET.to_owned())
+        );
+        let texts: Vec<&str> = app
+            .notices()
+            .list()
+            .iter()
+            .map(|n| n.text.as_str())
+            .collect();
+        assert!(texts.iter().any(|t| t.contains("mesh.glb")), "{texts:?}");
+        // The display options survive even when the file does not.
+        assert_eq!(app.viewer().options, custom_state().viewer.options);
+    }
+
+    #[test]
+    fn nonsense_camera_from_a_saved_state_is_sanitised() {
+        let ctx = egui::Context::default();
+        let mut state = custom_state();
+        state.viewer.camera = Some(OrbitCamera {
+            distance: f32::NAN,
+            pitch: 9.0,
+            ..OrbitCamera::default()
+        });
+        let app = GfxApp::from_state(&ctx, None, state);
+        let camera = app.viewer().viewport.camera;
+        assert!(camera.distance.is_finite() && camera.pitch < 1.6);
     }
 }

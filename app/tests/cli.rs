@@ -151,3 +151,40 @@ fn screenshot_refuses_unknown_topics_and_sizes() {
         assert!(!output.stderr.is_empty());
     }
 }
+
+/// Every file in the bad-input corpus, sorted.
+fn bad_files() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data/bad");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .expect("tests/data/bad exists")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .collect();
+    files.sort();
+    files
+}
+
+#[test]
+fn every_bad_file_is_refused_with_exit_2_and_its_name() {
+    let files = bad_files();
+    assert!(files.len() >= 15, "the corpus shrank: {}", files.len());
+    for file in files {
+        let name = file
+            .file_name()
+            .expect("a name")
+            .to_string_lossy()
+            .into_owned();
+        for json in [false, true] {
+            let mut command = gfxlab();
+            command.arg("info").arg(&file);
+            if json {
+                command.arg("--json");
+            }
+            let output = command.output().expect("run gfxlab");
+            assert_eq!(output.status.code(), Some(2), "{name}");
+            let stderr = String::from_utf8_lossy(&output.stderr);
+            assert!(stderr.contains(&name), "{name}: {stderr}");
+            assert!(!stderr.contains("panicked"), "{name}: {stderr}");
+            assert!(output.stdout.is_empty(), "{name}");
+        }
+    }
+}

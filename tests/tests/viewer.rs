@@ -203,3 +203,37 @@ fn a_malformed_file_is_refused_with_a_notice_and_the_mesh_stays() {
     assert!(harness.state().notices().list().is_empty());
     assert_eq!(harness.state().viewer().stats().faces, faces_before);
 }
+
+#[test]
+fn every_bad_file_leaves_the_current_mesh_and_explains_why() {
+    let mut harness = app_harness(state_for(MeshSource::Asset("cube".to_owned())), WINDOW_SIZE);
+    harness.run();
+    let dir = data_path("bad");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .expect("tests/data/bad")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .collect();
+    files.sort();
+    for file in files {
+        let name = file
+            .file_name()
+            .expect("name")
+            .to_string_lossy()
+            .into_owned();
+        harness.state_mut().open_path(file);
+        harness.run();
+        let app = harness.state();
+        assert_eq!(
+            app.viewer().source(),
+            &MeshSource::Asset("cube".to_owned()),
+            "{name}"
+        );
+        assert_eq!(app.viewer().stats().faces, 6, "{name}");
+        let last = app.notices().list().last().expect("a notice");
+        assert!(
+            last.text.starts_with(&format!("cannot open {name}: ")),
+            "{name}: {}",
+            last.text
+        );
+    }
+}

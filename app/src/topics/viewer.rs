@@ -16,7 +16,7 @@ use crate::viewport::{
 };
 
 /// The asset shown when nothing else was opened.
-pub const DEFAULT_ASSET: &str = "cube";
+pub const DEFAULT_ASSET: &str = "torus";
 
 /// Where the current mesh came from.
 #[derive(Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]

@@ -304,3 +304,29 @@ fn draw_axes_gizmo(painter: &egui::Painter, rect: Rect, camera: &OrbitCamera) {
         );
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nearest_handle_within_the_pick_radius() {
+        let camera = OrbitCamera::default();
+        let rect = Rect::from_min_size(egui::pos2(100.0, 50.0), egui::vec2(400.0, 300.0));
+        let clip = camera.clip_from_world(rect.width() / rect.height());
+        let handles = [camera.target, camera.target + Vec3::new(0.3, 0.0, 0.0)];
+        let centre = rect.center();
+        assert_eq!(
+            nearest_on_screen(&clip, rect, &handles, centre, HANDLE_PICK_RADIUS),
+            Some(0)
+        );
+        let far = centre + egui::vec2(150.0, 100.0);
+        assert_eq!(
+            nearest_on_screen(&clip, rect, &handles, far, HANDLE_PICK_RADIUS),
+            None
+        );
+        // A handle behind the camera is never picked.
+        let behind = [camera.eye() + camera.backward()];
+        assert_eq!(nearest_on_screen(&clip, rect, &behind, centre, 1e6), None);
+    }
+}
