@@ -13,14 +13,18 @@
 //! * [`shapes`] — generated teaching meshes (cube, torus, grid, patches
 //!   around extraordinary vertices, a quad sphere).
 //! * [`assets`] — the built-in meshes shipped inside the app.
+//! * [`ray_sphere`] — exam part (a): ray–sphere intersection, two solvers in two precisions.
+//! * [`tessellation`] — exam part (b): spheres to a triangle budget, and their error measures.
 //!
 //! Conventions: right-handed coordinates, Y up, counter-clockwise front faces.
 
 pub mod assets;
 pub mod io;
 pub mod mesh;
+pub mod ray_sphere;
 pub mod shapes;
 pub mod stats;
+pub mod tessellation;
 
 pub use io::{ImportError, MeshFormat, load_mesh_bytes, load_mesh_file};
 pub use mesh::{Aabb, Mesh, MeshError};

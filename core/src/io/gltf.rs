@@ -1099,6 +1099,38 @@ pub fn write_glb(mesh: &Mesh) -> Vec<u8> {
     out
 }
 
+/// Write a text glTF (`.gltf`) of the mesh: the same document as
+/// [`write_glb`], with the binary buffer embedded as a base64 `data:` URI so
+/// the file stands alone.
+pub fn write_gltf(mesh: &Mesh) -> String {
+    use base64::Engine as _;
+    let glb = write_glb(mesh);
+    let chunk = |offset: usize| -> Option<(&[u8], usize)> {
+        let len = u32::from_le_bytes(glb.get(offset..offset + 4)?.try_into().ok()?) as usize;
+        Some((glb.get(offset + 8..offset + 8 + len)?, offset + 8 + len))
+    };
+    let Some((json, next)) = chunk(12) else {
+        return String::new();
+    };
+    let Some((bin, _)) = chunk(next) else {
+        return String::new();
+    };
+    let Ok(mut root) = serde_json::from_slice::<serde_json::Value>(json) else {
+        return String::new();
+    };
+    if let Some(buffer) = root
+        .pointer_mut("/buffers/0")
+        .and_then(|b| b.as_object_mut())
+    {
+        let encoded = base64::engine::general_purpose::STANDARD.encode(bin);
+        buffer.insert(
+            "uri".to_owned(),
+            format!("data:application/octet-stream;base64,{encoded}").into(),
+        );
+    }
+    serde_json::to_string_pretty(&root).unwrap_or_default()
+}
+
 #[cfg(test)]
 #[allow(clippy::unwrap_used)]
 mod tests {
@@ -1747,5 +1779,14 @@ mod tests {
         assert_eq!((m.vertex_count(), m.face_count()), (5, 3));
         // Misnamed: a GLB called .gltf still loads.
         assert_eq!(load_mesh_bytes("other.gltf", &glb, None).unwrap(), m);
+    }
+
+    #[test]
+    fn text_gltf_round_trips_the_polygons() {
+        let cube = shapes::cube();
+        let text = write_gltf(&cube);
+        assert!(text.contains("data:application/octet-stream;base64,"));
+        let back = load_mesh_bytes("cube.gltf", text.as_bytes(), None).unwrap();
+        assert_eq!(back, cube);
     }
 }

@@ -14,7 +14,8 @@ use std::path::Path;
 
 use crate::mesh::{Mesh, MeshError};
 
-pub use self::gltf::write_glb;
+pub use self::gltf::{write_glb, write_gltf};
+pub use self::obj::write_obj;
 
 /// Largest file (or external glTF buffer) that is read, in bytes (1 GiB).
 pub const MAX_FILE_BYTES: u64 = 1 << 30;
@@ -64,6 +65,16 @@ impl MeshFormat {
             MeshFormat::Glb => "glb",
             MeshFormat::Obj => "obj",
         }
+    }
+}
+
+/// The bytes of `mesh` in `format` (GLB binary, glTF text with an embedded
+/// buffer, or OBJ text); polygons survive in all three.
+pub fn encode_mesh(mesh: &Mesh, format: MeshFormat) -> Vec<u8> {
+    match format {
+        MeshFormat::Glb => write_glb(mesh),
+        MeshFormat::Gltf => write_gltf(mesh).into_bytes(),
+        MeshFormat::Obj => write_obj(mesh).into_bytes(),
     }
 }
 

@@ -127,6 +127,24 @@ fn explain(e: tobj::LoadError) -> &'static str {
     }
 }
 
+/// Write a Wavefront OBJ of the mesh: `v` lines, then one `f` line per
+/// polygon (quads and n-gons kept), 1-based indices.
+pub fn write_obj(mesh: &Mesh) -> String {
+    use std::fmt::Write as _;
+    let mut out = String::from("# written by gfxlab\n");
+    for p in mesh.positions() {
+        let _ = writeln!(out, "v {} {} {}", p.x, p.y, p.z);
+    }
+    for face in mesh.faces() {
+        out.push('f');
+        for i in face {
+            let _ = write!(out, " {}", i + 1);
+        }
+        out.push('\n');
+    }
+    out
+}
+
 #[cfg(test)]
 #[allow(clippy::unwrap_used)]
 mod tests {
@@ -250,5 +268,28 @@ f 1//1 2//1 6//1 5//1
             "cannot open a.obj: the OBJ text is broken: a face refers to a vertex number that \
              does not exist"
         );
+    }
+
+    #[test]
+    fn written_obj_reads_back_identically() {
+        let mesh = crate::shapes::icosahedron_quads();
+        let text = write_obj(&mesh);
+        let back = crate::io::load_mesh_bytes("ico.obj", text.as_bytes(), None).unwrap();
+        // Import numbers vertices in the order faces use them, so compare the
+        // polygons by their corner positions.
+        let polygons = |m: &Mesh| {
+            let mut faces: Vec<Vec<[u32; 3]>> = m
+                .faces()
+                .map(|f| {
+                    f.iter()
+                        .map(|&i| m.positions()[i as usize].to_array().map(f32::to_bits))
+                        .collect()
+                })
+                .collect();
+            faces.sort();
+            faces
+        };
+        assert_eq!(back.vertex_count(), mesh.vertex_count());
+        assert_eq!(polygons(&back), polygons(&mesh));
     }
 }

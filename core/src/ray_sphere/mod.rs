@@ -1,0 +1,1138 @@
+//! Exam part (a): where a ray meets a sphere, with two solvers in two
+//! precisions.
+//!
+//! A ray starts at the eye point `E` and goes along the direction `D`:
+//! `P(t) = E + tD`, `t ≥ 0`. A sphere has centre `C` and radius `r`. Putting
+//! the ray into the sphere's equation `|P − C| = r` gives a quadratic in `t`
+//! (see [`intersect`]), and the exam's algorithm reads the answer from its
+//! two roots `t1 ≤ t2`:
+//!
+//! 1. no real roots: [`Case::Miss`];
+//! 2. `t1 ≤ t2 < 0`: the sphere is behind the eye, [`Case::Behind`];
+//! 3. `0 ≤ t1`: the eye is outside, the hit is at `t1` with the outward
+//!    normal `P − C`, [`Case::Outside`];
+//! 4. `t1 < 0 ≤ t2`: the eye is inside, the hit is at `t2` with the inward
+//!    normal `C − P`, [`Case::Inside`].
+//!
+//! A double root (discriminant exactly 0) is a tangent, grazing hit.
+//!
+//! The same quadratic can be solved two ways ([`Solver`]) in two number
+//! formats ([`Precision`]). The [`Solver::Textbook`] formula fails badly in
+//! `f32` for small, far spheres: once `|E − C| > 4096 r` the radius is lost
+//! entirely when `c = |E − C|² − r²` is rounded (see
+//! [`textbook_f32_breakdown_distance`] and [`precision_sweep`]). The
+//! [`Solver::Stable`] formulas of *Ray Tracing Gems* (2019), chapter 7, keep
+//! it.
+//!
+//! The module also computes what the app's views draw: the closest approach
+//! of the ray to the centre, the cross-section plane, a small ray-traced
+//! image seen from the eye ([`render_eye_view`]), and fast batch versions for
+//! benchmarks.
+
+use std::f64::consts::PI;
+use std::fmt;
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+use glam::{DVec3, Vec3};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// Largest width and largest height, in pixels, of an image made by
+/// [`render_eye_view`].
+pub const MAX_IMAGE_SIZE: u32 = 4096;
+
+/// Why a ray–sphere computation could not be done. Messages are written for
+/// students.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum RayError {
+    /// An input holds NaN or infinity.
+    #[error("the {what} contains a value that is not a finite number (NaN or infinity)")]
+    NonFinite {
+        /// Which input: "eye point", "direction", "centre", "radius" or
+        /// "light direction".
+        what: &'static str,
+    },
+    /// The ray direction is `(0, 0, 0)`.
+    #[error("the ray direction is the zero vector, so the ray does not point anywhere")]
+    ZeroDirection,
+    /// The radius is zero or negative.
+    #[error("the sphere's radius must be greater than 0 (got {radius})")]
+    NonPositiveRadius {
+        /// The radius given.
+        radius: f64,
+    },
+    /// An eye-view image is 0 or more than [`MAX_IMAGE_SIZE`] pixels wide
+    /// or high.
+    #[error("the image must be 1 to 4096 pixels wide and 1 to 4096 pixels high")]
+    BadImageSize,
+    /// The eye view's vertical field of view is not between 0 and π
+    /// (0° and 180°), both excluded.
+    #[error(
+        "the vertical field of view must be more than 0 and less than 180 degrees \
+         (got {} degrees)",
+        .fov_y.to_degrees()
+    )]
+    BadFieldOfView {
+        /// The field of view given, in radians.
+        fov_y: f64,
+    },
+    /// The inputs are valid, but too large or too small for the chosen
+    /// number format: a number became infinite when rounded to `f32`, the
+    /// direction or radius rounded to zero, or an intermediate result
+    /// (such as `a = D·D` or `b²`) overflowed.
+    #[error(
+        "the numbers in this scene are too large or too small to compute with in {precision}: \
+         a result overflowed to infinity or rounded to zero"
+    )]
+    NotRepresentable {
+        /// The number format that could not hold them.
+        precision: Precision,
+    },
+}
+
+/// A ray `P(t) = E + tD` and a sphere `|P − C| = r`, as the user entered
+/// them.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RaySphereQuery {
+    /// The eye point `E`, where the ray starts.
+    pub eye: DVec3,
+    /// The ray direction `D`. It need not be unit length: `t` is measured in
+    /// units of `D`, so doubling `D` halves every `t` and keeps every point.
+    pub direction: DVec3,
+    /// The centre `C` of the sphere.
+    pub centre: DVec3,
+    /// The radius `r` of the sphere.
+    pub radius: f64,
+}
+
+impl RaySphereQuery {
+    /// Checks that the query describes a real ray and sphere.
+    ///
+    /// In this order: every number finite ([`RayError::NonFinite`] naming
+    /// "eye point", "direction", "centre" or "radius"), the direction not
+    /// zero ([`RayError::ZeroDirection`]), and the radius greater than 0
+    /// ([`RayError::NonPositiveRadius`]). The first problem found is
+    /// reported.
+    pub fn validate(&self) -> Result<(), RayError> {
+        for (what, v) in [
+            ("eye point", self.eye),
+            ("direction", self.direction),
+            ("centre", self.centre),
+        ] {
+            if !v.is_finite() {
+                return Err(RayError::NonFinite { what });
+            }
+        }
+        if !self.radius.is_finite() {
+            return Err(RayError::NonFinite { what: "radius" });
+        }
+        if self.direction == DVec3::ZERO {
+            return Err(RayError::ZeroDirection);
+        }
+        if self.radius <= 0.0 {
+            return Err(RayError::NonPositiveRadius {
+                radius: self.radius,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// How the quadratic is solved.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Solver {
+    /// The school formula: `disc = b² − 4ac`, `t = (−b ± √disc) / 2a`.
+    Textbook,
+    /// *Ray Tracing Gems* chapter 7 (and pbrt-v4): the discriminant from the
+    /// ray's distance to the centre, and roots that avoid cancellation.
+    Stable,
+}
+
+impl Solver {
+    /// Both solvers.
+    pub const ALL: [Solver; 2] = [Solver::Textbook, Solver::Stable];
+
+    /// Short name for files and the command line: "textbook" or "stable".
+    pub fn id(self) -> &'static str {
+        match self {
+            Solver::Textbook => "textbook",
+            Solver::Stable => "stable",
+        }
+    }
+
+    /// The solver with this [`Solver::id`] (ASCII case ignored).
+    pub fn from_id(id: &str) -> Option<Self> {
+        Solver::ALL
+            .into_iter()
+            .find(|s| s.id().eq_ignore_ascii_case(id))
+    }
+}
+
+impl fmt::Display for Solver {
+    /// Writes [`Solver::id`].
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.id())
+    }
+}
+
+/// The number format the solver computes in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Precision {
+    /// 32-bit floats (about 7 decimal digits), as on most GPUs.
+    F32,
+    /// 64-bit floats (about 16 decimal digits).
+    F64,
+}
+
+impl Precision {
+    /// Both precisions.
+    pub const ALL: [Precision; 2] = [Precision::F32, Precision::F64];
+
+    /// Short name for files and the command line: "f32" or "f64".
+    pub fn id(self) -> &'static str {
+        match self {
+            Precision::F32 => "f32",
+            Precision::F64 => "f64",
+        }
+    }
+
+    /// The precision with this [`Precision::id`] (ASCII case ignored).
+    pub fn from_id(id: &str) -> Option<Self> {
+        Precision::ALL
+            .into_iter()
+            .find(|p| p.id().eq_ignore_ascii_case(id))
+    }
+}
+
+impl fmt::Display for Precision {
+    /// Writes [`Precision::id`].
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.id())
+    }
+}
+
+/// Which of the exam's four cases a ray falls into.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Case {
+    /// No real roots: the ray's line misses the sphere.
+    Miss,
+    /// `t1 ≤ t2 < 0`: the sphere lies behind the eye.
+    Behind,
+    /// `0 ≤ t1`: the eye is outside and the ray hits at `t1`.
+    Outside,
+    /// `t1 < 0 ≤ t2`: the eye is inside and the ray leaves at `t2`.
+    Inside,
+}
+
+impl Case {
+    /// All four cases, in the exam's order.
+    pub const ALL: [Case; 4] = [Case::Miss, Case::Behind, Case::Outside, Case::Inside];
+
+    /// Short name: "miss", "behind", "outside" or "inside".
+    pub fn id(self) -> &'static str {
+        match self {
+            Case::Miss => "miss",
+            Case::Behind => "behind",
+            Case::Outside => "outside",
+            Case::Inside => "inside",
+        }
+    }
+
+    /// One plain sentence saying what the case means.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Case::Miss => {
+                "The quadratic has no real roots, so the ray's line never touches the sphere."
+            }
+            Case::Behind => {
+                "Both roots are negative, so the sphere lies behind the eye and is not hit."
+            }
+            Case::Outside => {
+                "Both roots are zero or positive, so the eye is outside and the ray hits the \
+                 sphere at the smaller root t1."
+            }
+            Case::Inside => {
+                "One root is negative and one is not, so the eye is inside and the ray leaves \
+                 the sphere at the larger root t2."
+            }
+        }
+    }
+}
+
+/// The quadratic `a t² + b t + c = 0` as the chosen solver computed it, in
+/// the chosen precision, widened to `f64` (a negative zero is reported as 0).
+///
+/// # Equation
+///
+/// `a = D·D`, `b = 2(E − C)·D`, `c = |E − C|² − r²`. The `discriminant` is
+/// `b² − 4ac` for [`Solver::Textbook`] and `4a(r − l)(r + l)` for
+/// [`Solver::Stable`], where `l` is the distance from `C` to the ray's line;
+/// both equal `4a(r² − l²)` in exact arithmetic.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Quadratic {
+    /// Coefficient of `t²`.
+    pub a: f64,
+    /// Coefficient of `t`.
+    pub b: f64,
+    /// Constant term.
+    pub c: f64,
+    /// The discriminant, computed the solver's way.
+    pub discriminant: f64,
+}
+
+/// Where the ray hits the sphere, following the exam's rule.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Hit {
+    /// The ray parameter of the hit, in units of `D`.
+    pub t: f64,
+    /// The hit point `P = E + tD`.
+    pub point: DVec3,
+    /// Unit length; outward `P − C` for [`Case::Outside`], inward `C − P`
+    /// for [`Case::Inside`]. Either way it faces the eye: `normal·D ≤ 0` in
+    /// exact arithmetic (an `f32` root can be far enough off to tip a
+    /// grazing normal very slightly past perpendicular).
+    /// When a badly rounded root puts `P` on the centre itself (textbook
+    /// `f32` on a far sphere), it falls back to `−D` normalized.
+    pub normal: DVec3,
+}
+
+/// The full answer for one ray and one sphere.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Intersection {
+    /// The solver used.
+    pub solver: Solver,
+    /// The precision used.
+    pub precision: Precision,
+    /// The quadratic as computed.
+    pub quadratic: Quadratic,
+    /// Sorted `t1 <= t2`; `None` when no real roots.
+    pub roots: Option<(f64, f64)>,
+    /// The exam's case.
+    pub case: Case,
+    /// Discriminant exactly 0: a double root, a tangent (grazing) ray. It
+    /// still hits when the root is not negative.
+    pub tangent: bool,
+    /// The hit, for [`Case::Outside`] and [`Case::Inside`].
+    pub hit: Option<Hit>,
+}
+
+/// The exam's algorithm.
+///
+/// All arithmetic of the solver (`a`, `b`, `c`, the discriminant and the
+/// roots) happens in `precision`; for [`Precision::F32`] the inputs are the
+/// `f64` query rounded to `f32`. The hit point and normal are then computed
+/// in `f64` from the root.
+///
+/// Fails with the errors of [`RaySphereQuery::validate`], and with
+/// [`RayError::NotRepresentable`] when a valid query cannot be computed in
+/// `precision` (a coordinate beyond `f32`'s range, a direction so short that
+/// `D·D` rounds to 0, or an intermediate overflow).
+///
+/// # Equation
+///
+/// `a t² + b t + c = 0` with `a = D·D`, `b = 2(E − C)·D`,
+/// `c = |E − C|² − r²`.
+///
+/// * Textbook: `disc = b² − 4ac`, `t = (−b ± √disc) / 2a`.
+/// * Stable: with `f = E − C` and `d̂ = D/|D|`,
+///   `l² = |f − (f·d̂)d̂|²`, `disc = 4a(r − l)(r + l)`,
+///   `q = −½(b + sign(b)√disc)` (`sign(0) = +1`), roots `c/q` and `q/a`,
+///   sorted. When `q = 0` (`b = 0` and `disc = 0`) the double root is
+///   `−b/2a = 0`.
+pub fn intersect(
+    query: &RaySphereQuery,
+    solver: Solver,
+    precision: Precision,
+) -> Result<Intersection, RayError> {
+    query.validate()?;
+    let solved = match precision {
+        Precision::F32 => solve_in::<f32>(query, solver),
+        Precision::F64 => solve_in::<f64>(query, solver),
+    }
+    .ok_or(RayError::NotRepresentable { precision })?;
+    let case = classify(solved.roots);
+    let hit = match (case, solved.roots) {
+        (Case::Outside, Some((t1, _))) => Some(make_hit(query, t1, true)?),
+        (Case::Inside, Some((_, t2))) => Some(make_hit(query, t2, false)?),
+        _ => None,
+    };
+    Ok(Intersection {
+        solver,
+        precision,
+        quadratic: solved.quadratic,
+        roots: solved.roots,
+        case,
+        tangent: solved.quadratic.discriminant == 0.0,
+        hit,
+    })
+}
+
+/// The exam's case for sorted roots.
+fn classify(roots: Option<(f64, f64)>) -> Case {
+    match roots {
+        None => Case::Miss,
+        Some((_, t2)) if t2 < 0.0 => Case::Behind,
+        Some((t1, _)) if t1 >= 0.0 => Case::Outside,
+        Some(_) => Case::Inside,
+    }
+}
+
+/// Hit point and normal in `f64` from the root `t`.
+fn make_hit(query: &RaySphereQuery, t: f64, outside: bool) -> Result<Hit, RayError> {
+    let point = query.eye + t * query.direction;
+    if !point.is_finite() {
+        return Err(RayError::NotRepresentable {
+            precision: Precision::F64,
+        });
+    }
+    let radial = if outside {
+        point - query.centre
+    } else {
+        query.centre - point
+    };
+    let normal = robust_normalize(radial)
+        .or_else(|| robust_normalize(-query.direction))
+        .unwrap_or(DVec3::NEG_Z);
+    Ok(Hit { t, point, normal })
+}
+
+/// `v` scaled to unit length, or `None` when it is zero or not finite.
+/// Dividing by the largest coordinate first avoids overflow and underflow in
+/// `v·v`.
+fn robust_normalize(v: DVec3) -> Option<DVec3> {
+    let largest = v.abs().max_element();
+    if largest > 0.0 && largest.is_finite() {
+        (v / largest).try_normalize()
+    } else {
+        None
+    }
+}
+
+/// `|v|` without overflow or underflow in `v·v` (for finite `v`).
+fn robust_length(v: DVec3) -> f64 {
+    let largest = v.abs().max_element();
+    if largest > 0.0 {
+        largest * (v / largest).length()
+    } else {
+        0.0
+    }
+}
+
+// ---------------------------------------------------------------------------
+// The solvers, written once for f32 and f64.
+
+/// The float operations the solvers need, so one generic solver serves both
+/// precisions with exactly the same sequence of operations.
+trait Real:
+    Copy
+    + PartialOrd
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+{
+    const ZERO: Self;
+    const ONE: Self;
+    const HALF: Self;
+    const TWO: Self;
+    const FOUR: Self;
+    fn root(self) -> Self;
+    fn finite(self) -> bool;
+    fn from_f64(x: f64) -> Self;
+    fn widen(self) -> f64;
+}
+
+impl Real for f32 {
+    const ZERO: Self = 0.0;
+    const ONE: Self = 1.0;
+    const HALF: Self = 0.5;
+    const TWO: Self = 2.0;
+    const FOUR: Self = 4.0;
+    fn root(self) -> Self {
+        self.sqrt()
+    }
+    fn finite(self) -> bool {
+        self.is_finite()
+    }
+    fn from_f64(x: f64) -> Self {
+        x as f32
+    }
+    fn widen(self) -> f64 {
+        f64::from(self)
+    }
+}
+
+impl Real for f64 {
+    const ZERO: Self = 0.0;
+    const ONE: Self = 1.0;
+    const HALF: Self = 0.5;
+    const TWO: Self = 2.0;
+    const FOUR: Self = 4.0;
+    fn root(self) -> Self {
+        self.sqrt()
+    }
+    fn finite(self) -> bool {
+        self.is_finite()
+    }
+    fn from_f64(x: f64) -> Self {
+        x
+    }
+    fn widen(self) -> f64 {
+        self
+    }
+}
+
+type V3<T> = [T; 3];
+
+#[inline]
+fn dot<T: Real>([ax, ay, az]: V3<T>, [bx, by, bz]: V3<T>) -> T {
+    ax * bx + ay * by + az * bz
+}
+
+#[inline]
+fn sub<T: Real>([ax, ay, az]: V3<T>, [bx, by, bz]: V3<T>) -> V3<T> {
+    [ax - bx, ay - by, az - bz]
+}
+
+#[inline]
+fn scale<T: Real>([x, y, z]: V3<T>, s: T) -> V3<T> {
+    [x * s, y * s, z * s]
+}
+
+#[inline]
+fn sorted<T: Real>(x: T, y: T) -> (T, T) {
+    if y < x { (y, x) } else { (x, y) }
+}
+
+/// What a solver computed, in its own precision.
+#[derive(Clone, Copy)]
+struct Raw<T> {
+    a: T,
+    b: T,
+    c: T,
+    disc: T,
+    roots: Option<(T, T)>,
+}
+
+/// `a`, `b` and `c` as in the exam, shared by both solvers.
+#[inline]
+fn coefficients<T: Real>(eye: V3<T>, dir: V3<T>, centre: V3<T>, r: T) -> (V3<T>, T, T, T) {
+    let f = sub(eye, centre);
+    let a = dot(dir, dir);
+    let b = T::TWO * dot(f, dir);
+    let c = dot(f, f) - r * r;
+    (f, a, b, c)
+}
+
+#[inline]
+fn solve_textbook<T: Real>(eye: V3<T>, dir: V3<T>, centre: V3<T>, r: T) -> Raw<T> {
+    let (_, a, b, c) = coefficients(eye, dir, centre, r);
+    let disc = b * b - T::FOUR * a * c;
+    let roots = if disc >= T::ZERO {
+        let s = disc.root();
+        let two_a = T::TWO * a;
+        Some(sorted((-b - s) / two_a, (-b + s) / two_a))
+    } else {
+        None
+    };
+    Raw {
+        a,
+        b,
+        c,
+        disc,
+        roots,
+    }
+}
+
+#[inline]
+fn solve_stable<T: Real>(eye: V3<T>, dir: V3<T>, centre: V3<T>, r: T) -> Raw<T> {
+    let (f, a, b, c) = coefficients(eye, dir, centre, r);
+    let d_hat = scale(dir, T::ONE / a.root());
+    let perp = sub(f, scale(d_hat, dot(f, d_hat)));
+    let l = dot(perp, perp).root();
+    let disc = T::FOUR * a * ((r - l) * (r + l));
+    let roots = if disc >= T::ZERO {
+        let s = disc.root();
+        let q = if b < T::ZERO {
+            -T::HALF * (b - s)
+        } else {
+            -T::HALF * (b + s)
+        };
+        if q == T::ZERO {
+            // b = 0 and disc = 0: the double root −b/2a (which is 0).
+            let t = -b / (T::TWO * a);
+            Some((t, t))
+        } else {
+            Some(sorted(c / q, q / a))
+        }
+    } else {
+        None
+    };
+    Raw {
+        a,
+        b,
+        c,
+        disc,
+        roots,
+    }
+}
+
+/// The solver's result widened to `f64`.
+struct Solved {
+    quadratic: Quadratic,
+    roots: Option<(f64, f64)>,
+}
+
+/// Turns −0 into +0 so printed results do not show "-0".
+fn tidy(x: f64) -> f64 {
+    x + 0.0
+}
+
+fn to_real<T: Real>(v: DVec3) -> V3<T> {
+    [T::from_f64(v.x), T::from_f64(v.y), T::from_f64(v.z)]
+}
+
+/// Runs `solver` in precision `T` on a validated query; `None` when the
+/// numbers do not fit `T` (see [`RayError::NotRepresentable`]).
+fn solve_in<T: Real>(query: &RaySphereQuery, solver: Solver) -> Option<Solved> {
+    let eye = to_real::<T>(query.eye);
+    let dir = to_real::<T>(query.direction);
+    let centre = to_real::<T>(query.centre);
+    let r = T::from_f64(query.radius);
+    let inputs_fit =
+        eye.iter().chain(&dir).chain(&centre).all(|x| x.finite()) && r.finite() && r > T::ZERO;
+    if !inputs_fit {
+        return None;
+    }
+    let raw = match solver {
+        Solver::Textbook => solve_textbook(eye, dir, centre, r),
+        Solver::Stable => solve_stable(eye, dir, centre, r),
+    };
+    let all_finite = [raw.a, raw.b, raw.c, raw.disc].iter().all(|x| x.finite())
+        && raw.roots.is_none_or(|(t1, t2)| t1.finite() && t2.finite());
+    if !all_finite || raw.a <= T::ZERO {
+        return None;
+    }
+    Some(Solved {
+        quadratic: Quadratic {
+            a: tidy(raw.a.widen()),
+            b: tidy(raw.b.widen()),
+            c: tidy(raw.c.widen()),
+            discriminant: tidy(raw.disc.widen()),
+        },
+        roots: raw
+            .roots
+            .map(|(t1, t2)| (tidy(t1.widen()), tidy(t2.widen()))),
+    })
+}
+
+/// The `t` of the exam's hit (`t1` from outside, `t2` from inside), or
+/// `miss` when there is none. NaN roots compare false and give `miss`.
+#[inline]
+fn exam_t<T: Real>(roots: Option<(T, T)>, miss: T) -> T {
+    match roots {
+        Some((t1, _)) if t1 >= T::ZERO => t1,
+        Some((_, t2)) if t2 >= T::ZERO => t2,
+        _ => miss,
+    }
+}
+
+/// Fast batch path for benchmarks: `f32` rays (`origins[i]`,
+/// `directions[i]`) against one sphere, with the same arithmetic as
+/// [`intersect`] in [`Precision::F32`].
+///
+/// Writes into `out[i]` the `t` of the exam's hit (`t1` when the eye is
+/// outside, `t2` when inside), or `f32::INFINITY` when there is no hit
+/// (miss, behind, or inputs that cannot be computed such as NaN or a zero
+/// direction). Only `min(origins.len(), directions.len(), out.len())`
+/// entries are written; the rest of `out` is left alone. Allocates nothing
+/// and never panics.
+pub fn intersect_batch_f32(
+    origins: &[Vec3],
+    directions: &[Vec3],
+    centre: Vec3,
+    radius: f32,
+    solver: Solver,
+    out: &mut [f32],
+) {
+    let c = centre.to_array();
+    let rays = origins.iter().zip(directions).zip(out.iter_mut());
+    match solver {
+        Solver::Textbook => {
+            for ((o, d), t) in rays {
+                let raw = solve_textbook(o.to_array(), d.to_array(), c, radius);
+                *t = exam_t(raw.roots, f32::INFINITY);
+            }
+        }
+        Solver::Stable => {
+            for ((o, d), t) in rays {
+                let raw = solve_stable(o.to_array(), d.to_array(), c, radius);
+                *t = exam_t(raw.roots, f32::INFINITY);
+            }
+        }
+    }
+}
+
+/// The `f64` version of [`intersect_batch_f32`]: `f64::INFINITY` for no
+/// hit, same rules otherwise.
+pub fn intersect_batch_f64(
+    origins: &[DVec3],
+    directions: &[DVec3],
+    centre: DVec3,
+    radius: f64,
+    solver: Solver,
+    out: &mut [f64],
+) {
+    let c = centre.to_array();
+    let rays = origins.iter().zip(directions).zip(out.iter_mut());
+    match solver {
+        Solver::Textbook => {
+            for ((o, d), t) in rays {
+                let raw = solve_textbook(o.to_array(), d.to_array(), c, radius);
+                *t = exam_t(raw.roots, f64::INFINITY);
+            }
+        }
+        Solver::Stable => {
+            for ((o, d), t) in rays {
+                let raw = solve_stable(o.to_array(), d.to_array(), c, radius);
+                *t = exam_t(raw.roots, f64::INFINITY);
+            }
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Geometry for the views.
+
+/// Foot of the perpendicular from `C` to the ray's line: its parameter `t`
+/// (units of `D`; negative when it lies behind the eye), the point, and the
+/// distance `l` from `C`. Computed in `f64`.
+///
+/// # Equation
+///
+/// `t = −(E − C)·D / (D·D)`, point `E + tD`,
+/// `l = |f − (f·d̂)d̂|` with `f = E − C`, `d̂ = D/|D|`. The ray hits the
+/// sphere's line when `l ≤ r`.
+pub fn closest_approach(query: &RaySphereQuery) -> Result<(f64, DVec3, f64), RayError> {
+    query.validate()?;
+    let not_representable = RayError::NotRepresentable {
+        precision: Precision::F64,
+    };
+    let d_hat = robust_normalize(query.direction).ok_or(not_representable)?;
+    let f = query.eye - query.centre;
+    let along = -f.dot(d_hat);
+    let t = along / robust_length(query.direction);
+    let point = query.eye + along * d_hat;
+    let perp = f - f.dot(d_hat) * d_hat;
+    let l = robust_length(perp);
+    if f.is_finite() && t.is_finite() && point.is_finite() && l.is_finite() {
+        Ok((t, point, l))
+    } else {
+        Err(not_representable)
+    }
+}
+
+/// Orthonormal basis `(u, v)` of the cross-section plane: the plane through
+/// `C` that contains the ray.
+///
+/// `u` is `D` normalized; `v` is the part of `E − C` perpendicular to `u`,
+/// normalized, so the eye lies at `(f·u, |f − (f·u)u|)` in the plane's
+/// coordinates. When the ray passes through `C` (that part is below
+/// `1e-9 · max(|E − C|, r)`) the plane is not fixed by the ray, and `v` is
+/// the world axis least aligned with `u` (Y preferred, then X, then Z),
+/// made perpendicular to `u`. Never NaN.
+pub fn cross_section_basis(query: &RaySphereQuery) -> Result<(DVec3, DVec3), RayError> {
+    query.validate()?;
+    let not_representable = RayError::NotRepresentable {
+        precision: Precision::F64,
+    };
+    let u = robust_normalize(query.direction).ok_or(not_representable)?;
+    let f = query.eye - query.centre;
+    if !f.is_finite() {
+        return Err(not_representable);
+    }
+    let scene = robust_length(f).max(query.radius);
+    let perp = f - f.dot(u) * u;
+    let perp = perp - perp.dot(u) * u; // second pass: orthogonal to rounding
+    let from_eye = if robust_length(perp) > 1e-9 * scene {
+        robust_normalize(perp)
+    } else {
+        None
+    };
+    let v = from_eye.unwrap_or_else(|| perpendicular_axis(u));
+    Ok((u, v))
+}
+
+/// The world axis least aligned with the unit vector `u` (ties: Y, X, Z),
+/// made perpendicular to `u` and normalized.
+fn perpendicular_axis(u: DVec3) -> DVec3 {
+    let mut best = DVec3::Y;
+    for axis in [DVec3::X, DVec3::Z] {
+        if axis.dot(u).abs() < best.dot(u).abs() {
+            best = axis;
+        }
+    }
+    let v = best - best.dot(u) * u;
+    let v = v - v.dot(u) * u;
+    // The least aligned axis has |axis·u| ≤ 1/√3, so v is never short.
+    robust_normalize(v).unwrap_or(DVec3::Y)
+}
+
+// ---------------------------------------------------------------------------
+// Precision study.
+
+/// One row of [`precision_sweep`].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct PrecisionSample {
+    /// Distance from the eye to the centre, in radii.
+    pub distance_radii: f64,
+    /// `|t1 − reference t1| / |reference t1|` for textbook `f32`; `None`
+    /// when that solver saw no hit (no roots, a tangent where the reference
+    /// has two roots, or an error).
+    pub textbook_f32: Option<f64>,
+    /// The same for stable `f32`.
+    pub stable_f32: Option<f64>,
+    /// The same for textbook `f64`.
+    pub textbook_f64: Option<f64>,
+    /// The case textbook `f32` reported ([`Case::Miss`] when it failed).
+    pub textbook_f32_case: Case,
+    /// Whether textbook `f32` reported a tangent (a wrong one: the true
+    /// discriminant is 4).
+    pub textbook_f32_tangent: bool,
+}
+
+/// The sweep's scene: a unit sphere `d` radii straight ahead of an eye at
+/// the origin looking along +Z.
+fn sweep_query(d: f64) -> RaySphereQuery {
+    RaySphereQuery {
+        eye: DVec3::ZERO,
+        direction: DVec3::Z,
+        centre: DVec3::new(0.0, 0.0, d),
+        radius: 1.0,
+    }
+}
+
+/// For each distance `d`, a unit sphere `d` radii straight ahead of an eye
+/// at the origin (`D = +Z`), solved by textbook `f32`, stable `f32` and
+/// textbook `f64` and compared with stable `f64` (the reference).
+///
+/// The error is relative to `|reference t1|` (absolute when that is 0, at
+/// `d = 1`). Distances that make no valid query (NaN, infinity) give `None`
+/// errors.
+///
+/// # Equation
+///
+/// Exactly, `t1 = d − 1` and `t2 = d + 1`.
+pub fn precision_sweep(distances_radii: &[f64]) -> Vec<PrecisionSample> {
+    distances_radii.iter().map(|&d| sweep_sample(d)).collect()
+}
+
+fn sweep_sample(d: f64) -> PrecisionSample {
+    let query = sweep_query(d);
+    let reference = intersect(&query, Solver::Stable, Precision::F64).ok();
+    let textbook_f32 = intersect(&query, Solver::Textbook, Precision::F32).ok();
+    let error = |got: Option<Intersection>| -> Option<f64> {
+        let reference = reference?;
+        let (expected, _) = reference.roots?;
+        let got = got?;
+        if got.tangent && !reference.tangent {
+            return None;
+        }
+        let (t1, _) = got.roots?;
+        let diff = (t1 - expected).abs();
+        Some(if expected == 0.0 {
+            diff
+        } else {
+            diff / expected.abs()
+        })
+    };
+    PrecisionSample {
+        distance_radii: d,
+        textbook_f32: error(textbook_f32),
+        stable_f32: error(intersect(&query, Solver::Stable, Precision::F32).ok()),
+        textbook_f64: error(intersect(&query, Solver::Textbook, Precision::F64).ok()),
+        textbook_f32_case: textbook_f32.map_or(Case::Miss, |i| i.case),
+        textbook_f32_tangent: textbook_f32.is_some_and(|i| i.tangent),
+    }
+}
+
+/// The smallest distance, in radii, at which textbook `f32` stops reporting
+/// two distinct roots for the [`precision_sweep`] scene.
+///
+/// Distances are searched over `1 ..= 1e6` on a geometric grid (steps of
+/// 0.1 %) and then, between the last good grid point and the first bad one,
+/// over every `f32` value, so the answer is exact. It is
+/// `4096 + 2⁻¹¹ = 4096.00048828125`, the first `f32` above 4096: beyond
+/// 4096 the square `d²` exceeds 2²⁴, where `f32` can only hold even
+/// integers, and `d² − 1` rounds back to `d²`, so the discriminant
+/// `b² − 4ac` comes out 0 (a false tangent) instead of 4. Returns infinity
+/// if no such distance is found (it always is).
+pub fn textbook_f32_breakdown_distance() -> f64 {
+    let two_roots = |d: f32| {
+        intersect(&sweep_query(f64::from(d)), Solver::Textbook, Precision::F32)
+            .is_ok_and(|i| !i.tangent && i.roots.is_some_and(|(t1, t2)| t1 < t2))
+    };
+    let mut good = 1.0_f32;
+    let mut d = 1.0_f32;
+    while d <= 1e6 {
+        if !two_roots(d) {
+            let mut x = good;
+            while x < d {
+                x = x.next_up();
+                if !two_roots(x) {
+                    return f64::from(x);
+                }
+            }
+            return f64::from(d);
+        }
+        good = d;
+        d = (d * 1.001).max(d.next_up());
+    }
+    f64::INFINITY
+}
+
+// ---------------------------------------------------------------------------
+// Eye view.
+
+/// One pixel of [`render_eye_view`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EyeSample {
+    /// The exam's case for this pixel's ray.
+    pub case: Case,
+    /// `N·L` clamped to `[0, 1]` for a hit, 0 otherwise.
+    pub shade: f32,
+}
+
+/// A small ray-traced image seen from the eye.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EyeImage {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// `width × height` samples, row-major, top row first.
+    pub samples: Vec<EyeSample>,
+}
+
+impl EyeImage {
+    /// The sample in column `x`, row `y` (row 0 at the top); `None` outside
+    /// the image.
+    pub fn get(&self, x: u32, y: u32) -> Option<EyeSample> {
+        if x >= self.width || y >= self.height {
+            return None;
+        }
+        let index = y as usize * self.width as usize + x as usize;
+        self.samples.get(index).copied()
+    }
+}
+
+/// A pinhole camera's unit axes: forward, right, up.
+fn camera_axes(direction: DVec3) -> (DVec3, DVec3, DVec3) {
+    let forward = robust_normalize(direction).unwrap_or(DVec3::NEG_Z);
+    let mut right = forward.cross(DVec3::Y);
+    if right.length() < 1e-6 {
+        // Looking straight up or down: the camera's up tips towards ±Z, as
+        // it would when tilting a camera that looked along −Z.
+        let up = if forward.y > 0.0 {
+            DVec3::Z
+        } else {
+            DVec3::NEG_Z
+        };
+        right = forward.cross(up);
+    }
+    let right = right.try_normalize().unwrap_or(DVec3::X);
+    let up = right.cross(forward).try_normalize().unwrap_or(DVec3::Y);
+    (forward, right, up)
+}
+
+/// Eye view: a pinhole camera at `E` looking along `D`, with up = world +Y
+/// (when `D` is parallel to Y, up tips to +Z looking up and −Z looking
+/// down), vertical field of view `fov_y` radians, `width × height` pixels.
+///
+/// Each pixel's primary ray (through the pixel centre, unit length) is
+/// intersected with the sphere by [`intersect`] with `solver` and
+/// `precision`; the sample records the case and the shade `N·L`, with `N`
+/// the exam's hit normal (outward from outside, inward from inside) and `L`
+/// = `light` normalized, a world direction towards the light, clamped to
+/// `[0, 1]`. A zero `light` shades everything 0. Rows are computed in
+/// parallel; samples are row-major, top row first.
+///
+/// Fails with the errors of [`RaySphereQuery::validate`],
+/// [`RayError::BadImageSize`] unless both sizes are in
+/// `1 ..= MAX_IMAGE_SIZE`, [`RayError::BadFieldOfView`] unless
+/// `0 < fov_y < π`, [`RayError::NonFinite`] for a non-finite `light`, and
+/// [`RayError::NotRepresentable`] when a pixel's ray cannot be computed in
+/// `precision`.
+///
+/// # Equation
+///
+/// For column `i`, row `j`: `x = (2(i + ½)/w − 1)·tan(fov/2)·w/h`,
+/// `y = (1 − 2(j + ½)/h)·tan(fov/2)`, ray direction
+/// `forward + x·right + y·up`, normalized.
+pub fn render_eye_view(
+    query: &RaySphereQuery,
+    fov_y: f64,
+    width: u32,
+    height: u32,
+    light: DVec3,
+    solver: Solver,
+    precision: Precision,
+) -> Result<EyeImage, RayError> {
+    query.validate()?;
+    let sizes = 1..=MAX_IMAGE_SIZE;
+    if !sizes.contains(&width) || !sizes.contains(&height) {
+        return Err(RayError::BadImageSize);
+    }
+    if !(fov_y.is_finite() && fov_y > 0.0 && fov_y < PI) {
+        return Err(RayError::BadFieldOfView { fov_y });
+    }
+    if !light.is_finite() {
+        return Err(RayError::NonFinite {
+            what: "light direction",
+        });
+    }
+    let to_light = robust_normalize(light).unwrap_or(DVec3::ZERO);
+    let (forward, right, up) = camera_axes(query.direction);
+    let half_height = (fov_y * 0.5).tan();
+    let half_width = half_height * f64::from(width) / f64::from(height);
+    let (w, h) = (f64::from(width), f64::from(height));
+
+    let blank = EyeSample {
+        case: Case::Miss,
+        shade: 0.0,
+    };
+    let mut samples = vec![blank; width as usize * height as usize];
+    samples
+        .par_chunks_mut(width as usize)
+        .enumerate()
+        .try_for_each(|(row, pixels)| -> Result<(), RayError> {
+            let y = (1.0 - 2.0 * (row as f64 + 0.5) / h) * half_height;
+            for (col, pixel) in pixels.iter_mut().enumerate() {
+                let x = (2.0 * (col as f64 + 0.5) / w - 1.0) * half_width;
+                let direction = robust_normalize(forward + x * right + y * up).unwrap_or(forward);
+                let ray = RaySphereQuery {
+                    direction,
+                    ..*query
+                };
+                let found = intersect(&ray, solver, precision)?;
+                let shade = found
+                    .hit
+                    .map_or(0.0, |hit| hit.normal.dot(to_light).clamp(0.0, 1.0) as f32);
+                *pixel = EyeSample {
+                    case: found.case,
+                    shade,
+                };
+            }
+            Ok(())
+        })?;
+    Ok(EyeImage {
+        width,
+        height,
+        samples,
+    })
+}
+
+// ---------------------------------------------------------------------------
+// Presets.
+
+/// Ready-made scenes for the app, one per case plus the tangent and the far
+/// sphere that breaks textbook `f32`. All use small integers (exact in
+/// `f32`), so every solver gets exactly the case the name says, except
+/// [`Preset::FarTinySphere`] in textbook `f32`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Preset {
+    /// `E = (0, 0, −5)`, `D = +Z`, `C = 0`, `r = 2`: roots 3 and 7, hit at
+    /// `(0, 0, −2)`.
+    OutsideHit,
+    /// `E = (0, 0, −1)`, `D = +Z`, `C = 0`, `r = 2`: roots −1 and 3, the ray
+    /// leaves at `(0, 0, 2)`.
+    InsideHit,
+    /// `E = (0, 3, −5)`, `D = +Z`, `C = 0`, `r = 2`: the line passes 3 from
+    /// the centre; discriminant −20.
+    Miss,
+    /// `E = (0, 0, 5)`, `D = +Z`, `C = 0`, `r = 2`: roots −7 and −3.
+    Behind,
+    /// `E = (0, 2, −5)`, `D = +Z`, `C = 0`, `r = 2`: discriminant exactly 0,
+    /// double root 5, grazing at `(0, 2, 0)`.
+    Tangent,
+    /// `E = 0`, `D = +Z`, `C = (0, 0, 4100)`, `r = 1`: roots 4099 and 4101;
+    /// textbook `f32` sees a false tangent at 4100.
+    FarTinySphere,
+}
+
+impl Preset {
+    /// Every preset, in menu order.
+    pub const ALL: [Preset; 6] = [
+        Preset::OutsideHit,
+        Preset::InsideHit,
+        Preset::Miss,
+        Preset::Behind,
+        Preset::Tangent,
+        Preset::FarTinySphere,
+    ];
+
+    /// The scene.
+    pub fn query(self) -> RaySphereQuery {
+        let (eye, centre, radius) = match self {
+            Preset::OutsideHit => (DVec3::new(0.0, 0.0, -5.0), DVec3::ZERO, 2.0),
+            Preset::InsideHit => (DVec3::new(0.0, 0.0, -1.0), DVec3::ZERO, 2.0),
+            Preset::Miss => (DVec3::new(0.0, 3.0, -5.0), DVec3::ZERO, 2.0),
+            Preset::Behind => (DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO, 2.0),
+            Preset::Tangent => (DVec3::new(0.0, 2.0, -5.0), DVec3::ZERO, 2.0),
+            Preset::FarTinySphere => (DVec3::ZERO, DVec3::new(0.0, 0.0, 4100.0), 1.0),
+        };
+        RaySphereQuery {
+            eye,
+            direction: DVec3::Z,
+            centre,
+            radius,
+        }
+    }
+
+    /// A title for menus.
+    pub fn title(self) -> &'static str {
+        match self {
+            Preset::OutsideHit => "Eye outside: the ray hits the sphere",
+            Preset::InsideHit => "Eye inside the sphere",
+            Preset::Miss => "The ray misses the sphere",
+            Preset::Behind => "The sphere is behind the eye",
+            Preset::Tangent => "The ray grazes the sphere (tangent)",
+            Preset::FarTinySphere => "Far tiny sphere (4100 radii away)",
+        }
+    }
+
+    /// Short name: "outside", "inside", "miss", "behind", "tangent" or
+    /// "far".
+    pub fn id(self) -> &'static str {
+        match self {
+            Preset::OutsideHit => "outside",
+            Preset::InsideHit => "inside",
+            Preset::Miss => "miss",
+            Preset::Behind => "behind",
+            Preset::Tangent => "tangent",
+            Preset::FarTinySphere => "far",
+        }
+    }
+
+    /// The preset with this [`Preset::id`] (ASCII case ignored).
+    pub fn from_id(id: &str) -> Option<Self> {
+        Preset::ALL
+            .into_iter()
+            .find(|p| p.id().eq_ignore_ascii_case(id))
+    }
+
+    /// The case the exact (`f64`) answer falls into.
+    pub fn expected_case(self) -> Case {
+        match self {
+            Preset::OutsideHit | Preset::Tangent | Preset::FarTinySphere => Case::Outside,
+            Preset::InsideHit => Case::Inside,
+            Preset::Miss => Case::Miss,
+            Preset::Behind => Case::Behind,
+        }
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::float_cmp)]
+mod tests;
