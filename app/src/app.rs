@@ -8,6 +8,8 @@ use egui::{Color32, RichText};
 
 use crate::notices::Notices;
 use crate::topic::{Topic, TopicContext};
+use crate::topics::ray::{RayState, RayTopic};
+use crate::topics::sphere::{SphereState, SphereTopic};
 use crate::topics::viewer::{MeshViewer, ViewerState};
 
 /// Light or dark look, for the UI and the viewport background.
@@ -42,10 +44,12 @@ pub struct AppState {
     /// Id of the topic that was open.
     pub topic: String,
     pub viewer: ViewerState,
+    pub ray: RayState,
+    pub sphere: SphereState,
 }
 
 /// The topic ids in list order.
-pub const TOPIC_IDS: &[&str] = &["viewer"];
+pub const TOPIC_IDS: &[&str] = &["viewer", "ray", "sphere"];
 
 /// Files up to this size load on the UI thread (instantly); larger ones on a
 /// worker thread with a progress notice and a Cancel button.
@@ -71,6 +75,8 @@ pub struct GfxApp {
     theme: ThemeChoice,
     current: usize,
     viewer: MeshViewer,
+    ray: RayTopic,
+    sphere: SphereTopic,
     notices: Notices,
     render_state: Option<egui_wgpu::RenderState>,
     background: Option<Background>,
@@ -114,6 +120,8 @@ impl GfxApp {
             theme: state.theme,
             current,
             viewer,
+            ray: RayTopic::new(&state.ray),
+            sphere: SphereTopic::new(state.sphere),
             notices,
             render_state,
             background: None,
@@ -126,6 +134,8 @@ impl GfxApp {
             theme: self.theme,
             topic: self.topic_id().to_owned(),
             viewer: self.viewer.state(),
+            ray: self.ray.state(),
+            sphere: self.sphere.state(),
         }
     }
 
@@ -163,8 +173,33 @@ impl GfxApp {
 
     /// The topic at `index` in [`TOPIC_IDS`] order (one arm per topic as they are added).
     fn topic_mut(&mut self, index: usize) -> &mut dyn Topic {
-        let _ = index;
-        &mut self.viewer
+        match TOPIC_IDS.get(index).copied() {
+            Some("ray") => &mut self.ray,
+            Some("sphere") => &mut self.sphere,
+            _ => &mut self.viewer,
+        }
+    }
+
+    /// The 3D view of the topic on screen, if it has one.
+    pub fn current_viewport_mut(&mut self) -> Option<&mut crate::viewport::Viewport> {
+        let current = self.current;
+        self.topic_mut(current).viewport_mut()
+    }
+
+    pub fn ray(&self) -> &RayTopic {
+        &self.ray
+    }
+
+    pub fn ray_mut(&mut self) -> &mut RayTopic {
+        &mut self.ray
+    }
+
+    pub fn sphere(&self) -> &SphereTopic {
+        &self.sphere
+    }
+
+    pub fn sphere_mut(&mut self) -> &mut SphereTopic {
+        &mut self.sphere
     }
 
     fn topic_titles(&mut self) -> Vec<(&'static str, &'static str)> {
@@ -514,6 +549,8 @@ mod tests {
                     ..OrbitCamera::default()
                 }),
             },
+            ray: RayState::default(),
+            sphere: SphereState::default(),
         }
     }
 

@@ -9,6 +9,8 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand, ValueEnum};
 
 use crate::app::{AppState, GfxApp, ThemeChoice};
+use crate::topics::ray::RayState;
+use crate::topics::sphere::SphereState;
 use crate::topics::viewer::{MeshSource, ViewerOptions, ViewerState};
 use crate::viewport::{OrbitCamera, Shading};
 
@@ -26,9 +28,122 @@ pub struct Cli {
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Render one full frame of the app (viewport included) to a PNG, with no window or display.
-    Screenshot(ScreenshotArgs),
+    Screenshot(Box<ScreenshotArgs>),
     /// Print the statistics of a glTF, GLB or OBJ mesh.
     Info(InfoArgs),
+    /// Intersect a ray with a sphere and explain the result (exam part a).
+    Ray(RayArgs),
+    /// Tessellate a sphere to a triangle budget and measure it (exam part b).
+    Sphere(SphereArgs),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FitArg {
+    Under,
+    Nearest,
+}
+
+/// A sphere tessellation, as `sphere` and `screenshot --topic sphere` take it.
+#[derive(clap::Args, Debug, Default)]
+pub struct SphereSpecArgs {
+    /// tetrahedron, octahedron, icosahedron, uv, geodesic-tetrahedron,
+    /// geodesic-octahedron, geodesic-icosahedron, normalized-cube or spherified-cube.
+    #[arg(long)]
+    pub method: Option<String>,
+    /// Triangle budget D: the method's largest mesh within it (or nearest, with --fit).
+    #[arg(long, conflicts_with_all = ["level", "frequency", "rings", "segments", "subdivisions"])]
+    pub budget: Option<u64>,
+    #[arg(long, value_enum, requires = "budget")]
+    pub fit: Option<FitArg>,
+    /// Split methods: number of 1-to-4 splits.
+    #[arg(long, conflicts_with_all = ["frequency", "rings", "segments", "subdivisions"])]
+    pub level: Option<u32>,
+    /// Geodesic methods: each base edge split into F parts (cubes: per cube edge).
+    #[arg(long, conflicts_with_all = ["rings", "segments", "subdivisions"])]
+    pub frequency: Option<u32>,
+    /// UV sphere: lines of latitude n, both poles counted.
+    #[arg(long, requires = "segments")]
+    pub rings: Option<u32>,
+    /// UV sphere: lines of longitude m.
+    #[arg(long, requires = "rings")]
+    pub segments: Option<u32>,
+    /// Cube methods: k × k quads per cube face.
+    #[arg(long)]
+    pub subdivisions: Option<u32>,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct SphereArgs {
+    #[command(flatten)]
+    pub spec: SphereSpecArgs,
+    /// Sphere radius.
+    #[arg(long, default_value = "1", allow_hyphen_values = true)]
+    pub radius: f32,
+    /// Write the mesh (.glb, .gltf or .obj).
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Print one JSON object instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// A ray and a sphere, as the `ray` command and `screenshot --topic ray` take them.
+#[derive(clap::Args, Debug, Default)]
+pub struct RaySceneArgs {
+    /// Eye point E, as X,Y,Z.
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true, value_parser = parse_vec3)]
+    pub eye: Option<glam::DVec3>,
+    /// Ray direction D (need not be unit length), as X,Y,Z.
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true, value_parser = parse_vec3)]
+    pub dir: Option<glam::DVec3>,
+    /// Sphere centre C, as X,Y,Z.
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true, value_parser = parse_vec3)]
+    pub center: Option<glam::DVec3>,
+    /// Sphere radius r (> 0).
+    #[arg(long, allow_hyphen_values = true)]
+    pub radius: Option<f64>,
+    /// Start from a preset scene: outside, inside, miss, behind, tangent, far.
+    #[arg(long)]
+    pub preset: Option<String>,
+    #[arg(long, value_enum)]
+    pub solver: Option<SolverArg>,
+    #[arg(long = "float", value_enum)]
+    pub float: Option<FloatArg>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SolverArg {
+    Textbook,
+    Stable,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FloatArg {
+    F32,
+    F64,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct RayArgs {
+    #[command(flatten)]
+    pub scene: RaySceneArgs,
+    /// Print one JSON object instead of an explanation.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn parse_vec3(text: &str) -> Result<glam::DVec3, String> {
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    let [x, y, z] = parts.as_slice() else {
+        return Err(format!(
+            "expected three numbers X,Y,Z such as 0,0,-5, not \u{201c}{text}\u{201d}"
+        ));
+    };
+    let number = |s: &str| {
+        s.parse::<f64>()
+            .map_err(|_| format!("\u{201c}{s}\u{201d} is not a number"))
+    };
+    Ok(glam::DVec3::new(number(x)?, number(y)?, number(z)?))
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -92,6 +207,12 @@ pub struct ScreenshotArgs {
     /// Camera elevation, degrees (−89 … 89).
     #[arg(long, allow_negative_numbers = true)]
     pub pitch: Option<f32>,
+    /// Ray topic: the scene (same options as `gfxlab ray`).
+    #[command(flatten)]
+    pub ray: RaySceneArgs,
+    /// Sphere topic: the tessellation (same options as `gfxlab sphere`).
+    #[command(flatten)]
+    pub sphere: SphereSpecArgs,
     /// Where to write the PNG.
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
@@ -153,6 +274,8 @@ pub fn run(command: Command) -> ExitCode {
     let result = match command {
         Command::Screenshot(args) => screenshot(&args),
         Command::Info(args) => info(&args),
+        Command::Ray(args) => ray(&args),
+        Command::Sphere(args) => sphere(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -188,18 +311,11 @@ pub fn screenshot_state(args: &ScreenshotArgs) -> Result<AppState, Failure> {
     } else {
         MeshSource::Asset(crate::topics::viewer::DEFAULT_ASSET.to_owned())
     };
-    let mut camera = None;
-    if args.yaw.is_some() || args.pitch.is_some() {
-        let mut c = OrbitCamera::default();
-        if let Some(yaw) = args.yaw {
-            c.yaw = yaw.to_radians();
-        }
-        if let Some(pitch) = args.pitch {
-            c.pitch = pitch.to_radians();
-        }
-        camera = Some(c.sanitized());
-    }
+    let ray = ray_state(&args.ray, false)?;
+    let sphere = sphere_state(&args.sphere)?;
     Ok(AppState {
+        ray,
+        sphere,
         theme: match args.theme {
             ThemeArg::Dark => ThemeChoice::Dark,
             ThemeArg::Light => ThemeChoice::Light,
@@ -217,23 +333,30 @@ pub fn screenshot_state(args: &ScreenshotArgs) -> Result<AppState, Failure> {
                 face_normals: args.normals,
                 ground_grid: args.grid.is_on(),
             },
-            camera,
+            camera: None,
         },
     })
 }
 
 fn screenshot(args: &ScreenshotArgs) -> Result<(), Failure> {
     let state = screenshot_state(args)?;
-    let frame_camera = state.viewer.camera;
+    let (yaw, pitch) = (args.yaw, args.pitch);
     let image = crate::headless::render_app_once(
         |ctx, render_state| {
             let mut app = GfxApp::from_state(ctx, Some(render_state), state);
-            if let Some(camera) = frame_camera {
-                // Keep the chosen angles but fit the mesh in view.
-                let bounds = app.viewer().stats().bounding_box;
-                let viewport = &mut app.viewer_mut().viewport;
-                viewport.camera = camera;
-                viewport.camera.frame(&bounds);
+            if (yaw.is_some() || pitch.is_some())
+                && let Some(viewport) = app.current_viewport_mut()
+            {
+                // The chosen angles, with the scene framed in view.
+                let mut camera = OrbitCamera::default();
+                if let Some(yaw) = yaw {
+                    camera.yaw = yaw.to_radians();
+                }
+                if let Some(pitch) = pitch {
+                    camera.pitch = pitch.to_radians();
+                }
+                viewport.camera = camera.sanitized();
+                viewport.request_frame();
             }
             app
         },
@@ -272,6 +395,394 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
         let _ = std::fs::remove_file(&temp);
     }
     result
+}
+
+/// The ray topic's state from the command line. With `complete`, E, D, C and
+/// r must each come from a preset or a flag.
+pub fn ray_state(args: &RaySceneArgs, complete: bool) -> Result<RayState, Failure> {
+    use gfxlab_core::ray_sphere::{Precision, Preset, Solver};
+    let mut state = RayState::default();
+    let preset = match &args.preset {
+        Some(id) => Some(
+            Preset::ALL
+                .into_iter()
+                .find(|p| p.id() == id)
+                .ok_or_else(|| {
+                    let ids: Vec<&str> = Preset::ALL.iter().map(|p| p.id()).collect();
+                    Failure::input(format!(
+                        "there is no preset called \u{201c}{id}\u{201d}; choose one of: {}",
+                        ids.join(", ")
+                    ))
+                })?,
+        ),
+        None => None,
+    };
+    if let Some(preset) = preset {
+        state.query = preset.query();
+    } else if complete {
+        let missing: Vec<&str> = [
+            ("--eye", args.eye.is_none()),
+            ("--dir", args.dir.is_none()),
+            ("--center", args.center.is_none()),
+            ("--radius", args.radius.is_none()),
+        ]
+        .into_iter()
+        .filter_map(|(name, absent)| absent.then_some(name))
+        .collect();
+        if !missing.is_empty() {
+            return Err(Failure::input(format!(
+                "the ray and sphere need {} (or --preset NAME)",
+                missing.join(", ")
+            )));
+        }
+    }
+    if let Some(eye) = args.eye {
+        state.query.eye = eye;
+    }
+    if let Some(dir) = args.dir {
+        state.query.direction = dir;
+    }
+    if let Some(center) = args.center {
+        state.query.centre = center;
+    }
+    if let Some(radius) = args.radius {
+        state.query.radius = radius;
+    }
+    state
+        .query
+        .validate()
+        .map_err(|e| Failure::input(e.to_string()))?;
+    state.solver = match args.solver {
+        Some(SolverArg::Textbook) => Solver::Textbook,
+        Some(SolverArg::Stable) | None => Solver::Stable,
+    };
+    state.precision = match args.float {
+        Some(FloatArg::F32) => Precision::F32,
+        Some(FloatArg::F64) | None => Precision::F64,
+    };
+    Ok(state)
+}
+
+fn ray(args: &RayArgs) -> Result<(), Failure> {
+    use gfxlab_core::ray_sphere::intersect;
+    let state = ray_state(&args.scene, true)?;
+    let result = intersect(&state.query, state.solver, state.precision)
+        .map_err(|e| Failure::input(e.to_string()))?;
+    if args.json {
+        println!("{}", ray_json(&result));
+    } else {
+        print!("{}", ray_explanation(&state.query, &result));
+    }
+    Ok(())
+}
+
+/// The `ray --json` object; field names are a contract.
+pub fn ray_json(result: &gfxlab_core::ray_sphere::Intersection) -> serde_json::Value {
+    let q = result.quadratic;
+    serde_json::json!({
+        "a": q.a,
+        "b": q.b,
+        "c": q.c,
+        "discriminant": q.discriminant,
+        "roots": result.roots.map_or_else(Vec::new, |(t1, t2)| vec![t1, t2]),
+        "case": result.case.id(),
+        "tangent": result.tangent,
+        "hit": result.hit.map(|h| serde_json::json!({
+            "t": h.t,
+            "point": [h.point.x, h.point.y, h.point.z],
+            "normal": [h.normal.x, h.normal.y, h.normal.z],
+        })),
+        "solver": result.solver.id(),
+        "float": result.precision.id(),
+    })
+}
+
+/// The readable explanation `ray` prints without `--json`.
+pub fn ray_explanation(
+    query: &gfxlab_core::ray_sphere::RaySphereQuery,
+    result: &gfxlab_core::ray_sphere::Intersection,
+) -> String {
+    use std::fmt::Write as _;
+    let v = |p: glam::DVec3| format!("({}, {}, {})", p.x, p.y, p.z);
+    let q = result.quadratic;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "ray     P(t) = E + tD, E = {}, D = {}",
+        v(query.eye),
+        v(query.direction)
+    );
+    let _ = writeln!(
+        out,
+        "sphere  |P - C| = r, C = {}, r = {}",
+        v(query.centre),
+        query.radius
+    );
+    let _ = writeln!(
+        out,
+        "solver  {} in {}",
+        result.solver.id(),
+        result.precision.id()
+    );
+    let _ = writeln!(out);
+    let _ = writeln!(out, "a t^2 + b t + c = 0 with");
+    let _ = writeln!(out, "  a = D.D             = {}", q.a);
+    let _ = writeln!(out, "  b = 2(E - C).D      = {}", q.b);
+    let _ = writeln!(out, "  c = |E - C|^2 - r^2 = {}", q.c);
+    let _ = writeln!(out, "  discriminant        = {}", q.discriminant);
+    match result.roots {
+        Some((t1, t2)) => {
+            let _ = writeln!(out, "  roots               t1 = {t1}, t2 = {t2}");
+        }
+        None => {
+            let _ = writeln!(
+                out,
+                "  roots               none (the discriminant is negative)"
+            );
+        }
+    }
+    let _ = writeln!(out);
+    let _ = writeln!(
+        out,
+        "case    {}: {}",
+        result.case.id(),
+        result.case.describe()
+    );
+    if result.tangent {
+        let _ = writeln!(
+            out,
+            "        the discriminant is exactly 0: a double root, the ray grazes the sphere"
+        );
+    }
+    if let Some(hit) = result.hit {
+        let _ = writeln!(out, "hit     t = {}, P = {}", hit.t, v(hit.point));
+        let _ = writeln!(
+            out,
+            "normal  N = {} (unit, {})",
+            v(hit.normal),
+            if result.case == gfxlab_core::ray_sphere::Case::Inside {
+                "inward: C - P, facing the eye inside"
+            } else {
+                "outward: P - C"
+            }
+        );
+    }
+    out
+}
+
+/// What the sphere options ask for: a budget to plan for, or an explicit spec.
+pub enum SphereRequest {
+    Budget {
+        method: gfxlab_core::tessellation::Method,
+        budget: u64,
+        fit: gfxlab_core::tessellation::Fit,
+    },
+    Spec(gfxlab_core::tessellation::SphereSpec),
+}
+
+/// Read the sphere options. `None` when no method was given.
+pub fn sphere_request(args: &SphereSpecArgs) -> Result<Option<SphereRequest>, Failure> {
+    use gfxlab_core::tessellation::{Fit, Method, SphereSpec};
+    let Some(id) = &args.method else {
+        let given = args.budget.is_some()
+            || args.level.is_some()
+            || args.frequency.is_some()
+            || args.rings.is_some()
+            || args.subdivisions.is_some();
+        if given {
+            return Err(Failure::input("say which method with --method NAME"));
+        }
+        return Ok(None);
+    };
+    let method = Method::from_id(id).ok_or_else(|| {
+        let ids: Vec<&str> = Method::ALL.iter().map(|m| m.id()).collect();
+        Failure::input(format!(
+            "there is no method called \u{201c}{id}\u{201d}; choose one of: {}",
+            ids.join(", ")
+        ))
+    })?;
+    let wrong = |flag: &str, fits: &str| {
+        Failure::input(format!(
+            "{flag} does not apply to {}; it is for {fits}",
+            method.id()
+        ))
+    };
+    let spec = if let Some(budget) = args.budget {
+        let fit = match args.fit {
+            Some(FitArg::Nearest) => Fit::Nearest,
+            Some(FitArg::Under) | None => Fit::Under,
+        };
+        return Ok(Some(SphereRequest::Budget {
+            method,
+            budget,
+            fit,
+        }));
+    } else if let Some(level) = args.level {
+        let Method::Split(base) = method else {
+            return Err(wrong("--level", "tetrahedron, octahedron and icosahedron"));
+        };
+        SphereSpec::Split { base, level }
+    } else if let Some(frequency) = args.frequency.or(args.subdivisions) {
+        match method {
+            Method::Geodesic(base) => SphereSpec::Geodesic { base, frequency },
+            Method::NormalizedCube => SphereSpec::NormalizedCube {
+                subdivisions: frequency,
+            },
+            Method::SpherifiedCube => SphereSpec::SpherifiedCube {
+                subdivisions: frequency,
+            },
+            _ => return Err(wrong("--frequency", "the geodesic and cube methods")),
+        }
+    } else if let (Some(rings), Some(segments)) = (args.rings, args.segments) {
+        if method != Method::Uv {
+            return Err(wrong("--rings/--segments", "uv"));
+        }
+        SphereSpec::Uv { rings, segments }
+    } else {
+        return Err(Failure::input(
+            "give --budget D, --level N, --frequency F or --rings N --segments M",
+        ));
+    };
+    spec.validate().map_err(|e| Failure::input(e.to_string()))?;
+    Ok(Some(SphereRequest::Spec(spec)))
+}
+
+/// The sphere topic's state from the command line (screenshots).
+pub fn sphere_state(args: &SphereSpecArgs) -> Result<SphereState, Failure> {
+    let mut state = SphereState::default();
+    match sphere_request(args)? {
+        None => {}
+        Some(SphereRequest::Budget {
+            method,
+            budget,
+            fit,
+        }) => {
+            gfxlab_core::tessellation::plan(method, budget, fit)
+                .map_err(|e| Failure::input(e.to_string()))?;
+            state.method = method;
+            state.budget = budget;
+            state.fit = fit;
+        }
+        Some(SphereRequest::Spec(spec)) => {
+            // Show exactly this mesh: its own count is the budget.
+            state.method = spec.method();
+            state.budget = spec.triangle_count();
+            state.fit = gfxlab_core::tessellation::Fit::Under;
+            let planned = gfxlab_core::tessellation::plan(state.method, state.budget, state.fit)
+                .map_err(|e| Failure::input(e.to_string()))?;
+            if planned != spec {
+                return Err(Failure::input(format!(
+                    "the topic shows the largest {} mesh within a budget; {} is not that mesh for its own count, so pass --budget {} instead",
+                    spec.method().id(),
+                    spec.label(),
+                    spec.triangle_count()
+                )));
+            }
+        }
+    }
+    Ok(state)
+}
+
+fn sphere(args: &SphereArgs) -> Result<(), Failure> {
+    use gfxlab_core::tessellation::{generate, metrics, plan};
+    if !(args.radius.is_finite() && args.radius > 0.0) {
+        return Err(Failure::input(format!(
+            "the radius must be a positive number, not {}",
+            args.radius
+        )));
+    }
+    let request = sphere_request(&args.spec)?
+        .ok_or_else(|| Failure::input("say which method with --method NAME"))?;
+    let (spec, budget) = match request {
+        SphereRequest::Budget {
+            method,
+            budget,
+            fit,
+        } => (
+            plan(method, budget, fit).map_err(|e| Failure::input(e.to_string()))?,
+            Some(budget),
+        ),
+        SphereRequest::Spec(spec) => (spec, None),
+    };
+    let mesh = generate(&spec, args.radius).map_err(|e| Failure::input(e.to_string()))?;
+    let m = metrics(&mesh, args.radius);
+    if let Some(out) = &args.out {
+        let format =
+            gfxlab_core::MeshFormat::detect(&out.to_string_lossy(), &[]).ok_or_else(|| {
+                Failure::input(format!(
+                    "{}: the output must end in .glb, .gltf or .obj",
+                    out.display()
+                ))
+            })?;
+        let polygon_mesh = mesh.to_mesh().map_err(|e| Failure::other(e.to_string()))?;
+        let bytes = gfxlab_core::io::encode_mesh(&polygon_mesh, format);
+        write_atomically(out, &bytes)
+            .map_err(|e| Failure::input(format!("could not write {}: {e}", out.display())))?;
+    }
+    let (level, frequency, rings, segments) = match spec {
+        gfxlab_core::tessellation::SphereSpec::Split { level, .. } => {
+            (Some(level), None, None, None)
+        }
+        gfxlab_core::tessellation::SphereSpec::Geodesic { frequency, .. }
+        | gfxlab_core::tessellation::SphereSpec::NormalizedCube {
+            subdivisions: frequency,
+        }
+        | gfxlab_core::tessellation::SphereSpec::SpherifiedCube {
+            subdivisions: frequency,
+        } => (None, Some(frequency), None, None),
+        gfxlab_core::tessellation::SphereSpec::Uv { rings, segments } => {
+            (None, None, Some(rings), Some(segments))
+        }
+    };
+    let json = serde_json::json!({
+        "method": spec.method().id(),
+        "level": level,
+        "frequency": frequency,
+        "rings": rings,
+        "segments": segments,
+        "budget": budget,
+        "triangles": m.faces,
+        "vertices": m.vertices,
+        "edges": m.edges,
+        "euler": m.euler,
+        "max_deviation": m.max_deviation,
+        "mean_deviation": m.mean_deviation,
+        "area_error": m.area_error,
+        "volume_error": m.volume_error,
+        "area_ratio": m.area_ratio,
+        "min_angle_deg": m.min_angle_deg,
+        "max_angle_deg": m.max_angle_deg,
+    });
+    if args.json {
+        println!("{json}");
+    } else {
+        use std::fmt::Write as _;
+        let mut out = String::new();
+        let _ = writeln!(out, "mesh                {}", spec.label());
+        if let Some(budget) = budget {
+            let _ = writeln!(
+                out,
+                "budget              {budget} triangles ({:.1}% used)",
+                m.faces as f64 / budget as f64 * 100.0
+            );
+        }
+        let _ = writeln!(out, "triangles           {}", m.faces);
+        let _ = writeln!(out, "vertices            {}", m.vertices);
+        let _ = writeln!(out, "edges               {}", m.edges);
+        let _ = writeln!(out, "euler               {}", m.euler);
+        let _ = writeln!(out, "max deviation       {:.6} r", m.max_deviation);
+        let _ = writeln!(out, "mean deviation      {:.6} r", m.mean_deviation);
+        let _ = writeln!(out, "area error          {:+.4}%", m.area_error * 100.0);
+        let _ = writeln!(out, "volume error        {:+.4}%", m.volume_error * 100.0);
+        let _ = writeln!(out, "area ratio          {:.4}", m.area_ratio);
+        let _ = writeln!(
+            out,
+            "angles              {:.2} .. {:.2} degrees",
+            m.min_angle_deg, m.max_angle_deg
+        );
+        print!("{out}");
+    }
+    Ok(())
 }
 
 fn info(args: &InfoArgs) -> Result<(), Failure> {

@@ -4,9 +4,11 @@
 pub mod app;
 pub mod cli;
 pub mod headless;
+pub mod history;
 pub mod notices;
 pub mod topic;
 pub mod topics;
 pub mod viewport;
+pub mod widgets;
 
 pub use app::{AppState, GfxApp, ThemeChoice};

@@ -22,4 +22,8 @@ pub trait Topic {
     fn controls_ui(&mut self, ui: &mut egui::Ui, cx: &mut TopicContext<'_>);
     /// The central area (usually the shared viewport).
     fn central_ui(&mut self, ui: &mut egui::Ui, cx: &mut TopicContext<'_>);
+    /// The topic's 3D view, if it has one (for figures with a chosen camera).
+    fn viewport_mut(&mut self) -> Option<&mut crate::viewport::Viewport> {
+        None
+    }
 }

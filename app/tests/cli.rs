@@ -3,6 +3,8 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use image::GenericImageView as _;
+
 fn gfxlab() -> Command {
     let mut command = Command::new(env!("CARGO_BIN_EXE_gfxlab"));
     // Headless commands must not need a display.
@@ -186,5 +188,282 @@ fn every_bad_file_is_refused_with_exit_2_and_its_name() {
             assert!(!stderr.contains("panicked"), "{name}: {stderr}");
             assert!(output.stdout.is_empty(), "{name}");
         }
+    }
+}
+
+fn ray_json(args: &[&str]) -> serde_json::Value {
+    let output = gfxlab()
+        .arg("ray")
+        .args(args)
+        .arg("--json")
+        .output()
+        .expect("run gfxlab");
+    assert!(
+        output.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    serde_json::from_slice(&output.stdout).expect("valid JSON")
+}
+
+#[test]
+fn ray_json_for_an_outside_hit_follows_the_contract() {
+    let json = ray_json(&[
+        "--eye", "0,0,-5", "--dir", "0,0,1", "--center", "0,0,0", "--radius", "1",
+    ]);
+    assert_eq!(json["a"], 1.0);
+    assert_eq!(json["b"], -10.0);
+    assert_eq!(json["c"], 24.0);
+    // Stable solver (the default): 4a(r² − l²) with l = 0.
+    assert_eq!(json["discriminant"], 4.0);
+    assert_eq!(json["roots"], serde_json::json!([4.0, 6.0]));
+    assert_eq!(json["case"], "outside");
+    assert_eq!(json["tangent"], false);
+    assert_eq!(json["hit"]["t"], 4.0);
+    assert_eq!(json["hit"]["point"], serde_json::json!([0.0, 0.0, -1.0]));
+    assert_eq!(json["hit"]["normal"], serde_json::json!([0.0, 0.0, -1.0]));
+}
+
+#[test]
+fn ray_json_inside_miss_behind_and_tangent() {
+    let inside = ray_json(&[
+        "--eye", "0,0,0", "--dir", "0,0,2", "--center", "0,0,0", "--radius", "1", "--solver",
+        "textbook",
+    ]);
+    assert_eq!(inside["case"], "inside");
+    assert_eq!(inside["roots"], serde_json::json!([-0.5, 0.5]));
+    assert_eq!(
+        inside["hit"]["normal"],
+        serde_json::json!([0.0, 0.0, -1.0]),
+        "inward normal C − P"
+    );
+    let miss = ray_json(&[
+        "--eye", "0,3,-5", "--dir", "0,0,1", "--center", "0,0,0", "--radius", "1",
+    ]);
+    assert_eq!(miss["case"], "miss");
+    assert_eq!(miss["roots"], serde_json::json!([]));
+    assert!(miss["hit"].is_null());
+    let behind = ray_json(&[
+        "--eye", "0,0,5", "--dir", "0,0,1", "--center", "0,0,0", "--radius", "1",
+    ]);
+    assert_eq!(behind["case"], "behind");
+    assert!(behind["hit"].is_null());
+    let tangent = ray_json(&[
+        "--eye", "0,1,-5", "--dir", "0,0,1", "--center", "0,0,0", "--radius", "1", "--solver",
+        "textbook",
+    ]);
+    assert_eq!(tangent["tangent"], true);
+    assert_eq!(tangent["discriminant"], 0.0);
+    assert_eq!(tangent["case"], "outside");
+}
+
+#[test]
+fn ray_far_tiny_sphere_breaks_textbook_f32_only() {
+    let scene = [
+        "--eye", "0,0,0", "--dir", "0,0,1", "--center", "0,0,4100", "--radius", "1",
+    ];
+    let stable: Vec<&str> = scene.iter().copied().chain(["--float", "f32"]).collect();
+    let json = ray_json(&stable);
+    assert_eq!(json["case"], "outside");
+    let t1 = json["roots"][0].as_f64().expect("t1");
+    assert!((t1 - 4099.0).abs() < 0.01, "stable f32 t1 = {t1}");
+    let textbook: Vec<&str> = scene
+        .iter()
+        .copied()
+        .chain(["--float", "f32", "--solver", "textbook"])
+        .collect();
+    let json = ray_json(&textbook);
+    assert!(
+        json["tangent"] == true || json["case"] == "miss",
+        "textbook f32 should lose the sphere: {json}"
+    );
+}
+
+#[test]
+fn ray_text_explains_the_case() {
+    let output = gfxlab()
+        .args(["ray", "--preset", "inside"])
+        .output()
+        .expect("run gfxlab");
+    assert!(output.status.success());
+    let text = String::from_utf8_lossy(&output.stdout);
+    assert!(text.contains("case    inside"), "{text}");
+    assert!(text.contains("inward"), "{text}");
+}
+
+#[test]
+fn ray_refuses_invalid_input_with_exit_2() {
+    for args in [
+        vec![
+            "--eye", "0,0,0", "--dir", "0,0,0", "--center", "0,0,5", "--radius", "1",
+        ],
+        vec![
+            "--eye", "0,0,0", "--dir", "0,0,1", "--center", "0,0,5", "--radius", "-1",
+        ],
+        vec![
+            "--eye", "0,0,0", "--dir", "0,0,1", "--center", "0,0,5", "--radius", "0",
+        ],
+        vec![
+            "--eye", "nan,0,0", "--dir", "0,0,1", "--center", "0,0,5", "--radius", "1",
+        ],
+        vec![
+            "--eye", "0,0", "--dir", "0,0,1", "--center", "0,0,5", "--radius", "1",
+        ],
+        vec!["--eye", "0,0,0", "--dir", "0,0,1", "--center", "0,0,5"],
+        vec!["--preset", "sideways"],
+    ] {
+        let output = gfxlab()
+            .arg("ray")
+            .args(&args)
+            .output()
+            .expect("run gfxlab");
+        assert_eq!(output.status.code(), Some(2), "{args:?}");
+        assert!(!output.stderr.is_empty(), "{args:?}");
+        assert!(output.stdout.is_empty(), "{args:?}");
+    }
+}
+
+#[test]
+fn screenshot_of_the_ray_topic() {
+    let out = temp_path("ray.png");
+    let output = gfxlab()
+        .args([
+            "screenshot",
+            "--topic",
+            "ray",
+            "--preset",
+            "inside",
+            "--size",
+            "800x500",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .expect("run gfxlab");
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert_eq!(image::open(&out).expect("PNG").dimensions(), (800, 500));
+}
+
+fn sphere_json(args: &[&str]) -> serde_json::Value {
+    let output = gfxlab()
+        .arg("sphere")
+        .args(args)
+        .arg("--json")
+        .output()
+        .expect("run gfxlab");
+    assert!(
+        output.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    serde_json::from_slice(&output.stdout).expect("valid JSON")
+}
+
+#[test]
+fn sphere_json_follows_the_contract() {
+    let json = sphere_json(&["--method", "icosahedron", "--budget", "2000"]);
+    assert_eq!(json["method"], "icosahedron");
+    assert_eq!(json["level"], 3);
+    assert!(json["frequency"].is_null() && json["rings"].is_null() && json["segments"].is_null());
+    assert_eq!(json["budget"], 2000);
+    assert_eq!(
+        (
+            json["triangles"].as_u64(),
+            json["vertices"].as_u64(),
+            json["edges"].as_u64()
+        ),
+        (Some(1280), Some(642), Some(1920))
+    );
+    assert_eq!(json["euler"], 2);
+    for key in [
+        "max_deviation",
+        "mean_deviation",
+        "area_ratio",
+        "min_angle_deg",
+        "max_angle_deg",
+    ] {
+        assert!(json[key].as_f64().is_some_and(|v| v > 0.0), "{key}: {json}");
+    }
+    // A tessellation lies inside the sphere: both errors are negative.
+    assert!(json["area_error"].as_f64().is_some_and(|v| v < 0.0));
+    assert!(json["volume_error"].as_f64().is_some_and(|v| v < 0.0));
+
+    let level0 = sphere_json(&["--method", "icosahedron", "--level", "0"]);
+    assert!(level0["budget"].is_null());
+    let deviation = level0["max_deviation"].as_f64().expect("a number");
+    assert!(
+        (deviation - 0.205_346).abs() < 1e-6,
+        "published face-centre error: {deviation}"
+    );
+
+    let uv = sphere_json(&["--method", "uv", "--rings", "5", "--segments", "8"]);
+    assert_eq!(
+        (uv["rings"].as_u64(), uv["segments"].as_u64()),
+        (Some(5), Some(8))
+    );
+    assert_eq!(uv["triangles"], 2 * 8 * (5 - 2));
+    assert_eq!(uv["vertices"], 8 * (5 - 2) + 2);
+
+    let geodesic = sphere_json(&["--method", "geodesic-octahedron", "--frequency", "5"]);
+    assert_eq!(geodesic["frequency"], 5);
+    assert_eq!(geodesic["triangles"], 8 * 25);
+}
+
+#[test]
+fn sphere_out_writes_a_mesh_that_info_reads_back() {
+    for extension in ["glb", "gltf", "obj"] {
+        let out = temp_path(&format!("sphere.{extension}"));
+        let output = gfxlab()
+            .args(["sphere", "--method", "octahedron", "--level", "2", "--out"])
+            .arg(&out)
+            .output()
+            .expect("run gfxlab");
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        let info = gfxlab()
+            .args(["info", "--json"])
+            .arg(&out)
+            .output()
+            .expect("run gfxlab");
+        let json: serde_json::Value = serde_json::from_slice(&info.stdout).expect("JSON");
+        assert_eq!(json["faces"], 128, "{extension}");
+        assert_eq!(json["triangles"], 128, "{extension}");
+        assert_eq!(json["vertices"], 66, "{extension}");
+        assert_eq!(json["euler_characteristic"], 2, "{extension}");
+    }
+}
+
+#[test]
+fn sphere_refuses_bad_requests_with_exit_2() {
+    let cases: [(&[&str], &str); 6] = [
+        (&["--method", "icosahedron", "--budget", "10"], "20"),
+        (
+            &["--method", "dodecahedron", "--budget", "100"],
+            "dodecahedron",
+        ),
+        (&["--method", "uv", "--level", "3"], "--level"),
+        (&["--method", "icosahedron", "--level", "12"], "GB"),
+        (
+            &["--method", "uv", "--rings", "2", "--segments", "8"],
+            "rings",
+        ),
+        (&["--budget", "100"], "--method"),
+    ];
+    for (args, needle) in cases {
+        let output = gfxlab()
+            .arg("sphere")
+            .args(args)
+            .output()
+            .expect("run gfxlab");
+        assert_eq!(output.status.code(), Some(2), "{args:?}");
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert!(stderr.contains(needle), "{args:?}: {stderr}");
     }
 }

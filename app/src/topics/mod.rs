@@ -1,3 +1,5 @@
 //! One module per topic.
 
+pub mod ray;
+pub mod sphere;
 pub mod viewer;

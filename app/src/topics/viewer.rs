@@ -179,7 +179,7 @@ impl MeshViewer {
                 other => other.clone(),
             },
             options: self.options.clone(),
-            camera: Some(self.viewport.camera),
+            camera: self.viewport.saved_camera(),
         }
     }
 
@@ -482,13 +482,17 @@ impl Topic for MeshViewer {
             ui.label("Left-drag: rotate; Right/middle-drag or Shift+drag: pan; Wheel: zoom toward the cursor; Double-click or F: frame; R: reset");
             ui.horizontal(|ui| {
                 if ui.button("Frame (F)").clicked() {
-                    self.viewport.camera.frame(&self.loaded.stats.bounding_box);
+                    self.viewport.request_frame();
                 }
                 if ui.button("Reset (R)").clicked() {
-                    self.viewport.camera.reset(Some(&self.loaded.stats.bounding_box));
+                    self.viewport.request_reset();
                 }
             });
         });
+    }
+
+    fn viewport_mut(&mut self) -> Option<&mut Viewport> {
+        Some(&mut self.viewport)
     }
 
     fn central_ui(&mut self, ui: &mut egui::Ui, cx: &mut TopicContext<'_>) {

@@ -134,19 +134,24 @@ impl OrbitCamera {
 
     /// Keep the orientation; move so the box fills the view.
     pub fn frame(&mut self, bounds: &Aabb) {
-        let radius = bounds.radius().max(1e-3);
-        if !radius.is_finite() || !bounds.center().is_finite() {
-            return;
-        }
-        self.target = bounds.center();
-        self.distance = (radius / (self.fov_y * 0.5).sin() * 1.2).clamp(MIN_DISTANCE, MAX_DISTANCE);
+        self.frame_sphere(bounds.center(), bounds.radius());
     }
 
-    /// The default orientation, framed on the box.
-    pub fn reset(&mut self, bounds: Option<&Aabb>) {
+    /// Keep the orientation; move so a ball of `radius` about `centre` fills the view.
+    pub fn frame_sphere(&mut self, centre: Vec3, radius: f32) {
+        let radius = radius.max(1e-3);
+        if !radius.is_finite() || !centre.is_finite() {
+            return;
+        }
+        self.target = centre;
+        self.distance = (radius / (self.fov_y * 0.5).sin() * 1.1).clamp(MIN_DISTANCE, MAX_DISTANCE);
+    }
+
+    /// The default orientation, framed on the ball (centre, radius).
+    pub fn reset(&mut self, ball: Option<(Vec3, f32)>) {
         *self = Self::default();
-        if let Some(bounds) = bounds {
-            self.frame(bounds);
+        if let Some((centre, radius)) = ball {
+            self.frame_sphere(centre, radius);
         }
     }
 

@@ -110,6 +110,18 @@ impl Viewport {
         self.frame_pending = true;
     }
 
+    /// The camera worth saving: `None` while the view still waits to be framed
+    /// (a topic never shown), so the next start frames it too.
+    pub fn saved_camera(&self) -> Option<OrbitCamera> {
+        (!self.frame_pending).then_some(self.camera)
+    }
+
+    /// Back to the default orientation, framed, on the next draw.
+    pub fn request_reset(&mut self) {
+        self.camera = OrbitCamera::default();
+        self.frame_pending = true;
+    }
+
     /// Draw `scene` filling the available space. `handles` are the points a
     /// user may drag; `render_state` is `None` when no GPU adapter exists.
     pub fn ui(
@@ -126,8 +138,8 @@ impl Viewport {
 
         if self.frame_pending {
             self.frame_pending = false;
-            if let Some(bounds) = scene.bounds() {
-                self.camera.frame(&bounds);
+            if let Some((centre, radius)) = scene.bounding_sphere() {
+                self.camera.frame_sphere(centre, radius);
             }
         }
 
@@ -144,9 +156,15 @@ impl Viewport {
             .and_then(|p| nearest_on_screen(&clip_before, rect, handles, p, HANDLE_PICK_RADIUS));
 
         if response.drag_started_by(egui::PointerButton::Primary) {
-            self.grab = hovered_handle.and_then(|index| {
+            // Pick where the button went down: a drag only "starts" after the
+            // pointer has already moved a few pixels.
+            let press = ui.input(|i| i.pointer.press_origin());
+            let pressed_on = press.and_then(|p| {
+                nearest_on_screen(&clip_before, rect, handles, p, HANDLE_PICK_RADIUS)
+            });
+            self.grab = pressed_on.and_then(|index| {
                 let start = *handles.get(index)?;
-                let pos = response.interact_pointer_pos()?;
+                let pos = press?;
                 let ray = ray_at(&self.camera, pos);
                 let normal = self.camera.backward();
                 let hit = ray.hit_plane(start, normal)?;
@@ -201,11 +219,11 @@ impl Viewport {
         let keys_free = !ui.ctx().egui_wants_keyboard_input();
         let frame_now =
             response.double_clicked() || (keys_free && ui.input(|i| i.key_pressed(egui::Key::F)));
-        if frame_now && let Some(bounds) = scene.bounds() {
-            self.camera.frame(&bounds);
+        if frame_now && let Some((centre, radius)) = scene.bounding_sphere() {
+            self.camera.frame_sphere(centre, radius);
         }
         if keys_free && ui.input(|i| i.key_pressed(egui::Key::R)) {
-            self.camera.reset(scene.bounds().as_ref());
+            self.camera.reset(scene.bounding_sphere());
         }
 
         let clip_from_world = self.camera.clip_from_world(aspect);

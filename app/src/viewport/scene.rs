@@ -41,6 +41,28 @@ impl Scene {
         Aabb::from_points(&all)
     }
 
+    /// A ball around everything that counts for framing: the box's centre and
+    /// the farthest point from it (tighter than the box's half-diagonal).
+    pub fn bounding_sphere(&self) -> Option<(Vec3, f32)> {
+        let centre = self.bounds()?.center();
+        let mut radius = 0.0f32;
+        let mut reach = |p: &Vec3| radius = radius.max(p.distance(centre));
+        for mesh in &self.meshes {
+            mesh.mesh.positions().iter().for_each(&mut reach);
+        }
+        for set in &self.lines {
+            if set.framing == Framing::Include {
+                set.segments.iter().flatten().for_each(&mut reach);
+            }
+        }
+        for set in &self.points {
+            if set.framing == Framing::Include {
+                set.points.iter().for_each(&mut reach);
+            }
+        }
+        Some((centre, radius))
+    }
+
     /// True when every coordinate the GPU would see is a finite number.
     pub fn is_finite(&self) -> bool {
         self.meshes

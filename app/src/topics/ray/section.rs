@@ -1,0 +1,367 @@
+//! The 2D cross-section: the plane through C that contains the ray, drawn
+//! with egui's painter. Eye, direction tip, centre and radius are handles.
+
+use egui::{Color32, Pos2, Rect, Sense, Stroke, Vec2, pos2, vec2};
+use gfxlab_core::ray_sphere::{
+    Case, Intersection, RaySphereQuery, closest_approach, cross_section_basis,
+};
+use glam::DVec3;
+
+use super::{RayTopic, palette, panels::num, ray_reach};
+
+/// In-plane axes of the cross-section (world space), and the plane normal.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct PlaneFrame {
+    ex: DVec3,
+    ey: DVec3,
+}
+
+impl PlaneFrame {
+    /// A frame that depends only on the plane, so rotating the ray within the
+    /// plane does not spin the picture.
+    fn of(query: &RaySphereQuery) -> Self {
+        let (u, v) = cross_section_basis(query).unwrap_or((DVec3::X, DVec3::Y));
+        let mut normal = u.cross(v).normalize_or(DVec3::Z);
+        // One side of the plane, chosen by a fixed reference direction.
+        if normal.dot(DVec3::new(0.31, 0.52, 0.79)) < 0.0 {
+            normal = -normal;
+        }
+        let project = |axis: DVec3| axis - normal * normal.dot(axis);
+        let mut ex = project(DVec3::X);
+        if ex.length_squared() < 0.1 {
+            ex = project(DVec3::NEG_Z);
+        }
+        let ex = ex.normalize_or(u);
+        let ey = normal.cross(ex).normalize_or(v);
+        Self { ex, ey }
+    }
+}
+
+/// Plane coordinates (relative to `origin`) to screen and back.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct View {
+    frame: PlaneFrame,
+    origin: DVec3,
+    /// Plane point shown at the rect centre.
+    centre_2d: [f64; 2],
+    /// Points per world unit.
+    scale: f64,
+    rect_centre: Pos2,
+}
+
+impl View {
+    fn screen_of(&self, p: DVec3) -> Pos2 {
+        let d = p - self.origin;
+        let x = d.dot(self.frame.ex) - self.centre_2d[0];
+        let y = d.dot(self.frame.ey) - self.centre_2d[1];
+        pos2(
+            self.rect_centre.x + (x * self.scale) as f32,
+            self.rect_centre.y - (y * self.scale) as f32,
+        )
+    }
+
+    fn world_of(&self, p: Pos2) -> DVec3 {
+        let x = f64::from(p.x - self.rect_centre.x) / self.scale + self.centre_2d[0];
+        let y = -f64::from(p.y - self.rect_centre.y) / self.scale + self.centre_2d[1];
+        self.origin + self.frame.ex * x + self.frame.ey * y
+    }
+
+    /// Fit the sphere, the eye and the direction tip into `rect`.
+    fn fit(query: &RaySphereQuery, rect: Rect) -> Self {
+        let frame = PlaneFrame::of(query);
+        let origin = query.centre;
+        let coords = |p: DVec3| {
+            let d = p - origin;
+            [d.dot(frame.ex), d.dot(frame.ey)]
+        };
+        let mut min = [-query.radius, -query.radius];
+        let mut max = [query.radius, query.radius];
+        for p in [query.eye, query.eye + query.direction] {
+            let c = coords(p);
+            for k in 0..2 {
+                min[k] = min[k].min(c[k]);
+                max[k] = max[k].max(c[k]);
+            }
+        }
+        let size = [(max[0] - min[0]).max(1e-9), (max[1] - min[1]).max(1e-9)];
+        let usable = (rect.size() - vec2(60.0, 60.0)).max(vec2(20.0, 20.0));
+        let scale = (f64::from(usable.x) / size[0]).min(f64::from(usable.y) / size[1]);
+        Self {
+            frame,
+            origin,
+            centre_2d: [(min[0] + max[0]) * 0.5, (min[1] + max[1]) * 0.5],
+            scale: if scale.is_finite() && scale > 0.0 {
+                scale
+            } else {
+                1.0
+            },
+            rect_centre: rect.center(),
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Drag {
+    handle: usize,
+    view: View,
+    /// Handle position minus pointer position at the start (screen).
+    offset: Vec2,
+}
+
+/// A change the user made in the cross-section.
+pub struct SectionChange {
+    pub query: RaySphereQuery,
+    /// True on the first frame of a drag (the undo step starts here).
+    pub starts_drag: bool,
+}
+
+#[derive(Default)]
+pub struct SectionView {
+    drag: Option<Drag>,
+    /// Screen positions of the handles (E, E + D, C, radius) in the last frame.
+    last_handles: Vec<Pos2>,
+}
+
+const HANDLE_RADIUS: f32 = 7.0;
+const PICK_RADIUS: f32 = 11.0;
+
+impl SectionView {
+    /// Screen positions of the handles (E, E + D, C, radius) in the last frame.
+    pub fn last_handles(&self) -> &[Pos2] {
+        &self.last_handles
+    }
+
+    /// World direction from C to the radius handle (45° in the plane).
+    pub fn radius_direction(&self, query: &RaySphereQuery) -> DVec3 {
+        let frame = self
+            .drag
+            .map_or_else(|| PlaneFrame::of(query), |d| d.view.frame);
+        (frame.ex + frame.ey).normalize_or(DVec3::X)
+    }
+
+    pub fn ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        query: &RaySphereQuery,
+        result: Option<&Intersection>,
+    ) -> Option<SectionChange> {
+        let size = ui.available_size().max(vec2(16.0, 16.0));
+        let (rect, response) = ui.allocate_exact_size(size, Sense::click_and_drag());
+        response.widget_info(|| {
+            egui::WidgetInfo::labeled(egui::Role::Canvas, true, "Cross-section view")
+        });
+        let dark = ui.visuals().dark_mode;
+        let painter = ui.painter_at(rect);
+        painter.rect_filled(
+            rect,
+            0.0,
+            if dark {
+                Color32::from_rgb(30, 32, 38)
+            } else {
+                Color32::from_rgb(236, 237, 240)
+            },
+        );
+        let view = self.drag.map_or_else(|| View::fit(query, rect), |d| d.view);
+        let handles = RayTopic::handles(query, self.radius_direction(query));
+        let screen: Vec<Pos2> = handles.iter().map(|h| view.screen_of(*h)).collect();
+        let pointer = response.hover_pos();
+        let hovered = pointer.and_then(|p| nearest(&screen, p));
+
+        // Gestures: a drag that starts on a handle moves it; the view stays
+        // fixed while dragging so the handle follows the pointer exactly.
+        let mut starts_drag = false;
+        // Pick where the button went down: a drag only "starts" after the
+        // pointer has already moved a few pixels.
+        let press = ui.input(|i| i.pointer.press_origin());
+        let pressed_on = press.and_then(|p| nearest(&screen, p));
+        if response.drag_started()
+            && let (Some(handle), Some(p)) = (pressed_on, press)
+        {
+            self.drag = Some(Drag {
+                handle,
+                view,
+                offset: screen.get(handle).map_or(Vec2::ZERO, |s| *s - p),
+            });
+            starts_drag = true;
+        }
+        let mut change = None;
+        if response.dragged()
+            && let (Some(drag), Some(p)) = (self.drag, response.interact_pointer_pos())
+        {
+            let world = drag.view.world_of(p + drag.offset);
+            change = Some(SectionChange {
+                query: RayTopic::moved_handle(query, drag.handle, world),
+                starts_drag,
+            });
+        }
+        if !response.dragged() {
+            self.drag = None;
+        }
+        let highlighted = self.drag.map(|d| d.handle).or(hovered);
+        if highlighted.is_some() {
+            ui.ctx().set_cursor_icon(egui::CursorIcon::Grab);
+        }
+        Self::draw(
+            &painter,
+            rect,
+            &view,
+            query,
+            result,
+            &screen,
+            highlighted,
+            dark,
+        );
+        self.last_handles = screen;
+        change
+    }
+
+    #[expect(
+        clippy::too_many_arguments,
+        reason = "one drawing pass over the pieces of one view"
+    )]
+    fn draw(
+        painter: &egui::Painter,
+        rect: Rect,
+        view: &View,
+        query: &RaySphereQuery,
+        result: Option<&Intersection>,
+        handles: &[Pos2],
+        highlighted: Option<usize>,
+        dark: bool,
+    ) {
+        let text_color = if dark {
+            Color32::from_gray(220)
+        } else {
+            Color32::from_gray(30)
+        };
+        let font = egui::FontId::proportional(13.0);
+        let c = view.screen_of(query.centre);
+        let r_px = (query.radius * view.scale) as f32;
+        painter.circle(
+            c,
+            r_px,
+            palette::SPHERE.gamma_multiply(0.18),
+            Stroke::new(2.0, palette::SPHERE),
+        );
+        // The ray: solid where t >= 0, dashed behind the eye.
+        let reach = ray_reach(query, result) / query.direction.length().max(1e-300);
+        let e = view.screen_of(query.eye);
+        let ahead = view.screen_of(query.eye + query.direction * reach);
+        let behind = view.screen_of(query.eye - query.direction * reach);
+        painter.line_segment([e, ahead], Stroke::new(2.0, palette::RAY));
+        painter.extend(egui::Shape::dashed_line(
+            &[e, behind],
+            Stroke::new(1.5, palette::RAY),
+            7.0,
+            6.0,
+        ));
+        painter.arrow(
+            e,
+            view.screen_of(query.eye + query.direction) - e,
+            Stroke::new(3.0, palette::RAY),
+        );
+
+        // What the discriminant measures: the distance from C to the ray's line.
+        if let Ok((_, foot, distance)) = closest_approach(query)
+            && distance > query.radius * 1e-6
+        {
+            let f = view.screen_of(foot);
+            painter.extend(egui::Shape::dashed_line(
+                &[c, f],
+                Stroke::new(1.5, palette::PERPENDICULAR),
+                4.0,
+                4.0,
+            ));
+            let mid = c + (f - c) * 0.5;
+            painter.text(
+                mid + vec2(6.0, 0.0),
+                egui::Align2::LEFT_CENTER,
+                format!("l = {}", num(distance)),
+                font.clone(),
+                palette::PERPENDICULAR,
+            );
+        }
+        if let Some(result) = result {
+            if let Some((t1, t2)) = result.roots {
+                let p1 = view.screen_of(query.eye + query.direction * t1);
+                let p2 = view.screen_of(query.eye + query.direction * t2);
+                let same = p1.distance(p2) < 14.0;
+                for (name, t, p, dir) in [("t1", t1, p1, -1.0f32), ("t2", t2, p2, 1.0)] {
+                    if !rect.expand(40.0).contains(p) {
+                        continue;
+                    }
+                    painter.circle(p, 4.5, palette::ROOT, Stroke::new(1.0, Color32::BLACK));
+                    let label = if same && name == "t2" {
+                        continue;
+                    } else if same {
+                        format!("t1 = t2 = {}", num(t))
+                    } else {
+                        format!("{name} = {}", num(t))
+                    };
+                    painter.text(
+                        p + vec2(0.0, 16.0 * dir),
+                        egui::Align2::CENTER_CENTER,
+                        label,
+                        font.clone(),
+                        palette::ROOT,
+                    );
+                }
+            }
+            if let Some(hit) = result.hit {
+                let p = view.screen_of(hit.point);
+                let tip = view.screen_of(hit.point + hit.normal * query.radius * 0.6);
+                painter.arrow(p, tip - p, Stroke::new(2.5, palette::NORMAL));
+                painter.text(
+                    tip + (tip - p).normalized() * 12.0,
+                    egui::Align2::CENTER_CENTER,
+                    if result.case == Case::Inside {
+                        "N = C − P"
+                    } else {
+                        "N = P − C"
+                    },
+                    font.clone(),
+                    palette::NORMAL,
+                );
+                painter.circle(p, 6.0, palette::HIT, Stroke::new(1.5, Color32::BLACK));
+            }
+        }
+        // Handles on top.
+        let colors = [palette::EYE, palette::RAY, palette::CENTRE, palette::SPHERE];
+        let names = ["E", "E + D", "C", "r"];
+        for (i, (p, color)) in handles.iter().zip(colors).enumerate() {
+            let radius = if highlighted == Some(i) {
+                HANDLE_RADIUS + 2.0
+            } else {
+                HANDLE_RADIUS
+            };
+            painter.circle(*p, radius, color, Stroke::new(1.5, Color32::BLACK));
+            if let Some(name) = names.get(i) {
+                painter.text(
+                    *p + vec2(10.0, -10.0),
+                    egui::Align2::LEFT_BOTTOM,
+                    *name,
+                    font.clone(),
+                    text_color,
+                );
+            }
+        }
+        painter.text(
+            rect.left_top() + vec2(8.0, 8.0),
+            egui::Align2::LEFT_TOP,
+            "Cross-section: the plane through C that contains the ray",
+            egui::FontId::proportional(12.0),
+            text_color.gamma_multiply(0.8),
+        );
+    }
+}
+
+/// The handle nearest to `p` within the pick radius.
+fn nearest(handles: &[Pos2], p: Pos2) -> Option<usize> {
+    handles
+        .iter()
+        .enumerate()
+        .map(|(i, s)| (i, s.distance(p)))
+        .filter(|(_, d)| *d <= PICK_RADIUS)
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(i, _)| i)
+}

@@ -1,0 +1,535 @@
+//! Sphere tessellation topic (exam part b): pick a method and a triangle
+//! budget, step through the levels, and compare the error measures.
+
+mod panels;
+
+use std::sync::Arc;
+use std::sync::mpsc;
+
+use egui::Color32;
+use gfxlab_core::tessellation::{
+    Base, Fit, Method, Metrics, SphereSpec, TessError, TriMesh, generate, metrics, plan, platonic,
+    split_step,
+};
+use glam::Vec3;
+
+use crate::topic::{Topic, TopicContext};
+use crate::viewport::{
+    MeshColors, OrbitCamera, PointSet, Scene, SceneMesh, Shading, Surface, Viewport, Wireframe,
+    scene::next_mesh_key,
+};
+
+/// Sphere radius used throughout the topic (errors are relative anyway).
+pub const RADIUS: f32 = 1.0;
+/// Meshes above this many triangles are computed and measured but not drawn
+/// (the viewport would need more than ~300 MB of vertex data).
+pub const DRAW_LIMIT: u64 = 1_500_000;
+/// Meshes above this many triangles are built on a worker thread.
+const BACKGROUND_ABOVE: u64 = 150_000;
+
+/// How the triangles are coloured.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Coloring {
+    Plain,
+    /// Triangle area relative to the mean (slivers and big faces stand out).
+    Area,
+    /// Largest distance of the triangle from the true sphere.
+    Deviation,
+}
+
+/// The two halves of a 1-to-4 split step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Stage {
+    /// New midpoints still on the flat faces.
+    Split,
+    /// Midpoints pushed onto the sphere.
+    Pushed,
+}
+
+/// What the topic saves between runs.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
+pub struct SphereState {
+    pub method: Method,
+    pub budget: u64,
+    pub fit: Fit,
+    /// Level shown by the step-through (split methods); `None` = the planned level.
+    pub shown_level: Option<u32>,
+    pub stage: Stage,
+    pub coloring: Coloring,
+    pub reference_sphere: bool,
+    pub camera: Option<OrbitCamera>,
+}
+
+impl Default for SphereState {
+    fn default() -> Self {
+        Self {
+            method: Method::Split(Base::Icosahedron),
+            budget: 2000,
+            fit: Fit::Under,
+            shown_level: None,
+            stage: Stage::Pushed,
+            coloring: Coloring::Plain,
+            reference_sphere: true,
+            camera: None,
+        }
+    }
+}
+
+/// The mesh on screen, what it is, and its measures.
+pub struct Shown {
+    pub spec: SphereSpec,
+    pub stage: Stage,
+    pub mesh: Option<Arc<gfxlab_core::Mesh>>,
+    pub metrics: Metrics,
+    pub key: u64,
+    /// Vertices added by the step being shown (highlighted).
+    pub new_vertices: Vec<Vec3>,
+    pub colors: MeshColors,
+}
+
+type JobResult = Result<(TriMesh, Metrics), TessError>;
+
+struct Job {
+    spec: SphereSpec,
+    receiver: mpsc::Receiver<JobResult>,
+}
+
+pub struct SphereTopic {
+    pub state: SphereState,
+    /// The plan for the current method and budget.
+    pub planned: Result<SphereSpec, TessError>,
+    pub shown: Option<Shown>,
+    pub viewport: Viewport,
+    job: Option<Job>,
+    /// The inputs `shown` was built for.
+    built_for: Option<(SphereSpec, Stage, Coloring)>,
+    pub(crate) comparison: panels::ComparisonCache,
+    pub(crate) budget_text: String,
+}
+
+impl SphereTopic {
+    pub fn new(state: SphereState) -> Self {
+        let mut viewport = Viewport::new(state.camera.unwrap_or_default());
+        if state.camera.is_none() {
+            viewport.request_frame();
+        }
+        let budget_text = state.budget.to_string();
+        let mut topic = Self {
+            planned: Err(TessError::BudgetTooSmall {
+                method: state.method,
+                budget: 0,
+                minimum: 0,
+            }),
+            state,
+            shown: None,
+            viewport,
+            job: None,
+            built_for: None,
+            comparison: panels::ComparisonCache::default(),
+            budget_text,
+        };
+        topic.replan();
+        topic
+    }
+
+    pub fn state(&self) -> SphereState {
+        SphereState {
+            camera: self.viewport.saved_camera(),
+            ..self.state.clone()
+        }
+    }
+
+    /// Re-plan after the method, budget or fit changed.
+    pub fn replan(&mut self) {
+        self.planned = plan(self.state.method, self.state.budget, self.state.fit);
+        if let Ok(SphereSpec::Split { level, .. }) = &self.planned
+            && self.state.shown_level.is_some_and(|shown| shown > *level)
+        {
+            self.state.shown_level = None;
+        }
+    }
+
+    /// The spec drawn now: the planned one, or a lower level while stepping.
+    pub fn current_spec(&self) -> Option<SphereSpec> {
+        let spec = self.planned.as_ref().ok().copied()?;
+        match (spec, self.state.shown_level) {
+            (SphereSpec::Split { base, level }, Some(shown)) => Some(SphereSpec::Split {
+                base,
+                level: shown.min(level),
+            }),
+            _ => Some(spec),
+        }
+    }
+
+    /// The level being stepped through and the planned level (split methods).
+    pub fn levels(&self) -> Option<(u32, u32)> {
+        match self.planned.as_ref().ok()? {
+            SphereSpec::Split { level, .. } => {
+                Some((self.state.shown_level.unwrap_or(*level), *level))
+            }
+            _ => None,
+        }
+    }
+
+    pub fn step(&mut self, forward: bool) {
+        let Some((shown, planned)) = self.levels() else {
+            return;
+        };
+        let (level, stage) = match (forward, self.state.stage) {
+            // Forward: pushed(n) -> split(n+1) -> pushed(n+1).
+            (true, Stage::Pushed) if shown < planned => (shown + 1, Stage::Split),
+            (true, Stage::Split) => (shown, Stage::Pushed),
+            (false, Stage::Pushed) if shown > 0 => (shown, Stage::Split),
+            (false, Stage::Split) => (shown.saturating_sub(1), Stage::Pushed),
+            _ => return,
+        };
+        self.state.shown_level = Some(level);
+        self.state.stage = if level == 0 { Stage::Pushed } else { stage };
+    }
+
+    pub fn is_busy(&self) -> bool {
+        self.job.is_some()
+    }
+
+    pub fn cancel_job(&mut self) {
+        self.job = None;
+    }
+
+    /// Build (or fetch from the worker) the mesh for the current inputs.
+    fn update_shown(&mut self, ctx: &egui::Context, notices: &mut crate::notices::Notices) {
+        let Some(spec) = self.current_spec() else {
+            self.shown = None;
+            self.built_for = None;
+            return;
+        };
+        let stage = if matches!(spec, SphereSpec::Split { level, .. } if level > 0) {
+            self.state.stage
+        } else {
+            Stage::Pushed
+        };
+        let key = (spec, stage, self.state.coloring);
+        if let Some(job) = &self.job {
+            if job.spec == spec {
+                match job.receiver.try_recv() {
+                    Ok(Ok((mesh, measured))) => {
+                        self.job = None;
+                        self.shown = Some(build_shown(
+                            spec,
+                            stage,
+                            &mesh,
+                            measured,
+                            Vec::new(),
+                            self.state.coloring,
+                        ));
+                        self.built_for = Some(key);
+                    }
+                    Ok(Err(error)) => {
+                        self.job = None;
+                        notices.error(error.to_string());
+                        self.built_for = Some(key);
+                    }
+                    Err(mpsc::TryRecvError::Empty) => {
+                        ctx.request_repaint_after(std::time::Duration::from_millis(50));
+                    }
+                    Err(mpsc::TryRecvError::Disconnected) => self.job = None,
+                }
+                return;
+            }
+            self.job = None;
+        }
+        if self.built_for == Some(key) {
+            return;
+        }
+        if spec.triangle_count() > BACKGROUND_ABOVE && stage == Stage::Pushed {
+            let (sender, receiver) = mpsc::channel();
+            std::thread::spawn(move || {
+                let result = generate(&spec, RADIUS).map(|mesh| {
+                    let measured = metrics(&mesh, RADIUS);
+                    (mesh, measured)
+                });
+                let _ = sender.send(result);
+            });
+            self.job = Some(Job { spec, receiver });
+            ctx.request_repaint_after(std::time::Duration::from_millis(50));
+            return;
+        }
+        match build_now(spec, stage, self.state.coloring) {
+            Ok(shown) => self.shown = Some(shown),
+            Err(error) => notices.error(error.to_string()),
+        }
+        self.built_for = Some(key);
+    }
+
+    fn scene(&self, cx: &TopicContext<'_>) -> Scene {
+        let mut scene = Scene::default();
+        let dark = cx.theme == crate::app::ThemeChoice::Dark;
+        if let Some(shown) = &self.shown {
+            if let Some(mesh) = &shown.mesh {
+                scene.meshes.push(SceneMesh {
+                    key: shown.key,
+                    mesh: Arc::clone(mesh),
+                    shading: Shading::Flat,
+                    colors: shown.colors.clone(),
+                    surface: Surface::Opaque,
+                    wireframe: Some(Wireframe {
+                        color: if dark {
+                            Color32::from_rgb(20, 22, 28)
+                        } else {
+                            Color32::from_rgb(40, 44, 56)
+                        },
+                        width_px: 1.0,
+                    }),
+                });
+            }
+            if !shown.new_vertices.is_empty() && shown.new_vertices.len() <= 20_000 {
+                scene.points.push(PointSet::new(
+                    shown.new_vertices.clone(),
+                    Color32::from_rgb(255, 120, 60),
+                    2.5,
+                ));
+            }
+        }
+        if self.state.reference_sphere {
+            scene.meshes.push(SceneMesh {
+                key: reference_key(),
+                mesh: Arc::clone(reference_sphere()),
+                shading: Shading::Smooth,
+                colors: MeshColors::Uniform(Color32::from_rgb(120, 180, 255)),
+                surface: Surface::Translucent(0.18),
+                wireframe: None,
+            });
+        }
+        scene
+    }
+}
+
+/// A finely tessellated unit sphere, the "true" sphere for reference.
+fn reference_sphere() -> &'static Arc<gfxlab_core::Mesh> {
+    static MESH: std::sync::OnceLock<Arc<gfxlab_core::Mesh>> = std::sync::OnceLock::new();
+    MESH.get_or_init(|| {
+        let spec = SphereSpec::Split {
+            base: Base::Icosahedron,
+            level: 5,
+        };
+        let mesh = generate(&spec, RADIUS * 1.0005)
+            .ok()
+            .and_then(|m| m.to_mesh().ok())
+            .unwrap_or_else(gfxlab_core::shapes::icosahedron_quads);
+        Arc::new(mesh)
+    })
+}
+
+fn reference_key() -> u64 {
+    static KEY: std::sync::OnceLock<u64> = std::sync::OnceLock::new();
+    *KEY.get_or_init(next_mesh_key)
+}
+
+/// Build the shown mesh on this thread (small meshes and split sub-steps).
+fn build_now(spec: SphereSpec, stage: Stage, coloring: Coloring) -> Result<Shown, TessError> {
+    if let (SphereSpec::Split { base, level }, true) = (spec, spec_is_stepped(&spec)) {
+        // Rebuild level by level so the last step's two halves are at hand.
+        let mut mesh = platonic(base, RADIUS);
+        let mut last = None;
+        for _ in 0..level {
+            let step = split_step(&mesh, RADIUS)?;
+            mesh = step.pushed.clone();
+            last = Some(step);
+        }
+        if let Some(step) = last {
+            let chosen = match stage {
+                Stage::Split => &step.split,
+                Stage::Pushed => &step.pushed,
+            };
+            let new_vertices = chosen
+                .positions
+                .get(step.new_vertices.start as usize..step.new_vertices.end as usize)
+                .map(<[Vec3]>::to_vec)
+                .unwrap_or_default();
+            let measured = metrics(chosen, RADIUS);
+            return Ok(build_shown(
+                spec,
+                stage,
+                chosen,
+                measured,
+                new_vertices,
+                coloring,
+            ));
+        }
+        let measured = metrics(&mesh, RADIUS);
+        return Ok(build_shown(
+            spec,
+            stage,
+            &mesh,
+            measured,
+            Vec::new(),
+            coloring,
+        ));
+    }
+    let mesh = generate(&spec, RADIUS)?;
+    let measured = metrics(&mesh, RADIUS);
+    Ok(build_shown(
+        spec,
+        stage,
+        &mesh,
+        measured,
+        Vec::new(),
+        coloring,
+    ))
+}
+
+fn spec_is_stepped(spec: &SphereSpec) -> bool {
+    matches!(spec, SphereSpec::Split { level, .. } if *level > 0 && spec.triangle_count() <= BACKGROUND_ABOVE)
+}
+
+fn build_shown(
+    spec: SphereSpec,
+    stage: Stage,
+    mesh: &TriMesh,
+    measured: Metrics,
+    new_vertices: Vec<Vec3>,
+    coloring: Coloring,
+) -> Shown {
+    let drawable = (mesh.triangles.len() as u64) <= DRAW_LIMIT;
+    let colors = if drawable {
+        face_colors(mesh, coloring)
+    } else {
+        MeshColors::Uniform(Color32::GRAY)
+    };
+    Shown {
+        spec,
+        stage,
+        mesh: if drawable {
+            mesh.to_mesh().ok().map(Arc::new)
+        } else {
+            None
+        },
+        metrics: measured,
+        key: next_mesh_key(),
+        new_vertices,
+        colors,
+    }
+}
+
+/// Surface colour of the sphere meshes.
+const BASE_COLOR: Color32 = Color32::from_rgb(176, 184, 196);
+
+/// A blue (low) to orange (high) ramp.
+pub fn ramp(t: f32) -> Color32 {
+    let t = t.clamp(0.0, 1.0);
+    let a = egui::Rgba::from(Color32::from_rgb(60, 110, 220));
+    let b = egui::Rgba::from(Color32::from_rgb(235, 235, 235));
+    let c = egui::Rgba::from(Color32::from_rgb(235, 120, 40));
+    let mixed = if t < 0.5 {
+        a * (1.0 - t * 2.0) + b * (t * 2.0)
+    } else {
+        b * (2.0 - t * 2.0) + c * (t * 2.0 - 1.0)
+    };
+    Color32::from(mixed)
+}
+
+fn face_colors(mesh: &TriMesh, coloring: Coloring) -> MeshColors {
+    let corners = |t: &[u32; 3]| {
+        t.map(|i| {
+            mesh.positions
+                .get(i as usize)
+                .copied()
+                .unwrap_or(Vec3::ZERO)
+        })
+    };
+    match coloring {
+        Coloring::Plain => MeshColors::Uniform(BASE_COLOR),
+        Coloring::Area => {
+            let areas: Vec<f32> = mesh
+                .triangles
+                .iter()
+                .map(|t| {
+                    let [a, b, c] = corners(t);
+                    (b - a).cross(c - a).length() * 0.5
+                })
+                .collect();
+            let (lo, hi) = min_max(&areas);
+            MeshColors::PerFace(areas.iter().map(|a| ramp(normalise(*a, lo, hi))).collect())
+        }
+        Coloring::Deviation => {
+            // Distance of the face plane from the sphere at its closest point to the centre.
+            let deviations: Vec<f32> = mesh
+                .triangles
+                .iter()
+                .map(|t| {
+                    let [a, b, c] = corners(t);
+                    let centroid = (a + b + c) / 3.0;
+                    RADIUS - centroid.length()
+                })
+                .collect();
+            let (lo, hi) = min_max(&deviations);
+            MeshColors::PerFace(
+                deviations
+                    .iter()
+                    .map(|d| ramp(normalise(*d, lo, hi)))
+                    .collect(),
+            )
+        }
+    }
+}
+
+fn min_max(values: &[f32]) -> (f32, f32) {
+    values
+        .iter()
+        .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(*v), hi.max(*v))
+        })
+}
+
+fn normalise(v: f32, lo: f32, hi: f32) -> f32 {
+    if hi - lo > 1e-12 {
+        (v - lo) / (hi - lo)
+    } else {
+        0.5
+    }
+}
+
+impl Topic for SphereTopic {
+    fn id(&self) -> &'static str {
+        "sphere"
+    }
+
+    fn title(&self) -> &'static str {
+        "Sphere tessellation"
+    }
+
+    fn summary(&self) -> &'static str {
+        "Tessellate a sphere to a triangle budget; step through the levels and compare errors."
+    }
+
+    fn controls_ui(&mut self, ui: &mut egui::Ui, cx: &mut TopicContext<'_>) {
+        panels::controls_ui(self, ui, cx);
+    }
+
+    fn viewport_mut(&mut self) -> Option<&mut Viewport> {
+        Some(&mut self.viewport)
+    }
+
+    fn central_ui(&mut self, ui: &mut egui::Ui, cx: &mut TopicContext<'_>) {
+        if !ui.ctx().egui_wants_keyboard_input() {
+            if ui.input(|i| i.key_pressed(egui::Key::ArrowRight)) {
+                self.step(true);
+            }
+            if ui.input(|i| i.key_pressed(egui::Key::ArrowLeft)) {
+                self.step(false);
+            }
+        }
+        self.update_shown(ui.ctx(), cx.notices);
+        egui::Panel::top("sphere view bar").show(ui, |ui| panels::view_bar_ui(self, ui));
+        egui::Panel::bottom("sphere comparison")
+            .resizable(true)
+            .default_size(230.0)
+            .min_size(120.0)
+            .show(ui, |ui| panels::comparison_ui(self, ui));
+        egui::CentralPanel::no_frame().show(ui, |ui| {
+            let scene = self.scene(cx);
+            self.viewport.background = cx.theme.viewport_background();
+            self.viewport.ui(ui, cx.render_state, &scene, &[]);
+        });
+    }
+}

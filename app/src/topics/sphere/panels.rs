@@ -1,0 +1,479 @@
+//! The sphere topic's panels: method and budget, the step-through, the
+//! metrics table and the comparison of every method at the same budget.
+
+use std::sync::mpsc;
+
+use egui::{Color32, RichText};
+use egui_plot::{Line, Plot, Points};
+use gfxlab_core::tessellation::{
+    Base, Comparison, Criterion, Fit, MAX_TRIANGLES, Method, Metrics, SphereSpec, budget_share,
+    compare, generate, metrics, plan,
+};
+
+use super::{Coloring, DRAW_LIMIT, RADIUS, SphereTopic, Stage, ramp};
+use crate::topic::TopicContext;
+
+/// Budgets above this are compared on a worker thread.
+const COMPARE_IN_BACKGROUND_ABOVE: u64 = 100_000;
+
+fn criterion_title(c: Criterion) -> &'static str {
+    match c {
+        Criterion::MaxDeviation => "largest distance from the sphere",
+        Criterion::MeanDeviation => "mean distance from the sphere",
+        Criterion::AreaRatio => "largest/smallest triangle area",
+        Criterion::MinAngle => "smallest angle (larger is better)",
+    }
+}
+
+pub fn percent(x: f64) -> String {
+    format!("{:+.4}%", x * 100.0)
+}
+
+/// The comparison table for one budget (computed off the UI thread when big)
+/// and the error-against-count curves (computed once).
+pub struct ComparisonCache {
+    pub criterion: Criterion,
+    key: Option<(u64, Fit, Criterion)>,
+    pub table: Option<Result<Comparison, String>>,
+    pending: Option<mpsc::Receiver<Result<Comparison, String>>>,
+    curves: Option<Vec<(Method, Vec<[f64; 2]>)>>,
+}
+
+impl Default for ComparisonCache {
+    fn default() -> Self {
+        Self {
+            criterion: Criterion::MaxDeviation,
+            key: None,
+            table: None,
+            pending: None,
+            curves: None,
+        }
+    }
+}
+
+impl ComparisonCache {
+    fn refresh(&mut self, budget: u64, fit: Fit, ctx: &egui::Context) {
+        let key = (budget, fit, self.criterion);
+        if self.key != Some(key) {
+            self.key = Some(key);
+            self.table = None;
+            let criterion = self.criterion;
+            if budget > COMPARE_IN_BACKGROUND_ABOVE {
+                let (sender, receiver) = mpsc::channel();
+                std::thread::spawn(move || {
+                    let _ = sender
+                        .send(compare(budget, fit, criterion, RADIUS).map_err(|e| e.to_string()));
+                });
+                self.pending = Some(receiver);
+            } else {
+                self.pending = None;
+                self.table =
+                    Some(compare(budget, fit, criterion, RADIUS).map_err(|e| e.to_string()));
+            }
+        }
+        if let Some(receiver) = &self.pending {
+            match receiver.try_recv() {
+                Ok(result) => {
+                    self.table = Some(result);
+                    self.pending = None;
+                }
+                Err(mpsc::TryRecvError::Empty) => {
+                    ctx.request_repaint_after(std::time::Duration::from_millis(50));
+                }
+                Err(mpsc::TryRecvError::Disconnected) => self.pending = None,
+            }
+        }
+    }
+
+    /// Largest deviation against triangle count for each method, meshes up to ~20 k triangles.
+    fn curves(&mut self) -> &[(Method, Vec<[f64; 2]>)] {
+        self.curves.get_or_insert_with(|| {
+            let budgets = [
+                4u64, 8, 12, 20, 32, 48, 80, 128, 200, 320, 512, 800, 1280, 2000, 3200, 5120, 8000,
+                12_800, 20_480,
+            ];
+            Method::ALL
+                .iter()
+                .map(|&method| {
+                    let mut specs: Vec<SphereSpec> = budgets
+                        .iter()
+                        .filter_map(|b| plan(method, *b, Fit::Under).ok())
+                        .collect();
+                    specs.dedup();
+                    let points = specs
+                        .iter()
+                        .filter_map(|spec| {
+                            let mesh = generate(spec, RADIUS).ok()?;
+                            let m = metrics(&mesh, RADIUS);
+                            Some([(m.faces as f64).log10(), m.max_deviation.max(1e-12).log10()])
+                        })
+                        .collect();
+                    (method, points)
+                })
+                .collect()
+        })
+    }
+}
+
+pub fn view_bar_ui(topic: &mut SphereTopic, ui: &mut egui::Ui) {
+    ui.horizontal(|ui| {
+        match (&topic.planned, topic.current_spec()) {
+            (Ok(_), Some(spec)) => {
+                ui.label(RichText::new(spec.label()).strong());
+                ui.label(format!(
+                    "{} triangles, {} vertices",
+                    spec.triangle_count(),
+                    spec.vertex_count()
+                ));
+                if let Some(shown) = &topic.shown
+                    && shown.spec == spec
+                    && matches!(spec, SphereSpec::Split { level, .. } if level > 0)
+                {
+                    ui.label(match shown.stage {
+                        Stage::Split => RichText::new("midpoints on the flat faces")
+                            .color(Color32::from_rgb(255, 150, 80)),
+                        Stage::Pushed => RichText::new("midpoints pushed onto the sphere")
+                            .color(Color32::from_rgb(130, 200, 130)),
+                    });
+                }
+            }
+            (Err(error), _) => {
+                ui.colored_label(Color32::from_rgb(230, 120, 100), error.to_string());
+            }
+            _ => {}
+        }
+        if topic.is_busy() {
+            ui.spinner();
+            ui.label("Building the mesh\u{2026}");
+            if ui.button("Cancel").clicked() {
+                topic.cancel_job();
+                topic.state.shown_level = None;
+            }
+        }
+    });
+    if let Some(spec) = topic.current_spec()
+        && spec.triangle_count() > DRAW_LIMIT
+    {
+        ui.label(
+            RichText::new(format!(
+                "This mesh has {} triangles, more than the {DRAW_LIMIT} the 3D view draws; its counts and measures are below.",
+                spec.triangle_count(),
+            ))
+            .small(),
+        );
+    }
+}
+
+fn method_combo(ui: &mut egui::Ui, method: &mut Method) -> bool {
+    let mut changed = false;
+    egui::ComboBox::from_label("Method")
+        .selected_text(method.title())
+        .width(220.0)
+        .show_ui(ui, |ui| {
+            for m in Method::ALL {
+                changed |= ui.selectable_value(method, m, m.title()).changed();
+            }
+        });
+    changed
+}
+
+pub fn controls_ui(topic: &mut SphereTopic, ui: &mut egui::Ui, cx: &mut TopicContext<'_>) {
+    ui.heading("Sphere tessellation");
+    ui.label("Approximate a sphere with at most D triangles. A platonic solid split 1-to-4 has N0\u{b7}4^n faces (N0 = 4, 8 or 20); a latitude/longitude sphere with n rings and m segments has 2m(n \u{2212} 2).");
+    ui.separator();
+
+    let mut replan = method_combo(ui, &mut topic.state.method);
+    ui.horizontal(|ui| {
+        let label = ui.label("Budget D");
+        let edit = ui
+            .add(egui::TextEdit::singleline(&mut topic.budget_text).desired_width(90.0))
+            .labelled_by(label.id);
+        if edit.lost_focus() || (edit.changed() && !edit.has_focus()) {
+            match topic.budget_text.trim().replace(['_', ','], "").parse::<u64>() {
+                Ok(value) if (1..=MAX_TRIANGLES).contains(&value) => {
+                    topic.state.budget = value;
+                    replan = true;
+                }
+                _ => {
+                    cx.notices.error(format!(
+                        "The budget must be a whole number of triangles from 1 to {MAX_TRIANGLES}, not \u{201c}{}\u{201d}.",
+                        topic.budget_text.trim()
+                    ));
+                    topic.budget_text = topic.state.budget.to_string();
+                }
+            }
+        }
+        ui.label("triangles");
+    });
+    let mut budget = topic.state.budget.clamp(4, 10_000_000) as f64;
+    if ui
+        .add(
+            egui::Slider::new(&mut budget, 4.0..=1e7)
+                .logarithmic(true)
+                .integer()
+                .text("budget (log scale)"),
+        )
+        .changed()
+    {
+        topic.state.budget = budget.round() as u64;
+        topic.budget_text = topic.state.budget.to_string();
+        replan = true;
+    }
+    ui.horizontal(|ui| {
+        ui.label("Fit:");
+        replan |= ui
+            .radio_value(&mut topic.state.fit, Fit::Under, "at most D")
+            .changed();
+        replan |= ui
+            .radio_value(&mut topic.state.fit, Fit::Nearest, "nearest to D")
+            .changed();
+    });
+    if replan {
+        topic.state.shown_level = None;
+        topic.replan();
+        topic.viewport.request_frame();
+    }
+    if let Ok(spec) = &topic.planned {
+        let share = budget_share(spec, topic.state.budget);
+        ui.label(format!("Chosen: {}", spec.label()));
+        ui.add(egui::ProgressBar::new(share.min(1.0) as f32).text(format!(
+            "{} of {} triangles ({:.1}% of the budget)",
+            spec.triangle_count(),
+            topic.state.budget,
+            share * 100.0
+        )));
+    }
+
+    egui::CollapsingHeader::new("Step through")
+        .default_open(true)
+        .show(ui, |ui| step_ui(topic, ui));
+    egui::CollapsingHeader::new("Display")
+        .default_open(true)
+        .show(ui, |ui| {
+            ui.horizontal(|ui| {
+                ui.label("Colour by:");
+                ui.radio_value(&mut topic.state.coloring, Coloring::Plain, "nothing");
+                ui.radio_value(&mut topic.state.coloring, Coloring::Area, "area");
+                ui.radio_value(&mut topic.state.coloring, Coloring::Deviation, "distance");
+            });
+            if topic.state.coloring != Coloring::Plain {
+                ui.horizontal(|ui| {
+                    for (t, name) in [(0.0, "low"), (0.5, ""), (1.0, "high")] {
+                        crate::widgets::swatch(ui, ramp(t));
+                        if !name.is_empty() {
+                            ui.label(RichText::new(name).small());
+                        }
+                    }
+                });
+            }
+            ui.checkbox(
+                &mut topic.state.reference_sphere,
+                "True sphere as a faint reference",
+            );
+        });
+    egui::CollapsingHeader::new("Measures of this mesh")
+        .default_open(true)
+        .show(ui, |ui| match &topic.shown {
+            Some(shown) => metrics_grid(ui, &shown.metrics),
+            None => {
+                ui.label("No mesh yet.");
+            }
+        });
+}
+
+fn step_ui(topic: &mut SphereTopic, ui: &mut egui::Ui) {
+    let Some((shown, planned)) = topic.levels() else {
+        ui.label("Step-through is for the split methods (tetrahedron, octahedron, icosahedron).");
+        return;
+    };
+    ui.horizontal(|ui| {
+        if ui.button("< Back").on_hover_text("Left arrow").clicked() {
+            topic.step(false);
+        }
+        ui.label(format!("level {shown} of {planned}"));
+        if ui.button("Next >").on_hover_text("Right arrow").clicked() {
+            topic.step(true);
+        }
+    });
+    if shown > 0 {
+        ui.horizontal(|ui| {
+            ui.label("Sub-step:");
+            ui.radio_value(
+                &mut topic.state.stage,
+                Stage::Split,
+                "1. split on the flat faces",
+            );
+        });
+        ui.horizontal(|ui| {
+            ui.label("");
+            ui.radio_value(
+                &mut topic.state.stage,
+                Stage::Pushed,
+                "2. push onto the sphere",
+            );
+        });
+        ui.label(RichText::new("New vertices of this step are marked in orange.").small());
+    }
+}
+
+pub fn metrics_grid(ui: &mut egui::Ui, m: &Metrics) {
+    egui::Grid::new("sphere metrics")
+        .num_columns(2)
+        .striped(true)
+        .show(ui, |ui| {
+            let mut row = |name: &str, value: String| {
+                ui.label(name);
+                ui.label(RichText::new(value).monospace());
+                ui.end_row();
+            };
+            row("Vertices V", m.vertices.to_string());
+            row("Edges E", m.edges.to_string());
+            row("Faces F", m.faces.to_string());
+            row("Euler characteristic", m.euler.to_string());
+            row(
+                "Closed and manifold",
+                if m.closed_manifold {
+                    "yes".into()
+                } else {
+                    "no".into()
+                },
+            );
+            row(
+                "Largest distance from sphere",
+                format!("{:.6} r", m.max_deviation),
+            );
+            row(
+                "Mean distance (area-weighted)",
+                format!("{:.6} r", m.mean_deviation),
+            );
+            row("Surface area error", percent(m.area_error));
+            row("Volume error", percent(m.volume_error));
+            row(
+                "Largest/smallest triangle area",
+                format!("{:.4}", m.area_ratio),
+            );
+            row("Smallest angle", format!("{:.2}\u{b0}", m.min_angle_deg));
+            row("Largest angle", format!("{:.2}\u{b0}", m.max_angle_deg));
+        });
+}
+
+fn method_color(method: Method) -> Color32 {
+    match method {
+        Method::Split(Base::Tetrahedron) => Color32::from_rgb(230, 90, 90),
+        Method::Split(Base::Octahedron) => Color32::from_rgb(240, 160, 60),
+        Method::Split(Base::Icosahedron) => Color32::from_rgb(240, 220, 80),
+        Method::Uv => Color32::from_rgb(120, 200, 120),
+        Method::Geodesic(Base::Tetrahedron) => Color32::from_rgb(90, 200, 200),
+        Method::Geodesic(Base::Octahedron) => Color32::from_rgb(90, 150, 240),
+        Method::Geodesic(Base::Icosahedron) => Color32::from_rgb(160, 120, 240),
+        Method::NormalizedCube => Color32::from_rgb(230, 120, 200),
+        Method::SpherifiedCube => Color32::from_rgb(200, 200, 200),
+    }
+}
+
+pub fn comparison_ui(topic: &mut SphereTopic, ui: &mut egui::Ui) {
+    let budget = topic.state.budget;
+    let fit = topic.state.fit;
+    topic.comparison.refresh(budget, fit, ui.ctx());
+    ui.horizontal(|ui| {
+        ui.label(RichText::new(format!("Every method at D = {budget}")).strong());
+        egui::ComboBox::from_label("best by")
+            .selected_text(criterion_title(topic.comparison.criterion))
+            .show_ui(ui, |ui| {
+                for c in Criterion::ALL {
+                    ui.selectable_value(&mut topic.comparison.criterion, c, criterion_title(c));
+                }
+            });
+    });
+    let current = topic.current_spec();
+    ui.columns(2, |columns| {
+        let [left, right] = columns else { return };
+        egui::ScrollArea::both()
+            .id_salt("comparison table")
+            .show(left, |ui| match &topic.comparison.table {
+                None => {
+                    ui.horizontal(|ui| {
+                        ui.spinner();
+                        ui.label("Measuring every method\u{2026}");
+                    });
+                }
+                Some(Err(error)) => {
+                    ui.colored_label(Color32::from_rgb(230, 120, 100), error);
+                }
+                Some(Ok(table)) => {
+                    egui::Grid::new("comparison grid")
+                        .striped(true)
+                        .num_columns(6)
+                        .show(ui, |ui| {
+                            for head in [
+                                "method",
+                                "triangles",
+                                "max dist",
+                                "mean dist",
+                                "area ratio",
+                                "min angle",
+                            ] {
+                                ui.label(RichText::new(head).strong());
+                            }
+                            ui.end_row();
+                            for (i, (spec, m)) in table.rows.iter().enumerate() {
+                                let best = table.best == Some(i);
+                                ui.horizontal(|ui| {
+                                    crate::widgets::swatch(ui, method_color(spec.method()));
+                                    let mut name = RichText::new(spec.label());
+                                    if best {
+                                        name =
+                                            name.strong().color(Color32::from_rgb(120, 220, 120));
+                                    }
+                                    if Some(*spec) == current {
+                                        name = name.underline();
+                                    }
+                                    let response = ui.label(name);
+                                    if best {
+                                        response.on_hover_text(
+                                            "best for this budget by the chosen measure",
+                                        );
+                                    }
+                                });
+                                ui.label(m.faces.to_string());
+                                ui.label(format!("{:.5}", m.max_deviation));
+                                ui.label(format!("{:.5}", m.mean_deviation));
+                                ui.label(format!("{:.2}", m.area_ratio));
+                                ui.label(format!("{:.1}\u{b0}", m.min_angle_deg));
+                                ui.end_row();
+                            }
+                        });
+                }
+            });
+        let curves = topic.comparison.curves().to_vec();
+        let marker = topic.shown.as_ref().map(|s| {
+            [
+                (s.metrics.faces as f64).log10(),
+                s.metrics.max_deviation.max(1e-12).log10(),
+            ]
+        });
+        // No legend: each table row carries its curve's colour.
+        Plot::new("sphere error chart")
+            .allow_scroll(false)
+            .allow_zoom(false)
+            .allow_drag(false)
+            .x_axis_label("log10 triangles")
+            .y_axis_label("log10 largest distance")
+            .show(right, |plot| {
+                for (method, points) in curves {
+                    plot.line(
+                        Line::new(method.id(), points)
+                            .color(method_color(method))
+                            .width(1.5),
+                    );
+                }
+                if let Some(marker) = marker {
+                    plot.points(
+                        Points::new("current mesh", vec![marker])
+                            .radius(6.0)
+                            .color(Color32::WHITE),
+                    );
+                }
+            });
+    });
+}

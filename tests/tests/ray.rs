@@ -1,0 +1,121 @@
+//! Screenshot and interaction tests of the ray–sphere topic.
+
+use egui_kittest::kittest::Queryable as _;
+use gfxlab::AppState;
+use gfxlab::topics::ray::RayState;
+use gfxlab_core::ray_sphere::{Case, Preset};
+use gfxlab_tests::{WINDOW_SIZE, app_harness, snapshot_options};
+
+fn ray_state(preset: Preset) -> AppState {
+    AppState {
+        topic: "ray".to_owned(),
+        ray: RayState {
+            query: preset.query(),
+            ..RayState::default()
+        },
+        ..AppState::default()
+    }
+}
+
+fn preset_snapshot(preset: Preset) {
+    let mut harness = app_harness(ray_state(preset), WINDOW_SIZE);
+    harness.run();
+    let app = harness.state();
+    assert_eq!(app.topic_id(), "ray");
+    let result = app.ray().intersection().expect("a valid preset");
+    assert_eq!(result.case, preset.expected_case(), "{preset:?}");
+    harness.snapshot_options(format!("ray_preset_{}", preset.id()), &snapshot_options());
+}
+
+#[test]
+fn preset_outside() {
+    preset_snapshot(Preset::OutsideHit);
+}
+
+#[test]
+fn preset_inside() {
+    preset_snapshot(Preset::InsideHit);
+}
+
+#[test]
+fn preset_miss() {
+    preset_snapshot(Preset::Miss);
+}
+
+#[test]
+fn preset_behind() {
+    preset_snapshot(Preset::Behind);
+}
+
+#[test]
+fn preset_tangent() {
+    let mut harness = app_harness(ray_state(Preset::Tangent), WINDOW_SIZE);
+    harness.run();
+    assert!(harness.state().ray().intersection().expect("valid").tangent);
+    harness.snapshot_options("ray_preset_tangent", &snapshot_options());
+}
+
+#[test]
+fn preset_far() {
+    preset_snapshot(Preset::FarTinySphere);
+}
+
+#[test]
+fn every_preset_has_a_screenshot_test() {
+    let ids: Vec<&str> = Preset::ALL.iter().map(|p| p.id()).collect();
+    assert_eq!(
+        ids,
+        ["outside", "inside", "miss", "behind", "tangent", "far"]
+    );
+}
+
+#[test]
+fn precision_explorer() {
+    let mut state = ray_state(Preset::FarTinySphere);
+    state.ray.far_distance_radii = 4100.0;
+    let mut harness = app_harness(state, egui::vec2(1100.0, 1500.0));
+    harness.run();
+    harness.get_by_label("Precision explorer").click();
+    harness.run();
+    harness.snapshot_options("ray_precision_explorer", &snapshot_options());
+}
+
+#[test]
+fn dragging_the_eye_into_the_sphere_flips_the_case_to_inside() {
+    let mut harness = app_harness(ray_state(Preset::OutsideHit), WINDOW_SIZE);
+    harness.run();
+    assert_eq!(
+        harness.state().ray().intersection().expect("valid").case,
+        Case::Outside
+    );
+    let handles = harness.state().ray().section_handles().to_vec();
+    let (eye, centre) = (handles[0], handles[2]);
+    // Grab E and drop it a little off the centre, inside the circle.
+    let target = centre + egui::vec2(6.0, 4.0);
+    harness.hover_at(eye);
+    harness.drag_at(eye);
+    harness.step();
+    for i in 1..=8 {
+        harness.hover_at(eye + (target - eye) * (i as f32 / 8.0));
+        harness.step();
+    }
+    harness.drop_at(target);
+    harness.run();
+    let app = harness.state();
+    let result = app.ray().intersection().expect("still valid");
+    assert_eq!(
+        result.case,
+        Case::Inside,
+        "eye now at {:?}",
+        app.ray().query().eye
+    );
+    let hit = result.hit.expect("an inside hit");
+    // Inward normal: it points back against the ray.
+    assert!(hit.normal.dot(app.ray().query().direction) < 0.0);
+    harness.snapshot_options("ray_eye_dragged_inside", &snapshot_options());
+
+    // One undo step takes the whole drag back.
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.run();
+    assert_eq!(harness.state().ray().query(), &Preset::OutsideHit.query());
+}
