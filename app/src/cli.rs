@@ -2,13 +2,13 @@
 //! without one. Exit codes: 0 success, 2 bad arguments or bad input files,
 //! 1 anything else (e.g. no graphics adapter for a screenshot).
 
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
 use crate::app::{AppState, GfxApp, ThemeChoice};
+pub use crate::files::write_atomically;
 use crate::topics::ray::RayState;
 use crate::topics::sphere::SphereState;
 use crate::topics::viewer::{MeshSource, ViewerOptions, ViewerState};
@@ -369,32 +369,6 @@ fn screenshot(args: &ScreenshotArgs) -> Result<(), Failure> {
         .map_err(|e| Failure::other(format!("could not encode the PNG: {e}")))?;
     write_atomically(&args.out, &png)
         .map_err(|e| Failure::input(format!("could not write {}: {e}", args.out.display())))
-}
-
-/// Write to a temporary file beside `path`, then rename it into place, so a
-/// crash mid-write never leaves half a file.
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path.file_name().ok_or_else(|| {
-        std::io::Error::new(std::io::ErrorKind::InvalidInput, "the path names no file")
-    })?;
-    let mut temp_name = std::ffi::OsString::from(".");
-    temp_name.push(name);
-    temp_name.push(format!(".{}.tmp", std::process::id()));
-    let temp = dir.join(temp_name);
-    let result = (|| {
-        let mut file = std::fs::File::create(&temp)?;
-        file.write_all(bytes)?;
-        file.sync_all()?;
-        std::fs::rename(&temp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&temp);
-    }
-    result
 }
 
 /// The ray topic's state from the command line. With `complete`, E, D, C and
@@ -843,22 +817,5 @@ mod tests {
         assert!(parse_size("100000x10").is_err());
         assert!(parse_size("big").is_err());
         assert!(parse_size("-5x10").is_err());
-    }
-
-    #[test]
-    fn atomic_write_replaces_the_file_and_leaves_no_temporary() {
-        let dir = std::env::temp_dir().join(format!("gfxlab-atomic-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).expect("temp dir");
-        let path = dir.join("out.bin");
-        write_atomically(&path, b"first").expect("write");
-        write_atomically(&path, b"second").expect("write");
-        assert_eq!(std::fs::read(&path).expect("read"), b"second");
-        let leftovers: Vec<_> = std::fs::read_dir(&dir)
-            .expect("list")
-            .filter_map(Result::ok)
-            .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
-            .collect();
-        assert!(leftovers.is_empty());
-        std::fs::remove_dir_all(&dir).expect("clean up");
     }
 }

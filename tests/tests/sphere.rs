@@ -132,3 +132,32 @@ fn a_budget_too_small_is_explained_and_nothing_is_drawn() {
     assert!(error.to_string().contains("20"), "{error}");
     assert!(topic.shown.is_none());
 }
+
+#[test]
+fn uv_sphere_coloured_by_triangle_area() {
+    let mut state = sphere_state(Method::Uv, 800);
+    state.sphere.coloring = gfxlab::topics::sphere::Coloring::Area;
+    state.sphere.reference_sphere = false;
+    let mut harness = app_harness(state, WINDOW_SIZE);
+    harness.run();
+    let shown = harness.state().sphere().shown.as_ref().expect("shown");
+    // The thin triangles at the poles are far smaller than those at the
+    // equator: a much larger spread than a geodesic sphere of the same size.
+    let spec = gfxlab_core::tessellation::plan(
+        Method::Geodesic(Base::Icosahedron),
+        800,
+        gfxlab_core::tessellation::Fit::Under,
+    )
+    .expect("plan");
+    let geodesic = gfxlab_core::tessellation::metrics(
+        &gfxlab_core::tessellation::generate(&spec, 1.0).expect("mesh"),
+        1.0,
+    );
+    assert!(
+        shown.metrics.area_ratio > 2.0 * geodesic.area_ratio,
+        "{} vs {}",
+        shown.metrics.area_ratio,
+        geodesic.area_ratio
+    );
+    harness.snapshot_options("sphere_uv_area_colouring", &snapshot_options());
+}

@@ -106,6 +106,8 @@ pub struct SphereTopic {
     built_for: Option<(SphereSpec, Stage, Coloring)>,
     pub(crate) comparison: panels::ComparisonCache,
     pub(crate) budget_text: String,
+    /// An export in progress: its dialog, then the write, on a worker thread.
+    export: Option<mpsc::Receiver<Result<String, String>>>,
 }
 
 impl SphereTopic {
@@ -128,6 +130,7 @@ impl SphereTopic {
             built_for: None,
             comparison: panels::ComparisonCache::default(),
             budget_text,
+            export: None,
         };
         topic.replan();
         topic
@@ -186,6 +189,54 @@ impl SphereTopic {
         };
         self.state.shown_level = Some(level);
         self.state.stage = if level == 0 { Stage::Pushed } else { stage };
+    }
+
+    /// Ask where to save the current mesh, then write it there (GLB, glTF or
+    /// OBJ by the name's ending). Runs off the UI thread; the result comes
+    /// back as a notice.
+    pub fn start_export(&mut self) {
+        let Some(spec) = self.current_spec() else {
+            return;
+        };
+        if self.export.is_some() {
+            return;
+        }
+        let (sender, receiver) = mpsc::channel();
+        let default_name = format!("sphere-{}-{}.glb", spec.method().id(), spec.parameter());
+        std::thread::spawn(move || {
+            let Some(path) = rfd::FileDialog::new()
+                .set_title("Export the sphere mesh")
+                .set_file_name(&default_name)
+                .add_filter("Binary glTF (.glb)", &["glb"])
+                .add_filter("glTF (.gltf)", &["gltf"])
+                .add_filter("Wavefront OBJ (.obj)", &["obj"])
+                .save_file()
+            else {
+                return;
+            };
+            let _ = sender.send(export_to(&spec, &path));
+        });
+        self.export = Some(receiver);
+    }
+
+    fn poll_export(&mut self, notices: &mut crate::notices::Notices) {
+        let Some(receiver) = &self.export else { return };
+        match receiver.try_recv() {
+            Ok(Ok(message)) => {
+                notices.info(message);
+                self.export = None;
+            }
+            Ok(Err(message)) => {
+                notices.error(message);
+                self.export = None;
+            }
+            Err(mpsc::TryRecvError::Disconnected) => self.export = None,
+            Err(mpsc::TryRecvError::Empty) => {}
+        }
+    }
+
+    pub fn is_exporting(&self) -> bool {
+        self.export.is_some()
     }
 
     pub fn is_busy(&self) -> bool {
@@ -302,6 +353,25 @@ impl SphereTopic {
         }
         scene
     }
+}
+
+/// Build `spec` and write it to `path` in the format its name asks for.
+pub fn export_to(spec: &SphereSpec, path: &std::path::Path) -> Result<String, String> {
+    let name = path.display().to_string();
+    let format = gfxlab_core::MeshFormat::detect(&name, &[])
+        .ok_or_else(|| format!("{name}: choose a name ending in .glb, .gltf or .obj"))?;
+    let mesh = generate(spec, RADIUS)
+        .map_err(|e| e.to_string())?
+        .to_mesh()
+        .map_err(|e| e.to_string())?;
+    let bytes = gfxlab_core::io::encode_mesh(&mesh, format);
+    crate::files::write_atomically(path, &bytes)
+        .map_err(|e| format!("could not write {name}: {e}"))?;
+    Ok(format!(
+        "Saved {} ({} triangles) to {name}.",
+        spec.label(),
+        spec.triangle_count()
+    ))
 }
 
 /// A finely tessellated unit sphere, the "true" sphere for reference.
@@ -520,6 +590,11 @@ impl Topic for SphereTopic {
             }
         }
         self.update_shown(ui.ctx(), cx.notices);
+        self.poll_export(cx.notices);
+        if self.is_exporting() {
+            ui.ctx()
+                .request_repaint_after(std::time::Duration::from_millis(100));
+        }
         egui::Panel::top("sphere view bar").show(ui, |ui| panels::view_bar_ui(self, ui));
         egui::Panel::bottom("sphere comparison")
             .resizable(true)
@@ -531,5 +606,30 @@ impl Topic for SphereTopic {
             self.viewport.background = cx.theme.viewport_background();
             self.viewport.ui(ui, cx.render_state, &scene, &[]);
         });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn export_writes_each_format_and_refuses_others() {
+        let dir = std::env::temp_dir().join(format!("gfxlab-export-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("temp dir");
+        let spec = SphereSpec::Split {
+            base: Base::Octahedron,
+            level: 1,
+        };
+        for name in ["s.glb", "s.gltf", "s.obj"] {
+            let path = dir.join(name);
+            let message = export_to(&spec, &path).expect("export");
+            assert!(message.contains("32 triangles"), "{message}");
+            let back = gfxlab_core::load_mesh_file(&path).expect("reads back");
+            assert_eq!(back.face_count(), 32, "{name}");
+        }
+        let refused = export_to(&spec, &dir.join("s.png")).expect_err("not a mesh format");
+        assert!(refused.contains(".glb"), "{refused}");
+        std::fs::remove_dir_all(&dir).expect("clean up");
     }
 }

@@ -244,6 +244,20 @@ pub fn controls_ui(topic: &mut SphereTopic, ui: &mut egui::Ui, cx: &mut TopicCon
         )));
     }
 
+    ui.horizontal(|ui| {
+        let enabled = topic.current_spec().is_some() && !topic.is_exporting();
+        if ui
+            .add_enabled(enabled, egui::Button::new("Export mesh\u{2026}"))
+            .on_hover_text("Save the mesh on screen as .glb, .gltf or .obj")
+            .clicked()
+        {
+            topic.start_export();
+        }
+        if topic.is_exporting() {
+            ui.spinner();
+        }
+    });
+
     egui::CollapsingHeader::new("Step through")
         .default_open(true)
         .show(ui, |ui| step_ui(topic, ui));

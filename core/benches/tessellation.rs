@@ -1,0 +1,69 @@
+//! Sphere benchmarks: icosphere levels 4–8 against hexasphere at equal
+//! triangle counts (its `subdivisions = 2^k − 1`), against a write-only floor
+//! (allocate and fill the output arrays), the UV sphere at equal counts, and
+//! the metrics pass.
+
+use std::hint::black_box;
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use gfxlab_core::tessellation::{Base, SphereSpec, generate, metrics};
+use glam::Vec3;
+
+fn icosphere(c: &mut Criterion) {
+    let mut group = c.benchmark_group("icosphere");
+    group.sample_size(20);
+    for k in 4u32..=8 {
+        let spec = SphereSpec::Split {
+            base: Base::Icosahedron,
+            level: k,
+        };
+        let triangles = spec.triangle_count();
+        let vertices = spec.vertex_count() as usize;
+        group.throughput(Throughput::Elements(triangles));
+        group.bench_with_input(BenchmarkId::new("gfxlab", k), &spec, |b, spec| {
+            b.iter(|| black_box(generate(spec, 1.0).expect("fits the cap")));
+        });
+        group.bench_with_input(BenchmarkId::new("hexasphere", k), &k, |b, &k| {
+            let subdivisions = (1usize << k) - 1;
+            b.iter(|| {
+                let sphere = hexasphere::shapes::IcoSphere::new(subdivisions, |_| ());
+                black_box((sphere.raw_points().to_vec(), sphere.get_all_indices()))
+            });
+        });
+        group.bench_with_input(BenchmarkId::new("write_only_floor", k), &k, |b, _| {
+            b.iter(|| {
+                let positions: Vec<Vec3> = (0..vertices).map(|i| Vec3::splat(i as f32)).collect();
+                let indices: Vec<[u32; 3]> =
+                    (0..triangles as u32).map(|i| [i, i + 1, i + 2]).collect();
+                black_box((positions, indices))
+            });
+        });
+        // The UV sphere at (about) the same count: m = 2(n − 2), 2m(n − 2) = triangles.
+        let n = 2 + ((triangles as f64 / 4.0).sqrt().round() as u32);
+        let uv = SphereSpec::Uv {
+            rings: n,
+            segments: 2 * (n - 2),
+        };
+        group.bench_with_input(BenchmarkId::new("uv_equal_count", k), &uv, |b, spec| {
+            b.iter(|| black_box(generate(spec, 1.0).expect("fits the cap")));
+        });
+    }
+    group.finish();
+}
+
+fn metrics_pass(c: &mut Criterion) {
+    let spec = SphereSpec::Split {
+        base: Base::Icosahedron,
+        level: 6,
+    };
+    let mesh = generate(&spec, 1.0).expect("fits");
+    let mut group = c.benchmark_group("metrics");
+    group.throughput(Throughput::Elements(spec.triangle_count()));
+    group.bench_function("icosphere_level_6", |b| {
+        b.iter(|| black_box(metrics(&mesh, 1.0)));
+    });
+    group.finish();
+}
+
+criterion_group!(benches, icosphere, metrics_pass);
+criterion_main!(benches);
