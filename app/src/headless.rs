@@ -68,7 +68,13 @@ pub fn render_frames(
         };
         let mut full = ctx.run_ui(input, |ui| app.frame_ui(ui));
         apply_textures(render_state, &mut full.textures_delta);
-        let settled = frame >= 1 && !ctx.has_requested_repaint();
+        // Settled once nothing asks for an immediate repaint (a delayed one,
+        // such as a worker's poll, does not hold up a figure).
+        let immediate = full
+            .viewport_output
+            .get(&egui::ViewportId::ROOT)
+            .is_some_and(|v| v.repaint_delay.is_zero());
+        let settled = frame >= 1 && !immediate;
         output = Some(full);
         if settled {
             break;

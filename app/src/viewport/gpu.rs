@@ -423,6 +423,9 @@ pub struct ViewportRenderer {
     meshes: HashMap<(u64, Shading), GpuMesh>,
     lines: InstanceBuffer,
     points: InstanceBuffer,
+    /// Fingerprint of the last frame drawn; an identical frame is not redrawn
+    /// (on a software rasteriser a redraw costs tens of milliseconds).
+    last_frame: Option<u64>,
 }
 
 /// Everything a frame needs besides the scene.
@@ -459,6 +462,7 @@ impl ViewportRenderer {
             meshes: HashMap::new(),
             lines: InstanceBuffer::new("viewport lines"),
             points: InstanceBuffer::new("viewport points"),
+            last_frame: None,
         }
     }
 
@@ -495,10 +499,15 @@ impl ViewportRenderer {
         };
         queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
 
-        self.sync_meshes(device, queue, scene);
         let (line_draws, line_bytes) = line_instances(scene);
-        self.lines.upload(device, queue, &line_bytes);
         let (point_draws, point_bytes) = point_instances(scene);
+        let fingerprint = frame_fingerprint(size, frame, scene, &line_bytes, &point_bytes);
+        if self.last_frame == Some(fingerprint) && self.target.is_some() {
+            return self.texture_id.unwrap_or_default();
+        }
+        self.last_frame = Some(fingerprint);
+        self.sync_meshes(device, queue, scene);
+        self.lines.upload(device, queue, &line_bytes);
         self.points.upload(device, queue, &point_bytes);
 
         let Some(target) = &self.target else {
@@ -619,6 +628,7 @@ impl ViewportRenderer {
         if self.target.as_ref().is_some_and(|t| t.size == size) {
             return;
         }
+        self.last_frame = None;
         let target = Target::new(&render_state.device, size, self.pipelines.samples);
         let mut renderer = render_state.renderer.write();
         match self.texture_id {
@@ -691,6 +701,45 @@ impl ViewportRenderer {
             render_state.renderer.write().free_texture(&id);
         }
     }
+}
+
+/// A hash of everything that decides the pixels of a frame.
+fn frame_fingerprint(
+    size: [u32; 2],
+    frame: &FrameSpec,
+    scene: &Scene,
+    line_bytes: &[u8],
+    point_bytes: &[u8],
+) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    size.hash(&mut h);
+    let c = frame.camera;
+    for x in c
+        .target
+        .to_array()
+        .into_iter()
+        .chain([c.yaw, c.pitch, c.distance, c.fov_y])
+    {
+        x.to_bits().hash(&mut h);
+    }
+    frame.background.to_array().hash(&mut h);
+    for m in &scene.meshes {
+        m.key.hash(&mut h);
+        m.shading.hash(&mut h);
+        bytemuck::bytes_of(&mesh_params(m)).hash(&mut h);
+    }
+    line_bytes.hash(&mut h);
+    point_bytes.hash(&mut h);
+    for set in &scene.lines {
+        (set.depth == Depth::OnTop).hash(&mut h);
+        set.segments.len().hash(&mut h);
+    }
+    for set in &scene.points {
+        (set.depth == Depth::OnTop).hash(&mut h);
+        set.points.len().hash(&mut h);
+    }
+    h.finish()
 }
 
 /// The clear colour: `LoadOp::Clear` writes its value as is, and the target

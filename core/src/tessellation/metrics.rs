@@ -20,7 +20,7 @@ const QUADRATURE_STEP: f64 = 0.02;
 
 /// Total quadrature sub-triangles a whole mesh may use beyond one per
 /// triangle (bounds the cost on coarse or unusual meshes).
-const QUADRATURE_BUDGET: f64 = 2_000_000.0;
+const QUADRATURE_BUDGET: f64 = 200_000.0;
 
 /// Quality measures of a triangle mesh approximating the sphere of radius `r`
 /// centred at the origin. Distances are relative to `r`.
@@ -84,7 +84,7 @@ pub fn metrics_f64(positions: &[DVec3], triangles: &[[u32; 3]], radius: f64) -> 
     let topology = topology(positions.len(), triangles);
     let cap = (QUADRATURE_BUDGET / triangles.len().max(1) as f64)
         .sqrt()
-        .clamp(1.0, 256.0);
+        .clamp(1.0, 16.0);
     let parts: Vec<Accumulator> = triangles
         .par_chunks(CHUNK)
         .map(|chunk| {

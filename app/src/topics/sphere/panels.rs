@@ -85,34 +85,40 @@ impl ComparisonCache {
         }
     }
 
-    /// Largest deviation against triangle count for each method, meshes up to ~20 k triangles.
+    /// Largest deviation against triangle count for each method.
     fn curves(&mut self) -> &[(Method, Vec<[f64; 2]>)] {
-        self.curves.get_or_insert_with(|| {
-            let budgets = [
-                4u64, 8, 12, 20, 32, 48, 80, 128, 200, 320, 512, 800, 1280, 2000, 3200, 5120, 8000,
-                12_800, 20_480,
-            ];
-            Method::ALL
-                .iter()
-                .map(|&method| {
-                    let mut specs: Vec<SphereSpec> = budgets
-                        .iter()
-                        .filter_map(|b| plan(method, *b, Fit::Under).ok())
-                        .collect();
-                    specs.dedup();
-                    let points = specs
-                        .iter()
-                        .filter_map(|spec| {
-                            let mesh = generate(spec, RADIUS).ok()?;
-                            let m = metrics(&mesh, RADIUS);
-                            Some([(m.faces as f64).log10(), m.max_deviation.max(1e-12).log10()])
-                        })
-                        .collect();
-                    (method, points)
-                })
-                .collect()
-        })
+        self.curves.get_or_insert_with(|| error_curves().clone())
     }
+}
+
+/// Largest distance from the sphere against triangle count, for each method,
+/// for meshes up to 8000 triangles. The same for every run, so computed once.
+fn error_curves() -> &'static Vec<(Method, Vec<[f64; 2]>)> {
+    static CURVES: std::sync::OnceLock<Vec<(Method, Vec<[f64; 2]>)>> = std::sync::OnceLock::new();
+    CURVES.get_or_init(|| {
+        let budgets = [
+            4u64, 8, 12, 20, 32, 48, 80, 128, 200, 320, 512, 800, 1280, 2000, 3200, 5120, 8000,
+        ];
+        Method::ALL
+            .iter()
+            .map(|&method| {
+                let mut specs: Vec<SphereSpec> = budgets
+                    .iter()
+                    .filter_map(|b| plan(method, *b, Fit::Under).ok())
+                    .collect();
+                specs.dedup();
+                let points = specs
+                    .iter()
+                    .filter_map(|spec| {
+                        let mesh = generate(spec, RADIUS).ok()?;
+                        let m = metrics(&mesh, RADIUS);
+                        Some([(m.faces as f64).log10(), m.max_deviation.max(1e-12).log10()])
+                    })
+                    .collect();
+                (method, points)
+            })
+            .collect()
+    })
 }
 
 pub fn view_bar_ui(topic: &mut SphereTopic, ui: &mut egui::Ui) {
