@@ -1,5 +1,12 @@
 //! Ray–sphere benchmarks: 1 M random rays through each solver × precision
 //! (textbook is the baseline for stable), and the eye view at 320×240.
+//!
+//! Both batch loops are branch-free and auto-vectorised (4 `f32` or 2 `f64`
+//! rays per SSE2 instruction), so the stable/textbook ratio compares the
+//! formulas, not branchy against vectorised code. Per ray, textbook costs one
+//! square root and one division (`1/a`); stable one square root and two
+//! divisions (`c/q`, `q/a`) plus the cross product for `a·l²`. The machine
+//! is shared and noisy: compare numbers from the same run only.
 
 use std::hint::black_box;
 

@@ -265,9 +265,9 @@ impl Case {
 /// # Equation
 ///
 /// `a = D·D`, `b = 2(E − C)·D`, `c = |E − C|² − r²`. The `discriminant` is
-/// `b² − 4ac` for [`Solver::Textbook`] and `4a(r − l)(r + l)` for
+/// `b² − 4ac` for [`Solver::Textbook`] and `4a(r² − l²)` for
 /// [`Solver::Stable`], where `l` is the distance from `C` to the ray's line;
-/// both equal `4a(r² − l²)` in exact arithmetic.
+/// the two are equal in exact arithmetic.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Quadratic {
     /// Coefficient of `t²`.
@@ -333,12 +333,15 @@ pub struct Intersection {
 /// `a t² + b t + c = 0` with `a = D·D`, `b = 2(E − C)·D`,
 /// `c = |E − C|² − r²`.
 ///
-/// * Textbook: `disc = b² − 4ac`, `t = (−b ± √disc) / 2a`.
+/// * Textbook: `disc = b² − 4ac`, `t = (−b ± √disc) / 2a`, evaluated with
+///   `b' = b/2` as `(−b' ± √(b'² − ac))·(1/a)` (the factors 2 and 4 cancel
+///   exactly).
 /// * Stable: with `f = E − C` and `d̂ = D/|D|`,
-///   `l² = |f − (f·d̂)d̂|²`, `disc = 4a(r − l)(r + l)`,
+///   `l² = |f − (f·d̂)d̂|²`, `disc = 4a(r² − l²)`,
 ///   `q = −½(b + sign(b)√disc)` (`sign(0) = +1`), roots `c/q` and `q/a`,
 ///   sorted. When `q = 0` (`b = 0` and `disc = 0`) the double root is
-///   `−b/2a = 0`.
+///   `−b/2a = 0`. `a·l²` is computed as `|f × D|²` (Lagrange's identity),
+///   so `disc = 4(a·r² − |f × D|²)`: no square root or division for `l`.
 pub fn intersect(
     query: &RaySphereQuery,
     solver: Solver,
@@ -434,19 +437,20 @@ trait Real:
 {
     const ZERO: Self;
     const ONE: Self;
-    const HALF: Self;
     const TWO: Self;
     const FOUR: Self;
     fn root(self) -> Self;
     fn finite(self) -> bool;
     fn from_f64(x: f64) -> Self;
     fn widen(self) -> f64;
+    /// `−self` when `negate`, else `self`: a sign-bit flip, written with
+    /// bits so that vectorised loops need no blend.
+    fn neg_if(self, negate: bool) -> Self;
 }
 
 impl Real for f32 {
     const ZERO: Self = 0.0;
     const ONE: Self = 1.0;
-    const HALF: Self = 0.5;
     const TWO: Self = 2.0;
     const FOUR: Self = 4.0;
     fn root(self) -> Self {
@@ -461,12 +465,14 @@ impl Real for f32 {
     fn widen(self) -> f64 {
         f64::from(self)
     }
+    fn neg_if(self, negate: bool) -> Self {
+        f32::from_bits(self.to_bits() ^ (u32::from(negate) << 31))
+    }
 }
 
 impl Real for f64 {
     const ZERO: Self = 0.0;
     const ONE: Self = 1.0;
-    const HALF: Self = 0.5;
     const TWO: Self = 2.0;
     const FOUR: Self = 4.0;
     fn root(self) -> Self {
@@ -480,6 +486,9 @@ impl Real for f64 {
     }
     fn widen(self) -> f64 {
         self
+    }
+    fn neg_if(self, negate: bool) -> Self {
+        f64::from_bits(self.to_bits() ^ (u64::from(negate) << 63))
     }
 }
 
@@ -496,8 +505,8 @@ fn sub<T: Real>([ax, ay, az]: V3<T>, [bx, by, bz]: V3<T>) -> V3<T> {
 }
 
 #[inline]
-fn scale<T: Real>([x, y, z]: V3<T>, s: T) -> V3<T> {
-    [x * s, y * s, z * s]
+fn cross<T: Real>([ax, ay, az]: V3<T>, [bx, by, bz]: V3<T>) -> V3<T> {
+    [ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx]
 }
 
 #[inline]
@@ -505,76 +514,109 @@ fn sorted<T: Real>(x: T, y: T) -> (T, T) {
     if y < x { (y, x) } else { (x, y) }
 }
 
-/// What a solver computed, in its own precision.
+/// What a solver computed for one ray, in its own precision, with no
+/// `Option` and no branches (only selects), so that the batch loops
+/// vectorise. [`intersect`] and the batch functions call the same solver
+/// functions, so they see the same bits.
 #[derive(Clone, Copy)]
-struct Raw<T> {
+struct Lanes<T> {
     a: T,
     b: T,
     c: T,
     disc: T,
-    roots: Option<(T, T)>,
+    /// The two roots, in no particular order. Only meaningful when
+    /// `disc ≥ 0`; for a negative or NaN discriminant they are NaN.
+    x: T,
+    y: T,
+    /// The stable solver's `q = 0` (`b = 0` and `disc = 0`): the double root
+    /// is `y` (which is ±0), and `x = c/q` is not a number to use.
+    double_y: bool,
 }
 
-/// `a`, `b` and `c` as in the exam, shared by both solvers.
-#[inline]
-fn coefficients<T: Real>(eye: V3<T>, dir: V3<T>, centre: V3<T>, r: T) -> (V3<T>, T, T, T) {
-    let f = sub(eye, centre);
-    let a = dot(dir, dir);
-    let b = T::TWO * dot(f, dir);
-    let c = dot(f, f) - r * r;
-    (f, a, b, c)
-}
-
-#[inline]
-fn solve_textbook<T: Real>(eye: V3<T>, dir: V3<T>, centre: V3<T>, r: T) -> Raw<T> {
-    let (_, a, b, c) = coefficients(eye, dir, centre, r);
-    let disc = b * b - T::FOUR * a * c;
-    let roots = if disc >= T::ZERO {
-        let s = disc.root();
-        let two_a = T::TWO * a;
-        Some(sorted((-b - s) / two_a, (-b + s) / two_a))
-    } else {
-        None
-    };
-    Raw {
-        a,
-        b,
-        c,
-        disc,
-        roots,
+impl<T: Real> Lanes<T> {
+    /// The sorted roots `t1 ≤ t2`, `None` when the discriminant is negative
+    /// or NaN. For [`intersect`]; the batch loops use [`first_hit`] instead.
+    fn roots(&self) -> Option<(T, T)> {
+        let x = if self.double_y { self.y } else { self.x };
+        (self.disc >= T::ZERO).then(|| sorted(x, self.y))
     }
 }
 
+/// The `t` of the exam's hit for the roots `x` and `y` (in either order): the
+/// smaller one that is `≥ 0` (`t1` from outside, `t2` from inside), or
+/// `miss` when neither is. NaN is never `≥ 0`, so a negative or NaN
+/// discriminant (NaN roots) gives `miss`. Selects only, so it vectorises.
+///
+/// It agrees with [`intersect`]'s case and hit: those take `t1` when
+/// `t1 ≥ 0`, else `t2` when `t2 ≥ 0`, which is the same root. In the stable
+/// solver's `q = 0` case `y = ±0` is the double root and `x` is ±∞ or NaN,
+/// so the answer is still `y` (`−0` and `0` compare equal).
 #[inline]
-fn solve_stable<T: Real>(eye: V3<T>, dir: V3<T>, centre: V3<T>, r: T) -> Raw<T> {
-    let (f, a, b, c) = coefficients(eye, dir, centre, r);
-    let d_hat = scale(dir, T::ONE / a.root());
-    let perp = sub(f, scale(d_hat, dot(f, d_hat)));
-    let l = dot(perp, perp).root();
-    let disc = T::FOUR * a * ((r - l) * (r + l));
-    let roots = if disc >= T::ZERO {
-        let s = disc.root();
-        let q = if b < T::ZERO {
-            -T::HALF * (b - s)
-        } else {
-            -T::HALF * (b + s)
-        };
-        if q == T::ZERO {
-            // b = 0 and disc = 0: the double root −b/2a (which is 0).
-            let t = -b / (T::TWO * a);
-            Some((t, t))
-        } else {
-            Some(sorted(c / q, q / a))
-        }
-    } else {
-        None
-    };
-    Raw {
+fn first_hit<T: Real>(x: T, y: T, miss: T) -> T {
+    let x = if x >= T::ZERO { x } else { miss };
+    let y = if y >= T::ZERO { y } else { miss };
+    if y < x { y } else { x }
+}
+
+/// Textbook solver: `disc = b² − 4ac`, roots `(−b ∓ √disc) / 2a`.
+///
+/// Evaluated with the half coefficient `b' = f·D = b/2`: `disc/4 = b'² − ac`
+/// and roots `(−b' ∓ √(disc/4))·(1/a)`. The factors 2 and 4 cancel exactly
+/// in floating point (away from overflow and underflow), so this is the
+/// school formula with the same cancellation in `b'² − ac`; only `1/a`,
+/// computed once, replaces two divisions by `2a`.
+#[inline]
+fn solve_textbook<T: Real>(eye: V3<T>, dir: V3<T>, centre: V3<T>, r: T) -> Lanes<T> {
+    let f = sub(eye, centre);
+    let a = dot(dir, dir);
+    let half_b = dot(f, dir);
+    let c = dot(f, f) - r * r;
+    let quarter_disc = half_b * half_b - a * c;
+    let s = quarter_disc.root();
+    let inv_a = T::ONE / a;
+    Lanes {
         a,
-        b,
+        b: T::TWO * half_b,
         c,
-        disc,
-        roots,
+        disc: T::FOUR * quarter_disc,
+        x: (-half_b - s) * inv_a,
+        y: (s - half_b) * inv_a,
+        double_y: false,
+    }
+}
+
+/// Stable solver (*Ray Tracing Gems* ch. 7, pbrt-v4): the discriminant from
+/// the distance `l` of `C` to the ray's line, and roots `c/q` and `q/a`
+/// without cancellation.
+///
+/// `l = |f − (f·d̂)d̂|` with `d̂ = D/|D|`; by Lagrange's identity
+/// `a·l² = |f × D|²`, so `disc/4 = a(r² − l²) = a·r² − |f × D|²` needs no
+/// square root or division. Like `f − (f·d̂)d̂`, the cross product loses only
+/// about `ε·|f||D|` to rounding, and the two terms subtracted are of the
+/// size of the sphere (not of `|f|²|D|²` as in the textbook's `b'² − ac`),
+/// so a small, far sphere keeps its radius. With `b' = f·D = b/2`,
+/// `q = −(b' + sign(b')√(disc/4))` (`sign(0) = +1`), which is
+/// `−½(b + sign(b)√disc)`.
+#[inline]
+fn solve_stable<T: Real>(eye: V3<T>, dir: V3<T>, centre: V3<T>, r: T) -> Lanes<T> {
+    let f = sub(eye, centre);
+    let a = dot(dir, dir);
+    let half_b = dot(f, dir);
+    let c = dot(f, f) - r * r;
+    let fxd = cross(f, dir);
+    let quarter_disc = a * (r * r) - dot(fxd, fxd);
+    let s = quarter_disc.root();
+    let q = -(half_b + s.neg_if(half_b < T::ZERO));
+    Lanes {
+        a,
+        b: T::TWO * half_b,
+        c,
+        disc: T::FOUR * quarter_disc,
+        x: c / q,
+        y: q / a,
+        // q = 0 only when b = 0 and disc = 0: the double root −b/2a = 0,
+        // which q/a is (c/q would be 0/0).
+        double_y: q == T::ZERO,
     }
 }
 
@@ -609,8 +651,9 @@ fn solve_in<T: Real>(query: &RaySphereQuery, solver: Solver) -> Option<Solved> {
         Solver::Textbook => solve_textbook(eye, dir, centre, r),
         Solver::Stable => solve_stable(eye, dir, centre, r),
     };
+    let roots = raw.roots();
     let all_finite = [raw.a, raw.b, raw.c, raw.disc].iter().all(|x| x.finite())
-        && raw.roots.is_none_or(|(t1, t2)| t1.finite() && t2.finite());
+        && roots.is_none_or(|(t1, t2)| t1.finite() && t2.finite());
     if !all_finite || raw.a <= T::ZERO {
         return None;
     }
@@ -621,21 +664,8 @@ fn solve_in<T: Real>(query: &RaySphereQuery, solver: Solver) -> Option<Solved> {
             c: tidy(raw.c.widen()),
             discriminant: tidy(raw.disc.widen()),
         },
-        roots: raw
-            .roots
-            .map(|(t1, t2)| (tidy(t1.widen()), tidy(t2.widen()))),
+        roots: roots.map(|(t1, t2)| (tidy(t1.widen()), tidy(t2.widen()))),
     })
-}
-
-/// The `t` of the exam's hit (`t1` from outside, `t2` from inside), or
-/// `miss` when there is none. NaN roots compare false and give `miss`.
-#[inline]
-fn exam_t<T: Real>(roots: Option<(T, T)>, miss: T) -> T {
-    match roots {
-        Some((t1, _)) if t1 >= T::ZERO => t1,
-        Some((_, t2)) if t2 >= T::ZERO => t2,
-        _ => miss,
-    }
 }
 
 /// Fast batch path for benchmarks: `f32` rays (`origins[i]`,
@@ -648,6 +678,9 @@ fn exam_t<T: Real>(roots: Option<(T, T)>, miss: T) -> T {
 /// direction). Only `min(origins.len(), directions.len(), out.len())`
 /// entries are written; the rest of `out` is left alone. Allocates nothing
 /// and never panics.
+///
+/// The loop body has no branches (the solvers use selects, not `Option`),
+/// so the compiler vectorises it: 4 rays at a time with baseline SSE2.
 pub fn intersect_batch_f32(
     origins: &[Vec3],
     directions: &[Vec3],
@@ -661,21 +694,21 @@ pub fn intersect_batch_f32(
     match solver {
         Solver::Textbook => {
             for ((o, d), t) in rays {
-                let raw = solve_textbook(o.to_array(), d.to_array(), c, radius);
-                *t = exam_t(raw.roots, f32::INFINITY);
+                let l = solve_textbook(o.to_array(), d.to_array(), c, radius);
+                *t = first_hit(l.x, l.y, f32::INFINITY);
             }
         }
         Solver::Stable => {
             for ((o, d), t) in rays {
-                let raw = solve_stable(o.to_array(), d.to_array(), c, radius);
-                *t = exam_t(raw.roots, f32::INFINITY);
+                let l = solve_stable(o.to_array(), d.to_array(), c, radius);
+                *t = first_hit(l.x, l.y, f32::INFINITY);
             }
         }
     }
 }
 
 /// The `f64` version of [`intersect_batch_f32`]: `f64::INFINITY` for no
-/// hit, same rules otherwise.
+/// hit, same rules otherwise (2 rays at a time with SSE2).
 pub fn intersect_batch_f64(
     origins: &[DVec3],
     directions: &[DVec3],
@@ -689,14 +722,14 @@ pub fn intersect_batch_f64(
     match solver {
         Solver::Textbook => {
             for ((o, d), t) in rays {
-                let raw = solve_textbook(o.to_array(), d.to_array(), c, radius);
-                *t = exam_t(raw.roots, f64::INFINITY);
+                let l = solve_textbook(o.to_array(), d.to_array(), c, radius);
+                *t = first_hit(l.x, l.y, f64::INFINITY);
             }
         }
         Solver::Stable => {
             for ((o, d), t) in rays {
-                let raw = solve_stable(o.to_array(), d.to_array(), c, radius);
-                *t = exam_t(raw.roots, f64::INFINITY);
+                let l = solve_stable(o.to_array(), d.to_array(), c, radius);
+                *t = first_hit(l.x, l.y, f64::INFINITY);
             }
         }
     }

@@ -443,11 +443,12 @@ fn far_sphere_breaks_textbook_f32_but_not_stable_f32() {
     assert_sane(&textbook);
     assert_eq!(textbook.hit.unwrap().normal, DVec3::NEG_Z);
 
-    // Stable f32: the discriminant 4a(r − l)(r + l) = 4 keeps r. The roots
-    // are near 4100 where one f32 step is 2⁻¹¹ ≈ 4.9e-4; t1 = c/q inherits
-    // the rounding of c (error 1/4101 ≈ 2.4e-4) plus half a step from the
-    // division. 2e-3 (four steps) is a safe bound, and still 500 times
-    // smaller than the root separation of 2.
+    // Stable f32: the discriminant 4a(r² − l²) = 4(a·r² − |f × D|²) = 4
+    // keeps r (f × D is exactly 0 here). The roots are near 4100 where one
+    // f32 step is 2⁻¹¹ ≈ 4.9e-4; t1 = c/q inherits the rounding of c (error
+    // 1/4101 ≈ 2.4e-4) plus half a step from the division. 2e-3 (four steps)
+    // is a safe bound, and still 500 times smaller than the root separation
+    // of 2.
     let stable = intersect(&q, Solver::Stable, Precision::F32).unwrap();
     assert!(!stable.tangent);
     assert_eq!(stable.case, Case::Outside);
@@ -573,6 +574,101 @@ fn batch_matches_intersect() {
                 "{q:?}"
             );
             assert_eq!(out64[i], expected(q, solver, Precision::F64), "{q:?}");
+        }
+    }
+}
+
+/// A small deterministic generator (xorshift), as in the benchmark.
+struct Rng(u64);
+
+impl Rng {
+    fn unit(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    }
+
+    fn vec(&mut self, scale: f64) -> DVec3 {
+        DVec3::new(self.unit(), self.unit(), self.unit()) * scale
+    }
+}
+
+/// Rays like the benchmark's (about half hit), rays that graze the sphere,
+/// eyes on and inside the sphere, and the special cases (`b = 0`,
+/// `disc = 0`), all exact in `f32`, against `C`, `r`.
+fn batch_rays(centre: DVec3, radius: f64) -> (Vec<DVec3>, Vec<DVec3>) {
+    let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+    let mut origins = Vec::new();
+    let mut directions = Vec::new();
+    let mut push = |o: DVec3, d: DVec3| {
+        origins.push(o.as_vec3().as_dvec3());
+        directions.push(d.as_vec3().as_dvec3());
+    };
+    for _ in 0..20_000 {
+        let o = centre + rng.vec(5.0 * radius);
+        push(o, centre + rng.vec(1.5 * radius) - o);
+    }
+    for _ in 0..5_000 {
+        // Aim at a point just off the silhouette: l ≈ r.
+        let o = centre + rng.vec(4.0 * radius);
+        let to_c = centre - o;
+        let side = to_c.any_orthonormal_vector() * radius * (1.0 + 1e-4 * rng.unit());
+        push(o, (to_c + side) * (1.0 + rng.unit().abs()));
+        // Eye inside or on the sphere, any direction.
+        let inside = centre + rng.vec(radius).clamp_length_max(radius);
+        push(inside, rng.vec(3.0));
+    }
+    let r = radius;
+    for (o, d) in [
+        ([0.0, r, 0.0], [0.0, 0.0, 1.0]),  // on the surface, along it: q = 0
+        ([0.0, r, -5.0], [0.0, 0.0, 1.0]), // tangent
+        ([0.0, 0.0, -r], [0.0, 0.0, 1.0]), // on the surface, looking in
+        ([0.0, 0.0, -r], [0.0, 0.0, -1.0]), // on the surface, looking out
+        ([0.0, 0.0, 0.0], [1.0, 2.0, 3.0]), // at the centre
+        ([0.0, 0.0, 5.0], [0.0, 0.0, 1.0]), // behind
+        ([0.0, 3.0 * r, 0.0], [1.0, 0.0, 0.0]), // miss, b = 0
+    ] {
+        push(centre + DVec3::from_array(o), DVec3::from_array(d));
+    }
+    (origins, directions)
+}
+
+#[test]
+fn batch_is_bit_for_bit_intersect_on_many_rays() {
+    for (centre, radius) in [(DVec3::ZERO, 1.0), (DVec3::new(3.0, -2.0, 7.5), 2.5)] {
+        let (origins, directions) = batch_rays(centre, radius);
+        let o32: Vec<Vec3> = origins.iter().map(|v| v.as_vec3()).collect();
+        let d32: Vec<Vec3> = directions.iter().map(|v| v.as_vec3()).collect();
+        let mut out32 = vec![0.0f32; origins.len()];
+        let mut out64 = vec![0.0f64; origins.len()];
+        for solver in Solver::ALL {
+            let c32 = centre.as_vec3();
+            intersect_batch_f32(&o32, &d32, c32, radius as f32, solver, &mut out32);
+            intersect_batch_f64(&origins, &directions, centre, radius, solver, &mut out64);
+            let mut hits = 0;
+            for (i, (&eye, &direction)) in origins.iter().zip(&directions).enumerate() {
+                let q = RaySphereQuery {
+                    eye,
+                    direction,
+                    centre,
+                    radius,
+                };
+                let t = |precision| {
+                    intersect(&q, solver, precision)
+                        .unwrap()
+                        .hit
+                        .map_or(f64::INFINITY, |h| h.t)
+                };
+                let expected32 = t(Precision::F32);
+                let expected64 = t(Precision::F64);
+                assert_eq!(f64::from(out32[i]), expected32, "{solver} f32 {q:?}");
+                assert_eq!(out64[i], expected64, "{solver} f64 {q:?}");
+                hits += usize::from(expected64.is_finite());
+            }
+            // A good mix of hits and misses.
+            let n = origins.len();
+            assert!(hits > n / 3 && hits < 3 * n / 4, "{hits} of {n}");
         }
     }
 }
@@ -1029,6 +1125,12 @@ proptest! {
             intersect_batch_f64(&[q.eye], &[q.direction], q.centre, q.radius, solver, &mut out);
             let expected = intersect(&q, solver, Precision::F64).unwrap().hit.map_or(f64::INFINITY, |h| h.t);
             prop_assert_eq!(out[0], expected);
+            // f32: intersect rounds the query to f32 itself.
+            let mut out = [0.0f32];
+            let (eye, dir, centre) = (q.eye.as_vec3(), q.direction.as_vec3(), q.centre.as_vec3());
+            intersect_batch_f32(&[eye], &[dir], centre, q.radius as f32, solver, &mut out);
+            let expected = intersect(&q, solver, Precision::F32).unwrap().hit.map_or(f64::INFINITY, |h| h.t);
+            prop_assert_eq!(f64::from(out[0]), expected);
         }
     }
 }
