@@ -191,19 +191,24 @@ fn every_bad_file_is_refused_with_exit_2_and_its_name() {
     }
 }
 
-fn ray_json(args: &[&str]) -> serde_json::Value {
+/// Run `gfxlab SUBCOMMAND ARGS… --json`; it must succeed and print one JSON object.
+fn json_of(subcommand: &str, args: &[&str]) -> serde_json::Value {
     let output = gfxlab()
-        .arg("ray")
+        .arg(subcommand)
         .args(args)
         .arg("--json")
         .output()
         .expect("run gfxlab");
     assert!(
         output.status.success(),
-        "{args:?}: {}",
+        "{subcommand} {args:?}: {}",
         String::from_utf8_lossy(&output.stderr)
     );
     serde_json::from_slice(&output.stdout).expect("valid JSON")
+}
+
+fn ray_json(args: &[&str]) -> serde_json::Value {
+    json_of("ray", args)
 }
 
 #[test]
@@ -349,18 +354,7 @@ fn screenshot_of_the_ray_topic() {
 }
 
 fn sphere_json(args: &[&str]) -> serde_json::Value {
-    let output = gfxlab()
-        .arg("sphere")
-        .args(args)
-        .arg("--json")
-        .output()
-        .expect("run gfxlab");
-    assert!(
-        output.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    serde_json::from_slice(&output.stdout).expect("valid JSON")
+    json_of("sphere", args)
 }
 
 #[test]

@@ -326,37 +326,32 @@ impl MeshViewer {
 
     fn stats_section_ui(&self, ui: &mut egui::Ui) {
         let s = &self.loaded.stats;
-        egui::Grid::new("mesh statistics")
-            .num_columns(2)
-            .striped(true)
-            .show(ui, |ui| {
-                let mut row = |name: &str, value: String| {
-                    ui.label(name);
-                    ui.label(RichText::new(value).monospace());
-                    ui.end_row();
-                };
-                row("Vertices (V)", s.vertices.to_string());
-                row("Edges (E)", s.edges.to_string());
-                row("Faces (F)", s.faces.to_string());
-                row("  triangles", s.triangles.to_string());
-                row("  quads", s.quads.to_string());
-                row("  n-gons (5+ sides)", s.ngons.to_string());
-                row("Boundary edges", s.boundary_edges.to_string());
-                if s.non_manifold_edges > 0 {
-                    row("Non-manifold edges", s.non_manifold_edges.to_string());
-                }
-                if s.isolated_vertices > 0 {
-                    row("Isolated vertices", s.isolated_vertices.to_string());
-                }
-                row(
-                    "Euler characteristic V\u{2212}E+F",
-                    s.euler_characteristic.to_string(),
-                );
-                let b = &s.bounding_box;
-                row("Bounding box min", format_vec(b.min));
-                row("Bounding box max", format_vec(b.max));
-                row("Size", format_vec(b.size()));
-            });
+        let b = &s.bounding_box;
+        let mut rows = vec![
+            ("Vertices (V)", s.vertices.to_string()),
+            ("Edges (E)", s.edges.to_string()),
+            ("Faces (F)", s.faces.to_string()),
+            ("  triangles", s.triangles.to_string()),
+            ("  quads", s.quads.to_string()),
+            ("  n-gons (5+ sides)", s.ngons.to_string()),
+            ("Boundary edges", s.boundary_edges.to_string()),
+        ];
+        if s.non_manifold_edges > 0 {
+            rows.push(("Non-manifold edges", s.non_manifold_edges.to_string()));
+        }
+        if s.isolated_vertices > 0 {
+            rows.push(("Isolated vertices", s.isolated_vertices.to_string()));
+        }
+        rows.extend([
+            (
+                "Euler characteristic V\u{2212}E+F",
+                s.euler_characteristic.to_string(),
+            ),
+            ("Bounding box min", format_vec(b.min)),
+            ("Bounding box max", format_vec(b.max)),
+            ("Size", format_vec(b.size())),
+        ]);
+        crate::widgets::value_grid(ui, "mesh statistics", &rows);
         ui.add_space(6.0);
         ui.label("Valence (edges at a vertex) and how many vertices have it:");
         let max = s

@@ -397,53 +397,35 @@ fn reference_key() -> u64 {
 
 /// Build the shown mesh on this thread (small meshes and split sub-steps).
 fn build_now(spec: SphereSpec, stage: Stage, coloring: Coloring) -> Result<Shown, TessError> {
-    if let (SphereSpec::Split { base, level }, true) = (spec, spec_is_stepped(&spec)) {
-        // Rebuild level by level so the last step's two halves are at hand.
-        let mut mesh = platonic(base, RADIUS);
-        let mut last = None;
-        for _ in 0..level {
+    let (mesh, new_vertices) = match spec {
+        SphereSpec::Split { base, level } if spec_is_stepped(&spec) => {
+            // Rebuild level by level so the last step's two halves are at hand.
+            let mut mesh = platonic(base, RADIUS);
+            for _ in 1..level {
+                mesh = split_step(&mesh, RADIUS)?.pushed;
+            }
             let step = split_step(&mesh, RADIUS)?;
-            mesh = step.pushed.clone();
-            last = Some(step);
-        }
-        if let Some(step) = last {
+            let new = step.new_vertices.start as usize..step.new_vertices.end as usize;
             let chosen = match stage {
-                Stage::Split => &step.split,
-                Stage::Pushed => &step.pushed,
+                Stage::Split => step.split,
+                Stage::Pushed => step.pushed,
             };
             let new_vertices = chosen
                 .positions
-                .get(step.new_vertices.start as usize..step.new_vertices.end as usize)
+                .get(new)
                 .map(<[Vec3]>::to_vec)
                 .unwrap_or_default();
-            let measured = metrics(chosen, RADIUS);
-            return Ok(build_shown(
-                spec,
-                stage,
-                chosen,
-                measured,
-                new_vertices,
-                coloring,
-            ));
+            (chosen, new_vertices)
         }
-        let measured = metrics(&mesh, RADIUS);
-        return Ok(build_shown(
-            spec,
-            stage,
-            &mesh,
-            measured,
-            Vec::new(),
-            coloring,
-        ));
-    }
-    let mesh = generate(&spec, RADIUS)?;
+        _ => (generate(&spec, RADIUS)?, Vec::new()),
+    };
     let measured = metrics(&mesh, RADIUS);
     Ok(build_shown(
         spec,
         stage,
         &mesh,
         measured,
-        Vec::new(),
+        new_vertices,
         coloring,
     ))
 }

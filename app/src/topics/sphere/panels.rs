@@ -337,44 +337,34 @@ fn step_ui(topic: &mut SphereTopic, ui: &mut egui::Ui) {
 }
 
 pub fn metrics_grid(ui: &mut egui::Ui, m: &Metrics) {
-    egui::Grid::new("sphere metrics")
-        .num_columns(2)
-        .striped(true)
-        .show(ui, |ui| {
-            let mut row = |name: &str, value: String| {
-                ui.label(name);
-                ui.label(RichText::new(value).monospace());
-                ui.end_row();
-            };
-            row("Vertices V", m.vertices.to_string());
-            row("Edges E", m.edges.to_string());
-            row("Faces F", m.faces.to_string());
-            row("Euler characteristic", m.euler.to_string());
-            row(
-                "Closed and manifold",
-                if m.closed_manifold {
-                    "yes".into()
-                } else {
-                    "no".into()
-                },
-            );
-            row(
+    let yes_no = if m.closed_manifold { "yes" } else { "no" };
+    crate::widgets::value_grid(
+        ui,
+        "sphere metrics",
+        &[
+            ("Vertices V", m.vertices.to_string()),
+            ("Edges E", m.edges.to_string()),
+            ("Faces F", m.faces.to_string()),
+            ("Euler characteristic", m.euler.to_string()),
+            ("Closed and manifold", yes_no.to_owned()),
+            (
                 "Largest distance from sphere",
                 format!("{:.6} r", m.max_deviation),
-            );
-            row(
+            ),
+            (
                 "Mean distance (area-weighted)",
                 format!("{:.6} r", m.mean_deviation),
-            );
-            row("Surface area error", percent(m.area_error));
-            row("Volume error", percent(m.volume_error));
-            row(
+            ),
+            ("Surface area error", percent(m.area_error)),
+            ("Volume error", percent(m.volume_error)),
+            (
                 "Largest/smallest triangle area",
                 format!("{:.4}", m.area_ratio),
-            );
-            row("Smallest angle", format!("{:.2}\u{b0}", m.min_angle_deg));
-            row("Largest angle", format!("{:.2}\u{b0}", m.max_angle_deg));
-        });
+            ),
+            ("Smallest angle", format!("{:.2}\u{b0}", m.min_angle_deg)),
+            ("Largest angle", format!("{:.2}\u{b0}", m.max_angle_deg)),
+        ],
+    );
 }
 
 fn method_color(method: Method) -> Color32 {
