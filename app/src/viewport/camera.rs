@@ -133,25 +133,29 @@ impl OrbitCamera {
     }
 
     /// Keep the orientation; move so the box fills the view.
-    pub fn frame(&mut self, bounds: &Aabb) {
-        self.frame_sphere(bounds.center(), bounds.radius());
+    pub fn frame(&mut self, bounds: &Aabb, aspect: f32) {
+        self.frame_sphere(bounds.center(), bounds.radius(), aspect);
     }
 
-    /// Keep the orientation; move so a ball of `radius` about `centre` fills the view.
-    pub fn frame_sphere(&mut self, centre: Vec3, radius: f32) {
+    /// Keep the orientation; move so a ball of `radius` about `centre` fills
+    /// the view of width/height `aspect` (the narrower field of view decides).
+    pub fn frame_sphere(&mut self, centre: Vec3, radius: f32, aspect: f32) {
         let radius = radius.max(1e-3);
         if !radius.is_finite() || !centre.is_finite() {
             return;
         }
+        let half_vertical = self.fov_y * 0.5;
+        let half_horizontal = (half_vertical.tan() * aspect.clamp(1e-3, 1e3)).atan();
+        let half = half_vertical.min(half_horizontal);
         self.target = centre;
-        self.distance = (radius / (self.fov_y * 0.5).sin() * 1.1).clamp(MIN_DISTANCE, MAX_DISTANCE);
+        self.distance = (radius / half.sin() * 1.1).clamp(MIN_DISTANCE, MAX_DISTANCE);
     }
 
     /// The default orientation, framed on the ball (centre, radius).
-    pub fn reset(&mut self, ball: Option<(Vec3, f32)>) {
+    pub fn reset(&mut self, ball: Option<(Vec3, f32)>, aspect: f32) {
         *self = Self::default();
         if let Some((centre, radius)) = ball {
-            self.frame_sphere(centre, radius);
+            self.frame_sphere(centre, radius, aspect);
         }
     }
 
@@ -269,10 +273,16 @@ mod tests {
             min: Vec3::splat(9.0),
             max: Vec3::splat(11.0),
         };
-        camera.frame(&bounds);
+        camera.frame(&bounds, 1.5);
         assert_eq!(camera.target, Vec3::splat(10.0));
         let radius = bounds.radius();
         assert!(camera.distance * (camera.fov_y * 0.5).sin() >= radius);
+        // A tall, narrow view backs off further: the horizontal field decides.
+        let wide = camera.distance;
+        camera.frame(&bounds, 0.5);
+        let half_horizontal = ((camera.fov_y * 0.5).tan() * 0.5).atan();
+        assert!(camera.distance > wide);
+        assert!(camera.distance * half_horizontal.sin() >= radius);
     }
 
     #[test]

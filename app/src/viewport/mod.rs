@@ -139,7 +139,7 @@ impl Viewport {
         if self.frame_pending {
             self.frame_pending = false;
             if let Some((centre, radius)) = scene.bounding_sphere() {
-                self.camera.frame_sphere(centre, radius);
+                self.camera.frame_sphere(centre, radius, aspect);
             }
         }
 
@@ -220,10 +220,10 @@ impl Viewport {
         let frame_now =
             response.double_clicked() || (keys_free && ui.input(|i| i.key_pressed(egui::Key::F)));
         if frame_now && let Some((centre, radius)) = scene.bounding_sphere() {
-            self.camera.frame_sphere(centre, radius);
+            self.camera.frame_sphere(centre, radius, aspect);
         }
         if keys_free && ui.input(|i| i.key_pressed(egui::Key::R)) {
-            self.camera.reset(scene.bounding_sphere());
+            self.camera.reset(scene.bounding_sphere(), aspect);
         }
 
         let clip_from_world = self.camera.clip_from_world(aspect);
