@@ -351,6 +351,23 @@ pub fn plot_ui(topic: &RayTopic, ui: &mut egui::Ui) {
         });
 }
 
+/// The explorer's curves (241 distances from 1 to 10^6 radii) and the
+/// breakdown distance: the same in every run, so computed once, not per frame.
+fn precision_curves() -> (&'static [gfxlab_core::ray_sphere::PrecisionSample], f64) {
+    static CURVES: std::sync::OnceLock<(Vec<gfxlab_core::ray_sphere::PrecisionSample>, f64)> =
+        std::sync::OnceLock::new();
+    let (sweep, breakdown) = CURVES.get_or_init(|| {
+        let distances: Vec<f64> = (0..=240)
+            .map(|i| 10f64.powf(6.0 * f64::from(i) / 240.0))
+            .collect();
+        (
+            precision_sweep(&distances),
+            textbook_f32_breakdown_distance(),
+        )
+    });
+    (sweep, *breakdown)
+}
+
 fn precision_ui(topic: &mut RayTopic, ui: &mut egui::Ui) {
     ui.label("A unit sphere straight ahead at a distance d (in radii). In f32 the textbook formula loses r entirely once d > 4096: it sees a tangent or a miss where the true roots are d \u{2212} 1 and d + 1.");
     ui.add(
@@ -358,7 +375,7 @@ fn precision_ui(topic: &mut RayTopic, ui: &mut egui::Ui) {
             .logarithmic(true)
             .text("distance d (radii)"),
     );
-    let breakdown = textbook_f32_breakdown_distance();
+    let (sweep, breakdown) = precision_curves();
     let d = topic.far_distance_radii;
     let here = precision_sweep(&[d]);
     if let Some(sample) = here.first() {
@@ -385,10 +402,6 @@ fn precision_ui(topic: &mut RayTopic, ui: &mut egui::Ui) {
                 ui.end_row();
             });
     }
-    let distances: Vec<f64> = (0..=240)
-        .map(|i| 10f64.powf(6.0 * f64::from(i) / 240.0))
-        .collect();
-    let sweep = precision_sweep(&distances);
     // Errors of exactly 0 cannot go on a log axis: show them at 1e-18.
     let series =
         |pick: fn(&gfxlab_core::ray_sphere::PrecisionSample) -> Option<f64>| -> Vec<[f64; 2]> {
