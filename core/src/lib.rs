@@ -15,6 +15,8 @@
 //! * [`assets`] — the built-in meshes shipped inside the app.
 //! * [`ray_sphere`] — exam part (a): ray–sphere intersection, two solvers in two precisions.
 //! * [`tessellation`] — exam part (b): spheres to a triangle budget, and their error measures.
+//! * [`subdivision`] — exam part (c): interpolating 4-point quad subdivision with
+//!   extraordinary-vertex rules as data, and Catmull–Clark.
 //!
 //! Conventions: right-handed coordinates, Y up, counter-clockwise front faces.
 
@@ -24,6 +26,7 @@ pub mod mesh;
 pub mod ray_sphere;
 pub mod shapes;
 pub mod stats;
+pub mod subdivision;
 pub mod tessellation;
 
 pub use io::{ImportError, MeshFormat, load_mesh_bytes, load_mesh_file};

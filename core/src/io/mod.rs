@@ -9,6 +9,7 @@
 
 mod gltf;
 mod obj;
+pub mod pairing;
 
 use std::path::Path;
 
@@ -16,6 +17,7 @@ use crate::mesh::{Mesh, MeshError};
 
 pub use self::gltf::{write_glb, write_gltf};
 pub use self::obj::write_obj;
+pub use self::pairing::{Paired, pair_triangles};
 
 /// Largest file (or external glTF buffer) that is read, in bytes (1 GiB).
 pub const MAX_FILE_BYTES: u64 = 1 << 30;

@@ -1,0 +1,304 @@
+//! Exam part (c): interpolating subdivision on quad meshes, extraordinary
+//! vertices, and Catmull–Clark for comparison.
+//!
+//! * [`PolyMesh`] — polygons with half-edge adjacency and the checks that a
+//!   mesh is a surface ([`TopologyError`]).
+//! * [`rules`] — the extraordinary-vertex rules as data ([`RuleSet`],
+//!   presets exam / Kobbelt / opposite, custom tables, JSON files).
+//! * [`step`] / [`subdivide`] — one or more refinement steps of
+//!   [`Scheme::Interpolating`] (the 4-point tensor scheme, old vertices kept,
+//!   see [`interpolating`](self#interpolating)) or [`Scheme::CatmullClark`].
+//!
+//! Every step makes one vertex per edge and one per face and keeps the old
+//! ones (moved by Catmull–Clark, kept bit for bit by the interpolating
+//! scheme); every face of `n` corners becomes `n` quads. So after the first
+//! step `V' = V + E + F`, `E' = 2E + C` (C corners), `F' = C`.
+//!
+//! The interpolating scheme needs quads: other input is first made all-quad
+//! by one linear split ([`prepare`] says when it did).
+//!
+//! How the 4-point stencils are completed at extraordinary and boundary
+//! vertices is written at the top of `interpolating.rs` and in [`rules`].
+
+mod catmull_clark;
+mod interpolating;
+pub mod rules;
+mod topology;
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use crate::mesh::{Mesh, MeshError};
+pub use rules::{
+    Preset, RingWeights, RuleSet, RulesError, Stencil, TABLE_VALENCES, ValenceRule,
+    edge_point_weights, face_point_weights,
+};
+pub use topology::{PolyMesh, Ring, TopologyError};
+
+/// Largest number of faces a subdivision may produce. Requests above it are
+/// refused before anything is allocated.
+pub const MAX_FACES: u64 = 20_000_000;
+
+/// Accepted range of the 4-point tension `w` (`1/16` standard; the 1-D
+/// scheme is C1 for `0 < w < (√5 − 1)/8 ≈ 0.154`).
+pub const TENSION_RANGE: (f64, f64) = (0.0, 0.25);
+
+/// The standard 4-point tension, `1/16`.
+pub const DEFAULT_TENSION: f64 = 1.0 / 16.0;
+
+/// Which subdivision scheme.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Scheme {
+    /// The interpolating 4-point quad scheme with extraordinary-vertex rules.
+    Interpolating,
+    /// Catmull–Clark, approximating.
+    CatmullClark,
+}
+
+impl Scheme {
+    /// Both schemes.
+    pub const ALL: [Scheme; 2] = [Scheme::Interpolating, Scheme::CatmullClark];
+
+    /// The id used on the command line and in JSON.
+    pub fn id(self) -> &'static str {
+        match self {
+            Scheme::Interpolating => "interpolating",
+            Scheme::CatmullClark => "catmull-clark",
+        }
+    }
+
+    /// A name for people.
+    pub fn title(self) -> &'static str {
+        match self {
+            Scheme::Interpolating => "Interpolating (4-point)",
+            Scheme::CatmullClark => "Catmull–Clark",
+        }
+    }
+
+    /// Parses an id.
+    pub fn from_id(id: &str) -> Option<Scheme> {
+        Scheme::ALL.into_iter().find(|s| s.id() == id)
+    }
+}
+
+/// Everything a subdivision step depends on.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Params {
+    /// The scheme.
+    pub scheme: Scheme,
+    /// The 4-point tension `w` (interpolating only).
+    pub tension: f64,
+    /// Extraordinary-vertex rules (interpolating only).
+    pub rules: RuleSet,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            scheme: Scheme::Interpolating,
+            tension: DEFAULT_TENSION,
+            rules: RuleSet::default(),
+        }
+    }
+}
+
+impl Params {
+    /// Checks the tension and the rules.
+    pub fn validate(&self) -> Result<(), SubdivisionError> {
+        if !(self.tension.is_finite()
+            && (TENSION_RANGE.0..=TENSION_RANGE.1).contains(&self.tension))
+        {
+            return Err(SubdivisionError::Tension(self.tension));
+        }
+        self.rules.validate()?;
+        Ok(())
+    }
+}
+
+/// Why a subdivision could not be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SubdivisionError {
+    /// The mesh is not a surface the schemes work on.
+    #[error(transparent)]
+    Topology(#[from] TopologyError),
+    /// The rule set is refused.
+    #[error("the rule set is refused: {0}")]
+    Rules(#[from] RulesError),
+    /// Tension outside its range.
+    #[error("the tension w = {0} is outside {lo} … {hi} (1/16 = 0.0625 is standard)", lo = TENSION_RANGE.0, hi = TENSION_RANGE.1)]
+    Tension(f64),
+    /// The result would be too large.
+    #[error(
+        "{levels} levels would make {faces} faces, more than the limit of {limit}; \
+         use fewer levels or a smaller mesh"
+    )]
+    TooLarge {
+        /// Levels asked for.
+        levels: u32,
+        /// Faces they would need.
+        faces: u64,
+        /// The limit ([`MAX_FACES`]).
+        limit: u64,
+    },
+    /// The output could not be made into a mesh (e.g. absurd custom weights
+    /// pushed a position to infinity).
+    #[error("the subdivided mesh is invalid: {0}")]
+    Mesh(#[from] MeshError),
+    /// The caller cancelled.
+    #[error("cancelled")]
+    Cancelled,
+}
+
+/// A mesh ready to subdivide: validated, and all-quad for the interpolating
+/// scheme.
+#[derive(Clone, Debug)]
+pub struct Prepared {
+    /// Level 0.
+    pub mesh: PolyMesh,
+    /// A linear split was applied because the input was not all quads
+    /// (interpolating scheme only).
+    pub split: bool,
+}
+
+/// Validates `mesh` and, for the interpolating scheme, makes it all-quad by
+/// one linear split when it has other faces.
+pub fn prepare(mesh: &Mesh, scheme: Scheme) -> Result<Prepared, TopologyError> {
+    let poly = PolyMesh::from_mesh(mesh)?;
+    if scheme == Scheme::Interpolating && !poly.is_all_quads() {
+        return Ok(Prepared {
+            mesh: catmull_clark::linear_split(&poly),
+            split: true,
+        });
+    }
+    Ok(Prepared {
+        mesh: poly,
+        split: false,
+    })
+}
+
+/// Faces after `levels` steps from `mesh` (saturating).
+pub fn faces_after(mesh: &PolyMesh, levels: u32) -> u64 {
+    if levels == 0 {
+        return mesh.face_count() as u64;
+    }
+    let corners = mesh.half_edge_count() as u64;
+    corners.saturating_mul(4u64.saturating_pow(levels - 1))
+}
+
+/// Refuses a request whose output would exceed [`MAX_FACES`].
+pub fn check_size(mesh: &PolyMesh, levels: u32) -> Result<u64, SubdivisionError> {
+    let faces = faces_after(mesh, levels);
+    if faces > MAX_FACES {
+        return Err(SubdivisionError::TooLarge {
+            levels,
+            faces,
+            limit: MAX_FACES,
+        });
+    }
+    Ok(faces)
+}
+
+/// One step. The interpolating scheme needs an all-quad mesh; given
+/// anything else it first splits linearly (see [`prepare`]).
+pub fn step(mesh: &PolyMesh, params: &Params) -> PolyMesh {
+    match params.scheme {
+        Scheme::CatmullClark => catmull_clark::step(mesh),
+        Scheme::Interpolating => {
+            let mut rules = interpolating::Rules32::new(&params.rules);
+            if mesh.is_all_quads() {
+                interpolating::step(mesh, params.tension as f32, &mut rules)
+            } else {
+                let quads = catmull_clark::linear_split(mesh);
+                interpolating::step(&quads, params.tension as f32, &mut rules)
+            }
+        }
+    }
+}
+
+/// Levels 0 ..= `levels` of a subdivision; `keep_going(level)` is asked
+/// after each finished level and stops the work when it returns false.
+pub fn subdivide_levels(
+    base: &PolyMesh,
+    params: &Params,
+    levels: u32,
+    keep_going: &mut dyn FnMut(u32) -> bool,
+) -> Result<Vec<PolyMesh>, SubdivisionError> {
+    params.validate()?;
+    check_size(base, levels)?;
+    let mut out = Vec::with_capacity(levels as usize + 1);
+    out.push(base.clone());
+    for level in 1..=levels {
+        let Some(last) = out.last() else { break };
+        let next = step(last, params);
+        out.push(next);
+        if !keep_going(level) {
+            return Err(SubdivisionError::Cancelled);
+        }
+    }
+    Ok(out)
+}
+
+/// Summary of a subdivided mesh, as the command line reports it.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct Counts {
+    /// Faces.
+    pub faces: usize,
+    /// Vertices.
+    pub vertices: usize,
+    /// Edges.
+    pub edges: usize,
+    /// Edges with one face.
+    pub boundary_edges: usize,
+    /// Interior vertices of valence ≠ 4, by valence.
+    pub extraordinary: BTreeMap<usize, usize>,
+}
+
+impl Counts {
+    /// Counts of `mesh`.
+    pub fn of(mesh: &PolyMesh) -> Counts {
+        Counts {
+            faces: mesh.face_count(),
+            vertices: mesh.vertex_count(),
+            edges: mesh.edge_count(),
+            boundary_edges: mesh.boundary_edge_count(),
+            extraordinary: mesh.extraordinary_histogram(),
+        }
+    }
+}
+
+/// The result of [`subdivide`].
+#[derive(Clone, Debug)]
+pub struct Subdivision {
+    /// The finest level as a plain mesh.
+    pub mesh: Mesh,
+    /// Its adjacency.
+    pub poly: PolyMesh,
+    /// A linear split made the input all-quad first.
+    pub split: bool,
+}
+
+/// Validates `mesh` and subdivides it `levels` times.
+pub fn subdivide(
+    mesh: &Mesh,
+    params: &Params,
+    levels: u32,
+) -> Result<Subdivision, SubdivisionError> {
+    params.validate()?;
+    let prepared = prepare(mesh, params.scheme)?;
+    check_size(&prepared.mesh, levels)?;
+    let mut poly = prepared.mesh;
+    for _ in 0..levels {
+        poly = step(&poly, params);
+    }
+    let mesh = poly.to_mesh()?;
+    Ok(Subdivision {
+        mesh,
+        poly,
+        split: prepared.split,
+    })
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,586 @@
+//! Extraordinary-vertex rules as data.
+//!
+//! Near a vertex `p` of valence `v ≠ 4` the tensor-product 4-point stencils
+//! need vertices that do not exist:
+//!
+//! * the vertex **straight on** beyond `p`, opposite the edge neighbour `q_0`
+//!   (for the edge point of edge `p q_0`, and for the two `−9/256` terms of a
+//!   face point at `p`), and
+//! * the **diagonal** vertex beyond `p`, opposite the face `(p, q_0, r_0, q_1)`
+//!   (the `1/256` term of that face's point).
+//!
+//! A [`RuleSet`] says how each is made from `p`'s ring as a [`Stencil`]:
+//! weights on `p`, on its edge neighbours `q_0 … q_{v−1}` and on its
+//! face-diagonal vertices `r_0 … r_{v−1}` (counter-clockwise; `r_i` is the
+//! corner opposite `p` in the face between `q_i` and `q_{i+1}`), counted from
+//! the edge (straight) or the face (diagonal) in question. Weights should sum
+//! to 1 so the virtual point moves with the mesh (affine invariance).
+//!
+//! # Presets
+//!
+//! * **Exam** (the model answer's proposal): straight on — zero weight to the
+//!   two neighbours next to `q_0` (`q_1`, `q_{v−1}`), the rest `q_2 … q_{v−2}`
+//!   share it equally, `1/(v − 3)` each, so the edge point gives each of them
+//!   `−1/(16(v − 3))`. Diagonal — the same idea one step round: the diagonals
+//!   `r_2 … r_{v−2}` (all but the face's own and its two neighbours) share it
+//!   equally. The formula breaks at valence 3 (`v − 3 = 0`); there the two
+//!   other neighbours `q_1, q_2` share the straight-on point (½ each) and the
+//!   two other diagonals `r_1, r_2` the diagonal one. Valence 5 keeps its own
+//!   entry in the table, by default the formula's.
+//! * **Kobbelt 1996**: his virtual point with tension `ω` (`ω = 1` standard):
+//!   `(4/n)Σq_i − (q_{−1} + q_0 + q_1) + (ω/(4+ω))(r_{−2} + r_{−1} + r_0 + r_1)
+//!   − (4ω/((4+ω)n))Σr_i`, which is the real opposite vertex `q_2` at `n = 4`.
+//!   Kobbelt makes face points by applying the 4-point rule to edge points; in
+//!   this tensor-product form the diagonal is the parallelogram those virtual
+//!   points span, `s(q_0) + s(q_1) − p`, which is exact on a flat regular grid.
+//! * **Opposite only**: the single opposite neighbour `q_{v/2}` for even `v`,
+//!   the two most opposite averaged for odd `v`; the diagonal likewise from
+//!   the `r`s opposite the face.
+//! * **Custom**: any weights typed into the table; valences without an entry
+//!   use the base preset's formula.
+//!
+//! Valence 4 always uses the real vertices (the regular scheme). Interior
+//! vertices of valence 2 (rare: a pillow of two quads) use the opposite
+//! neighbour under every preset.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+/// Valences with an explicit, editable entry in every preset's table.
+pub const TABLE_VALENCES: [usize; 9] = [3, 5, 6, 7, 8, 9, 10, 11, 12];
+
+/// Largest valence a rule file may give an entry for.
+pub const MAX_RULE_VALENCE: usize = 64;
+
+/// Largest magnitude a single weight in a rule file may have.
+pub const MAX_WEIGHT: f64 = 8.0;
+
+/// The range of Kobbelt's tension `ω` accepted.
+pub const OMEGA_RANGE: (f64, f64) = (0.0, 8.0);
+
+/// How one missing vertex is made from the ring of `p`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Stencil {
+    /// Weight on `p` itself.
+    pub centre: f64,
+    /// Weights on the edge neighbours `q_0 … q_{v−1}`.
+    pub q: Vec<f64>,
+    /// Weights on the face-diagonal vertices `r_0 … r_{v−1}`.
+    pub r: Vec<f64>,
+}
+
+impl Stencil {
+    /// All weights zero, for valence `v`.
+    pub fn zero(v: usize) -> Stencil {
+        Stencil {
+            centre: 0.0,
+            q: vec![0.0; v],
+            r: vec![0.0; v],
+        }
+    }
+
+    /// Sum of all weights (1 for an affine-invariant rule).
+    pub fn sum(&self) -> f64 {
+        self.centre + self.q.iter().sum::<f64>() + self.r.iter().sum::<f64>()
+    }
+
+    /// The valence this stencil is for.
+    pub fn valence(&self) -> usize {
+        self.q.len()
+    }
+
+    /// Scales every weight so they sum to 1 (unchanged when the sum is 0).
+    #[must_use]
+    pub fn normalized(&self) -> Stencil {
+        let s = self.sum();
+        if s.abs() < 1e-12 {
+            return self.clone();
+        }
+        Stencil {
+            centre: self.centre / s,
+            q: self.q.iter().map(|w| w / s).collect(),
+            r: self.r.iter().map(|w| w / s).collect(),
+        }
+    }
+
+    /// The same stencil counted from neighbour `k` instead of 0.
+    fn rotated(&self, k: usize) -> Stencil {
+        let v = self.valence();
+        let at = |w: &[f64], i: usize| w.get((i + v - k % v) % v).copied().unwrap_or(0.0);
+        Stencil {
+            centre: self.centre,
+            q: (0..v).map(|i| at(&self.q, i)).collect(),
+            r: (0..v).map(|i| at(&self.r, i)).collect(),
+        }
+    }
+
+    fn plus(&self, other: &Stencil, scale: f64) -> Stencil {
+        Stencil {
+            centre: self.centre + scale * other.centre,
+            q: self
+                .q
+                .iter()
+                .zip(&other.q)
+                .map(|(a, b)| a + scale * b)
+                .collect(),
+            r: self
+                .r
+                .iter()
+                .zip(&other.r)
+                .map(|(a, b)| a + scale * b)
+                .collect(),
+        }
+    }
+
+    fn check(&self, v: usize, what: &str) -> Result<(), RulesError> {
+        if self.q.len() != v || self.r.len() != v {
+            return Err(RulesError::WrongLength {
+                valence: v,
+                what: what.to_owned(),
+                q: self.q.len(),
+                r: self.r.len(),
+            });
+        }
+        let all = std::iter::once(self.centre).chain(self.q.iter().copied());
+        for w in all.chain(self.r.iter().copied()) {
+            if !w.is_finite() || w.abs() > MAX_WEIGHT {
+                return Err(RulesError::WeightOutOfRange {
+                    valence: v,
+                    what: what.to_owned(),
+                    weight: w,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The two stencils used at a vertex of one valence.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ValenceRule {
+    /// The vertex straight on beyond `p`, opposite `q_0`.
+    pub straight: Stencil,
+    /// The vertex diagonally beyond `p`, opposite the face `(p, q_0, r_0, q_1)`.
+    pub diagonal: Stencil,
+}
+
+/// A built-in family of rules, defined for every valence by a formula.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "preset", rename_all = "kebab-case")]
+pub enum Preset {
+    /// The exam answer's proposal.
+    Exam,
+    /// Kobbelt's virtual point with tension `omega`.
+    Kobbelt {
+        /// Kobbelt's tension ω (1 standard).
+        omega: f64,
+    },
+    /// The opposite neighbour(s) only.
+    Opposite,
+}
+
+impl Preset {
+    /// The id used on the command line and in files.
+    pub fn id(self) -> &'static str {
+        match self {
+            Preset::Exam => "exam",
+            Preset::Kobbelt { .. } => "kobbelt",
+            Preset::Opposite => "opposite",
+        }
+    }
+
+    /// A name for people.
+    pub fn title(self) -> &'static str {
+        match self {
+            Preset::Exam => "Exam proposal",
+            Preset::Kobbelt { .. } => "Kobbelt 1996",
+            Preset::Opposite => "Opposite only",
+        }
+    }
+
+    /// Parses `exam`, `kobbelt` (ω = 1) or `opposite`.
+    pub fn from_id(id: &str) -> Option<Preset> {
+        match id {
+            "exam" => Some(Preset::Exam),
+            "kobbelt" => Some(Preset::Kobbelt { omega: 1.0 }),
+            "opposite" => Some(Preset::Opposite),
+            _ => None,
+        }
+    }
+
+    /// The preset's rule for valence `v ≥ 2` (`v = 4` gives the real
+    /// opposite vertices, as the regular scheme uses).
+    pub fn rule(self, v: usize) -> ValenceRule {
+        let v = v.max(2);
+        if v == 2 {
+            return opposite(v);
+        }
+        match self {
+            Preset::Exam => exam(v),
+            Preset::Kobbelt { omega } => kobbelt(v, omega),
+            Preset::Opposite => opposite(v),
+        }
+    }
+}
+
+fn exam(v: usize) -> ValenceRule {
+    let mut straight = Stencil::zero(v);
+    let mut diagonal = Stencil::zero(v);
+    if v == 3 {
+        straight.q[1] = 0.5;
+        straight.q[2] = 0.5;
+        diagonal.r[1] = 0.5;
+        diagonal.r[2] = 0.5;
+    } else {
+        let share = 1.0 / (v - 3) as f64;
+        for i in 2..=v - 2 {
+            straight.q[i] = share;
+            diagonal.r[i] = share;
+        }
+    }
+    ValenceRule { straight, diagonal }
+}
+
+fn opposite(v: usize) -> ValenceRule {
+    let mut straight = Stencil::zero(v);
+    let mut diagonal = Stencil::zero(v);
+    if v.is_multiple_of(2) {
+        straight.q[v / 2] = 1.0;
+        diagonal.r[v / 2] = 1.0;
+    } else {
+        // The face's bisector runs through r_0; the r's opposite it are
+        // r_{(v−1)/2} and r_{(v+1)/2}, as for the q's opposite q_0.
+        straight.q[(v - 1) / 2] = 0.5;
+        straight.q[v.div_ceil(2)] = 0.5;
+        diagonal.r[(v - 1) / 2] = 0.5;
+        diagonal.r[v.div_ceil(2)] = 0.5;
+    }
+    ValenceRule { straight, diagonal }
+}
+
+fn kobbelt(v: usize, omega: f64) -> ValenceRule {
+    let n = v as f64;
+    let c = omega / (4.0 + omega);
+    let mut s = Stencil::zero(v);
+    for w in &mut s.q {
+        *w = 4.0 / n;
+    }
+    for w in &mut s.r {
+        *w = -4.0 * c / n;
+    }
+    let idx = |i: isize| (i.rem_euclid(v as isize)) as usize;
+    for i in [-1, 0, 1] {
+        s.q[idx(i)] -= 1.0;
+    }
+    for i in [-2, -1, 0, 1] {
+        s.r[idx(i)] += c;
+    }
+    // Diagonal: the parallelogram s(q_0) + s(q_1) − p.
+    let mut diagonal = s.plus(&s.rotated(1), 1.0);
+    diagonal.centre -= 1.0;
+    ValenceRule {
+        straight: s,
+        diagonal,
+    }
+}
+
+/// Why a rule set was refused.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RulesError {
+    /// Not JSON, or not the expected shape.
+    #[error("it is not a gfxlab rule-set file: {0}")]
+    Parse(String),
+    /// A file from a newer gfxlab, or not a rule set.
+    #[error(
+        "it is a {format:?} file of version {version}; this gfxlab reads \"gfxlab-rules\" version 1"
+    )]
+    Version {
+        /// The `format` field found.
+        format: String,
+        /// The `version` field found.
+        version: u32,
+    },
+    /// An entry for a valence that has no extraordinary rule.
+    #[error(
+        "it has an entry for valence {0}; entries are for valences 3 and 5 to {MAX_RULE_VALENCE}"
+    )]
+    BadValence(usize),
+    /// A stencil's lists do not have one weight per ring vertex.
+    #[error(
+        "the {what} stencil for valence {valence} has {q} neighbour and {r} diagonal weights; \
+         it needs {valence} of each"
+    )]
+    WrongLength {
+        /// Valence of the entry.
+        valence: usize,
+        /// "straight" or "diagonal".
+        what: String,
+        /// Neighbour weights found.
+        q: usize,
+        /// Diagonal weights found.
+        r: usize,
+    },
+    /// A weight that is not a number or absurdly large.
+    #[error(
+        "the {what} stencil for valence {valence} has the weight {weight}, outside \
+         −{MAX_WEIGHT} … {MAX_WEIGHT}"
+    )]
+    WeightOutOfRange {
+        /// Valence of the entry.
+        valence: usize,
+        /// "straight" or "diagonal".
+        what: String,
+        /// The weight.
+        weight: f64,
+    },
+    /// Kobbelt's ω outside its range.
+    #[error("Kobbelt's tension ω = {0} is outside {lo} … {hi}", lo = OMEGA_RANGE.0, hi = OMEGA_RANGE.1)]
+    Omega(f64),
+}
+
+/// A complete set of extraordinary-vertex rules: a base preset (the formula
+/// for any valence) and a table of explicit entries, editable, for the
+/// valences in [`TABLE_VALENCES`] (and any other a file gives).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RuleSet {
+    /// The formula for valences without an entry, and the starting point of
+    /// the table.
+    pub base: Preset,
+    /// Explicit rules by valence.
+    pub entries: BTreeMap<usize, ValenceRule>,
+}
+
+impl Default for RuleSet {
+    fn default() -> Self {
+        RuleSet::preset(Preset::Exam)
+    }
+}
+
+/// The file layout (JSON), versioned.
+#[derive(Serialize, Deserialize)]
+struct RuleFile {
+    format: String,
+    version: u32,
+    /// Human note: which preset the table started from, or "custom".
+    name: String,
+    base: Preset,
+    valences: BTreeMap<String, ValenceRule>,
+}
+
+const FORMAT: &str = "gfxlab-rules";
+
+impl RuleSet {
+    /// The preset's table for [`TABLE_VALENCES`].
+    pub fn preset(base: Preset) -> RuleSet {
+        RuleSet {
+            base,
+            entries: TABLE_VALENCES.iter().map(|&v| (v, base.rule(v))).collect(),
+        }
+    }
+
+    /// The rule used at valence `v`.
+    pub fn rule(&self, v: usize) -> ValenceRule {
+        self.entries
+            .get(&v)
+            .cloned()
+            .unwrap_or_else(|| self.base.rule(v))
+    }
+
+    /// True when the table is exactly the base preset's.
+    pub fn is_preset(&self) -> bool {
+        self.entries.iter().all(|(&v, r)| *r == self.base.rule(v))
+    }
+
+    /// `exam`, `kobbelt`, `opposite`, or `custom` once any entry was edited.
+    pub fn id(&self) -> &'static str {
+        if self.is_preset() {
+            self.base.id()
+        } else {
+            "custom"
+        }
+    }
+
+    /// Largest distance of any stencil's sum from 1, with its valence.
+    pub fn worst_sum(&self) -> Option<(usize, f64)> {
+        self.entries
+            .iter()
+            .flat_map(|(&v, r)| [(v, r.straight.sum()), (v, r.diagonal.sum())])
+            .max_by(|a, b| (a.1 - 1.0).abs().total_cmp(&(b.1 - 1.0).abs()))
+    }
+
+    /// Checks every entry and the preset's parameter.
+    pub fn validate(&self) -> Result<(), RulesError> {
+        if let Preset::Kobbelt { omega } = self.base
+            && !(omega.is_finite() && (OMEGA_RANGE.0..=OMEGA_RANGE.1).contains(&omega))
+        {
+            return Err(RulesError::Omega(omega));
+        }
+        for (&v, rule) in &self.entries {
+            if v < 3 || v == 4 || v > MAX_RULE_VALENCE {
+                return Err(RulesError::BadValence(v));
+            }
+            rule.straight.check(v, "straight")?;
+            rule.diagonal.check(v, "diagonal")?;
+        }
+        Ok(())
+    }
+
+    /// The human-readable file (JSON).
+    pub fn to_json(&self) -> String {
+        let file = RuleFile {
+            format: FORMAT.into(),
+            version: 1,
+            name: self.id().into(),
+            base: self.base,
+            valences: self
+                .entries
+                .iter()
+                .map(|(v, r)| (v.to_string(), r.clone()))
+                .collect(),
+        };
+        serde_json::to_string_pretty(&file).unwrap_or_default()
+    }
+
+    /// Reads a file written by [`RuleSet::to_json`], refusing anything
+    /// corrupt or out of range.
+    pub fn from_json(text: &str) -> Result<RuleSet, RulesError> {
+        #[derive(Deserialize)]
+        struct Header {
+            format: String,
+            version: u32,
+        }
+        let header: Header =
+            serde_json::from_str(text).map_err(|e| RulesError::Parse(e.to_string()))?;
+        if header.format != FORMAT || header.version != 1 {
+            return Err(RulesError::Version {
+                format: header.format,
+                version: header.version,
+            });
+        }
+        let file: RuleFile =
+            serde_json::from_str(text).map_err(|e| RulesError::Parse(e.to_string()))?;
+        let mut entries = BTreeMap::new();
+        for (key, rule) in file.valences {
+            let v: usize = key.parse().map_err(|_| {
+                RulesError::Parse(format!("{key:?} is not a valence (a whole number)"))
+            })?;
+            entries.insert(v, rule);
+        }
+        let set = RuleSet {
+            base: file.base,
+            entries,
+        };
+        set.validate()?;
+        Ok(set)
+    }
+}
+
+/// Effective weights of the real vertices in a final point, labelled.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RingWeights {
+    /// Weight on the extraordinary vertex `p`.
+    pub centre: f64,
+    /// Weights on `q_0 … q_{v−1}`.
+    pub q: Vec<f64>,
+    /// Weights on `r_0 … r_{v−1}`.
+    pub r: Vec<f64>,
+    /// Weights on vertices outside `p`'s ring, which the regular part of the
+    /// stencil uses (named as in the exam: `q_0'` is the vertex beyond `q_0`).
+    pub outer: Vec<(String, f64)>,
+}
+
+impl RingWeights {
+    /// Sum of all weights.
+    pub fn sum(&self) -> f64 {
+        self.centre
+            + self.q.iter().sum::<f64>()
+            + self.r.iter().sum::<f64>()
+            + self.outer.iter().map(|(_, w)| w).sum::<f64>()
+    }
+}
+
+/// The 4-point weights `(a, b)`: outer `−w`, inner `½ + w`.
+pub fn four_point(tension: f64) -> (f64, f64) {
+    (-tension, 0.5 + tension)
+}
+
+/// Effective weights in the edge point of edge `p q_0`, where `p` has
+/// valence `v` (interior) and `q_0` is regular: `(½+w)(p + q_0) − w(s + q_0')`
+/// with `s` from the rule's straight stencil.
+pub fn edge_point_weights(rule: &ValenceRule, tension: f64) -> RingWeights {
+    let (a, b) = four_point(tension);
+    let s = &rule.straight;
+    let mut q: Vec<f64> = s.q.iter().map(|w| a * w).collect();
+    if let Some(q0) = q.first_mut() {
+        *q0 += b;
+    }
+    RingWeights {
+        centre: b + a * s.centre,
+        q,
+        r: s.r.iter().map(|w| a * w).collect(),
+        outer: vec![("q_0'".into(), a)],
+    }
+}
+
+/// Effective weights in the face point of the face `(p, q_0, r_0, q_1)`,
+/// where `p` has valence `v` (interior) and the face's other corners are
+/// regular: the tensor product `Σ w_i w_j P_ij` with the three points beyond
+/// `p` made by the rule (straight on from `q_0` and from `q_1`, and the
+/// diagonal).
+pub fn face_point_weights(rule: &ValenceRule, tension: f64) -> RingWeights {
+    let (a, b) = four_point(tension);
+    let v = rule.straight.valence();
+    let mut out = RingWeights {
+        centre: b * b,
+        q: vec![0.0; v],
+        r: vec![0.0; v],
+        outer: Vec::new(),
+    };
+    let mut add = |st: &Stencil, scale: f64| {
+        out.centre += scale * st.centre;
+        for (o, w) in out.q.iter_mut().zip(&st.q) {
+            *o += scale * w;
+        }
+        for (o, w) in out.r.iter_mut().zip(&st.r) {
+            *o += scale * w;
+        }
+    };
+    // Beyond p from q_0 and from q_1 (the −9/256 terms), and the diagonal.
+    add(&rule.straight, a * b);
+    add(&rule.straight.rotated(1), a * b);
+    add(&rule.diagonal, a * a);
+    if let Some(w) = out.q.get_mut(0) {
+        *w += b * b;
+    }
+    if let Some(w) = out.q.get_mut(1 % v.max(1)) {
+        *w += b * b;
+    }
+    if let Some(w) = out.r.get_mut(0) {
+        *w += b * b;
+    }
+    // Beyond q_0 along r_0 q_0 is the diagonal r_{v−1} (q_0 is regular), and
+    // beyond q_1 along r_0 q_1 is r_1.
+    if v > 0 {
+        if let Some(w) = out.r.get_mut(v - 1) {
+            *w += a * b;
+        }
+        if let Some(w) = out.r.get_mut(1 % v) {
+            *w += a * b;
+        }
+    }
+    // The other outer points of the regular corners: beyond q_0 and q_1
+    // along p's edges, two beyond r_0, and the three diagonals.
+    for (name, w) in [
+        ("q_0' (beyond q_0 along p q_0)", a * b),
+        ("q_1' (beyond q_1 along p q_1)", a * b),
+        ("beyond r_0 along q_0 r_0", a * b),
+        ("beyond r_0 along q_1 r_0", a * b),
+        ("diagonal beyond q_0", a * a),
+        ("diagonal beyond q_1", a * a),
+        ("diagonal beyond r_0", a * a),
+    ] {
+        out.outer.push((name.into(), w));
+    }
+    out
+}
