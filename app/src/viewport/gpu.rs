@@ -14,7 +14,7 @@ use gfxlab_core::Mesh;
 use glam::{Mat4, Vec3};
 
 use super::camera::OrbitCamera;
-use super::scene::{Depth, LineStyle, MeshColors, Scene, SceneMesh, Shading, Surface};
+use super::scene::{Depth, LineStyle, Material, MeshColors, Scene, SceneMesh, Shading, Surface};
 
 /// Colour format of the viewport image. egui treats it as gamma-encoded,
 /// so the shaders encode to sRGB themselves.
@@ -34,12 +34,19 @@ struct Globals {
     viewport: [f32; 4],
 }
 
+/// Mirrors `MeshParams` in viewport.wgsl (three `vec4<f32>`, 48 bytes).
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
 struct MeshParams {
     wire_color: [f32; 4],
+    /// Wire width (px), surface opacity, 1 when the surface is drawn, unused.
     params: [f32; 4],
+    /// Material number (see [`material_params`]), its parameter, unused ×2.
+    material: [f32; 4],
 }
+
+// Uniform structs are laid out in 16-byte steps; the WGSL struct is 48 bytes.
+const _: () = assert!(size_of::<MeshParams>() == 48);
 
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
@@ -727,6 +734,7 @@ fn frame_fingerprint(
     for m in &scene.meshes {
         m.key.hash(&mut h);
         m.shading.hash(&mut h);
+        // Surface, wireframe and material.
         bytemuck::bytes_of(&mesh_params(m)).hash(&mut h);
     }
     line_bytes.hash(&mut h);
@@ -767,6 +775,29 @@ fn mesh_params(scene_mesh: &SceneMesh) -> MeshParams {
     MeshParams {
         wire_color,
         params: [width, opacity, visible, 0.0],
+        material: material_params(scene_mesh.material),
+    }
+}
+
+/// Most zebra stripes across half a turn (more only alias).
+const MAX_STRIPES: f32 = 256.0;
+
+/// The material as the shader reads it: `[kind, parameter, 0, 0]`, kind 0
+/// lit, 1 zebra, 2 curvature, 3 normals. Parameters are kept finite and in
+/// range (stripes 1..=256, curvature scale ≥ 0) so a bad value cannot turn
+/// the image into NaN.
+fn material_params(material: Material) -> [f32; 4] {
+    let finite_or = |x: f32, fallback: f32| if x.is_finite() { x } else { fallback };
+    match material {
+        Material::Lit => [0.0; 4],
+        Material::Zebra { stripes } => [
+            1.0,
+            finite_or(stripes, 8.0).clamp(1.0, MAX_STRIPES),
+            0.0,
+            0.0,
+        ],
+        Material::Curvature { scale } => [2.0, finite_or(scale, 1.0).clamp(0.0, 1e6), 0.0, 0.0],
+        Material::Normals => [3.0, 0.0, 0.0, 0.0],
     }
 }
 
@@ -883,4 +914,82 @@ pub fn project_to_pixels(
     let ndc = clip.truncate() / clip.w;
     let pos = egui::pos2((ndc.x + 1.0) * 0.5 * size.x, (1.0 - ndc.y) * 0.5 * size.y);
     (pos.x.is_finite() && pos.y.is_finite()).then_some(pos)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn torus_scene(material: Material) -> Scene {
+        let mut scene = Scene::default();
+        scene.meshes.push(SceneMesh {
+            key: 7,
+            mesh: Arc::new(gfxlab_core::shapes::torus(8, 6, 1.0, 0.4).expect("valid torus")),
+            shading: Shading::Smooth,
+            colors: MeshColors::Uniform(Color32::GRAY),
+            surface: Surface::Opaque,
+            wireframe: None,
+            material,
+        });
+        scene
+    }
+
+    fn fingerprint(scene: &Scene) -> u64 {
+        let frame = FrameSpec {
+            size: [64, 48],
+            camera: OrbitCamera::default(),
+            background: Color32::BLACK,
+        };
+        frame_fingerprint(frame.size, &frame, scene, &[], &[])
+    }
+
+    #[test]
+    fn the_material_decides_whether_a_frame_is_redrawn() {
+        let materials = [
+            Material::Lit,
+            Material::Zebra { stripes: 8.0 },
+            Material::Zebra { stripes: 9.0 },
+            Material::Curvature { scale: 1.0 },
+            Material::Curvature { scale: 2.0 },
+            Material::Normals,
+        ];
+        let prints: Vec<u64> = materials
+            .iter()
+            .map(|m| fingerprint(&torus_scene(*m)))
+            .collect();
+        for (i, a) in prints.iter().enumerate() {
+            for b in &prints[i + 1..] {
+                assert_ne!(a, b);
+            }
+        }
+        assert_eq!(
+            fingerprint(&torus_scene(Material::Normals)),
+            fingerprint(&torus_scene(Material::Normals))
+        );
+    }
+
+    #[test]
+    #[allow(clippy::float_cmp)] // Exact values: clamps and fallbacks, no arithmetic.
+    fn material_parameters_stay_finite_and_in_range() {
+        assert_eq!(material_params(Material::default()), [0.0; 4]);
+        assert_eq!(
+            material_params(Material::Zebra { stripes: f32::NAN }),
+            [1.0, 8.0, 0.0, 0.0]
+        );
+        assert_eq!(
+            material_params(Material::Zebra { stripes: 1e9 }),
+            [1.0, MAX_STRIPES, 0.0, 0.0]
+        );
+        assert_eq!(
+            material_params(Material::Curvature { scale: -3.0 }),
+            [2.0, 0.0, 0.0, 0.0]
+        );
+        assert_eq!(
+            material_params(Material::Curvature {
+                scale: f32::INFINITY
+            }),
+            [2.0, 1.0, 0.0, 0.0]
+        );
+        assert_eq!(material_params(Material::Normals)[0], 3.0);
+    }
 }

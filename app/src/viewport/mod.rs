@@ -12,8 +12,8 @@ use glam::{Mat4, Vec3};
 pub use camera::{OrbitCamera, WorldRay};
 use gpu::{FrameSpec, ViewportRenderer, project_to_pixels};
 pub use scene::{
-    Depth, Framing, Label, LineSet, LineStyle, MeshColors, PointSet, Scene, SceneMesh, Shading,
-    Surface, Wireframe,
+    Depth, Framing, Label, LineSet, LineStyle, Material, MeshColors, PointSet, Scene, SceneMesh,
+    Shading, Surface, Wireframe,
 };
 
 /// How close (in points) the pointer must be to grab a handle.
@@ -38,6 +38,11 @@ pub struct ViewportResponse {
     pub hovered_handle: Option<usize>,
     /// The handle being dragged and where it goes.
     pub handle_drag: Option<HandleDrag>,
+    /// True when a gesture this frame (orbit, pan, zoom, frame or reset keys,
+    /// double-click) changed the camera; framing a newly opened scene and
+    /// [`Viewport::set_camera`] do not count. A view linked to this one copies
+    /// [`Viewport::camera`] when it is set.
+    pub camera_changed_by_user: bool,
 }
 
 impl ViewportResponse {
@@ -79,6 +84,22 @@ struct Grab {
 }
 
 /// Camera, GPU target and gesture state of one 3D view.
+///
+/// Each `Viewport` owns its renderer (colour and depth targets, egui texture,
+/// uniform buffers), so several can be drawn in one frame. Two views with a
+/// linked camera copy the camera of the one the user moved into the other:
+///
+/// ```ignore
+/// let left_moved = left.ui(ui, rs, &scene_a, &[]).camera_changed_by_user;
+/// let right_moved = right.ui(ui, rs, &scene_b, &[]).camera_changed_by_user;
+/// if left_moved {
+///     right.set_camera(left.camera());
+///     ui.ctx().request_repaint(); // `right` was drawn before the change
+/// } else if right_moved {
+///     left.set_camera(right.camera());
+///     ui.ctx().request_repaint();
+/// }
+/// ```
 pub struct Viewport {
     pub camera: OrbitCamera,
     pub background: Color32,
@@ -86,6 +107,8 @@ pub struct Viewport {
     grab: Option<Grab>,
     /// Frame the scene on the next draw (after a new mesh was opened).
     frame_pending: bool,
+    /// Whether the last [`Viewport::ui`] call moved the camera by a gesture.
+    camera_changed_by_user: bool,
 }
 
 impl Default for Viewport {
@@ -102,7 +125,29 @@ impl Viewport {
             renderer: None,
             grab: None,
             frame_pending: false,
+            camera_changed_by_user: false,
         }
+    }
+
+    /// The camera (a copy; the camera state is plain data).
+    pub fn camera(&self) -> OrbitCamera {
+        self.camera
+    }
+
+    /// Replace the camera, e.g. with that of a linked view. Non-finite or out
+    /// of range values are replaced by defaults; a pending "frame the scene"
+    /// is dropped, since the caller chose the view. This is not a user
+    /// change: [`Viewport::camera_changed_by_user`] stays as it was.
+    pub fn set_camera(&mut self, camera: OrbitCamera) {
+        self.camera = camera.sanitized();
+        self.frame_pending = false;
+    }
+
+    /// Whether the last [`Viewport::ui`] call changed the camera by a user
+    /// gesture (the same as that call's
+    /// [`ViewportResponse::camera_changed_by_user`]).
+    pub fn camera_changed_by_user(&self) -> bool {
+        self.camera_changed_by_user
     }
 
     /// Frame the scene on the next draw.
@@ -144,6 +189,7 @@ impl Viewport {
         }
 
         // Camera gestures.
+        let camera_before_gestures = self.camera;
         let pointer = response
             .hover_pos()
             .or_else(|| response.interact_pointer_pos());
@@ -226,6 +272,8 @@ impl Viewport {
             self.camera.reset(scene.bounding_sphere(), aspect);
         }
 
+        self.camera_changed_by_user = self.camera != camera_before_gestures;
+
         let clip_from_world = self.camera.clip_from_world(aspect);
         let pointer_ray = response.hover_pos().map(|p| ray_at(&self.camera, p));
 
@@ -273,6 +321,7 @@ impl Viewport {
             pointer_ray,
             hovered_handle: self.grab.map(|g| g.index).or(hovered_handle),
             handle_drag,
+            camera_changed_by_user: self.camera_changed_by_user,
         };
         draw_labels(&painter, &result, scene);
         draw_axes_gizmo(&painter, rect, &self.camera);

@@ -118,16 +118,58 @@ pub struct Wireframe {
     pub width_px: f32,
 }
 
+/// What the surface's colour shows: ordinary lighting, or one of the views
+/// used to judge how smooth a surface (a subdivision limit, a patch) is.
+///
+/// Every material works with [`Shading::Flat`] and [`Shading::Smooth`] (with
+/// flat shading the normal is constant per face, so the smoothness views show
+/// the facets), and the wireframe overlay is drawn on top of any of them.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum Material {
+    /// Diffuse and specular lighting of the mesh's colours.
+    #[default]
+    Lit,
+    /// Reflection lines: the surface mirrors a fixed world-space environment
+    /// of parallel line lights (long tubes along the world X axis, at
+    /// infinity all around it), seen as near-white and near-black stripes:
+    /// `stripes` bands across half a turn of the reflected view direction
+    /// around X. A whole number of stripes closes up seamlessly; where the
+    /// reflected direction points along ±X the stripes meet in a point.
+    ///
+    /// The stripes depend on the normal, and their spacing on how fast it
+    /// turns, so they show continuity one order above lit shading: a kink
+    /// in the stripes shows a tangent-plane (G1) break; a jump in stripe
+    /// width where the stripes still meet shows a curvature (G2) break. On a
+    /// curvature-continuous surface the stripes bend and widen gradually.
+    Zebra { stripes: f32 },
+    /// Colour by an estimate of the curvature magnitude, from blue (flat)
+    /// through green and yellow to red at `scale × curvature = 1`, lightly
+    /// shaded so the shape still reads.
+    ///
+    /// This is an estimate, not the principal curvatures: per pixel it is
+    /// the screen-space rate of change of the interpolated unit normal over
+    /// that of the position, `|fwidth(n)| / |fwidth(p)|` (in 1/world units),
+    /// so it mixes the curvatures along the two screen directions and, on a
+    /// polygon mesh, is piecewise constant-ish per triangle. It is exact for
+    /// a sphere with smooth normals (1/radius); flat-shaded facets read 0.
+    Curvature { scale: f32 },
+    /// The world-space unit normal as a colour, `0.5·n + 0.5` per channel
+    /// (shown as those values, like a normal map): +X red, +Y green, +Z blue.
+    Normals,
+}
+
 /// A mesh to draw.
 #[derive(Clone)]
 pub struct SceneMesh {
-    /// Changes whenever `mesh`, `shading` or `colors` change.
+    /// Changes whenever `mesh`, `shading` or `colors` change (not for
+    /// `surface`, `wireframe` or `material`, which cost no upload).
     pub key: u64,
     pub mesh: Arc<Mesh>,
     pub shading: Shading,
     pub colors: MeshColors,
     pub surface: Surface,
     pub wireframe: Option<Wireframe>,
+    pub material: Material,
 }
 
 /// Whether geometry hides behind surfaces or is drawn on top of everything.

@@ -17,7 +17,13 @@ struct MeshParams {
     wire_color: vec4<f32>,
     // x: wire width (px), y: surface opacity, z: 1 when the surface is drawn.
     params: vec4<f32>,
+    // x: material (0 lit, 1 zebra, 2 curvature, 3 normals),
+    // y: zebra stripes across half a turn / curvature scale, zw: unused.
+    material: vec4<f32>,
 };
+
+const MATERIAL_ZEBRA: f32 = 1.0;
+const MATERIAL_CURVATURE: f32 = 2.0;
 
 @group(0) @binding(0) var<uniform> globals: Globals;
 @group(1) @binding(0) var<uniform> mesh: MeshParams;
@@ -27,6 +33,13 @@ fn encode_srgb(linear: vec3<f32>) -> vec3<f32> {
     let lo = c * 12.92;
     let hi = 1.055 * pow(c, vec3<f32>(1.0 / 2.4)) - 0.055;
     return select(hi, lo, c <= vec3<f32>(0.0031308));
+}
+
+fn decode_srgb(encoded: vec3<f32>) -> vec3<f32> {
+    let c = clamp(encoded, vec3<f32>(0.0), vec3<f32>(1.0));
+    let lo = c / 12.92;
+    let hi = pow((c + 0.055) / 1.055, vec3<f32>(2.4));
+    return select(hi, lo, c <= vec3<f32>(0.04045));
 }
 
 // ---------------------------------------------------------------- meshes
@@ -87,6 +100,45 @@ fn fs_mesh(in: MeshOut, @builtin(front_facing) front: bool) -> @location(0) vec4
     // Soft fill from the camera so faces turned from the key light stay readable.
     let fill = max(dot(n, v), 0.0) * 0.25;
     var rgb = base * (0.12 + 0.68 * diffuse + fill) + vec3<f32>(specular);
+
+    // Materials for judging smoothness. Their derivatives are taken here, in
+    // uniform control flow (the material is a uniform).
+    let material = mesh.material.x;
+    if material > 0.5 {
+        // The stored normal (not flipped toward the viewer), unit length.
+        let stored = in.normal / max(len, 1e-12);
+        // Reflection lines: the reflected view direction's angle around the
+        // world X axis picks a line light; sin() makes whole-turn-continuous
+        // bands when `stripes` is a whole number.
+        let r = reflect(-v, n);
+        let wave = sin(atan2(r.y, r.z) * mesh.material.y);
+        let wave_px = max(fwidth(wave), 1e-6);
+        // Curvature estimate: how fast the unit normal turns per unit of
+        // surface distance, both measured across one pixel.
+        let normal_px = length(fwidth(stored));
+        let world_px = length(fwidth(in.world));
+        if material < MATERIAL_ZEBRA + 0.5 {
+            let light = smoothstep(-wave_px, wave_px, wave);
+            rgb = mix(vec3<f32>(0.015), vec3<f32>(0.85), light);
+        } else if material < MATERIAL_CURVATURE + 0.5 {
+            var k = 0.0;
+            if world_px > 1e-20 {
+                k = normal_px / world_px;
+            }
+            let t = clamp(k * mesh.material.y, 0.0, 1.0) * 3.0;
+            let blue = vec3<f32>(0.02, 0.08, 0.85);
+            let green = vec3<f32>(0.03, 0.6, 0.06);
+            let yellow = vec3<f32>(0.9, 0.78, 0.02);
+            let red = vec3<f32>(0.8, 0.03, 0.02);
+            var ramp = mix(blue, green, clamp(t, 0.0, 1.0));
+            ramp = mix(ramp, yellow, clamp(t - 1.0, 0.0, 1.0));
+            ramp = mix(ramp, red, clamp(t - 2.0, 0.0, 1.0));
+            rgb = ramp * (0.55 + 0.35 * diffuse + fill);
+        } else {
+            rgb = decode_srgb(0.5 * stored + vec3<f32>(0.5));
+        }
+    }
+
     var alpha = in.color.a * mesh.params.y;
     if mesh.params.z < 0.5 {
         rgb = vec3<f32>(0.0);

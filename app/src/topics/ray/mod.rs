@@ -266,6 +266,7 @@ impl RayTopic {
                 color: Color32::from_rgba_unmultiplied(200, 220, 255, 90),
                 width_px: 1.0,
             }),
+            material: crate::viewport::Material::Lit,
         });
         let e = query.eye.as_vec3();
         let reach = ray_reach(&query, self.intersection());

@@ -331,6 +331,7 @@ impl SphereTopic {
                         },
                         width_px: 1.0,
                     }),
+                    material: crate::viewport::Material::Lit,
                 });
             }
             if !shown.new_vertices.is_empty() && shown.new_vertices.len() <= 20_000 {
@@ -349,6 +350,7 @@ impl SphereTopic {
                 colors: MeshColors::Uniform(Color32::from_rgb(120, 180, 255)),
                 surface: Surface::Translucent(0.18),
                 wireframe: None,
+                material: crate::viewport::Material::Lit,
             });
         }
         scene
