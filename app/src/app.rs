@@ -10,6 +10,7 @@ use crate::notices::Notices;
 use crate::topic::{Topic, TopicContext};
 use crate::topics::ray::{RayState, RayTopic};
 use crate::topics::sphere::{SphereState, SphereTopic};
+use crate::topics::subdivision::{SubdivisionState, SubdivisionTopic};
 use crate::topics::viewer::{MeshViewer, ViewerState};
 
 /// Light or dark look, for the UI and the viewport background.
@@ -46,10 +47,11 @@ pub struct AppState {
     pub viewer: ViewerState,
     pub ray: RayState,
     pub sphere: SphereState,
+    pub subdivision: SubdivisionState,
 }
 
 /// The topic ids in list order.
-pub const TOPIC_IDS: &[&str] = &["viewer", "ray", "sphere"];
+pub const TOPIC_IDS: &[&str] = &["viewer", "ray", "sphere", "subdivision"];
 
 /// Files up to this size load on the UI thread (instantly); larger ones on a
 /// worker thread with a progress notice and a Cancel button.
@@ -77,6 +79,7 @@ pub struct GfxApp {
     viewer: MeshViewer,
     ray: RayTopic,
     sphere: SphereTopic,
+    subdivision: SubdivisionTopic,
     notices: Notices,
     render_state: Option<egui_wgpu::RenderState>,
     background: Option<Background>,
@@ -106,6 +109,12 @@ impl GfxApp {
                 "The mesh from last time could not be reopened. {problem}"
             ));
         }
+        let (subdivision, problem) = SubdivisionTopic::new(state.subdivision);
+        if let Some(problem) = problem {
+            notices.error(format!(
+                "The subdivision mesh from last time could not be reopened. {problem}"
+            ));
+        }
         if render_state.is_none() {
             notices.error(
                 "No graphics adapter was found, so the 3D view is off. Everything else works.",
@@ -122,6 +131,7 @@ impl GfxApp {
             viewer,
             ray: RayTopic::new(&state.ray),
             sphere: SphereTopic::new(state.sphere),
+            subdivision,
             notices,
             render_state,
             background: None,
@@ -136,6 +146,7 @@ impl GfxApp {
             viewer: self.viewer.state(),
             ray: self.ray.state(),
             sphere: self.sphere.state(),
+            subdivision: self.subdivision.state(),
         }
     }
 
@@ -176,6 +187,7 @@ impl GfxApp {
         match TOPIC_IDS.get(index).copied() {
             Some("ray") => &mut self.ray,
             Some("sphere") => &mut self.sphere,
+            Some("subdivision") => &mut self.subdivision,
             _ => &mut self.viewer,
         }
     }
@@ -202,6 +214,14 @@ impl GfxApp {
         &mut self.sphere
     }
 
+    pub fn subdivision(&self) -> &SubdivisionTopic {
+        &self.subdivision
+    }
+
+    pub fn subdivision_mut(&mut self) -> &mut SubdivisionTopic {
+        &mut self.subdivision
+    }
+
     fn topic_titles(&mut self) -> Vec<(&'static str, &'static str)> {
         (0..TOPIC_IDS.len())
             .map(|i| {
@@ -212,8 +232,15 @@ impl GfxApp {
     }
 
     /// Open a file from disk into the viewer (small files at once, large ones
-    /// in the background). A failure leaves the current mesh as it was.
+    /// in the background), or into the subdivision topic when it is on
+    /// screen. A failure leaves the current mesh as it was.
     pub fn open_path(&mut self, path: PathBuf) {
+        if self.topic_id() == "subdivision" {
+            if let Err(message) = self.subdivision.open_path(&path) {
+                self.notices.error(message);
+            }
+            return;
+        }
         self.select_topic("viewer");
         let size = std::fs::metadata(&path).map_or(0, |m| m.len());
         if size <= SYNC_LOAD_LIMIT {
@@ -294,10 +321,18 @@ impl GfxApp {
             || "the dropped file".to_owned(),
             |n| n.to_string_lossy().into_owned(),
         );
-        self.select_topic("viewer");
+        let into_subdivision = self.topic_id() == "subdivision";
+        if !into_subdivision {
+            self.select_topic("viewer");
+        }
         match file.bytes() {
             Ok(bytes) => {
-                if let Err(message) = self.viewer.open_bytes(&name, &bytes) {
+                let opened = if into_subdivision {
+                    self.subdivision.open_bytes(&name, &bytes)
+                } else {
+                    self.viewer.open_bytes(&name, &bytes)
+                };
+                if let Err(message) = opened {
                     self.notices.error(message);
                 }
             }
@@ -551,6 +586,30 @@ mod tests {
             },
             ray: RayState::default(),
             sphere: SphereState::default(),
+            subdivision: custom_subdivision(),
+        }
+    }
+
+    /// Edited rules, a finer level and other views must all come back.
+    fn custom_subdivision() -> SubdivisionState {
+        use crate::topics::subdivision::{SavedParams, View};
+        use gfxlab_core::subdivision::{Preset, RuleSet, Scheme};
+        let mut rules = RuleSet::preset(Preset::Kobbelt { omega: 0.7 });
+        if let Some(rule) = rules.entries.get_mut(&5) {
+            rule.straight.q[2] += 0.1;
+        }
+        SubdivisionState {
+            source: MeshSource::Asset("patch_v5".to_owned()),
+            level: 4,
+            params: SavedParams {
+                scheme: Scheme::Interpolating,
+                tension: 0.05,
+                rules,
+            },
+            view: View::Zebra,
+            editor_open: true,
+            editor_valence: 5,
+            ..SubdivisionState::default()
         }
     }
 

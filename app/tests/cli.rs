@@ -461,3 +461,246 @@ fn sphere_refuses_bad_requests_with_exit_2() {
         assert!(stderr.contains(needle), "{args:?}: {stderr}");
     }
 }
+
+fn subdivide_json(file: &Path, args: &[&str]) -> serde_json::Value {
+    let mut all: Vec<String> = vec!["--in".into(), file.display().to_string()];
+    all.extend(args.iter().map(|s| (*s).to_owned()));
+    let refs: Vec<&str> = all.iter().map(String::as_str).collect();
+    json_of("subdivide", &refs)
+}
+
+#[test]
+fn subdivide_json_follows_the_contract() {
+    let cube = asset_path("cube.glb");
+    for scheme in ["interpolating", "catmull-clark"] {
+        for (levels, v, e, f) in [(1, 26, 48, 24), (2, 98, 192, 96), (3, 386, 768, 384)] {
+            let json = subdivide_json(
+                &cube,
+                &["--levels", &levels.to_string(), "--scheme", scheme],
+            );
+            assert_eq!(json["scheme"], scheme);
+            assert_eq!(json["rules"], "exam");
+            assert_eq!(json["levels"], levels);
+            assert_eq!(json["vertices"], v);
+            assert_eq!(json["edges"], e);
+            assert_eq!(json["faces"], f);
+            assert_eq!(json["boundary_edges"], 0);
+            assert_eq!(json["extraordinary"], serde_json::json!({"3": 8}));
+        }
+    }
+    // An open grid: boundary edges double, no interior extraordinary vertex.
+    let json = subdivide_json(
+        &asset_path("grid.glb"),
+        &["--levels", "1", "--rules", "kobbelt"],
+    );
+    assert_eq!(json["rules"], "kobbelt");
+    assert_eq!(json["faces"], 256);
+    assert_eq!(json["boundary_edges"], 64);
+    assert_eq!(json["extraordinary"], serde_json::json!({}));
+    let json = subdivide_json(
+        &asset_path("icosa_quads.glb"),
+        &["--levels", "2", "--rules", "opposite", "--tension", "0.05"],
+    );
+    assert_eq!(json["rules"], "opposite");
+    assert_eq!(json["tension"], 0.05);
+    assert_eq!(json["extraordinary"], serde_json::json!({"3": 20, "5": 12}));
+    assert_eq!(json["faces"], 960);
+}
+
+#[test]
+fn subdivide_splits_non_quads_and_keeps_obj_polygons() {
+    // The OBJ pyramid has a quad base and four triangles.
+    let json = subdivide_json(&data_path("quad_pyramid.obj"), &["--levels", "1"]);
+    assert_eq!(json["split"], true);
+    // Linear split: 4 + 4·3 = 16 quads; one more step: 64.
+    assert_eq!(json["faces"], 64);
+    let json = subdivide_json(
+        &data_path("quad_pyramid.obj"),
+        &["--levels", "1", "--scheme", "catmull-clark"],
+    );
+    assert_eq!(json["split"], false);
+    assert_eq!(json["faces"], 16);
+}
+
+#[test]
+fn subdivide_out_writes_a_mesh_that_info_reads_back() {
+    for name in ["cube2.glb", "cube2.obj", "cube2.gltf"] {
+        let out = temp_path(name);
+        let status = gfxlab()
+            .args(["subdivide", "--levels", "2", "--in"])
+            .arg(asset_path("cube.glb"))
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .expect("run gfxlab");
+        assert!(
+            status.status.success(),
+            "{}",
+            String::from_utf8_lossy(&status.stderr)
+        );
+        let json = json_of("info", &[out.to_str().expect("utf-8 path")]);
+        assert_eq!(json["quads"], 96, "{name}");
+        assert_eq!(json["vertices"], 98, "{name}");
+        // And it subdivides again as quads.
+        let again = subdivide_json(&out, &["--levels", "1"]);
+        assert_eq!(again["faces"], 384, "{name}");
+        assert_eq!(again["split"], false, "{name}");
+    }
+}
+
+#[test]
+fn subdivide_refuses_bad_input_with_exit_2_naming_the_file() {
+    let corrupt_rules = temp_path("corrupt-rules.json");
+    std::fs::write(
+        &corrupt_rules,
+        "{\"format\": \"gfxlab-rules\", \"version\": 1,",
+    )
+    .expect("write");
+    let cube = asset_path("cube.glb");
+    let cube = cube.to_str().expect("utf-8 path");
+    let rules = corrupt_rules.to_str().expect("utf-8 path");
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec!["--in", cube, "--levels", "1", "--rules", rules],
+            "corrupt-rules.json",
+        ),
+        (
+            vec!["--in", cube, "--levels", "1", "--rules", "bogus"],
+            "bogus",
+        ),
+        (
+            vec!["--in", cube, "--levels", "1", "--tension", "0.9"],
+            "tension",
+        ),
+        (vec!["--in", cube, "--levels", "14"], "limit"),
+        (
+            vec!["--in", cube, "--levels", "1", "--out", "x.png"],
+            ".glb",
+        ),
+        (
+            vec!["--in", "/nonexistent/mesh.obj", "--levels", "1"],
+            "mesh.obj",
+        ),
+    ];
+    for (args, needle) in cases {
+        let output = gfxlab()
+            .arg("subdivide")
+            .args(&args)
+            .output()
+            .expect("run gfxlab");
+        assert_eq!(output.status.code(), Some(2), "{args:?}");
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert!(stderr.contains(needle), "{args:?}: {stderr}");
+    }
+    let topology = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data/bad_topology");
+    let expected = [
+        ("degenerate_face.obj", "twice"),
+        ("flipped_face.obj", "inconsistent orientation"),
+        ("nonmanifold_edge.obj", "shared by 3 faces"),
+        ("nonmanifold_vertex.obj", "non-manifold"),
+        ("zero_area_face.obj", "no area"),
+    ];
+    for (name, reason) in expected {
+        let output = gfxlab()
+            .args(["subdivide", "--levels", "1", "--in"])
+            .arg(topology.join(name))
+            .output()
+            .expect("run gfxlab");
+        assert_eq!(output.status.code(), Some(2), "{name}");
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert!(
+            stderr.contains(name) && stderr.contains(reason),
+            "{name}: {stderr}"
+        );
+    }
+    // OBJ import drops unused vertices; a glTF file keeps them.
+    let isolated = temp_path("isolated_vertex.glb");
+    let mesh = gfxlab_core::Mesh::new(
+        vec![
+            glam::Vec3::ZERO,
+            glam::Vec3::X,
+            glam::Vec3::new(1.0, 0.0, -1.0),
+            glam::Vec3::new(0.0, 0.0, -1.0),
+            glam::Vec3::splat(5.0),
+        ],
+        vec![vec![0, 1, 2, 3]],
+    )
+    .expect("a mesh");
+    std::fs::write(&isolated, gfxlab_core::io::write_glb(&mesh)).expect("write");
+    let output = gfxlab()
+        .args(["subdivide", "--levels", "1", "--in"])
+        .arg(&isolated)
+        .output()
+        .expect("run gfxlab");
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        stderr.contains("isolated_vertex.glb") && stderr.contains("vertex 4 is isolated"),
+        "{stderr}"
+    );
+    for file in bad_files() {
+        let output = gfxlab()
+            .args(["subdivide", "--levels", "1", "--in"])
+            .arg(&file)
+            .output()
+            .expect("run gfxlab");
+        let name = file
+            .file_name()
+            .expect("a name")
+            .to_string_lossy()
+            .into_owned();
+        assert_eq!(output.status.code(), Some(2), "{name}");
+        assert!(
+            String::from_utf8_lossy(&output.stderr).contains(&name),
+            "{name}"
+        );
+    }
+}
+
+#[test]
+fn screenshot_of_the_subdivision_topic() {
+    let out = temp_path("subdivision.png");
+    let output = gfxlab()
+        .args([
+            "screenshot",
+            "--topic",
+            "subdivision",
+            "--asset",
+            "patch_v5",
+            "--levels",
+            "3",
+            "--view",
+            "zebra",
+            "--compare",
+            "catmull-clark",
+            "--stencil",
+            "5",
+            "--size",
+            "900x600",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .expect("run gfxlab");
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let image = image::open(&out).expect("a PNG");
+    assert_eq!(image.dimensions(), (900, 600));
+    let output = gfxlab()
+        .args([
+            "screenshot",
+            "--topic",
+            "subdivision",
+            "--levels",
+            "9",
+            "--out",
+        ])
+        .arg(temp_path("never.png"))
+        .output()
+        .expect("run gfxlab");
+    assert_eq!(output.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("levels 0 to 6"));
+}

@@ -7,6 +7,9 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
+mod subdivide;
+pub use subdivide::{SchemeArgs, SubdivideArgs, SubdivisionViewArgs};
+
 use crate::app::{AppState, GfxApp, ThemeChoice};
 pub use crate::files::write_atomically;
 use crate::topics::ray::RayState;
@@ -35,6 +38,9 @@ pub enum Command {
     Ray(RayArgs),
     /// Tessellate a sphere to a triangle budget and measure it (exam part b).
     Sphere(SphereArgs),
+    /// Subdivide a quad mesh with the interpolating 4-point scheme or
+    /// Catmull–Clark (exam part c).
+    Subdivide(SubdivideArgs),
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -180,7 +186,7 @@ pub struct ScreenshotArgs {
     pub size: [u32; 2],
     #[arg(long, value_enum, default_value = "dark")]
     pub theme: ThemeArg,
-    /// Mesh file to open (glTF, GLB or OBJ).
+    /// Mesh file to open (glTF, GLB or OBJ) in the viewer or subdivision topic.
     #[arg(long, value_name = "FILE", conflicts_with = "asset")]
     pub open: Option<PathBuf>,
     /// Built-in mesh to show (e.g. cube, torus, grid).
@@ -213,6 +219,9 @@ pub struct ScreenshotArgs {
     /// Sphere topic: the tessellation (same options as `gfxlab sphere`).
     #[command(flatten)]
     pub sphere: SphereSpecArgs,
+    /// Subdivision topic: mesh from --asset or --open, and these options.
+    #[command(flatten)]
+    pub subdivision: SubdivisionViewArgs,
     /// Where to write the PNG.
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
@@ -276,6 +285,7 @@ pub fn run(command: Command) -> ExitCode {
         Command::Info(args) => info(&args),
         Command::Ray(args) => ray(&args),
         Command::Sphere(args) => sphere(&args),
+        Command::Subdivide(args) => subdivide::subdivide(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -313,9 +323,11 @@ pub fn screenshot_state(args: &ScreenshotArgs) -> Result<AppState, Failure> {
     };
     let ray = ray_state(&args.ray, false)?;
     let sphere = sphere_state(&args.sphere)?;
+    let subdivision = subdivide::subdivision_state(args)?;
     Ok(AppState {
         ray,
         sphere,
+        subdivision,
         theme: match args.theme {
             ThemeArg::Dark => ThemeChoice::Dark,
             ThemeArg::Light => ThemeChoice::Light,

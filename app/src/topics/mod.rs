@@ -2,4 +2,5 @@
 
 pub mod ray;
 pub mod sphere;
+pub mod subdivision;
 pub mod viewer;

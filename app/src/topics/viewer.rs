@@ -126,7 +126,7 @@ pub fn import_message(error: &gfxlab_core::ImportError) -> String {
     format!("cannot open {name}: {}", error.reason)
 }
 
-fn load_source(source: &MeshSource) -> Result<Mesh, String> {
+pub(crate) fn load_source(source: &MeshSource) -> Result<Mesh, String> {
     match source {
         MeshSource::Asset(id) => {
             let asset = assets::asset(id)
@@ -245,6 +245,7 @@ impl MeshViewer {
                 color: wire_color,
                 width_px: 1.25,
             }),
+            material: crate::viewport::Material::Lit,
         });
         if self.options.vertex_points {
             scene.points.push(PointSet::new(

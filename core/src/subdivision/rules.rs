@@ -342,7 +342,8 @@ pub enum RulesError {
 /// A complete set of extraordinary-vertex rules: a base preset (the formula
 /// for any valence) and a table of explicit entries, editable, for the
 /// valences in [`TABLE_VALENCES`] (and any other a file gives).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "RuleFile", into = "RuleFile")]
 pub struct RuleSet {
     /// The formula for valences without an entry, and the starting point of
     /// the table.
@@ -357,8 +358,8 @@ impl Default for RuleSet {
     }
 }
 
-/// The file layout (JSON), versioned.
-#[derive(Serialize, Deserialize)]
+/// The file layout (JSON), versioned. Saved app state uses it too.
+#[derive(Clone, Serialize, Deserialize)]
 struct RuleFile {
     format: String,
     version: u32,
@@ -369,6 +370,48 @@ struct RuleFile {
 }
 
 const FORMAT: &str = "gfxlab-rules";
+
+impl From<RuleSet> for RuleFile {
+    fn from(set: RuleSet) -> RuleFile {
+        RuleFile {
+            format: FORMAT.into(),
+            version: 1,
+            name: set.id().into(),
+            base: set.base,
+            valences: set
+                .entries
+                .into_iter()
+                .map(|(v, r)| (v.to_string(), r))
+                .collect(),
+        }
+    }
+}
+
+impl TryFrom<RuleFile> for RuleSet {
+    type Error = RulesError;
+
+    fn try_from(file: RuleFile) -> Result<RuleSet, RulesError> {
+        if file.format != FORMAT || file.version != 1 {
+            return Err(RulesError::Version {
+                format: file.format,
+                version: file.version,
+            });
+        }
+        let mut entries = BTreeMap::new();
+        for (key, rule) in file.valences {
+            let v: usize = key.parse().map_err(|_| {
+                RulesError::Parse(format!("{key:?} is not a valence (a whole number)"))
+            })?;
+            entries.insert(v, rule);
+        }
+        let set = RuleSet {
+            base: file.base,
+            entries,
+        };
+        set.validate()?;
+        Ok(set)
+    }
+}
 
 impl RuleSet {
     /// The preset's table for [`TABLE_VALENCES`].
@@ -428,18 +471,7 @@ impl RuleSet {
 
     /// The human-readable file (JSON).
     pub fn to_json(&self) -> String {
-        let file = RuleFile {
-            format: FORMAT.into(),
-            version: 1,
-            name: self.id().into(),
-            base: self.base,
-            valences: self
-                .entries
-                .iter()
-                .map(|(v, r)| (v.to_string(), r.clone()))
-                .collect(),
-        };
-        serde_json::to_string_pretty(&file).unwrap_or_default()
+        serde_json::to_string_pretty(&RuleFile::from(self.clone())).unwrap_or_default()
     }
 
     /// Reads a file written by [`RuleSet::to_json`], refusing anything
@@ -460,19 +492,7 @@ impl RuleSet {
         }
         let file: RuleFile =
             serde_json::from_str(text).map_err(|e| RulesError::Parse(e.to_string()))?;
-        let mut entries = BTreeMap::new();
-        for (key, rule) in file.valences {
-            let v: usize = key.parse().map_err(|_| {
-                RulesError::Parse(format!("{key:?} is not a valence (a whole number)"))
-            })?;
-            entries.insert(v, rule);
-        }
-        let set = RuleSet {
-            base: file.base,
-            entries,
-        };
-        set.validate()?;
-        Ok(set)
+        RuleSet::try_from(file)
     }
 }
 

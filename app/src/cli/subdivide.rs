@@ -1,0 +1,287 @@
+//! `gfxlab subdivide` and the subdivision topic's screenshot options.
+
+use std::path::{Path, PathBuf};
+
+use clap::ValueEnum;
+use gfxlab_core::subdivision::{self, Counts, Params, Preset, RuleSet, Scheme};
+
+use super::{Failure, ScreenshotArgs, write_atomically};
+use crate::topics::subdivision::{Compare, Part, SavedParams, SubdivisionState, View, plain};
+use crate::topics::viewer::MeshSource;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SchemeArg {
+    Interpolating,
+    CatmullClark,
+}
+
+impl SchemeArg {
+    fn scheme(self) -> Scheme {
+        match self {
+            Self::Interpolating => Scheme::Interpolating,
+            Self::CatmullClark => Scheme::CatmullClark,
+        }
+    }
+}
+
+/// The scheme and its parameters, as `subdivide`, `stencil` and
+/// `screenshot --topic subdivision` take them.
+#[derive(clap::Args, Debug, Default)]
+pub struct SchemeArgs {
+    /// Subdivision scheme.
+    #[arg(long, value_enum)]
+    pub scheme: Option<SchemeArg>,
+    /// Extraordinary-vertex rules: exam, kobbelt, opposite, or a rule-set
+    /// file saved by gfxlab (JSON).
+    #[arg(long, value_name = "exam|kobbelt|opposite|FILE")]
+    pub rules: Option<String>,
+    /// 4-point tension w (0 … 0.25; 1/16 = 0.0625 standard).
+    #[arg(long, allow_hyphen_values = true)]
+    pub tension: Option<f64>,
+    /// Kobbelt's tension ω with --rules kobbelt (0 … 8; 1 standard).
+    #[arg(long, allow_hyphen_values = true)]
+    pub omega: Option<f64>,
+}
+
+impl SchemeArgs {
+    /// The parameters, checked; bad values and unreadable rule files are
+    /// input errors.
+    pub fn params(&self) -> Result<Params, Failure> {
+        let mut params = Params::default();
+        if let Some(s) = self.scheme {
+            params.scheme = s.scheme();
+        }
+        if let Some(rules) = &self.rules {
+            params.rules = if let Some(preset) = Preset::from_id(rules) {
+                RuleSet::preset(preset)
+            } else {
+                let path = Path::new(rules);
+                if !path.exists() && !rules.contains(['/', '\\', '.']) {
+                    return Err(Failure::input(format!(
+                        "there are no rules called \u{201c}{rules}\u{201d}; choose exam, \
+                         kobbelt or opposite, or give a rule-set file"
+                    )));
+                }
+                crate::topics::subdivision::read_rules(path).map_err(Failure::input)?
+            };
+        }
+        if let Some(omega) = self.omega {
+            if !matches!(params.rules.base, Preset::Kobbelt { .. }) {
+                return Err(Failure::input("--omega goes with --rules kobbelt"));
+            }
+            params.rules = RuleSet::preset(Preset::Kobbelt { omega });
+        }
+        if let Some(w) = self.tension {
+            params.tension = w;
+        }
+        params
+            .validate()
+            .map_err(|e| Failure::input(e.to_string()))?;
+        Ok(params)
+    }
+}
+
+#[derive(clap::Args, Debug)]
+pub struct SubdivideArgs {
+    /// The mesh to subdivide (glTF, GLB or OBJ).
+    #[arg(long = "in", value_name = "FILE")]
+    pub input: PathBuf,
+    /// Number of subdivision steps.
+    #[arg(long)]
+    pub levels: u32,
+    #[command(flatten)]
+    pub scheme: SchemeArgs,
+    /// Write the subdivided mesh (.glb, .gltf or .obj).
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Print one JSON object instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn subdivide(args: &SubdivideArgs) -> Result<(), Failure> {
+    let params = args.scheme.params()?;
+    let name = args.input.display().to_string();
+    let input = crate::topics::subdivision::load_input(&MeshSource::File(args.input.clone()))
+        .map_err(Failure::input)?;
+    let format = match &args.out {
+        Some(out) => Some(
+            gfxlab_core::MeshFormat::detect(&out.to_string_lossy(), &[]).ok_or_else(|| {
+                Failure::input(format!(
+                    "{}: the output must end in .glb, .gltf or .obj",
+                    out.display()
+                ))
+            })?,
+        ),
+        None => None,
+    };
+    let result = subdivision::subdivide(&input.mesh, &params, args.levels)
+        .map_err(|e| Failure::input(format!("{name}: {}", plain(&e))))?;
+    if let (Some(out), Some(format)) = (&args.out, format) {
+        let bytes = gfxlab_core::io::encode_mesh(&result.mesh, format);
+        write_atomically(out, &bytes)
+            .map_err(|e| Failure::input(format!("could not write {}: {e}", out.display())))?;
+    }
+    let counts = Counts::of(&result.poly);
+    let rules = params.rules.id();
+    if args.json {
+        let json = serde_json::json!({
+            "scheme": params.scheme.id(),
+            "rules": rules,
+            "levels": args.levels,
+            "faces": counts.faces,
+            "vertices": counts.vertices,
+            "edges": counts.edges,
+            "boundary_edges": counts.boundary_edges,
+            "extraordinary": counts.extraordinary,
+            "tension": params.tension,
+            "split": result.split,
+            "unpaired_triangles": input.paired.map_or(0, |(_, left)| left),
+        });
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&json).map_err(|e| Failure::other(e.to_string()))?
+        );
+        return Ok(());
+    }
+    let extraordinary = if counts.extraordinary.is_empty() {
+        "none".to_owned()
+    } else {
+        counts
+            .extraordinary
+            .iter()
+            .map(|(v, n)| format!("{n} of valence {v}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    println!(
+        "{name}, {} level(s) of {}",
+        args.levels,
+        params.scheme.title()
+    );
+    if params.scheme == Scheme::Interpolating {
+        println!("  rules           {rules}, tension w = {}", params.tension);
+    }
+    if result.split {
+        println!("  (not all quads: split linearly into quads first)");
+    }
+    if let Some((made, left)) = input.paired {
+        println!("  (triangles paired into {made} quads, {left} left unpaired)");
+    }
+    println!("  faces           {}", counts.faces);
+    println!("  vertices        {}", counts.vertices);
+    println!("  edges           {}", counts.edges);
+    println!("  boundary edges  {}", counts.boundary_edges);
+    println!("  extraordinary   {extraordinary}");
+    if let Some(out) = &args.out {
+        println!("  written to      {}", out.display());
+    }
+    Ok(())
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ViewArg {
+    Lit,
+    Zebra,
+    Curvature,
+    Normals,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum CompareArg {
+    CatmullClark,
+    Exam,
+    Kobbelt,
+    Opposite,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum PartArg {
+    Straight,
+    Diagonal,
+}
+
+/// Subdivision topic options for screenshots.
+#[derive(clap::Args, Debug, Default)]
+pub struct SubdivisionViewArgs {
+    /// Subdivision topic: number of steps (0 … 6).
+    #[arg(long)]
+    pub levels: Option<u32>,
+    #[command(flatten)]
+    pub scheme: SchemeArgs,
+    /// Subdivision topic: surface view.
+    #[arg(long, value_enum)]
+    pub view: Option<ViewArg>,
+    /// Subdivision topic: show a second view side by side.
+    #[arg(long, value_enum)]
+    pub compare: Option<CompareArg>,
+    /// Subdivision topic: control net overlay.
+    #[arg(long, value_enum)]
+    pub net: Option<super::Toggle>,
+    /// Subdivision topic: open the stencil editor for this valence.
+    #[arg(long, value_name = "VALENCE")]
+    pub stencil: Option<usize>,
+    /// Subdivision topic: which stencil the editor shows.
+    #[arg(long, value_enum)]
+    pub stencil_part: Option<PartArg>,
+}
+
+/// The subdivision topic's state for a screenshot.
+pub fn subdivision_state(args: &ScreenshotArgs) -> Result<SubdivisionState, Failure> {
+    let view = &args.subdivision;
+    let mut state = SubdivisionState::default();
+    if let Some(path) = &args.open {
+        state.source = MeshSource::File(path.clone());
+    } else if let Some(id) = &args.asset {
+        state.source = MeshSource::Asset(id.clone());
+    }
+    let params = view.scheme.params()?;
+    state.params = SavedParams {
+        scheme: params.scheme,
+        tension: params.tension,
+        rules: params.rules,
+    };
+    if let Some(levels) = view.levels {
+        if levels > crate::topics::subdivision::MAX_LEVEL {
+            return Err(Failure::input(format!(
+                "the topic shows levels 0 to {}, not {levels}",
+                crate::topics::subdivision::MAX_LEVEL
+            )));
+        }
+        state.level = levels;
+    }
+    if let Some(v) = view.view {
+        state.view = match v {
+            ViewArg::Lit => View::Lit,
+            ViewArg::Zebra => View::Zebra,
+            ViewArg::Curvature => View::Curvature,
+            ViewArg::Normals => View::Normals,
+        };
+    }
+    state.compare = view.compare.map(|c| match c {
+        CompareArg::CatmullClark => Compare::CatmullClark,
+        CompareArg::Exam => Compare::Preset(Preset::Exam),
+        CompareArg::Kobbelt => Compare::Preset(Preset::Kobbelt { omega: 1.0 }),
+        CompareArg::Opposite => Compare::Preset(Preset::Opposite),
+    });
+    if let Some(net) = view.net {
+        state.control_net = net == super::Toggle::On;
+    }
+    state.wireframe = args.wireframe == super::Toggle::On;
+    if let Some(v) = view.stencil {
+        if !(3..=16).contains(&v) || v == 4 {
+            return Err(Failure::input(format!(
+                "the stencil editor shows valences 3 and 5 to 16, not {v}"
+            )));
+        }
+        state.editor_valence = v;
+        state.editor_open = true;
+    }
+    if let Some(part) = view.stencil_part {
+        state.editor_part = match part {
+            PartArg::Straight => Part::Straight,
+            PartArg::Diagonal => Part::Diagonal,
+        };
+    }
+    Ok(state)
+}

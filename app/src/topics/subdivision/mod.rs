@@ -1,0 +1,1005 @@
+//! Subdivision topic (exam part c): the interpolating 4-point quad scheme,
+//! its extraordinary-vertex rules edited live, and Catmull–Clark beside it.
+
+mod panels;
+mod stencil;
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
+use std::sync::{Arc, mpsc};
+
+use egui::Color32;
+use gfxlab_core::Mesh;
+use gfxlab_core::subdivision::{
+    self, Params, Preset, RuleSet, Scheme, SubdivisionError, faces_after, prepare,
+};
+use glam::Vec3;
+
+use crate::history::History;
+use crate::topic::{Topic, TopicContext};
+use crate::topics::viewer::MeshSource;
+use crate::viewport::{
+    Label, LineSet, Material, MeshColors, OrbitCamera, PointSet, Scene, SceneMesh, Shading,
+    Surface, Viewport, Wireframe, scene::next_mesh_key,
+};
+
+pub use stencil::{Part, mirror_index};
+
+/// The mesh shown when nothing else was chosen.
+pub const DEFAULT_ASSET: &str = "cube";
+/// Highest level the slider offers.
+pub const MAX_LEVEL: u32 = 6;
+/// Results up to this many faces are computed on the UI thread at once
+/// (a few milliseconds), so edits update the surface while dragging.
+const SYNC_FACES: u64 = 120_000;
+/// Results above this many faces are computed and counted but not drawn
+/// (the viewport expands each triangle corner to its own vertex).
+pub const DRAW_LIMIT: u64 = 700_000;
+
+/// How the surface is shaded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum View {
+    /// Plain lighting.
+    Lit,
+    /// Reflection lines: kinks show tangent breaks, width jumps curvature breaks.
+    Zebra,
+    /// Curvature estimate as colour.
+    Curvature,
+    /// Normals as colour.
+    Normals,
+}
+
+impl View {
+    pub const ALL: [View; 4] = [View::Lit, View::Zebra, View::Curvature, View::Normals];
+
+    pub fn id(self) -> &'static str {
+        match self {
+            View::Lit => "lit",
+            View::Zebra => "zebra",
+            View::Curvature => "curvature",
+            View::Normals => "normals",
+        }
+    }
+
+    pub fn title(self) -> &'static str {
+        match self {
+            View::Lit => "Shaded",
+            View::Zebra => "Zebra (reflection lines)",
+            View::Curvature => "Curvature",
+            View::Normals => "Normals",
+        }
+    }
+
+    pub fn short_title(self) -> &'static str {
+        match self {
+            View::Lit => "Shaded",
+            View::Zebra => "Zebra",
+            View::Curvature => "Curvature",
+            View::Normals => "Normals",
+        }
+    }
+
+    fn material(self, stripes: f32) -> Material {
+        match self {
+            View::Lit => Material::Lit,
+            View::Zebra => Material::Zebra { stripes },
+            View::Curvature => Material::Curvature { scale: 0.6 },
+            View::Normals => Material::Normals,
+        }
+    }
+}
+
+/// What the right-hand view of an A/B comparison shows.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum Compare {
+    /// Catmull–Clark on the same mesh and level.
+    CatmullClark,
+    /// The interpolating scheme under another preset.
+    Preset(Preset),
+}
+
+impl Compare {
+    pub fn title(self) -> String {
+        match self {
+            Compare::CatmullClark => "Catmull–Clark".to_owned(),
+            Compare::Preset(p) => format!("Interpolating, {}", p.title()),
+        }
+    }
+
+    fn params(self, current: &Params) -> Params {
+        match self {
+            Compare::CatmullClark => Params {
+                scheme: Scheme::CatmullClark,
+                ..current.clone()
+            },
+            Compare::Preset(p) => Params {
+                scheme: Scheme::Interpolating,
+                tension: current.tension,
+                rules: RuleSet::preset(p),
+            },
+        }
+    }
+}
+
+/// What the topic saves between runs.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
+#[allow(clippy::struct_excessive_bools)] // independent view toggles, saved as they are
+pub struct SubdivisionState {
+    pub source: MeshSource,
+    pub level: u32,
+    pub params: SavedParams,
+    pub view: View,
+    /// Zebra stripes across the half circle.
+    pub stripes: f32,
+    pub wireframe: bool,
+    pub control_net: bool,
+    pub mark_extraordinary: bool,
+    pub compare: Option<Compare>,
+    /// The stencil editor is open.
+    pub editor_open: bool,
+    /// The valence whose stencil the editor shows.
+    pub editor_valence: usize,
+    pub editor_part: Part,
+    /// Edits apply to mirror-image weights too.
+    pub mirror: bool,
+    pub camera: Option<OrbitCamera>,
+}
+
+/// The scheme parameters in saved form.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
+pub struct SavedParams {
+    pub scheme: Scheme,
+    pub tension: f64,
+    pub rules: RuleSet,
+}
+
+impl Default for SavedParams {
+    fn default() -> Self {
+        let p = Params::default();
+        Self {
+            scheme: p.scheme,
+            tension: p.tension,
+            rules: p.rules,
+        }
+    }
+}
+
+impl SavedParams {
+    pub fn to_params(&self) -> Params {
+        Params {
+            scheme: self.scheme,
+            tension: self.tension,
+            rules: self.rules.clone(),
+        }
+    }
+}
+
+impl Default for SubdivisionState {
+    fn default() -> Self {
+        Self {
+            source: MeshSource::Asset(DEFAULT_ASSET.to_owned()),
+            level: 3,
+            params: SavedParams::default(),
+            view: View::Lit,
+            stripes: 20.0,
+            wireframe: true,
+            control_net: true,
+            mark_extraordinary: true,
+            compare: None,
+            editor_open: false,
+            editor_valence: 3,
+            editor_part: Part::Straight,
+            mirror: true,
+            camera: None,
+        }
+    }
+}
+
+/// The loaded input mesh and what was done to it on the way in.
+pub struct Input {
+    pub source: MeshSource,
+    pub mesh: Mesh,
+    /// Triangles paired back into quads (glTF from other tools): quads made
+    /// and triangles left over.
+    pub paired: Option<(usize, usize)>,
+}
+
+/// One computed surface, ready to draw.
+pub struct Built {
+    pub params: Params,
+    pub level: u32,
+    pub faces: usize,
+    pub vertices: usize,
+    pub edges: usize,
+    /// The drawable mesh, unless it is above [`DRAW_LIMIT`].
+    pub mesh: Option<Arc<Mesh>>,
+    pub key: u64,
+    /// Extraordinary vertices (interior, valence ≠ 4): position on the
+    /// shown level and valence.
+    pub extraordinary: Vec<(Vec3, usize)>,
+    /// Control net (level 0, after any linear split).
+    pub net: Vec<[Vec3; 2]>,
+    /// The input was split linearly into quads first.
+    pub split: bool,
+}
+
+/// Inputs a surface is built for, to know when to rebuild.
+#[derive(Clone, PartialEq)]
+struct BuildKey {
+    input: u64,
+    params: Params,
+    level: u32,
+}
+
+struct Job {
+    key: BuildKey,
+    cancel: Arc<AtomicBool>,
+    progress: Arc<AtomicU32>,
+    receiver: mpsc::Receiver<Result<Built, String>>,
+}
+
+/// The editable model that undo/redo steps through.
+pub type Edit = SavedParams;
+
+pub struct SubdivisionTopic {
+    pub state: SubdivisionState,
+    pub input: Input,
+    input_id: u64,
+    pub built: Option<Built>,
+    built_for: Option<BuildKey>,
+    pub compare_built: Option<Built>,
+    compare_for: Option<BuildKey>,
+    job: Option<Job>,
+    pub history: History<Edit>,
+    pub viewport: Viewport,
+    pub viewport_b: Viewport,
+    /// Error from the last build, shown in the panel.
+    pub build_error: Option<String>,
+    pub(crate) editor: stencil::EditorState,
+    pub(crate) path_text: String,
+    dialogs: Option<mpsc::Receiver<DialogResult>>,
+}
+
+enum DialogResult {
+    Export(Result<String, String>),
+    SaveRules(Result<String, String>),
+    LoadRules(PathBuf),
+}
+
+/// Load a mesh for subdivision: OBJ keeps its polygons; glTF triangles (from
+/// other tools; gfxlab's own files keep their quads) are paired into quads.
+pub fn load_input(source: &MeshSource) -> Result<Input, String> {
+    let mesh = crate::topics::viewer::load_source(source)?;
+    Ok(quad_input(source.clone(), mesh))
+}
+
+fn quad_input(source: MeshSource, mesh: Mesh) -> Input {
+    let is_obj = match &source {
+        MeshSource::File(p) => p.extension().is_some_and(|e| e.eq_ignore_ascii_case("obj")),
+        MeshSource::Dropped(name) => name.to_ascii_lowercase().ends_with(".obj"),
+        MeshSource::Asset(_) => true,
+    };
+    if is_obj || mesh.faces().all(|f| f.len() != 3) {
+        return Input {
+            source,
+            mesh,
+            paired: None,
+        };
+    }
+    let paired = gfxlab_core::io::pair_triangles(&mesh);
+    Input {
+        source,
+        mesh: paired.mesh,
+        paired: Some((paired.quads_made, paired.unpaired_triangles)),
+    }
+}
+
+fn next_input_id() -> u64 {
+    use std::sync::atomic::AtomicU64;
+    static NEXT: AtomicU64 = AtomicU64::new(1);
+    NEXT.fetch_add(1, Ordering::Relaxed)
+}
+
+/// Subdivide `mesh` and prepare what the view draws. `cancel` stops it
+/// between levels; `progress` counts finished levels.
+pub fn build(
+    mesh: &Mesh,
+    params: &Params,
+    level: u32,
+    cancel: &AtomicBool,
+    progress: &AtomicU32,
+) -> Result<Built, String> {
+    let prepared = prepare(mesh, params.scheme).map_err(|e| plain(&e.into()))?;
+    let levels = subdivision::subdivide_levels(&prepared.mesh, params, level, &mut |done| {
+        progress.store(done, Ordering::Relaxed);
+        !cancel.load(Ordering::Relaxed)
+    })
+    .map_err(|e| plain(&e))?;
+    let (Some(base), Some(last)) = (levels.first(), levels.last()) else {
+        return Err("nothing was computed".to_owned());
+    };
+    let net = base
+        .edge_segments()
+        .into_iter()
+        .filter_map(|[a, b]| {
+            Some([
+                *base.positions().get(a as usize)?,
+                *base.positions().get(b as usize)?,
+            ])
+        })
+        .collect();
+    let extraordinary = base
+        .extraordinary_vertices()
+        .into_iter()
+        .filter_map(|(v, n)| Some((*last.positions().get(v as usize)?, n)))
+        .collect();
+    let drawable = last.face_count() as u64 <= DRAW_LIMIT;
+    let mesh = if drawable {
+        Some(Arc::new(last.to_mesh().map_err(|e| plain(&e.into()))?))
+    } else {
+        None
+    };
+    Ok(Built {
+        params: params.clone(),
+        level,
+        faces: last.face_count(),
+        vertices: last.vertex_count(),
+        edges: last.edge_count(),
+        mesh,
+        key: next_mesh_key(),
+        extraordinary,
+        net,
+        split: prepared.split,
+    })
+}
+
+/// A subdivision error in plain words.
+pub fn plain(error: &SubdivisionError) -> String {
+    match error {
+        SubdivisionError::Topology(t) => format!("This mesh cannot be subdivided: {t}."),
+        other => {
+            let mut s = other.to_string();
+            if let Some(first) = s.get_mut(0..1) {
+                first.make_ascii_uppercase();
+            }
+            format!("{s}.")
+        }
+    }
+}
+
+impl SubdivisionTopic {
+    /// Restore a saved state; a source that no longer loads falls back to the
+    /// default mesh and the reason is returned for a notice.
+    pub fn new(state: SubdivisionState) -> (Self, Option<String>) {
+        let mut state = state;
+        let mut problem = None;
+        if state.params.to_params().validate().is_err() {
+            state.params = SavedParams::default();
+        }
+        state.level = state.level.min(MAX_LEVEL);
+        let input = match load_input(&state.source) {
+            Ok(input) => input,
+            Err(message) => {
+                problem = Some(message);
+                state.source = MeshSource::Asset(DEFAULT_ASSET.to_owned());
+                state.camera = None;
+                load_input(&state.source).unwrap_or_else(|_| Input {
+                    source: state.source.clone(),
+                    mesh: gfxlab_core::shapes::cube(),
+                    paired: None,
+                })
+            }
+        };
+        let mut viewport = Viewport::new(state.camera.unwrap_or_default());
+        if state.camera.is_none() {
+            viewport.request_frame();
+        }
+        let viewport_b = Viewport::new(viewport.camera());
+        (
+            Self {
+                state,
+                input,
+                input_id: next_input_id(),
+                built: None,
+                built_for: None,
+                compare_built: None,
+                compare_for: None,
+                job: None,
+                history: History::default(),
+                viewport,
+                viewport_b,
+                build_error: None,
+                editor: stencil::EditorState::default(),
+                path_text: String::new(),
+                dialogs: None,
+            },
+            problem,
+        )
+    }
+
+    pub fn state(&self) -> SubdivisionState {
+        SubdivisionState {
+            source: match &self.input.source {
+                MeshSource::Dropped(_) => MeshSource::Asset(DEFAULT_ASSET.to_owned()),
+                other => other.clone(),
+            },
+            camera: self.viewport.saved_camera(),
+            ..self.state.clone()
+        }
+    }
+
+    pub fn params(&self) -> Params {
+        self.state.params.to_params()
+    }
+
+    /// Show a new input mesh (the current one stays when loading fails).
+    pub fn set_input(&mut self, input: Input) {
+        self.input = input;
+        self.input_id = next_input_id();
+        self.built = None;
+        self.built_for = None;
+        self.compare_built = None;
+        self.compare_for = None;
+        self.job = None;
+        self.viewport.request_frame();
+    }
+
+    pub fn open_source(&mut self, source: &MeshSource) -> Result<(), String> {
+        let input = load_input(source)?;
+        self.state.source = source.clone();
+        self.set_input(input);
+        Ok(())
+    }
+
+    pub fn open_path(&mut self, path: &Path) -> Result<(), String> {
+        self.open_source(&MeshSource::File(path.to_path_buf()))
+    }
+
+    pub fn open_bytes(&mut self, name: &str, bytes: &[u8]) -> Result<(), String> {
+        let mesh = gfxlab_core::load_mesh_bytes(name, bytes, None)
+            .map_err(|e| crate::topics::viewer::import_message(&e))?;
+        let source = MeshSource::Dropped(name.to_owned());
+        self.set_input(quad_input(source.clone(), mesh));
+        self.state.source = source;
+        Ok(())
+    }
+
+    /// Apply an edit to the scheme parameters, recording it for undo.
+    pub fn edit(&mut self, change: impl FnOnce(&mut SavedParams)) {
+        let before = self.state.params.clone();
+        change(&mut self.state.params);
+        if self.state.params != before {
+            self.history.record(&before);
+        }
+    }
+
+    /// Apply an edit that continues the current drag (one undo step per drag).
+    pub fn edit_continuing(&mut self, started: bool, change: impl FnOnce(&mut SavedParams)) {
+        if started {
+            self.history.record(&self.state.params.clone());
+        }
+        change(&mut self.state.params);
+    }
+
+    pub fn undo(&mut self) {
+        if let Some(previous) = self.history.undo(&self.state.params) {
+            self.state.params = previous;
+        }
+    }
+
+    pub fn redo(&mut self) {
+        if let Some(next) = self.history.redo(&self.state.params) {
+            self.state.params = next;
+        }
+    }
+
+    /// True while a heavy level is computed in the background.
+    pub fn is_busy(&self) -> bool {
+        self.job.is_some()
+    }
+
+    /// Finished levels of the background job and its target level.
+    pub fn progress(&self) -> Option<(u32, u32)> {
+        self.job
+            .as_ref()
+            .map(|j| (j.progress.load(Ordering::Relaxed), j.key.level))
+    }
+
+    pub fn cancel_job(&mut self) {
+        if let Some(job) = self.job.take() {
+            job.cancel.store(true, Ordering::Relaxed);
+            // Keep what is shown; ask for nothing more at this level.
+            self.built_for = Some(job.key);
+        }
+    }
+
+    /// Faces the current settings will produce.
+    pub fn planned_faces(&self) -> Option<u64> {
+        let prepared = prepare(&self.input.mesh, self.state.params.scheme).ok()?;
+        Some(faces_after(&prepared.mesh, self.state.level))
+    }
+
+    /// Bring the shown surface (and the comparison) up to date.
+    pub fn update(&mut self, ctx: &egui::Context) {
+        let params = self.params();
+        let key = BuildKey {
+            input: self.input_id,
+            params: params.clone(),
+            level: self.state.level,
+        };
+        self.poll_job(ctx);
+        if self.built_for.as_ref() != Some(&key) && self.job.as_ref().is_none_or(|j| j.key != key) {
+            self.start_build(ctx, key.clone());
+        }
+        let Some(compare) = self.state.compare else {
+            self.compare_built = None;
+            self.compare_for = None;
+            return;
+        };
+        let key = BuildKey {
+            params: compare.params(&params),
+            ..key
+        };
+        if self.compare_for.as_ref() != Some(&key) {
+            // The comparison is drawn only where it is quick.
+            self.compare_built = if planned(&self.input.mesh, &key) <= SYNC_FACES {
+                build(
+                    &self.input.mesh,
+                    &key.params,
+                    key.level,
+                    &AtomicBool::new(false),
+                    &AtomicU32::new(0),
+                )
+                .ok()
+            } else {
+                None
+            };
+            self.compare_for = Some(key);
+        }
+    }
+
+    fn start_build(&mut self, ctx: &egui::Context, key: BuildKey) {
+        if let Err(e) = key.params.validate() {
+            self.build_error = Some(plain(&e));
+            self.built_for = Some(key);
+            return;
+        }
+        if planned(&self.input.mesh, &key) <= SYNC_FACES {
+            self.job = None;
+            let result = build(
+                &self.input.mesh,
+                &key.params,
+                key.level,
+                &AtomicBool::new(false),
+                &AtomicU32::new(0),
+            );
+            self.finish(result);
+            self.built_for = Some(key);
+            return;
+        }
+        if let Some(old) = self.job.take() {
+            old.cancel.store(true, Ordering::Relaxed);
+        }
+        let cancel = Arc::new(AtomicBool::new(false));
+        let progress = Arc::new(AtomicU32::new(0));
+        let (sender, receiver) = mpsc::channel();
+        let mesh = self.input.mesh.clone();
+        let (job_params, level) = (key.params.clone(), key.level);
+        let (c, p) = (Arc::clone(&cancel), Arc::clone(&progress));
+        let repaint = ctx.clone();
+        std::thread::spawn(move || {
+            let result = build(&mesh, &job_params, level, &c, &p);
+            // Gone when the job was replaced or cancelled.
+            let _ = sender.send(result);
+            repaint.request_repaint();
+        });
+        self.job = Some(Job {
+            key,
+            cancel,
+            progress,
+            receiver,
+        });
+        ctx.request_repaint_after(std::time::Duration::from_millis(50));
+    }
+
+    fn poll_job(&mut self, ctx: &egui::Context) {
+        let Some(job) = &self.job else { return };
+        match job.receiver.try_recv() {
+            Ok(result) => {
+                let key = job.key.clone();
+                self.job = None;
+                if result.as_ref().is_err_and(|e| e == "Cancelled.") {
+                    return;
+                }
+                self.finish(result);
+                self.built_for = Some(key);
+            }
+            Err(mpsc::TryRecvError::Empty) => {
+                ctx.request_repaint_after(std::time::Duration::from_millis(50));
+            }
+            Err(mpsc::TryRecvError::Disconnected) => {
+                self.job = None;
+                self.build_error = Some("The computation stopped unexpectedly.".to_owned());
+            }
+        }
+    }
+
+    fn finish(&mut self, result: Result<Built, String>) {
+        match result {
+            Ok(built) => {
+                self.built = Some(built);
+                self.build_error = None;
+            }
+            Err(message) => self.build_error = Some(message),
+        }
+    }
+
+    /// Ask where to save the shown surface, then write it (GLB, glTF or OBJ by
+    /// the name's ending) on a worker thread.
+    pub fn start_export(&mut self) {
+        if self.dialogs.is_some() {
+            return;
+        }
+        let (mesh, params, level) = (self.input.mesh.clone(), self.params(), self.state.level);
+        let name = format!(
+            "{}-{}-level{level}.glb",
+            self.input
+                .source
+                .display_name()
+                .replace(' ', "-")
+                .to_lowercase(),
+            params.scheme.id()
+        );
+        let (sender, receiver) = mpsc::channel();
+        std::thread::spawn(move || {
+            let Some(path) = rfd::FileDialog::new()
+                .set_title("Export the subdivided mesh")
+                .set_file_name(&name)
+                .add_filter("Binary glTF (.glb)", &["glb"])
+                .add_filter("glTF (.gltf)", &["gltf"])
+                .add_filter("Wavefront OBJ (.obj)", &["obj"])
+                .save_file()
+            else {
+                return;
+            };
+            let _ = sender.send(DialogResult::Export(export_to(
+                &mesh, &params, level, &path,
+            )));
+        });
+        self.dialogs = Some(receiver);
+    }
+
+    /// Ask where to save the rule set, then write it.
+    pub fn start_save_rules(&mut self) {
+        if self.dialogs.is_some() {
+            return;
+        }
+        let rules = self.state.params.rules.clone();
+        let (sender, receiver) = mpsc::channel();
+        std::thread::spawn(move || {
+            let Some(path) = rfd::FileDialog::new()
+                .set_title("Save the extraordinary-vertex rules")
+                .set_file_name(format!("{}-rules.json", rules.id()))
+                .add_filter("gfxlab rules (.json)", &["json"])
+                .save_file()
+            else {
+                return;
+            };
+            let _ = sender.send(DialogResult::SaveRules(save_rules(&rules, &path)));
+        });
+        self.dialogs = Some(receiver);
+    }
+
+    /// Ask for a rule-set file to load.
+    pub fn start_load_rules(&mut self) {
+        if self.dialogs.is_some() {
+            return;
+        }
+        let (sender, receiver) = mpsc::channel();
+        std::thread::spawn(move || {
+            if let Some(path) = rfd::FileDialog::new()
+                .set_title("Load extraordinary-vertex rules")
+                .add_filter("gfxlab rules (.json)", &["json"])
+                .pick_file()
+            {
+                let _ = sender.send(DialogResult::LoadRules(path));
+            }
+        });
+        self.dialogs = Some(receiver);
+    }
+
+    /// Load a rule set from `path`; a bad file changes nothing.
+    pub fn load_rules(&mut self, path: &Path) -> Result<String, String> {
+        let rules = read_rules(path)?;
+        self.edit(|p| p.rules = rules);
+        Ok(format!("Loaded the rules from {}.", path.display()))
+    }
+
+    fn poll_dialogs(&mut self, ctx: &egui::Context, notices: &mut crate::notices::Notices) {
+        let Some(receiver) = &self.dialogs else {
+            return;
+        };
+        match receiver.try_recv() {
+            Ok(DialogResult::Export(r) | DialogResult::SaveRules(r)) => {
+                self.dialogs = None;
+                match r {
+                    Ok(m) => notices.info(m),
+                    Err(m) => notices.error(m),
+                }
+            }
+            Ok(DialogResult::LoadRules(path)) => {
+                self.dialogs = None;
+                match self.load_rules(&path) {
+                    Ok(m) => notices.info(m),
+                    Err(m) => notices.error(m),
+                }
+            }
+            Err(mpsc::TryRecvError::Disconnected) => self.dialogs = None,
+            Err(mpsc::TryRecvError::Empty) => {
+                ctx.request_repaint_after(std::time::Duration::from_millis(100));
+            }
+        }
+    }
+
+    fn scene(&self, built: Option<&Built>, dark: bool) -> (Scene, Vec<Vec3>) {
+        let mut scene = Scene::default();
+        let mut handles = Vec::new();
+        let Some(built) = built else {
+            return (scene, handles);
+        };
+        if let Some(mesh) = &built.mesh {
+            let wire = if dark {
+                Color32::from_rgba_unmultiplied(20, 22, 28, 200)
+            } else {
+                Color32::from_rgba_unmultiplied(40, 44, 56, 200)
+            };
+            scene.meshes.push(SceneMesh {
+                key: built.key,
+                mesh: Arc::clone(mesh),
+                shading: Shading::Smooth,
+                colors: MeshColors::Uniform(if dark {
+                    Color32::from_rgb(176, 184, 196)
+                } else {
+                    Color32::from_rgb(150, 164, 186)
+                }),
+                surface: Surface::Opaque,
+                // Stripes and colours read better without the wireframe.
+                wireframe: (self.state.wireframe
+                    && matches!(self.state.view, View::Lit | View::Normals)
+                    && built.faces <= 100_000)
+                    .then_some(Wireframe {
+                        color: wire,
+                        width_px: 1.0,
+                    }),
+                material: self.state.view.material(self.state.stripes),
+            });
+        }
+        if self.state.control_net {
+            // On top: the net of an interpolating surface is mostly inside it.
+            let mut net = LineSet::new(built.net.clone(), Color32::from_rgb(255, 170, 60), 1.5)
+                .dashed(6.0, 4.0)
+                .on_top();
+            net.framing = crate::viewport::Framing::Include;
+            scene.lines.push(net);
+            let mut corners: Vec<Vec3> = built.net.iter().flatten().copied().collect();
+            corners.dedup();
+            scene
+                .points
+                .push(PointSet::new(corners, Color32::from_rgb(255, 170, 60), 2.5));
+        }
+        if self.state.mark_extraordinary && !built.extraordinary.is_empty() {
+            for &(p, n) in built.extraordinary.iter().take(400) {
+                let color = valence_color(n);
+                scene
+                    .points
+                    .push(PointSet::new(vec![p], color, 6.0).on_top());
+                scene.labels.push(Label {
+                    position: p,
+                    text: n.to_string(),
+                    color,
+                });
+                handles.push(p);
+            }
+        }
+        (scene, handles)
+    }
+
+    fn viewport_ui(&mut self, ui: &mut egui::Ui, cx: &TopicContext<'_>, which_b: bool) -> bool {
+        let dark = cx.theme == crate::app::ThemeChoice::Dark;
+        let built = if which_b {
+            self.compare_built.as_ref()
+        } else {
+            self.built.as_ref()
+        };
+        let (scene, handles) = self.scene(built, dark);
+        let extraordinary: Vec<usize> = built
+            .map(|b| b.extraordinary.iter().take(400).map(|&(_, n)| n).collect())
+            .unwrap_or_default();
+        let viewport = if which_b {
+            &mut self.viewport_b
+        } else {
+            &mut self.viewport
+        };
+        viewport.background = cx.theme.viewport_background();
+        let response = viewport.ui(ui, cx.render_state, &scene, &handles);
+        if response.response.clicked()
+            && let Some(i) = response.hovered_handle
+            && let Some(&n) = extraordinary.get(i)
+        {
+            self.state.editor_valence = n;
+            self.state.editor_open = true;
+        }
+        if let Some(i) = response.hovered_handle
+            && let Some(&n) = extraordinary.get(i)
+        {
+            response
+                .response
+                .clone()
+                .on_hover_text(format!("Valence {n}: click to edit its stencil"));
+        }
+        response.camera_changed_by_user
+    }
+}
+
+/// Faces a build will make (0 when the mesh cannot be subdivided; the build
+/// then reports why at once).
+fn planned(mesh: &Mesh, key: &BuildKey) -> u64 {
+    prepare(mesh, key.params.scheme).map_or(0, |p| faces_after(&p.mesh, key.level))
+}
+
+/// Colour of an extraordinary-vertex marker by valence.
+pub fn valence_color(n: usize) -> Color32 {
+    match n {
+        3 => Color32::from_rgb(80, 200, 255),
+        5 => Color32::from_rgb(255, 110, 110),
+        6 => Color32::from_rgb(190, 130, 255),
+        _ => Color32::from_rgb(255, 220, 90),
+    }
+}
+
+/// Read a rule-set file (at most 1 MiB), refusing anything corrupt.
+pub fn read_rules(path: &Path) -> Result<RuleSet, String> {
+    let name = path.display();
+    let size = std::fs::metadata(path)
+        .map_err(|e| format!("cannot open {name}: {e}"))?
+        .len();
+    if size > 1 << 20 {
+        return Err(format!(
+            "cannot open {name}: it is {size} bytes, too large for a rule set (at most 1 MiB)"
+        ));
+    }
+    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot open {name}: {e}"))?;
+    RuleSet::from_json(&text).map_err(|e| format!("cannot open {name}: {e}"))
+}
+
+/// Write `rules` to `path` atomically.
+pub fn save_rules(rules: &RuleSet, path: &Path) -> Result<String, String> {
+    crate::files::write_atomically(path, rules.to_json().as_bytes())
+        .map_err(|e| format!("could not write {}: {e}", path.display()))?;
+    Ok(format!("Saved the rules to {}.", path.display()))
+}
+
+/// Subdivide and write the result to `path` in the format its name asks for.
+pub fn export_to(mesh: &Mesh, params: &Params, level: u32, path: &Path) -> Result<String, String> {
+    let name = path.display().to_string();
+    let format = gfxlab_core::MeshFormat::detect(&name, &[])
+        .ok_or_else(|| format!("{name}: choose a name ending in .glb, .gltf or .obj"))?;
+    let result = subdivision::subdivide(mesh, params, level).map_err(|e| plain(&e))?;
+    let bytes = gfxlab_core::io::encode_mesh(&result.mesh, format);
+    crate::files::write_atomically(path, &bytes)
+        .map_err(|e| format!("could not write {name}: {e}"))?;
+    Ok(format!(
+        "Saved level {level} ({} quads) to {name}.",
+        result.mesh.face_count()
+    ))
+}
+
+impl Topic for SubdivisionTopic {
+    fn id(&self) -> &'static str {
+        "subdivision"
+    }
+
+    fn title(&self) -> &'static str {
+        "Quad subdivision"
+    }
+
+    fn summary(&self) -> &'static str {
+        "The 4-point scheme on quad meshes; edit the weights at extraordinary vertices live."
+    }
+
+    fn controls_ui(&mut self, ui: &mut egui::Ui, cx: &mut TopicContext<'_>) {
+        panels::controls_ui(self, ui, cx);
+    }
+
+    fn viewport_mut(&mut self) -> Option<&mut Viewport> {
+        Some(&mut self.viewport)
+    }
+
+    fn central_ui(&mut self, ui: &mut egui::Ui, cx: &mut TopicContext<'_>) {
+        let mut params = self.state.params.clone();
+        if self.history.handle_shortcuts(ui.ctx(), &mut params) {
+            self.state.params = params;
+        }
+        if !ui.ctx().egui_wants_keyboard_input() {
+            let (up, down) = ui.input(|i| {
+                (
+                    i.key_pressed(egui::Key::ArrowUp) || i.key_pressed(egui::Key::PageUp),
+                    i.key_pressed(egui::Key::ArrowDown) || i.key_pressed(egui::Key::PageDown),
+                )
+            });
+            if up {
+                self.state.level = (self.state.level + 1).min(MAX_LEVEL);
+            }
+            if down {
+                self.state.level = self.state.level.saturating_sub(1);
+            }
+        }
+        self.update(ui.ctx());
+        self.poll_dialogs(ui.ctx(), cx.notices);
+        egui::Panel::top("subdivision view bar").show(ui, |ui| panels::view_bar_ui(self, ui));
+        if self.state.editor_open {
+            egui::Panel::bottom("stencil editor")
+                .resizable(true)
+                .default_size(310.0)
+                .min_size(220.0)
+                .show(ui, |ui| {
+                    ui.horizontal(|ui| {
+                        ui.strong(format!(
+                            "Stencil editor \u{b7} valence {}",
+                            self.state.editor_valence
+                        ));
+                        if ui.small_button("Close").clicked() {
+                            self.state.editor_open = false;
+                        }
+                    });
+                    stencil::editor_ui(self, ui);
+                });
+        }
+        egui::CentralPanel::no_frame().show(ui, |ui| {
+            if self.state.compare.is_none() {
+                self.viewport_ui(ui, cx, false);
+                return;
+            }
+            let rect = ui.available_rect_before_wrap();
+            ui.painter().rect_filled(rect, 0.0, ui.visuals().panel_fill);
+            let half = rect.width() / 2.0;
+            let left = egui::Rect::from_min_size(rect.min, egui::vec2(half - 1.0, rect.height()));
+            let right = egui::Rect::from_min_size(
+                rect.min + egui::vec2(half + 1.0, 0.0),
+                egui::vec2(half - 1.0, rect.height()),
+            );
+            let title_a = format!("A: {}", panels::params_title(&self.params()));
+            let title_b = format!(
+                "B: {}",
+                self.state.compare.map(Compare::title).unwrap_or_default()
+            );
+            let moved_a = ui
+                .scope_builder(egui::UiBuilder::new().max_rect(left), |ui| {
+                    ui.label(egui::RichText::new(title_a).strong());
+                    self.viewport_ui(ui, cx, false)
+                })
+                .inner;
+            let moved_b = ui
+                .scope_builder(egui::UiBuilder::new().max_rect(right), |ui| {
+                    ui.label(egui::RichText::new(title_b).strong());
+                    if self.compare_built.is_none() {
+                        ui.label("The comparison is drawn up to 120,000 faces; lower the level.");
+                    }
+                    self.viewport_ui(ui, cx, true)
+                })
+                .inner;
+            // Linked camera: whichever view the user moved leads.
+            if moved_a {
+                self.viewport_b.set_camera(self.viewport.camera());
+            } else if moved_b {
+                // A was drawn before B moved: draw it again with B's camera.
+                self.viewport.set_camera(self.viewport_b.camera());
+                ui.ctx().request_repaint();
+            } else if self.viewport_b.camera() != self.viewport.camera() {
+                self.viewport_b.set_camera(self.viewport.camera());
+            }
+        });
+    }
+}

@@ -1,0 +1,220 @@
+//! Screenshot and interaction tests of the subdivision topic.
+
+use egui_kittest::kittest::Queryable as _;
+use gfxlab::AppState;
+use gfxlab::topics::subdivision::{Compare, Part, SavedParams, SubdivisionState, View};
+use gfxlab::topics::viewer::MeshSource;
+use gfxlab_core::subdivision::{Preset, RuleSet, Scheme};
+use gfxlab_tests::{WINDOW_SIZE, app_harness, snapshot_options};
+
+/// Smaller frames for the many preset-by-level figures.
+const SMALL: egui::Vec2 = egui::vec2(900.0, 560.0);
+
+fn state(asset: &str, level: u32, preset: Preset) -> AppState {
+    AppState {
+        topic: "subdivision".to_owned(),
+        subdivision: SubdivisionState {
+            source: MeshSource::Asset(asset.to_owned()),
+            level,
+            params: SavedParams {
+                rules: RuleSet::preset(preset),
+                ..SavedParams::default()
+            },
+            ..SubdivisionState::default()
+        },
+        ..AppState::default()
+    }
+}
+
+fn cube_levels(preset: Preset) {
+    let mut results = egui_kittest::SnapshotResults::new();
+    for level in 0..=3 {
+        let mut harness = app_harness(state("cube", level, preset), SMALL);
+        harness.run();
+        let built = harness
+            .state()
+            .subdivision()
+            .built
+            .as_ref()
+            .expect("the surface is built");
+        // 6 · 4^k faces, 8 valence-3 vertices at every level.
+        assert_eq!(built.faces, 6 * 4usize.pow(level));
+        assert_eq!(built.extraordinary.len(), 8);
+        assert!(built.extraordinary.iter().all(|&(_, n)| n == 3));
+        harness.snapshot_options(
+            format!("subdivision_cube_{}_level{level}", preset.id()),
+            &snapshot_options(),
+        );
+        results.extend_harness(&mut harness);
+    }
+}
+
+#[test]
+fn cube_levels_exam() {
+    cube_levels(Preset::Exam);
+}
+
+#[test]
+fn cube_levels_kobbelt() {
+    cube_levels(Preset::Kobbelt { omega: 1.0 });
+}
+
+#[test]
+fn cube_levels_opposite() {
+    cube_levels(Preset::Opposite);
+}
+
+fn editor_state(asset: &str, valence: usize, part: Part) -> AppState {
+    let mut s = state(asset, 2, Preset::Exam);
+    s.subdivision.editor_open = true;
+    s.subdivision.editor_valence = valence;
+    s.subdivision.editor_part = part;
+    s.subdivision.control_net = false;
+    s
+}
+
+#[test]
+fn stencil_editor_valence_3() {
+    let mut harness = app_harness(editor_state("patch_v3", 3, Part::Straight), WINDOW_SIZE);
+    harness.run();
+    // The exam's valence-3 stencil: the two other neighbours share it.
+    harness.get_by_label("weight q1");
+    assert!(harness.query_by_label_contains("Sum = 1").is_some());
+    harness.snapshot_options("subdivision_stencil_v3", &snapshot_options());
+}
+
+#[test]
+fn stencil_editor_valence_5_diagonal() {
+    let mut harness = app_harness(editor_state("patch_v5", 5, Part::Diagonal), WINDOW_SIZE);
+    harness.run();
+    harness.get_by_label("weight r4");
+    harness.snapshot_options("subdivision_stencil_v5_diagonal", &snapshot_options());
+}
+
+#[test]
+fn zebra_view() {
+    let mut s = state("patch_v5", 3, Preset::Exam);
+    s.subdivision.view = View::Zebra;
+    s.subdivision.control_net = false;
+    let mut harness = app_harness(s, WINDOW_SIZE);
+    harness.run();
+    harness.snapshot_options("subdivision_zebra_v5", &snapshot_options());
+}
+
+#[test]
+fn curvature_view() {
+    let mut s = state("icosa_quads", 3, Preset::Kobbelt { omega: 1.0 });
+    s.subdivision.view = View::Curvature;
+    s.subdivision.control_net = false;
+    let mut harness = app_harness(s, WINDOW_SIZE);
+    harness.run();
+    harness.snapshot_options("subdivision_curvature_icosa", &snapshot_options());
+}
+
+#[test]
+fn side_by_side_against_catmull_clark() {
+    let mut s = state("cube", 2, Preset::Exam);
+    s.subdivision.compare = Some(Compare::CatmullClark);
+    let mut harness = app_harness(s, WINDOW_SIZE);
+    harness.run();
+    let topic = harness.state().subdivision();
+    let b = topic
+        .compare_built
+        .as_ref()
+        .expect("the comparison is built");
+    assert_eq!(b.params.scheme, Scheme::CatmullClark);
+    assert_eq!(b.faces, 96);
+    // Linked camera.
+    assert_eq!(topic.viewport.camera(), topic.viewport_b.camera());
+    harness.snapshot_options("subdivision_compare_catmull_clark", &snapshot_options());
+}
+
+#[test]
+fn dragging_a_weight_updates_the_surface_and_undo_restores_it() {
+    let mut harness = app_harness(editor_state("patch_v5", 5, Part::Straight), WINDOW_SIZE);
+    harness.run();
+    let before_rules = harness.state().subdivision().state.params.rules.clone();
+    let before_key = harness.state().subdivision().built.as_ref().map(|b| b.key);
+    let node = harness.get_by_label("weight q2").rect().center();
+    harness.hover_at(node);
+    harness.drag_at(node);
+    harness.step();
+    for i in 1..=5 {
+        harness.hover_at(node - egui::vec2(0.0, 4.0 * i as f32));
+        harness.step();
+    }
+    harness.drop_at(node - egui::vec2(0.0, 20.0));
+    harness.run();
+    let topic = harness.state().subdivision();
+    let rule = topic.state.params.rules.rule(5);
+    // Mirror-symmetric editing moved q2 and q3 together, upwards.
+    assert!(rule.straight.q[2] > 0.5, "{:?}", rule.straight.q);
+    assert_eq!(rule.straight.q[2].to_bits(), rule.straight.q[3].to_bits());
+    assert_eq!(topic.state.params.rules.id(), "custom");
+    // The surface was rebuilt for the new rules.
+    let built = topic.built.as_ref().expect("built");
+    assert_eq!(built.params.rules, topic.state.params.rules);
+    assert_ne!(Some(built.key), before_key);
+    assert!(
+        harness
+            .query_by_label_contains("not 1: the surface")
+            .is_some()
+    );
+    harness.snapshot_options("subdivision_stencil_edited", &snapshot_options());
+
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.run();
+    assert_eq!(
+        harness.state().subdivision().state.params.rules,
+        before_rules
+    );
+    harness.key_press_modifiers(
+        egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
+        egui::Key::Z,
+    );
+    harness.run();
+    assert_ne!(
+        harness.state().subdivision().state.params.rules,
+        before_rules
+    );
+    // Normalize brings the sum back to 1.
+    harness.get_by_label("Normalize").scroll_to_me();
+    harness.run();
+    harness.get_by_label("Normalize").click();
+    harness.run();
+    let rule = harness.state().subdivision().state.params.rules.rule(5);
+    assert!((rule.straight.sum() - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn a_corrupt_rule_file_is_refused_and_the_rules_stay() {
+    let mut harness = app_harness(state("cube", 1, Preset::Opposite), WINDOW_SIZE);
+    harness.run();
+    let dir = std::env::temp_dir().join(format!("gfxlab-rules-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let bad = dir.join("bad.json");
+    std::fs::write(
+        &bad,
+        "{\"format\":\"gfxlab-rules\",\"version\":1,\"name\":\"x\"",
+    )
+    .expect("write");
+    let before = harness.state().subdivision().state.params.clone();
+    let e = harness
+        .state_mut()
+        .subdivision_mut()
+        .load_rules(&bad)
+        .expect_err("corrupt");
+    assert!(e.contains("bad.json"), "{e}");
+    assert_eq!(harness.state().subdivision().state.params, before);
+    // A good one loads, and saving writes it back exactly.
+    let good = dir.join("good.json");
+    let custom = RuleSet::preset(Preset::Kobbelt { omega: 0.5 });
+    gfxlab::topics::subdivision::save_rules(&custom, &good).expect("save");
+    harness
+        .state_mut()
+        .subdivision_mut()
+        .load_rules(&good)
+        .expect("loads");
+    assert_eq!(harness.state().subdivision().state.params.rules, custom);
+    std::fs::remove_dir_all(&dir).expect("clean up");
+}
