@@ -218,3 +218,27 @@ fn a_corrupt_rule_file_is_refused_and_the_rules_stay() {
     assert_eq!(harness.state().subdivision().state.params.rules, custom);
     std::fs::remove_dir_all(&dir).expect("clean up");
 }
+
+#[test]
+fn clicking_an_extraordinary_vertex_opens_its_stencil() {
+    let mut harness = app_harness(state("patch_v5", 1, Preset::Exam), WINDOW_SIZE);
+    harness.run();
+    assert!(!harness.state().subdivision().state.editor_open);
+    let &(at, valence) = harness
+        .state()
+        .subdivision()
+        .markers_on_screen
+        .first()
+        .expect("the valence-5 vertex is marked");
+    assert_eq!(valence, 5);
+    harness.hover_at(at);
+    harness.step();
+    // A press and release without moving: a click.
+    harness.drag_at(at);
+    harness.step();
+    harness.drop_at(at);
+    harness.run();
+    let topic = harness.state().subdivision();
+    assert!(topic.state.editor_open);
+    assert_eq!(topic.state.editor_valence, 5);
+}

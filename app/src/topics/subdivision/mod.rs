@@ -259,6 +259,9 @@ pub struct SubdivisionTopic {
     pub build_error: Option<String>,
     pub(crate) editor: stencil::EditorState,
     pub(crate) path_text: String,
+    /// Where the extraordinary-vertex markers of the main view were drawn
+    /// last frame, with their valence.
+    pub markers_on_screen: Vec<(egui::Pos2, usize)>,
     dialogs: Option<mpsc::Receiver<DialogResult>>,
 }
 
@@ -413,6 +416,7 @@ impl SubdivisionTopic {
                 build_error: None,
                 editor: stencil::EditorState::default(),
                 path_text: String::new(),
+                markers_on_screen: Vec::new(),
                 dialogs: None,
             },
             problem,
@@ -824,6 +828,13 @@ impl SubdivisionTopic {
         };
         viewport.background = cx.theme.viewport_background();
         let response = viewport.ui(ui, cx.render_state, &scene, &handles);
+        if !which_b {
+            self.markers_on_screen = handles
+                .iter()
+                .zip(&extraordinary)
+                .filter_map(|(&p, &n)| Some((response.project(p)?, n)))
+                .collect();
+        }
         if response.response.clicked()
             && let Some(i) = response.hovered_handle
             && let Some(&n) = extraordinary.get(i)

@@ -1,0 +1,246 @@
+#!/usr/bin/env python3
+"""Print the benchmark table from criterion's results and a timed screenshot.
+
+Reads target/criterion/<group>/<function>/<parameter>/new/estimates.json
+(written by `cargo bench -p gfxlab-core`), times the release binary's
+headless screenshot, and prints one Markdown table: measure, ours, baseline,
+ratio, target, pass/fail. Every ratio compares two figures from the same run.
+Exit code 1 when a target is missed.
+"""
+
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+TARGET = os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target"))
+CRITERION = os.path.join(TARGET, "criterion")
+
+
+def seconds(group, function, parameter=None):
+    """Mean time of one iteration in seconds, or None when not measured."""
+    parts = [CRITERION, group, function] + ([str(parameter)] if parameter is not None else [])
+    path = os.path.join(*parts, "new", "estimates.json")
+    try:
+        with open(path, encoding="utf-8") as f:
+            return json.load(f)["mean"]["point_estimate"] * 1e-9
+    except (OSError, KeyError, ValueError):
+        return None
+
+
+def elements(group, function, parameter=None):
+    """Elements per iteration from criterion's throughput, if declared."""
+    parts = [CRITERION, group, function] + ([str(parameter)] if parameter is not None else [])
+    path = os.path.join(*parts, "new", "benchmark.json")
+    try:
+        with open(path, encoding="utf-8") as f:
+            throughput = json.load(f).get("throughput") or {}
+        return throughput.get("Elements")
+    except (OSError, ValueError):
+        return None
+
+
+def ms(t):
+    return "—" if t is None else f"{t * 1e3:.3g} ms"
+
+
+ROWS = []
+
+
+def row(measure, ours, baseline, ratio, target, ok):
+    ROWS.append((measure, ours, baseline, ratio, target, ok))
+
+
+def check(ok):
+    return "—" if ok is None else ("pass" if ok else "FAIL")
+
+
+def icospheres():
+    for k in range(4, 9):
+        ours = seconds("icosphere", "gfxlab", k)
+        hexa = seconds("icosphere", "hexasphere", k)
+        ratio = hexa / ours if ours and hexa else None
+        row(
+            f"icosphere k={k}",
+            ms(ours),
+            f"hexasphere {ms(hexa)}",
+            "—" if ratio is None else f"{ratio:.2f}× faster",
+            "≥ 2× faster",
+            None if ratio is None else ratio >= 2.0,
+        )
+    ours = seconds("icosphere", "gfxlab", 8)
+    floor = seconds("icosphere", "write_only_floor", 8)
+    ratio = ours / floor if ours and floor else None
+    row(
+        "icosphere level 8 (1,310,720 triangles)",
+        ms(ours),
+        f"write-only floor {ms(floor)}",
+        "—" if ratio is None else f"{ratio:.2f}× floor",
+        "≤ 15 ms; ≤ 5× floor",
+        None if ratio is None else (ours <= 0.015 and ratio <= 5.0),
+    )
+
+
+def subdivision():
+    inputs = subdivision_inputs()
+    for name in inputs:
+        times = {}
+        for scheme in ("interpolating", "catmull-clark"):
+            t = seconds("refine_2_levels", scheme, name)
+            n = elements("refine_2_levels", scheme, name)
+            floor = seconds("refine_2_levels", "output_arrays_floor", name)
+            times[scheme] = t
+            rate = n / t if t and n else None
+            row(
+                f"{scheme}, {name}, 2 levels",
+                "—" if rate is None else f"{rate / 1e6:.1f} M vertices/s",
+                f"output-arrays floor {ms(floor)}",
+                "—" if not (t and floor) else f"{t / floor:.2f}× floor",
+                "≥ 20 M vertices/s",
+                None if rate is None else rate >= 20e6,
+            )
+        a, b = times.get("interpolating"), times.get("catmull-clark")
+        row(
+            f"interpolating vs Catmull–Clark, {name}",
+            ms(a),
+            f"Catmull–Clark {ms(b)}",
+            "—" if not (a and b) else f"{a / b:.2f}×",
+            "≤ 1.5×",
+            None if not (a and b) else a / b <= 1.5,
+        )
+    t = seconds("edit_to_surface_4_levels", "interpolating", "cube")
+    cc = seconds("edit_to_surface_4_levels", "catmull-clark", "cube")
+    row(
+        "edit → level-4 surface, default mesh (cube)",
+        ms(t),
+        f"Catmull–Clark {ms(cc)}" if cc else "—",
+        "—" if not (t and cc) else f"{t / cc:.2f}×",
+        "≤ 16 ms",
+        None if t is None else t <= 0.016,
+    )
+
+
+def subdivision_inputs():
+    root = os.path.join(CRITERION, "refine_2_levels", "interpolating")
+    try:
+        return sorted(d for d in os.listdir(root) if d != "report")
+    except OSError:
+        return []
+
+
+def rays():
+    n = 1_000_000
+    for precision in ("f32", "f64"):
+        stable = seconds("ray_sphere_1M", f"stable_{precision}")
+        textbook = seconds("ray_sphere_1M", f"textbook_{precision}")
+        rate = n / stable if stable else None
+        ratio = stable / textbook if stable and textbook else None
+        target = "≥ 250 M rays/s; stable/textbook ≤ 1.3" if precision == "f32" else "stable/textbook ≤ 1.3"
+        ok = None
+        if ratio is not None:
+            ok = ratio <= 1.3 and (precision != "f32" or rate >= 250e6)
+        row(
+            f"ray–sphere stable {precision}, 1 M rays",
+            "—" if rate is None else f"{rate / 1e6:.0f} M rays/s",
+            f"textbook {ms(textbook)}",
+            "—" if ratio is None else f"{ratio:.2f}×",
+            target,
+            ok,
+        )
+    for precision in ("f32", "f64"):
+        t = seconds("eye_view_320x240", f"stable_{precision}")
+        row(
+            f"eye view 320×240, {precision}",
+            "—" if t is None else f"{1 / t:.0f} frames/s",
+            "—",
+            "—",
+            "≥ 30 frames/s",
+            None if t is None else 1 / t >= 30,
+        )
+
+
+def spectrum():
+    worst = None
+    for scheme in spectrum_schemes():
+        for n in range(3, 13):
+            t = seconds("update", scheme, n)
+            if t is not None and (worst is None or t > worst[0]):
+                worst = (t, scheme, n)
+    dense = seconds("dense_baseline", "eigenvalues", 12)
+    if worst is None:
+        row("spectrum update, n ≤ 12", "—", "—", "—", "≤ 5 ms", None)
+        return
+    t, scheme, n = worst
+    row(
+        f"spectrum update, slowest n ≤ 12 ({scheme}, n={n})",
+        ms(t),
+        f"dense eigenvalues n=12 {ms(dense)}",
+        "—" if not dense else f"{t / dense:.2f}×",
+        "≤ 5 ms",
+        t <= 0.005,
+    )
+
+
+def spectrum_schemes():
+    root = os.path.join(CRITERION, "update")
+    try:
+        return sorted(d for d in os.listdir(root) if d != "report")
+    except OSError:
+        return []
+
+
+def screenshot():
+    binary = os.path.join(TARGET, "release", "gfxlab")
+    if not os.path.exists(binary):
+        row("headless screenshot, whole process", "—", "—", "—", "≤ 0.6 s", None)
+        return
+    env = dict(os.environ)
+    env.pop("DISPLAY", None)
+    env.pop("WAYLAND_DISPLAY", None)
+    cube = os.path.join(ROOT, "assets", "cube.glb")
+
+    def timed(args, runs=5):
+        samples = []
+        for _ in range(runs):
+            start = time.perf_counter()
+            subprocess.run([binary] + args, env=env, check=True,
+                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            samples.append(time.perf_counter() - start)
+        return statistics.median(samples)
+
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "shot.png")
+        timed(["screenshot", "--out", out], runs=1)  # warm the caches
+        shot = timed(["screenshot", "--out", out])
+        info = timed(["info", cube])
+    row(
+        "headless screenshot 1280×800, whole process",
+        f"{shot:.2f} s",
+        f"`gfxlab info` {info:.2f} s",
+        f"{shot / info:.1f}×",
+        "≤ 0.6 s",
+        shot <= 0.6,
+    )
+
+
+def main():
+    icospheres()
+    subdivision()
+    rays()
+    spectrum()
+    screenshot()
+    print("| measure | ours | baseline | ratio | target | |")
+    print("|---|---|---|---|---|---|")
+    failed = False
+    for measure, ours, baseline, ratio, target, ok in ROWS:
+        print(f"| {measure} | {ours} | {baseline} | {ratio} | {target} | {check(ok)} |")
+        failed |= ok is False
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
