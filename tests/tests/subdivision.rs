@@ -242,3 +242,48 @@ fn clicking_an_extraordinary_vertex_opens_its_stencil() {
     assert!(topic.state.editor_open);
     assert_eq!(topic.state.editor_valence, 5);
 }
+
+fn spectrum_snapshot(asset: &str, valence: usize, preset: Preset) -> egui_kittest::SnapshotResults {
+    let mut s = editor_state(asset, valence, Part::Straight);
+    s.subdivision.params.rules = RuleSet::preset(preset);
+    s.subdivision.details_tab = gfxlab::topics::subdivision::DetailsTab::Spectrum;
+    s.subdivision.level = 1;
+    let mut harness = app_harness(s, egui::vec2(1400.0, 1100.0));
+    harness.run();
+    let expected = gfxlab_core::subdivision::analysis::analyse(
+        valence,
+        &harness.state().subdivision().params(),
+    )
+    .expect("analysis");
+    // The verdict on screen is the analysis of the rules in use.
+    harness.get_by_label(&expected.verdict);
+    harness.snapshot_options(
+        format!("subdivision_spectrum_v{valence}_{}", preset.id()),
+        &snapshot_options(),
+    );
+    harness.take_snapshot_results()
+}
+
+#[test]
+fn spectrum_panel_valence_3_each_preset() {
+    let mut results = egui_kittest::SnapshotResults::new();
+    for preset in [
+        Preset::Exam,
+        Preset::Kobbelt { omega: 1.0 },
+        Preset::Opposite,
+    ] {
+        results.extend(spectrum_snapshot("patch_v3", 3, preset));
+    }
+}
+
+#[test]
+fn spectrum_panel_valence_5_each_preset() {
+    let mut results = egui_kittest::SnapshotResults::new();
+    for preset in [
+        Preset::Exam,
+        Preset::Kobbelt { omega: 1.0 },
+        Preset::Opposite,
+    ] {
+        results.extend(spectrum_snapshot("patch_v5", 5, preset));
+    }
+}

@@ -7,6 +7,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
+mod stencil;
 mod subdivide;
 pub use subdivide::{SchemeArgs, SubdivideArgs, SubdivisionViewArgs};
 
@@ -41,6 +42,9 @@ pub enum Command {
     /// Subdivide a quad mesh with the interpolating 4-point scheme or
     /// Catmull–Clark (exam part c).
     Subdivide(SubdivideArgs),
+    /// Analyse an extraordinary vertex: the local subdivision matrix, its
+    /// eigenvalues and Reif's C1 conditions (exam part c).
+    Stencil(stencil::StencilArgs),
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -286,6 +290,7 @@ pub fn run(command: Command) -> ExitCode {
         Command::Ray(args) => ray(&args),
         Command::Sphere(args) => sphere(&args),
         Command::Subdivide(args) => subdivide::subdivide(&args),
+        Command::Stencil(args) => stencil::stencil(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

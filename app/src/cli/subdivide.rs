@@ -224,6 +224,10 @@ pub struct SubdivisionViewArgs {
     /// Subdivision topic: which stencil the editor shows.
     #[arg(long, value_enum)]
     pub stencil_part: Option<PartArg>,
+    /// Subdivision topic: show the spectrum analysis beside the stencil
+    /// (with --stencil VALENCE).
+    #[arg(long, requires = "stencil")]
+    pub spectrum: bool,
 }
 
 /// The subdivision topic's state for a screenshot.
@@ -236,6 +240,18 @@ pub fn subdivision_state(args: &ScreenshotArgs) -> Result<SubdivisionState, Fail
         state.source = MeshSource::Asset(id.clone());
     }
     let params = view.scheme.params()?;
+    if args.topic == "subdivision" {
+        // A mesh that is not a surface is an input error, as for `subdivide`.
+        let input =
+            crate::topics::subdivision::load_input(&state.source).map_err(Failure::input)?;
+        subdivision::prepare(&input.mesh, params.scheme).map_err(|e| {
+            Failure::input(format!(
+                "{}: {}",
+                state.source.display_name(),
+                plain(&e.into())
+            ))
+        })?;
+    }
     state.params = SavedParams {
         scheme: params.scheme,
         tension: params.tension,
@@ -276,6 +292,9 @@ pub fn subdivision_state(args: &ScreenshotArgs) -> Result<SubdivisionState, Fail
         }
         state.editor_valence = v;
         state.editor_open = true;
+    }
+    if view.spectrum {
+        state.details_tab = crate::topics::subdivision::DetailsTab::Spectrum;
     }
     if let Some(part) = view.stencil_part {
         state.editor_part = match part {

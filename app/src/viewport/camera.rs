@@ -124,7 +124,9 @@ impl OrbitCamera {
         if !factor.is_finite() || factor <= 0.0 {
             return;
         }
-        let new_distance = (self.distance * factor).clamp(MIN_DISTANCE, MAX_DISTANCE);
+        let new_distance = (self.distance * factor)
+            .clamp(MIN_DISTANCE, MAX_DISTANCE)
+            .max(Self::distance_floor(self.target));
         let applied = new_distance / self.distance;
         if let Some(point) = toward.filter(|p| p.is_finite()) {
             self.target += (point - self.target) * (1.0 - applied);
@@ -179,7 +181,7 @@ impl OrbitCamera {
     #[must_use]
     pub fn sanitized(self) -> Self {
         let d = Self::default();
-        Self {
+        let sane = Self {
             target: if self.target.is_finite() {
                 self.target
             } else {
@@ -205,7 +207,18 @@ impl OrbitCamera {
             } else {
                 d.fov_y
             },
+        };
+        Self {
+            distance: sane.distance.max(Self::distance_floor(sane.target)),
+            ..sane
         }
+    }
+
+    /// The smallest distance at which the eye stays apart from the target in
+    /// f32 (far from the origin a tiny distance rounds the eye onto the
+    /// target and the view matrix becomes NaN).
+    fn distance_floor(target: Vec3) -> f32 {
+        target.abs().max_element() * 1e-5
     }
 }
 

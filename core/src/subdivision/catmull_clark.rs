@@ -11,12 +11,21 @@
 //!   `S` the vertex (the same as the usual `(Q + 2R + (n−3)S)/n` with edge
 //!   midpoints `R`); on a boundary with two faces or more, the cubic B-spline
 //!   rule along the boundary `(p_− + 6p + p_+)/8`; a corner (one face) stays.
+//!
+//! The step makes the face points and, in the same pass, every edge point
+//! whose two faces are done (an interior edge at its second half-edge, a
+//! boundary edge at once); then each vertex point from its ring. A vertex's
+//! sums are taken over its outgoing half-edges in index order (the order
+//! one pass over all half-edges would add them in), so the bits do not
+//! depend on how the ring is walked. Nothing is accumulated per vertex in
+//! separate arrays, and sums run in `Vec3A` (the same arithmetic as `Vec3`,
+//! lane by lane, one SIMD instruction per operation).
 
 #![allow(clippy::indexing_slicing)] // indices come from the validated topology
 
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
-use super::topology::{NONE, PolyMesh};
+use super::topology::{NONE, PolyMesh, quad_next, quad_prev};
 
 /// One Catmull–Clark step.
 pub(crate) fn step(mesh: &PolyMesh) -> PolyMesh {
@@ -28,50 +37,172 @@ pub(crate) fn step(mesh: &PolyMesh) -> PolyMesh {
         .resize(v_count + e_count + f_count, Vec3::ZERO);
     let (olds, new) = out.positions.split_at_mut(v_count);
     let (edges, faces) = new.split_at_mut(e_count);
-    let pos = &mesh.positions;
-    for (f, fp) in faces.iter_mut().enumerate() {
-        let (s, e) = (mesh.face_start[f] as usize, mesh.face_start[f + 1] as usize);
-        let mut sum = Vec3::ZERO;
-        for &c in &mesh.corner_vertex[s..e] {
-            sum += pos[c as usize];
-        }
-        *fp = sum / (e - s) as f32;
+    if mesh.quads {
+        quad_faces_and_edges(mesh, faces, edges);
+    } else {
+        faces_and_edges(mesh, faces, edges);
     }
-    // Per vertex: sum of neighbours and of adjacent face points, faces
-    // around it, and (boundary) the sum of its two boundary neighbours.
-    let mut nbr = vec![Vec3::ZERO; v_count];
-    let mut fsum = vec![Vec3::ZERO; v_count];
-    let mut count = vec![0u32; v_count];
-    let mut bsum = vec![Vec3::ZERO; v_count];
-    for h in 0..mesh.corner_vertex.len() as u32 {
-        let o = mesh.corner_vertex[h as usize] as usize;
-        let d = mesh.dest(h) as usize;
-        let fp = faces[mesh.face_of(h) as usize];
-        nbr[o] += pos[d];
-        fsum[o] += fp;
-        count[o] += 1;
-        let t = mesh.twin[h as usize];
-        if t == NONE {
-            edges[mesh.edge[h as usize] as usize] = 0.5 * (pos[o] + pos[d]);
-            bsum[o] += pos[d];
-            bsum[d] += pos[o];
-        } else if h < t {
-            let other = faces[mesh.face_of(t) as usize];
-            edges[mesh.edge[h as usize] as usize] = 0.25 * (pos[o] + pos[d] + fp + other);
-        }
-    }
+    let faces = &*faces;
+    let pos = &mesh.positions[..];
+    let at = |i: u32| Vec3A::from(pos[i as usize]);
+    let mut ring = Vec::new();
     for (p, np) in olds.iter_mut().enumerate() {
-        let s = pos[p];
-        let n = count[p] as f32;
-        *np = if !mesh.is_boundary_vertex(p) {
-            (fsum[p] / n + nbr[p] / n + (n - 2.0) * s) / n
-        } else if count[p] >= 2 {
-            (bsum[p] + 6.0 * s) / 8.0
+        let s = at(p as u32);
+        let start = mesh.vertex_start[p];
+        *np = Vec3::from(if mesh.twin[start as usize] == NONE {
+            boundary_point(mesh, start, s)
+        } else if let Some(out) = quad_valence_4(mesh, start) {
+            // The general sum below, unrolled for four quads.
+            let mut nbr = Vec3A::ZERO;
+            let mut fsum = Vec3A::ZERO;
+            for h in out {
+                nbr += at(mesh.corner_vertex[quad_next(h) as usize]);
+                fsum += Vec3A::from(faces[(h >> 2) as usize]);
+            }
+            (fsum / 4.0 + nbr / 4.0 + 2.0 * s) / 4.0
         } else {
-            s
-        };
+            outgoing_sorted(mesh, start, &mut ring);
+            let mut nbr = Vec3A::ZERO;
+            let mut fsum = Vec3A::ZERO;
+            for &h in &ring {
+                nbr += at(mesh.dest(h));
+                fsum += Vec3A::from(faces[mesh.face_of(h) as usize]);
+            }
+            let n = ring.len() as f32;
+            (fsum / n + nbr / n + (n - 2.0) * s) / n
+        });
     }
     out
+}
+
+/// Face points, and the edge points whose faces are both made: a boundary
+/// edge at once, an interior one at its second half-edge (the twin, which
+/// comes first, is the edge's representative and its face point is made).
+/// The sum is written in the order the representative gives it.
+fn faces_and_edges(mesh: &PolyMesh, faces: &mut [Vec3], edges: &mut [Vec3]) {
+    let at = |i: u32| Vec3A::from(mesh.positions[i as usize]);
+    for f in 0..faces.len() {
+        let (s, e) = mesh.face_range(f);
+        let corners = &mesh.corner_vertex[s as usize..e as usize];
+        let mut sum = Vec3A::ZERO;
+        for &c in corners {
+            sum += at(c);
+        }
+        let centroid = sum / (e - s) as f32;
+        faces[f] = Vec3::from(centroid);
+        // Half-edge h = s + i runs from corner i to corner i + 1.
+        for (i, &c) in corners.iter().enumerate() {
+            let h = s + i as u32;
+            let t = mesh.twin[h as usize];
+            let d = corners[(i + 1) % corners.len()];
+            let point = if t == NONE {
+                0.5 * (at(c) + at(d))
+            } else if t < h {
+                let first = Vec3A::from(faces[mesh.face_of(t) as usize]);
+                0.25 * (at(d) + at(c) + first + centroid)
+            } else {
+                continue;
+            };
+            edges[mesh.edge[h as usize] as usize] = Vec3::from(point);
+        }
+    }
+}
+
+/// [`faces_and_edges`] for an all-quad mesh: face `f` is half-edges
+/// `4f .. 4f + 3`, read four at a time.
+fn quad_faces_and_edges(mesh: &PolyMesh, faces: &mut [Vec3], edges: &mut [Vec3]) {
+    let at = |i: u32| Vec3A::from(mesh.positions[i as usize]);
+    let (cv4, _) = mesh.corner_vertex.as_chunks::<4>();
+    let (tw4, _) = mesh.twin.as_chunks::<4>();
+    let (ed4, _) = mesh.edge.as_chunks::<4>();
+    for (f, ((c, t), ed)) in cv4.iter().zip(tw4).zip(ed4).enumerate() {
+        let p = c.map(at);
+        let mut sum = Vec3A::ZERO;
+        for &x in &p {
+            sum += x;
+        }
+        let centroid = sum / 4.0;
+        faces[f] = Vec3::from(centroid);
+        for i in 0..4 {
+            let h = 4 * f as u32 + i as u32;
+            let (c, d) = (p[i], p[(i + 1) & 3]);
+            let point = if t[i] == NONE {
+                0.5 * (c + d)
+            } else if t[i] < h {
+                let first = Vec3A::from(faces[(t[i] >> 2) as usize]);
+                0.25 * (d + c + first + centroid)
+            } else {
+                continue;
+            };
+            edges[ed[i] as usize] = Vec3::from(point);
+        }
+    }
+}
+
+/// A boundary vertex `s` with outgoing boundary half-edge `start`: with two
+/// faces or more the cubic B-spline rule along the boundary, with one (a
+/// corner) it stays.
+fn boundary_point(mesh: &PolyMesh, start: u32, s: Vec3A) -> Vec3A {
+    // Walk to the last face; its half-edge into the vertex is the incoming
+    // boundary half-edge.
+    let mut h = start;
+    let mut faces = 1;
+    loop {
+        let t = mesh.twin[mesh.prev(h) as usize];
+        if t == NONE {
+            break;
+        }
+        h = t;
+        faces += 1;
+    }
+    if faces < 2 {
+        return s;
+    }
+    let at = |i: u32| Vec3A::from(mesh.positions[i as usize]);
+    // The two neighbours along the boundary; the order of a two-term sum
+    // does not change it.
+    let sum = at(mesh.dest(start)) + at(mesh.origin(mesh.prev(h)));
+    (sum + 6.0 * s) / 8.0
+}
+
+/// The four outgoing half-edges, sorted by index, of an interior vertex of
+/// valence 4 in an all-quad mesh (`None` for any other vertex): four steps
+/// round lead back to the start. Sorted with a five-comparator network.
+#[inline]
+fn quad_valence_4(mesh: &PolyMesh, start: u32) -> Option<[u32; 4]> {
+    if !mesh.quads {
+        return None;
+    }
+    let step = |h: u32| mesh.twin[quad_prev(h) as usize];
+    let h1 = step(start);
+    let h2 = step(h1);
+    let h3 = step(h2);
+    if h2 == start || step(h3) != start {
+        return None;
+    }
+    let sort2 = |x: u32, y: u32| (x.min(y), x.max(y));
+    let (a, b) = sort2(start, h1);
+    let (c, d) = sort2(h2, h3);
+    let (a, c) = sort2(a, c);
+    let (b, d) = sort2(b, d);
+    let (b, c) = sort2(b, c);
+    Some([a, b, c, d])
+}
+
+/// The outgoing half-edges of the interior vertex starting at `start`,
+/// sorted by index, into `ring`.
+fn outgoing_sorted(mesh: &PolyMesh, start: u32, ring: &mut Vec<u32>) {
+    ring.clear();
+    let mut h = start;
+    loop {
+        ring.push(h);
+        let t = mesh.twin[mesh.prev(h) as usize];
+        if t == start || t == NONE || ring.len() > mesh.corner_vertex.len() {
+            break;
+        }
+        h = t;
+    }
+    ring.sort_unstable();
 }
 
 /// One linear split: face centroids and edge midpoints, old vertices kept
@@ -95,12 +226,12 @@ pub(crate) fn linear_split(mesh: &PolyMesh) -> PolyMesh {
         }
     }
     for (f, fp) in faces.iter_mut().enumerate() {
-        let (s, e) = (mesh.face_start[f] as usize, mesh.face_start[f + 1] as usize);
+        let corners = mesh.face(f);
         let mut sum = Vec3::ZERO;
-        for &c in &mesh.corner_vertex[s..e] {
+        for &c in corners {
             sum += pos[c as usize];
         }
-        *fp = sum / (e - s) as f32;
+        *fp = sum / corners.len() as f32;
     }
     out
 }

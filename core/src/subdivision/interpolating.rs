@@ -30,18 +30,37 @@
 //!
 //! On a regular grid (boundary included) this is exactly the tensor product
 //! of the 1-D 4-point scheme with ends extrapolated as `P_{−1} = 2P_0 − P_1`.
+//!
+//! # How the step is computed
+//!
+//! One pass over the faces makes every face point and, at each edge's
+//! representative half-edge, its edge point. Per face corner `c` it needs
+//! three points beyond `c`: straight on coming from the next corner, straight
+//! on coming from the previous one, and diagonally opposite the face.
+//!
+//! * At a regular interior vertex (almost all of them) these are real
+//!   vertices, found by stepping three faces on around `c` with the twins;
+//!   the fourth step must come back to the corner, which is also the test
+//!   that `c` is regular. Nothing is stored per half-edge.
+//! * Every other vertex has its points made once, on first use, from its
+//!   ring exactly as the rules above say, and kept in a small table.
+//!
+//! Old positions are read in place (virtual points are values, never
+//! appended to a copy of the vertex array), and sums run in `Vec3A`.
 
 #![allow(clippy::indexing_slicing)] // indices come from the validated topology
 
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
 use super::rules::{RuleSet, Stencil, four_point};
-use super::topology::{NONE, PolyMesh, Ring};
+use super::topology::{NONE, PolyMesh, Ring, quad_next, quad_prev};
 
-/// The rule set's stencils in `f32`, looked up by valence.
-pub(crate) struct Rules32 {
+/// The rule set's stencils in `f32`, looked up by valence and converted on
+/// first use (a mesh without extraordinary vertices never converts, nor
+/// allocates, anything).
+pub(crate) struct Rules32<'a> {
     by_valence: Vec<Option<(Stencil32, Stencil32)>>,
-    set: RuleSet,
+    set: &'a RuleSet,
 }
 
 #[derive(Clone)]
@@ -61,22 +80,22 @@ impl Stencil32 {
     }
 
     /// The virtual point counted from neighbour `k`.
-    fn apply(&self, pts: &[Vec3], p: Vec3, ring: &Ring, k: usize) -> Vec3 {
+    fn apply(&self, pos: &[Vec3], p: Vec3, ring: &Ring, k: usize) -> Vec3 {
         let v = ring.q.len();
         let mut acc = p * self.centre;
         for i in 0..v {
             let j = (k + i) % v;
-            acc += pts[ring.q[j] as usize] * self.q[i] + pts[ring.r[j] as usize] * self.r[i];
+            acc += pos[ring.q[j] as usize] * self.q[i] + pos[ring.r[j] as usize] * self.r[i];
         }
         acc
     }
 }
 
-impl Rules32 {
-    pub(crate) fn new(set: &RuleSet) -> Rules32 {
+impl<'a> Rules32<'a> {
+    pub(crate) fn new(set: &'a RuleSet) -> Rules32<'a> {
         Rules32 {
             by_valence: Vec::new(),
-            set: set.clone(),
+            set,
         }
     }
 
@@ -92,52 +111,61 @@ impl Rules32 {
     }
 }
 
-/// A point a stencil needs: an existing vertex, or one made for it.
-enum Beyond {
-    Vertex(u32),
-    Point(Vec3),
+/// The three points beyond one face corner `c` (whose half-edge in the face
+/// runs from `c` to the next corner):
+/// `[straight on from the next corner, straight on from the previous
+/// corner, diagonal]`.
+type Beyond = [Vec3; 3];
+
+/// The points beyond the corners at irregular vertices (boundary, or
+/// interior of valence ≠ 4), made on first use.
+struct Irregular<'m, 'r, 's> {
+    mesh: &'m PolyMesh,
+    rules: &'r mut Rules32<'s>,
+    /// Per vertex: where its entries start in `entries`, or [`NONE`] before
+    /// it is made. Allocated on the first irregular corner only.
+    first: Vec<u32>,
+    /// One entry per outgoing half-edge of each irregular vertex made so
+    /// far, in ring order.
+    entries: Vec<(u32, Beyond)>,
+    ring: Ring,
+    straight: Vec<Vec3>,
 }
 
-/// One refinement step of an all-quad mesh.
-pub(crate) fn step(mesh: &PolyMesh, tension: f32, rules: &mut Rules32) -> PolyMesh {
-    debug_assert!(mesh.quads);
-    let (a, b) = {
-        let (a, b) = four_point(f64::from(tension));
-        (a as f32, b as f32)
-    };
-    let n = mesh.corner_vertex.len();
-    let v_count = mesh.positions.len();
-    // Old positions followed by the virtual points made below.
-    let mut pts: Vec<Vec3> = Vec::with_capacity(v_count + v_count / 8 + 16);
-    pts.extend_from_slice(&mesh.positions);
-    // Per half-edge h: the point beyond its origin (coming from its end), the
-    // point beyond its end (coming from its origin), and the point diagonally
-    // beyond its origin, opposite h's face.
-    let mut beyond_origin = vec![0u32; n];
-    let mut beyond_dest = vec![0u32; n];
-    let mut diagonal = vec![0u32; n];
-    let mut ring = Ring::default();
-    let mut s_idx: Vec<u32> = Vec::new();
-    for p in 0..v_count as u32 {
-        mesh.ring_into(p, &mut ring);
-        let m = ring.out.len();
-        let q = &ring.q;
-        let r = &ring.r;
-        if !ring.boundary && m == 4 {
-            for k in 0..4 {
-                let h = ring.out[k];
-                beyond_origin[h as usize] = q[(k + 2) & 3];
-                diagonal[h as usize] = r[(k + 2) & 3];
-                beyond_dest[mesh.prev(h) as usize] = q[(k + 3) & 3];
-            }
-            continue;
+impl Irregular<'_, '_, '_> {
+    /// The points beyond vertex `p` at its outgoing half-edge `h`. Rare
+    /// next to regular corners: marked cold so the face loop keeps its
+    /// registers for the regular path.
+    #[cold]
+    fn beyond(&mut self, p: u32, h: u32) -> Beyond {
+        if self.first.is_empty() {
+            self.first = vec![NONE; self.mesh.positions.len()];
         }
-        let pp = pts[p as usize];
-        let push = |pts: &mut Vec<Vec3>, x: Vec3| {
-            pts.push(x);
-            (pts.len() - 1) as u32
-        };
-        s_idx.clear();
+        if self.first[p as usize] == NONE {
+            self.first[p as usize] = self.entries.len() as u32;
+            self.make(p);
+        }
+        // The vertex's entries hold every outgoing half-edge, so this stops
+        // inside them.
+        let mut at = self.first[p as usize] as usize;
+        while self.entries[at].0 != h {
+            at += 1;
+        }
+        self.entries[at].1
+    }
+
+    /// Appends the entries of vertex `p`, following the rules in the module
+    /// documentation.
+    fn make(&mut self, p: u32) {
+        let pos = &self.mesh.positions[..];
+        let ring = &mut self.ring;
+        self.mesh.ring_into(p, ring);
+        let m = ring.out.len();
+        let (q, r) = (&ring.q, &ring.r);
+        let pp = pos[p as usize];
+        let at = |i: u32| pos[i as usize];
+        let s = &mut self.straight;
+        s.clear();
         if ring.boundary {
             // m faces, m + 1 neighbours.
             for j in 0..=m {
@@ -150,78 +178,146 @@ pub(crate) fn step(mesh: &PolyMesh, tension: f32, rules: &mut Rules32) -> PolyMe
                         _ => None,
                     }
                 };
-                let idx = real.unwrap_or_else(|| {
-                    let x = 2.0 * pp - pts[q[j] as usize];
-                    push(&mut pts, x)
-                });
-                s_idx.push(idx);
+                s.push(real.map_or_else(|| 2.0 * pp - at(q[j]), at));
             }
             for k in 0..m {
-                let h = ring.out[k];
-                beyond_origin[h as usize] = s_idx[k];
-                beyond_dest[mesh.prev(h) as usize] = s_idx[k + 1];
-                let at = |i: u32| pts[i as usize];
-                let made = match (m, k) {
-                    (1, _) => Beyond::Point(4.0 * pp - 2.0 * at(q[0]) - 2.0 * at(q[1]) + at(r[0])),
-                    (2, 0) => Beyond::Point(2.0 * at(q[2]) - at(r[1])),
-                    (2, _) => Beyond::Point(2.0 * at(q[0]) - at(r[0])),
+                let diagonal = match (m, k) {
+                    (1, _) => 4.0 * pp - 2.0 * at(q[0]) - 2.0 * at(q[1]) + at(r[0]),
+                    (2, 0) => 2.0 * at(q[2]) - at(r[1]),
+                    (2, _) => 2.0 * at(q[0]) - at(r[0]),
                     _ => match (k + 2 < m, k >= 2) {
-                        (true, false) => Beyond::Vertex(r[k + 2]),
-                        (false, true) => Beyond::Vertex(r[k - 2]),
-                        _ => Beyond::Point(at(s_idx[k]) + at(s_idx[k + 1]) - pp),
+                        (true, false) => at(r[k + 2]),
+                        (false, true) => at(r[k - 2]),
+                        _ => s[k] + s[k + 1] - pp,
                     },
                 };
-                diagonal[h as usize] = match made {
-                    Beyond::Vertex(i) => i,
-                    Beyond::Point(x) => push(&mut pts, x),
-                };
+                self.entries.push((ring.out[k], [s[k], s[k + 1], diagonal]));
+            }
+        } else if m == 4 {
+            // Interior valence 4, the real vertices. The fast test in `step`
+            // catches these first; kept so this function covers every vertex.
+            for k in 0..4 {
+                let beyond = [at(q[(k + 2) & 3]), at(q[(k + 3) & 3]), at(r[(k + 2) & 3])];
+                self.entries.push((ring.out[k], beyond));
             }
         } else {
-            let (straight, diag) = rules.get(m);
+            let (straight, diagonal) = self.rules.get(m);
             for k in 0..m {
-                let x = straight.apply(&pts, pp, &ring, k);
-                s_idx.push(push(&mut pts, x));
+                s.push(straight.apply(pos, pp, ring, k));
             }
             for k in 0..m {
-                let h = ring.out[k];
-                beyond_origin[h as usize] = s_idx[k];
-                beyond_dest[mesh.prev(h) as usize] = s_idx[(k + 1) % m];
-                let x = diag.apply(&pts, pp, &ring, k);
-                diagonal[h as usize] = push(&mut pts, x);
+                let d = diagonal.apply(pos, pp, ring, k);
+                self.entries.push((ring.out[k], [s[k], s[(k + 1) % m], d]));
             }
         }
     }
+}
 
-    let mut out = mesh.refine_topology();
+/// Walks round the four corners of the face whose half-edges are
+/// `h0 .. h0 + 3` (with twins `t`), and gives for each corner whose vertex is
+/// regular — interior with valence 4 — the two half-edges `(o2, o3)` that
+/// lead to the vertices beyond it; `None` for any other vertex.
+///
+/// Stepping counter-clockwise round the vertex of corner `h` (to the twin
+/// of the previous half-edge), `o1` is the outgoing half-edge after `h`, `o2`
+/// the one opposite `h` and `o3` the one opposite `o1`. The vertex is regular
+/// when a fourth step leads back to `h` and `o2` is not `h` itself (valence
+/// 2). A step from [`NONE`] gives [`NONE`] (its previous corner is past the
+/// end of `twin`, which `get` turns into [`NONE`]), so a boundary ends the
+/// walk without a branch, and the four corners' walks are four independent
+/// chains of loads that the processor runs side by side.
+#[inline]
+fn walk_corners(twin: &[u32], h0: u32, t: &[u32; 4]) -> [Option<(u32, u32)>; 4] {
+    let step = |o: u32| twin.get(quad_prev(o) as usize).copied().unwrap_or(NONE);
+    let o1 = [t[3], t[0], t[1], t[2]];
+    let o2 = o1.map(step);
+    let o3 = o2.map(step);
+    let o4 = o3.map(step);
+    std::array::from_fn(|i| {
+        let h = h0 + i as u32;
+        (o4[i] == h && o2[i] != h).then_some((o2[i], o3[i]))
+    })
+}
+
+/// One refinement step of an all-quad mesh.
+pub(crate) fn step(mesh: &PolyMesh, tension: f32, rules: &mut Rules32) -> PolyMesh {
+    debug_assert!(mesh.quads);
+    let (a, b) = {
+        let (a, b) = four_point(f64::from(tension));
+        (a as f32, b as f32)
+    };
+    let (ab, aa, bb) = (a * b, a * a, b * b);
+    let v_count = mesh.positions.len();
     let e_count = mesh.edge_count as usize;
     let f_count = mesh.face_count();
-    out.positions.extend_from_slice(&mesh.positions);
+    let pos = &mesh.positions[..];
+    let (cv, twin) = (&mesh.corner_vertex[..], &mesh.twin[..]);
+    let mut irregular = Irregular {
+        mesh,
+        rules,
+        first: Vec::new(),
+        entries: Vec::new(),
+        ring: Ring::default(),
+        straight: Vec::new(),
+    };
+
+    let mut out = mesh.refine_topology();
+    // Old vertices are kept; edge points are written by edge id (in no
+    // particular order), so their part is zero-filled first.
+    out.positions.extend_from_slice(pos);
     out.positions
         .resize(v_count + e_count + f_count, Vec3::ZERO);
     let (_, new) = out.positions.split_at_mut(v_count);
     let (edges, faces) = new.split_at_mut(e_count);
-    for h in 0..n as u32 {
-        let t = mesh.twin[h as usize];
-        if t == NONE || h < t {
-            let o = pts[mesh.corner_vertex[h as usize] as usize];
-            let d = pts[mesh.corner_vertex[mesh.next(h) as usize] as usize];
-            let s = pts[beyond_origin[h as usize] as usize] + pts[beyond_dest[h as usize] as usize];
-            edges[mesh.edge[h as usize] as usize] = b * (o + d) + a * s;
-        }
-    }
-    let (ab, aa, bb) = (a * b, a * a, b * b);
-    for (f, out_face) in faces.iter_mut().enumerate() {
-        let mut corners = Vec3::ZERO;
-        let mut sides = Vec3::ZERO;
-        let mut diagonals = Vec3::ZERO;
+
+    // The sums run in 16-byte `Vec3A` registers (one SIMD instruction per
+    // vector operation; lane by lane the same arithmetic as `Vec3`, so the
+    // same bits) and are stored back as `Vec3`.
+    let at = |i: u32| Vec3A::from(pos[i as usize]);
+    let faces_in = cv.as_chunks::<4>().0.iter().zip(twin.as_chunks::<4>().0);
+    let edge_ids = mesh.edge.as_chunks::<4>().0;
+    for (f, (face_point, (c, t))) in faces.iter_mut().zip(faces_in).enumerate() {
+        let h0 = 4 * f as u32;
+        let corner = c.map(at);
+        let mut corners = Vec3A::ZERO;
+        let mut sides = Vec3A::ZERO;
+        let mut diagonals = Vec3A::ZERO;
+        // Per corner: straight on beyond it from the next corner, and from
+        // the previous corner.
+        let mut from_next = [Vec3A::ZERO; 4];
+        let mut from_prev = [Vec3A::ZERO; 4];
+        let walks = walk_corners(twin, h0, t);
         for i in 0..4 {
-            let h = 4 * f + i;
-            let prev = 4 * f + ((i + 3) & 3);
-            corners += pts[mesh.corner_vertex[h] as usize];
-            sides += pts[beyond_origin[h] as usize] + pts[beyond_dest[prev] as usize];
-            diagonals += pts[diagonal[h] as usize];
+            let [s_next, s_prev, diagonal] = match walks[i] {
+                // The far ends of o2 and o3, and the corner opposite the
+                // vertex in o2's face (two corners on: `o2 ^ 2` in a quad).
+                Some((o2, o3)) => [
+                    at(cv[quad_next(o2) as usize]),
+                    at(cv[quad_next(o3) as usize]),
+                    at(cv[(o2 ^ 2) as usize]),
+                ],
+                None => irregular.beyond(c[i], h0 + i as u32).map(Vec3A::from),
+            };
+            from_next[i] = s_next;
+            from_prev[i] = s_prev;
+            corners += corner[i];
+            sides += s_next + s_prev;
+            diagonals += diagonal;
         }
-        *out_face = bb * corners + ab * sides + aa * diagonals;
+        *face_point = Vec3::from(bb * corners + ab * sides + aa * diagonals);
+
+        // Edge i runs from corner i to corner j = i + 1: straight on beyond
+        // corner i is `from_next[i]`, beyond corner j `from_prev[j]`. Each
+        // edge is made once, at its representative half-edge.
+        for i in 0..4 {
+            let h = h0 + i as u32;
+            if t[i] == NONE || h < t[i] {
+                let j = (i + 1) & 3;
+                let s = from_next[i] + from_prev[j];
+                let point = b * (corner[i] + corner[j]) + a * s;
+                edges[edge_ids[f][i] as usize] = Vec3::from(point);
+            }
+        }
     }
     out
 }

@@ -20,6 +20,7 @@
 //! How the 4-point stencils are completed at extraordinary and boundary
 //! vertices is written at the top of `interpolating.rs` and in [`rules`].
 
+pub mod analysis;
 mod catmull_clark;
 mod interpolating;
 pub mod rules;
@@ -30,6 +31,10 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use crate::mesh::{Mesh, MeshError};
+pub use analysis::{
+    AnalysisError, LocalMatrix, StencilAnalysis, SweepParameter, SweepSample, analyse,
+    local_matrix, sweep,
+};
 pub use rules::{
     Preset, RingWeights, RuleSet, RulesError, Stencil, TABLE_VALENCES, ValenceRule,
     edge_point_weights, face_point_weights,

@@ -101,7 +101,8 @@ pub enum TopologyError {
 pub struct PolyMesh {
     pub(crate) positions: Vec<Vec3>,
     /// Face `f`'s corners are `face_start[f] .. face_start[f + 1]`
-    /// (length `F + 1`).
+    /// (length `F + 1`); empty when every face is a quad (then face `f` is
+    /// `4f .. 4f + 4`: a refined mesh does not store what it implies).
     pub(crate) face_start: Vec<u32>,
     /// Vertex at the start of each half-edge (the face corners, flattened).
     pub(crate) corner_vertex: Vec<u32>,
@@ -145,6 +146,10 @@ impl PolyMesh {
             }
             cf
         };
+        if quads {
+            // Implied by the numbering (see the field), so not kept.
+            face_start = Vec::new();
+        }
         let mut pm = PolyMesh {
             positions,
             face_start,
@@ -303,7 +308,11 @@ impl PolyMesh {
 
     /// Number of faces.
     pub fn face_count(&self) -> usize {
-        self.face_start.len() - 1
+        if self.quads {
+            self.corner_vertex.len() / 4
+        } else {
+            self.face_start.len() - 1
+        }
     }
 
     /// Number of undirected edges.
@@ -328,8 +337,18 @@ impl PolyMesh {
 
     /// The corners of face `f`.
     pub fn face(&self, f: usize) -> &[u32] {
-        let (a, b) = (self.face_start[f] as usize, self.face_start[f + 1] as usize);
-        &self.corner_vertex[a..b]
+        let (a, b) = self.face_range(f);
+        &self.corner_vertex[a as usize..b as usize]
+    }
+
+    /// The half-edges of face `f`, `start .. end`.
+    #[inline]
+    pub(crate) fn face_range(&self, f: usize) -> (u32, u32) {
+        if self.quads {
+            (4 * f as u32, 4 * f as u32 + 4)
+        } else {
+            (self.face_start[f], self.face_start[f + 1])
+        }
     }
 
     /// Whether vertex `v` lies on a boundary.
@@ -414,7 +433,11 @@ impl PolyMesh {
 
     /// Converts back to a plain [`Mesh`].
     pub fn to_mesh(&self) -> Result<Mesh, MeshError> {
-        let sizes: Vec<u32> = self.face_start.windows(2).map(|w| w[1] - w[0]).collect();
+        let sizes: Vec<u32> = if self.quads {
+            vec![4; self.face_count()]
+        } else {
+            self.face_start.windows(2).map(|w| w[1] - w[0]).collect()
+        };
         Mesh::from_flat(self.positions.clone(), &sizes, self.corner_vertex.clone())
     }
 
@@ -440,28 +463,40 @@ impl PolyMesh {
     #[inline]
     pub(crate) fn next(&self, h: u32) -> u32 {
         if self.quads {
-            (h & !3) | ((h + 1) & 3)
+            quad_next(h)
         } else {
-            let f = self.corner_face[h as usize] as usize;
-            if h + 1 == self.face_start[f + 1] {
-                self.face_start[f]
-            } else {
-                h + 1
-            }
+            self.poly_next(h)
         }
     }
 
     #[inline]
     pub(crate) fn prev(&self, h: u32) -> u32 {
         if self.quads {
-            (h & !3) | (h.wrapping_sub(1) & 3)
+            quad_prev(h)
         } else {
-            let f = self.corner_face[h as usize] as usize;
-            if h == self.face_start[f] {
-                self.face_start[f + 1] - 1
-            } else {
-                h - 1
-            }
+            self.poly_prev(h)
+        }
+    }
+
+    /// [`PolyMesh::next`] for a mesh with faces of any size.
+    #[inline]
+    fn poly_next(&self, h: u32) -> u32 {
+        let f = self.corner_face[h as usize] as usize;
+        if h + 1 == self.face_start[f + 1] {
+            self.face_start[f]
+        } else {
+            h + 1
+        }
+    }
+
+    /// [`PolyMesh::prev`] for a mesh with faces of any size.
+    #[inline]
+    fn poly_prev(&self, h: u32) -> u32 {
+        let f = self.corner_face[h as usize] as usize;
+        if h == self.face_start[f] {
+            self.face_start[f + 1] - 1
+        } else {
+            h - 1
         }
     }
 
@@ -474,58 +509,34 @@ impl PolyMesh {
         let v = self.positions.len() as u32;
         let e = self.edge_count;
         let n = self.corner_vertex.len();
-        let child_n = 4 * n;
-        let mut corner_vertex = vec![0u32; child_n];
-        let mut twin = vec![0u32; child_n];
-        let mut edge = vec![0u32; child_n];
-        for h in 0..n as u32 {
-            let g = 4 * h as usize;
-            let nx = self.next(h);
-            let pv = self.prev(h);
-            let f = self.face_of(h);
-            let eh = self.edge[h as usize];
-            let ep = self.edge[pv as usize];
-            corner_vertex[g] = self.corner_vertex[h as usize];
-            corner_vertex[g + 1] = v + eh;
-            corner_vertex[g + 2] = v + e + f;
-            corner_vertex[g + 3] = v + ep;
-            let th = self.twin[h as usize];
-            let tp = self.twin[pv as usize];
-            twin[g] = if th == NONE {
-                NONE
-            } else {
-                4 * self.next(th) + 3
-            };
-            twin[g + 1] = 4 * nx + 2;
-            twin[g + 2] = 4 * pv + 1;
-            twin[g + 3] = if tp == NONE { NONE } else { 4 * tp };
-            // Half of edge `eh` at h's origin: 2e for the representative
-            // half-edge (the lower index, or the only one), 2e + 1 otherwise.
-            edge[g] = 2 * eh + u32::from(!(th == NONE || h < th));
-            edge[g + 1] = 2 * e + h;
-            edge[g + 2] = 2 * e + pv;
-            edge[g + 3] = 2 * ep + u32::from(tp == NONE || pv < tp);
-        }
         let face_count = self.face_count() as u32;
-        let mut vertex_start = vec![0u32; (v + e + face_count) as usize];
-        for (p, &s) in self.vertex_start.iter().enumerate() {
-            vertex_start[p] = 4 * s;
-        }
-        for h in 0..n as u32 {
-            let t = self.twin[h as usize];
+        let child_vertices = (v + e + face_count) as usize;
+        let (corner_vertex, twin, edge) = if self.quads {
+            self.refine_quads()
+        } else {
+            self.refine_polygons()
+        };
+        // Vertex starts: the old vertices keep their corner (its first
+        // child), an edge vertex starts at the child of its representative
+        // half-edge that runs inwards (from the boundary on a boundary), a
+        // face vertex at the child of the face's first corner. Only the
+        // edge part is written out of order, so only it is zero-filled.
+        let mut vertex_start = Vec::with_capacity(child_vertices);
+        vertex_start.extend(self.vertex_start.iter().map(|&s| 4 * s));
+        vertex_start.resize((v + e) as usize, 0);
+        let edge_start = &mut vertex_start[v as usize..];
+        for (h, (&t, &eh)) in self.twin.iter().zip(&self.edge).enumerate() {
+            let h = h as u32;
             if t == NONE {
-                vertex_start[(v + self.edge[h as usize]) as usize] = 4 * self.next(h) + 3;
+                edge_start[eh as usize] = 4 * self.next(h) + 3;
             } else if h < t {
-                vertex_start[(v + self.edge[h as usize]) as usize] = 4 * h + 1;
+                edge_start[eh as usize] = 4 * h + 1;
             }
         }
-        for f in 0..face_count {
-            vertex_start[(v + e + f) as usize] = 4 * self.face_start[f as usize] + 2;
-        }
-        let child_faces = n;
+        vertex_start.extend((0..face_count as usize).map(|f| 4 * self.face_range(f).0 + 2));
         PolyMesh {
-            positions: Vec::with_capacity((v + e + face_count) as usize),
-            face_start: (0..=child_faces as u32).map(|f| 4 * f).collect(),
+            positions: Vec::with_capacity(child_vertices),
+            face_start: Vec::new(),
             corner_vertex,
             corner_face: Vec::new(),
             twin,
@@ -535,6 +546,135 @@ impl PolyMesh {
             quads: true,
         }
     }
+
+    /// The child corner, twin and edge arrays of an all-quad mesh.
+    ///
+    /// Parent face `f` (half-edges `4f + i`) becomes 16 child half-edges,
+    /// so each array is collected face by face as `[[u32; 4]; 4]` blocks
+    /// from an exact-size iterator (written in place, no per-element
+    /// capacity checks, no zero-fill) and flattened without copying.
+    /// Each array is its own pass, reading only the parent arrays it needs.
+    fn refine_quads(&self) -> (Vec<u32>, Vec<u32>, Vec<u32>) {
+        let v = self.positions.len() as u32;
+        let e = self.edge_count;
+        let (cv4, _) = self.corner_vertex.as_chunks::<4>();
+        let (tw4, _) = self.twin.as_chunks::<4>();
+        let (ed4, _) = self.edge.as_chunks::<4>();
+        // Corner i of a face: its previous corner is i + 3 (mod 4).
+        let p = |i: usize| (i + 3) & 3;
+        let corner_vertex: Vec<[[u32; 4]; 4]> = cv4
+            .iter()
+            .zip(ed4)
+            .enumerate()
+            .map(|(f, (c, ed))| {
+                let face_vertex = v + e + f as u32;
+                std::array::from_fn(|i| [c[i], v + ed[i], face_vertex, v + ed[p(i)]])
+            })
+            .collect();
+        let twin: Vec<[[u32; 4]; 4]> = tw4
+            .iter()
+            .enumerate()
+            .map(|(f, t)| {
+                let h0 = 4 * f as u32;
+                std::array::from_fn(|i| {
+                    let (th, tp) = (t[i], t[p(i)]);
+                    [
+                        if th == NONE {
+                            NONE
+                        } else {
+                            4 * quad_next(th) + 3
+                        },
+                        4 * (h0 + ((i as u32 + 1) & 3)) + 2,
+                        4 * (h0 + p(i) as u32) + 1,
+                        if tp == NONE { NONE } else { 4 * tp },
+                    ]
+                })
+            })
+            .collect();
+        let edge: Vec<[[u32; 4]; 4]> = tw4
+            .iter()
+            .zip(ed4)
+            .enumerate()
+            .map(|(f, (t, ed))| {
+                let h0 = 4 * f as u32;
+                std::array::from_fn(|i| {
+                    let (h, pv) = (h0 + i as u32, h0 + p(i) as u32);
+                    // The half of edge `ed[i]` at h's origin: 2e for the
+                    // representative half-edge (the lower index, or the only
+                    // one), 2e + 1 otherwise. NONE is u32::MAX, so `t < h`
+                    // is false on a boundary.
+                    [
+                        2 * ed[i] + u32::from(t[i] < h),
+                        2 * e + h,
+                        2 * e + pv,
+                        2 * ed[p(i)] + u32::from(pv < t[p(i)]),
+                    ]
+                })
+            })
+            .collect();
+        (
+            corner_vertex.into_flattened().into_flattened(),
+            twin.into_flattened().into_flattened(),
+            edge.into_flattened().into_flattened(),
+        )
+    }
+
+    /// The child corner, twin and edge arrays of a mesh with faces of any
+    /// size (level 0 only: every refined mesh is all quads).
+    fn refine_polygons(&self) -> (Vec<u32>, Vec<u32>, Vec<u32>) {
+        let v = self.positions.len() as u32;
+        let e = self.edge_count;
+        let n = self.corner_vertex.len();
+        let mut corner_vertex = Vec::with_capacity(4 * n);
+        let mut twin = Vec::with_capacity(4 * n);
+        let mut edge = Vec::with_capacity(4 * n);
+        for f in 0..self.face_count() {
+            let (s, end) = (self.face_start[f], self.face_start[f + 1]);
+            for h in s..end {
+                let nx = if h + 1 == end { s } else { h + 1 };
+                let pv = if h == s { end - 1 } else { h - 1 };
+                let eh = self.edge[h as usize];
+                let ep = self.edge[pv as usize];
+                let th = self.twin[h as usize];
+                let tp = self.twin[pv as usize];
+                corner_vertex.extend_from_slice(&[
+                    self.corner_vertex[h as usize],
+                    v + eh,
+                    v + e + f as u32,
+                    v + ep,
+                ]);
+                twin.extend_from_slice(&[
+                    if th == NONE {
+                        NONE
+                    } else {
+                        4 * self.poly_next(th) + 3
+                    },
+                    4 * nx + 2,
+                    4 * pv + 1,
+                    if tp == NONE { NONE } else { 4 * tp },
+                ]);
+                edge.extend_from_slice(&[
+                    2 * eh + u32::from(th < h),
+                    2 * e + h,
+                    2 * e + pv,
+                    2 * ep + u32::from(pv < tp),
+                ]);
+            }
+        }
+        (corner_vertex, twin, edge)
+    }
+}
+
+/// The next corner of a quad: half-edges `4f .. 4f + 3` form face `f`.
+#[inline]
+pub(crate) fn quad_next(h: u32) -> u32 {
+    (h & !3) | ((h + 1) & 3)
+}
+
+/// The previous corner of a quad.
+#[inline]
+pub(crate) fn quad_prev(h: u32) -> u32 {
+    (h & !3) | (h.wrapping_sub(1) & 3)
 }
 
 /// The neighbourhood of one vertex (see [`PolyMesh::ring`]).

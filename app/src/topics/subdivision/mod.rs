@@ -2,6 +2,7 @@
 //! its extraordinary-vertex rules edited live, and Catmull–Clark beside it.
 
 mod panels;
+mod spectrum;
 mod stencil;
 
 use std::path::{Path, PathBuf};
@@ -23,7 +24,17 @@ use crate::viewport::{
     Surface, Viewport, Wireframe, scene::next_mesh_key,
 };
 
+pub use spectrum::SweepChoice;
 pub use stencil::{Part, mirror_index};
+
+/// What the stencil editor's right-hand column shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum DetailsTab {
+    /// Sum, buttons, weights and effective weights.
+    Weights,
+    /// The local subdivision matrix's spectrum and Reif's conditions.
+    Spectrum,
+}
 
 /// The mesh shown when nothing else was chosen.
 pub const DEFAULT_ASSET: &str = "cube";
@@ -141,6 +152,9 @@ pub struct SubdivisionState {
     /// The valence whose stencil the editor shows.
     pub editor_valence: usize,
     pub editor_part: Part,
+    pub details_tab: DetailsTab,
+    /// What the spectrum panel's sweep varies.
+    pub sweep: SweepChoice,
     /// Edits apply to mirror-image weights too.
     pub mirror: bool,
     pub camera: Option<OrbitCamera>,
@@ -191,6 +205,8 @@ impl Default for SubdivisionState {
             editor_open: false,
             editor_valence: 3,
             editor_part: Part::Straight,
+            details_tab: DetailsTab::Weights,
+            sweep: SweepChoice::Tension,
             mirror: true,
             camera: None,
         }
@@ -258,6 +274,7 @@ pub struct SubdivisionTopic {
     /// Error from the last build, shown in the panel.
     pub build_error: Option<String>,
     pub(crate) editor: stencil::EditorState,
+    pub(crate) spectrum: spectrum::SpectrumCache,
     pub(crate) path_text: String,
     /// Where the extraordinary-vertex markers of the main view were drawn
     /// last frame, with their valence.
@@ -415,6 +432,7 @@ impl SubdivisionTopic {
                 viewport_b,
                 build_error: None,
                 editor: stencil::EditorState::default(),
+                spectrum: spectrum::SpectrumCache::default(),
                 path_text: String::new(),
                 markers_on_screen: Vec::new(),
                 dialogs: None,
@@ -951,9 +969,10 @@ impl Topic for SubdivisionTopic {
         self.poll_dialogs(ui.ctx(), cx.notices);
         egui::Panel::top("subdivision view bar").show(ui, |ui| panels::view_bar_ui(self, ui));
         if self.state.editor_open {
+            let height = (ui.available_height() * 0.5).max(310.0);
             egui::Panel::bottom("stencil editor")
                 .resizable(true)
-                .default_size(310.0)
+                .default_size(height)
                 .min_size(220.0)
                 .show(ui, |ui| {
                     ui.horizontal(|ui| {

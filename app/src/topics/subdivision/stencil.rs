@@ -141,7 +141,21 @@ pub fn editor_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
                 .id_salt("stencil details")
                 .max_height(height)
                 .auto_shrink([false, false])
-                .show(ui, |ui| details_ui(topic, ui));
+                .show(ui, |ui| {
+                    ui.horizontal(|ui| {
+                        let tab = &mut topic.state.details_tab;
+                        ui.selectable_value(tab, super::DetailsTab::Weights, "Weights");
+                        ui.selectable_value(
+                            tab,
+                            super::DetailsTab::Spectrum,
+                            "Spectrum (C1 check)",
+                        );
+                    });
+                    match topic.state.details_tab {
+                        super::DetailsTab::Weights => details_ui(topic, ui),
+                        super::DetailsTab::Spectrum => super::spectrum::spectrum_ui(topic, ui),
+                    }
+                });
         });
     });
 }

@@ -1,0 +1,367 @@
+//! The stencil analysis panel: the local subdivision matrix's spectrum, Reif's
+//! conditions in plain words, the characteristic map and a parameter sweep,
+//! updated as the weights change.
+
+use egui::{Color32, RichText};
+use egui_plot::{Legend, Line, Plot, PlotPoints, Points, VLine};
+use gfxlab_core::subdivision::analysis::{
+    StencilAnalysis, StencilPart, SweepParameter, SweepSample, WeightSlot, analyse, sweep,
+};
+use gfxlab_core::subdivision::{Params, Preset};
+
+use super::SubdivisionTopic;
+use super::stencil::{Part, Slot};
+
+/// What the sweep varies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum SweepChoice {
+    /// Kobbelt's ω.
+    Omega,
+    /// The exam preset's share on the far neighbours.
+    ExamFar,
+    /// The 4-point tension.
+    Tension,
+    /// The weight last selected in the ring diagram.
+    Selected,
+}
+
+impl SweepChoice {
+    const ALL: [SweepChoice; 4] = [
+        SweepChoice::Omega,
+        SweepChoice::ExamFar,
+        SweepChoice::Tension,
+        SweepChoice::Selected,
+    ];
+
+    fn title(self) -> &'static str {
+        match self {
+            SweepChoice::Omega => "Kobbelt's \u{3c9}",
+            SweepChoice::ExamFar => "exam far share t",
+            SweepChoice::Tension => "tension w",
+            SweepChoice::Selected => "selected weight",
+        }
+    }
+}
+
+/// Samples in a sweep (each one is a full spectrum).
+const SWEEP_SAMPLES: usize = 33;
+
+/// Cached results: recomputed only when their inputs change.
+#[derive(Default)]
+pub struct SpectrumCache {
+    key: Option<(usize, Params)>,
+    analysis: Option<Result<StencilAnalysis, String>>,
+    sweep_key: Option<(usize, Params, SweepParameter, (u64, u64))>,
+    sweep: Option<Result<Vec<SweepSample>, String>>,
+}
+
+impl SpectrumCache {
+    /// The analysis of `valence` under `params` (cached).
+    pub fn analysis(
+        &mut self,
+        valence: usize,
+        params: &Params,
+    ) -> &Result<StencilAnalysis, String> {
+        let key = (valence, params.clone());
+        if self.key.as_ref() != Some(&key) || self.analysis.is_none() {
+            self.analysis = Some(analyse(valence, params).map_err(|e| e.to_string()));
+            self.key = Some(key);
+        }
+        self.analysis
+            .get_or_insert_with(|| Err("not computed".to_owned()))
+    }
+}
+
+fn part_of(part: Part) -> StencilPart {
+    match part {
+        Part::Straight => StencilPart::Straight,
+        Part::Diagonal => StencilPart::Diagonal,
+    }
+}
+
+fn slot_of(slot: Slot) -> WeightSlot {
+    match slot {
+        Slot::Centre => WeightSlot::Centre,
+        Slot::Q(i) => WeightSlot::Q(i),
+        Slot::R(i) => WeightSlot::R(i),
+    }
+}
+
+/// The sweep parameter and its range for the current settings.
+fn sweep_setup(topic: &SubdivisionTopic, valence: usize) -> Option<(SweepParameter, f64, f64)> {
+    let params = topic.params();
+    match topic.state.sweep {
+        SweepChoice::Omega => Some((SweepParameter::KobbeltOmega, 0.0, 4.0)),
+        SweepChoice::ExamFar => (valence >= 5).then_some((SweepParameter::ExamFarWeight, 0.0, 2.0)),
+        SweepChoice::Tension => Some((SweepParameter::Tension, 0.0, 0.25)),
+        SweepChoice::Selected => {
+            let slot = topic.editor.selected?;
+            let parameter = SweepParameter::Weight {
+                valence,
+                part: part_of(topic.state.editor_part),
+                slot: slot_of(slot),
+            };
+            let current = parameter.current(&params, valence).unwrap_or(0.0);
+            Some((parameter, current - 1.0, current + 1.0))
+        }
+    }
+}
+
+/// The panel for the valence the editor shows.
+pub fn spectrum_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
+    let valence = topic.state.editor_valence.max(3);
+    let params = topic.params();
+    let analysis = match topic.spectrum.analysis(valence, &params) {
+        Ok(a) => a.clone(),
+        Err(e) => {
+            ui.colored_label(ui.visuals().error_fg_color, e.clone());
+            return;
+        }
+    };
+    let good = Color32::from_rgb(90, 200, 120);
+    let bad = ui.visuals().warn_fg_color;
+    ui.label(
+        RichText::new(&analysis.verdict)
+            .strong()
+            .color(if analysis.c1 { good } else { bad }),
+    );
+    ui.label(format!(
+        "Local subdivision matrix S: {0} \u{d7} {0} ({1} rings around the vertex, {2}).",
+        analysis.size,
+        analysis.rings,
+        analysis.scheme.title()
+    ));
+    let c = analysis.conditions;
+    let e = &analysis.explanations;
+    egui::Grid::new("spectrum conditions")
+        .num_columns(2)
+        .striped(true)
+        .show(ui, |ui| {
+            for (name, holds, text) in [
+                (
+                    "Affine: eigenvalue 1, constant eigenvector",
+                    c.affine,
+                    &e.affine,
+                ),
+                (
+                    "\u{3bb}1 = \u{3bb}2, real",
+                    c.subdominant_real_double,
+                    &e.subdominant_real_double,
+                ),
+                ("\u{3bb}1 > |\u{3bb}3|", c.dominant_gap, &e.dominant_gap),
+                (
+                    "Characteristic map regular",
+                    c.characteristic_map_regular,
+                    &e.characteristic_map_regular,
+                ),
+            ] {
+                ui.label(
+                    RichText::new(if holds { "holds" } else { "fails" })
+                        .color(if holds { good } else { bad })
+                        .strong(),
+                );
+                ui.vertical(|ui| {
+                    ui.label(RichText::new(name).strong());
+                    ui.label(text.as_str());
+                });
+                ui.end_row();
+            }
+        });
+    let sub = &analysis.subdominant;
+    ui.label(format!(
+        "\u{3bb}1 = {:.6}, \u{3bb}2 = {:.6}, |\u{3bb}3| = {:.6}",
+        sub.lambda1.re, sub.lambda2.re, sub.lambda3.modulus
+    ));
+    ui.add_space(4.0);
+    ui.columns(2, |columns| {
+        let [left, right] = columns else { return };
+        left.strong("Eigenvalues in the complex plane");
+        spectrum_plot(left, &analysis);
+        right.strong("Characteristic map, levels 0\u{2013}2");
+        map_plot(right, &analysis);
+    });
+    moduli_ui(ui, &analysis);
+    ui.add_space(4.0);
+    sweep_ui(topic, ui, valence, &params);
+}
+
+fn spectrum_plot(ui: &mut egui::Ui, a: &StencilAnalysis) {
+    let circle: PlotPoints = (0..=96)
+        .map(|i| {
+            let t = std::f64::consts::TAU * f64::from(i) / 96.0;
+            [t.cos(), t.sin()]
+        })
+        .collect();
+    let all: Vec<[f64; 2]> = a
+        .spectrum
+        .eigenvalues
+        .iter()
+        .map(|e| [e.re, e.im])
+        .collect();
+    let sub = vec![
+        [a.subdominant.lambda1.re, a.subdominant.lambda1.im],
+        [a.subdominant.lambda2.re, a.subdominant.lambda2.im],
+    ];
+    Plot::new("spectrum plane")
+        .height(200.0)
+        .data_aspect(1.0)
+        .allow_scroll(false)
+        .allow_drag(false)
+        .allow_zoom(false)
+        .legend(Legend::default().position(egui_plot::Corner::LeftBottom))
+        .show(ui, |plot| {
+            plot.line(Line::new("|z| = 1", circle).color(Color32::from_gray(120)));
+            plot.points(
+                Points::new("eigenvalues", all)
+                    .radius(2.5)
+                    .color(Color32::from_rgb(120, 170, 255)),
+            );
+            plot.points(
+                Points::new("\u{3bb}1, \u{3bb}2", sub)
+                    .radius(5.0)
+                    .color(Color32::from_rgb(255, 170, 60)),
+            );
+        });
+}
+
+fn map_plot(ui: &mut egui::Ui, a: &StencilAnalysis) {
+    let map = &a.characteristic_map;
+    let colors = [
+        Color32::from_rgb(255, 170, 60),
+        Color32::from_rgb(120, 170, 255),
+        Color32::from_rgb(140, 220, 140),
+    ];
+    Plot::new("characteristic map")
+        .height(200.0)
+        .data_aspect(1.0)
+        .allow_scroll(false)
+        .allow_drag(false)
+        .allow_zoom(false)
+        .show(ui, |plot| {
+            for (level, color) in (0..3u32).zip(colors) {
+                let points = map.level(level);
+                for (k, quad) in map.quads.iter().enumerate() {
+                    let ring: Vec<[f64; 2]> = quad
+                        .iter()
+                        .chain(quad.first())
+                        .filter_map(|&i| points.get(i).copied())
+                        .collect();
+                    let folded = map.check.folded_quads.contains(&k);
+                    plot.line(
+                        Line::new(format!("level {level}"), PlotPoints::from(ring))
+                            .color(if folded { Color32::RED } else { color })
+                            .width(if level == 0 { 1.5 } else { 1.0 }),
+                    );
+                }
+            }
+        });
+}
+
+fn moduli_ui(ui: &mut egui::Ui, a: &StencilAnalysis) {
+    egui::CollapsingHeader::new("Eigenvalues by modulus")
+        .id_salt("spectrum moduli")
+        .default_open(false)
+        .show(ui, |ui| {
+            egui::Grid::new("spectrum moduli grid")
+                .num_columns(3)
+                .striped(true)
+                .show(ui, |ui| {
+                    ui.strong("|\u{3bb}|");
+                    ui.strong("\u{3bb}");
+                    ui.strong("times");
+                    ui.end_row();
+                    for g in a.spectrum.groups.iter().take(16) {
+                        ui.label(format!("{:.6}", g.modulus));
+                        ui.label(if g.im.abs() < 1e-12 {
+                            format!("{:.6}", g.re)
+                        } else {
+                            format!("{:.5} \u{b1} {:.5}i", g.re, g.im.abs())
+                        });
+                        ui.label(g.multiplicity.to_string());
+                        ui.end_row();
+                    }
+                });
+        });
+}
+
+fn sweep_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui, valence: usize, params: &Params) {
+    ui.horizontal(|ui| {
+        ui.strong("Sweep:");
+        for choice in SweepChoice::ALL {
+            ui.selectable_value(&mut topic.state.sweep, choice, choice.title());
+        }
+    });
+    let Some((parameter, lo, hi)) = sweep_setup(topic, valence) else {
+        ui.label(match topic.state.sweep {
+            SweepChoice::ExamFar => "The exam's far-neighbour share exists from valence 5 on.",
+            _ => "Click a weight in the ring diagram to sweep it.",
+        });
+        return;
+    };
+    let key = (
+        valence,
+        params.clone(),
+        parameter,
+        (lo.to_bits(), hi.to_bits()),
+    );
+    let dragging = ui.input(|i| i.pointer.any_down());
+    let cache = &mut topic.spectrum;
+    // Each sample is a full spectrum: recompute when the inputs settle.
+    if cache.sweep_key.as_ref() != Some(&key) && !dragging {
+        cache.sweep = Some(
+            sweep(valence, params, parameter, lo..=hi, SWEEP_SAMPLES).map_err(|e| e.to_string()),
+        );
+        cache.sweep_key = Some(key);
+    }
+    let samples = match &cache.sweep {
+        Some(Ok(s)) => s.clone(),
+        Some(Err(e)) => {
+            ui.colored_label(ui.visuals().error_fg_color, e);
+            return;
+        }
+        None => return,
+    };
+    let line = |f: fn(&SweepSample) -> f64| -> PlotPoints {
+        samples.iter().map(|s| [s.value, f(s)]).collect()
+    };
+    let current = parameter.current(params, valence);
+    ui.label(format!(
+        "\u{3bb}1, \u{3bb}2 and |\u{3bb}3| against {}",
+        parameter.title()
+    ));
+    Plot::new("spectrum sweep")
+        .height(180.0)
+        .allow_scroll(false)
+        .allow_drag(false)
+        .allow_zoom(false)
+        .legend(Legend::default().position(egui_plot::Corner::RightTop))
+        .x_axis_label(parameter.title())
+        .show(ui, |plot| {
+            plot.line(
+                Line::new("\u{3bb}1", line(|s| s.lambda1[0]))
+                    .color(Color32::from_rgb(255, 170, 60))
+                    .width(2.0),
+            );
+            plot.line(
+                Line::new("\u{3bb}2", line(|s| s.lambda2[0]))
+                    .color(Color32::from_rgb(120, 170, 255)),
+            );
+            plot.line(
+                Line::new("|\u{3bb}3|", line(|s| s.lambda3_modulus))
+                    .color(Color32::from_rgb(140, 220, 140)),
+            );
+            if let Some(x) = current {
+                plot.vline(
+                    VLine::new("current", x)
+                        .color(Color32::from_gray(200))
+                        .style(egui_plot::LineStyle::dashed_loose()),
+                );
+            }
+        });
+    if let (SweepChoice::Omega, false) = (
+        topic.state.sweep,
+        matches!(params.rules.base, Preset::Kobbelt { .. }),
+    ) {
+        ui.label("(The sweep uses the Kobbelt preset; the current rules are not Kobbelt's.)");
+    }
+}

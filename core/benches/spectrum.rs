@@ -1,0 +1,65 @@
+//! Stencil analysis benchmarks: what the app recomputes after a weight edit.
+//!
+//! * `update`: one full analysis (`analyse`: build the local subdivision
+//!   matrix, its spectrum from the rotational blocks, the subdominant
+//!   eigenvectors, the characteristic map and its check, the conditions) for
+//!   valences 3 … 12, interpolating (exam rules; 3 rings, `12n + 1` vertices)
+//!   and Catmull–Clark (2 rings, `6n + 1`). Target: at most 5 ms each.
+//! * `parts`: the matrix alone, and its spectrum alone, at valence 12.
+//!
+//! There is no dense baseline: nalgebra's Schur iteration on the whole `S`
+//! (145 × 145 at valence 12) does not converge within 100 000 iterations
+//! (the matrix has many exactly repeated and zero eigenvalues); the
+//! rotational blocks are what makes the spectrum both fast and computable.
+//!
+//! Everything runs on one core. The machine is shared and noisy: compare
+//! numbers from the same run only.
+
+use std::hint::black_box;
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use gfxlab_core::subdivision::analysis::{analyse, local_matrix, spectrum};
+use gfxlab_core::subdivision::{Params, Scheme};
+
+fn schemes() -> [(&'static str, Params); 2] {
+    [
+        ("interpolating_exam", Params::default()),
+        (
+            "catmull_clark",
+            Params {
+                scheme: Scheme::CatmullClark,
+                ..Params::default()
+            },
+        ),
+    ]
+}
+
+fn update(c: &mut Criterion) {
+    let mut group = c.benchmark_group("update");
+    group.sample_size(30);
+    for (name, params) in schemes() {
+        for n in 3usize..=12 {
+            group.bench_with_input(BenchmarkId::new(name, n), &n, |b, &n| {
+                b.iter(|| black_box(analyse(n, &params).expect("valid valence")));
+            });
+        }
+    }
+    group.finish();
+}
+
+fn parts(c: &mut Criterion) {
+    let mut group = c.benchmark_group("parts");
+    group.sample_size(30);
+    let params = Params::default();
+    let m = local_matrix(12, &params).expect("valid valence");
+    group.bench_function("matrix_12", |b| {
+        b.iter(|| black_box(local_matrix(12, &params).expect("valid valence")));
+    });
+    group.bench_function("spectrum_12", |b| {
+        b.iter(|| black_box(spectrum(&m).expect("converges")));
+    });
+    group.finish();
+}
+
+criterion_group!(benches, update, parts);
+criterion_main!(benches);

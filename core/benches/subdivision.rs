@@ -1,0 +1,148 @@
+//! Subdivision benchmarks.
+//!
+//! * `refine_2_levels`: two steps from a ~10 k-quad mesh (a closed torus and
+//!   an open valence-5 patch), interpolating (default parameters, exam
+//!   rules) and Catmull–Clark. `prepare` runs once outside the loop;
+//!   throughput is counted in output (level-2) vertices. Against them, two
+//!   floors: the write-only floor (allocate and fill the result's positions
+//!   and four corner indices per face, nothing else) and the output-arrays
+//!   floor (allocate and fill every array both levels hold, adjacency
+//!   included, which is what a step must at least do).
+//! * `edit_to_surface`: what the app does after a weight edit — four levels
+//!   with `subdivide` and the vertex normals of the result.
+//!
+//! Everything runs on one core. The machine is shared and noisy: compare
+//! numbers from the same run only.
+
+use std::hint::black_box;
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use gfxlab_core::Mesh;
+use gfxlab_core::shapes;
+use gfxlab_core::subdivision::{self, Params, Scheme};
+use glam::Vec3;
+
+/// The ~10 k-quad inputs of the refinement benchmark.
+fn refine_inputs() -> Vec<(&'static str, Mesh)> {
+    vec![
+        // 100 × 100 = 10 000 quads, every vertex regular, no boundary.
+        (
+            "torus_10000",
+            shapes::torus(100, 100, 1.0, 0.35).expect("valid torus"),
+        ),
+        // 5 · 45² = 10 125 quads, one valence-5 vertex, a boundary.
+        (
+            "patch5_10125",
+            shapes::extraordinary_patch(5, 45).expect("valid patch"),
+        ),
+    ]
+}
+
+fn params(scheme: Scheme) -> Params {
+    Params {
+        scheme,
+        ..Params::default()
+    }
+}
+
+/// The arrays one refined level holds, allocated and written in order:
+/// positions, and the corner, twin and edge index of every half-edge and the
+/// start half-edge of every vertex.
+fn write_level(vertices: usize, half_edges: usize) -> (Vec<Vec3>, [Vec<u32>; 4]) {
+    let positions = (0..vertices).map(|i| Vec3::splat(i as f32)).collect();
+    let index = |k: u32| (0..half_edges as u32).map(|i| i ^ k).collect();
+    let starts = (0..vertices as u32).collect();
+    (positions, [index(0), index(1), index(2), starts])
+}
+
+fn refine_two_levels(c: &mut Criterion) {
+    let mut group = c.benchmark_group("refine_2_levels");
+    group.sample_size(20);
+    for (name, mesh) in refine_inputs() {
+        for scheme in Scheme::ALL {
+            let p = params(scheme);
+            let base = subdivision::prepare(&mesh, scheme)
+                .expect("a valid surface")
+                .mesh;
+            let coarse = subdivision::step(&base, &p);
+            let fine = subdivision::step(&coarse, &p);
+            let (vertices, faces) = (fine.vertex_count(), fine.face_count());
+            group.throughput(Throughput::Elements(vertices as u64));
+            group.bench_with_input(BenchmarkId::new(scheme.id(), name), &base, |b, base| {
+                b.iter(|| black_box(subdivision::step(&subdivision::step(base, &p), &p)));
+            });
+            if scheme != Scheme::Interpolating {
+                // Both schemes give the same counts: one set of floors per mesh.
+                continue;
+            }
+            // The floor the task names: write the result's positions and its
+            // four corners per face, nothing else.
+            group.bench_with_input(
+                BenchmarkId::new("write_only_floor", name),
+                &(vertices, faces),
+                |b, &(vertices, faces)| {
+                    b.iter(|| {
+                        let positions: Vec<Vec3> =
+                            (0..vertices).map(|i| Vec3::splat(i as f32)).collect();
+                        let corners: Vec<[u32; 4]> = (0..faces as u32)
+                            .map(|i| [i, i + 1, i + 2, i + 3])
+                            .collect();
+                        black_box((positions, corners))
+                    });
+                },
+            );
+            // Every array the two levels hold (adjacency included), in the
+            // sizes and lifetimes of the real loop: level 1 lives while
+            // level 2 is written. Unlike the floor above these are too large
+            // for the allocator to keep between iterations, so fresh pages
+            // are faulted in each time, as in the real loop.
+            let levels = [
+                (coarse.vertex_count(), coarse.half_edge_count()),
+                (vertices, fine.half_edge_count()),
+            ];
+            group.bench_with_input(
+                BenchmarkId::new("output_arrays_floor", name),
+                &levels,
+                |b, &[(v1, h1), (v2, h2)]| {
+                    b.iter(|| {
+                        let first = write_level(v1, h1);
+                        black_box(&first);
+                        black_box(write_level(v2, h2))
+                    });
+                },
+            );
+        }
+    }
+    group.finish();
+}
+
+fn edit_to_surface(c: &mut Criterion) {
+    let inputs = [
+        ("cube", shapes::cube()),
+        ("icosahedron_quads", shapes::icosahedron_quads()),
+        (
+            "patch5_4",
+            shapes::extraordinary_patch(5, 4).expect("valid patch"),
+        ),
+    ];
+    let p = Params::default();
+    let mut group = c.benchmark_group("edit_to_surface_4_levels");
+    group.sample_size(20);
+    for (name, mesh) in inputs {
+        let vertices = subdivision::subdivide(&mesh, &p, 4)
+            .expect("fits the cap")
+            .mesh
+            .vertex_count();
+        group.throughput(Throughput::Elements(vertices as u64));
+        group.bench_with_input(BenchmarkId::new("interpolating", name), &mesh, |b, mesh| {
+            b.iter(|| {
+                let s = subdivision::subdivide(mesh, &p, 4).expect("fits the cap");
+                black_box(s.mesh.vertex_normals())
+            });
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, refine_two_levels, edit_to_surface);
+criterion_main!(benches);

@@ -1,0 +1,1160 @@
+//! A UI monkey: seeded random clicks, drags, key presses, wheel turns, file
+//! drops and extreme typed values on every topic of the real app.
+//!
+//! It asserts that nothing panics, that the app still answers (Ctrl+1 … picks
+//! a topic) and that no NaN or infinity reaches a 3D view or a topic's state.
+//! Everything comes from one seed; a failure prints it with the last events,
+//! and `GFXLAB_MONKEY_SEED=<seed>` replays exactly that run;
+//! `GFXLAB_MONKEY_EVENTS=<n>` sends more (or fewer) actions per topic.
+//!
+//! Between actions the monkey keeps a few things in bounds, each logged like
+//! an action, so that a run stays short and deterministic (every computation
+//! then runs on the UI thread) and known faults do not hide new ones:
+//!
+//! - sphere budgets above [`MAX_SPHERE_BUDGET`] and subdivision levels above
+//!   [`MAX_SUBDIVISION_FACES`] are lowered;
+//! - a ray scene that does not fit the 3D view's f32 goes back to a preset
+//!   (the topic accepts it: see `a_ray_scene_too_large_for_f32_is_refused`);
+//! - a camera far out and zoomed in all the way is reset (its view matrix
+//!   turns NaN: see `a_far_panned_camera_zoomed_in_stays_finite`).
+
+use std::collections::{BTreeSet, VecDeque};
+use std::path::PathBuf;
+
+use egui::accesskit::Role;
+use egui::{
+    Event, Key, Modifiers, MouseWheelSource, MouseWheelUnit, PointerButton, Pos2, Rect, TouchPhase,
+    Vec2, pos2, vec2,
+};
+use egui_kittest::Harness;
+use egui_kittest::kittest::NodeT as _;
+use gfxlab::app::TOPIC_IDS;
+use gfxlab::viewport::OrbitCamera;
+use gfxlab::{AppState, GfxApp};
+use gfxlab_tests::app_harness;
+
+/// A small window keeps each rendered frame cheap.
+const SIZE: Vec2 = vec2(800.0, 500.0);
+
+/// Random actions sent while each topic is on screen: 10,000 in all, more
+/// where a frame is cheap (the sphere and subdivision topics redraw and
+/// rebuild far more per action).
+const EVENTS_PER_TOPIC: [(&str, usize); 4] = [
+    ("viewer", 3_000),
+    ("ray", 3_000),
+    ("sphere", 2_000),
+    ("subdivision", 2_000),
+];
+
+/// How often the app is checked (in actions).
+const CHECK_EVERY: usize = 40;
+
+/// Used unless `GFXLAB_MONKEY_SEED` says otherwise.
+const DEFAULT_SEED: u64 = 0x6766_786c_6162_0007;
+
+/// Largest sphere budget the monkey leaves in place: every budget change
+/// rebuilds the mesh and compares every method at that budget on the UI
+/// thread (up to 100,000 triangles), and on a software rasteriser each frame
+/// of a big mesh is slow.
+const MAX_SPHERE_BUDGET: u64 = 6_000;
+
+/// Most faces the monkey lets the subdivision topic build: every rule edit
+/// rebuilds on the UI thread up to 120,000 faces (about 0.35 s a frame at
+/// 74,000 faces in a debug build).
+const MAX_SUBDIVISION_FACES: u64 = 8_000;
+
+/// The monkey resets a view whose camera is both far from the origin and
+/// zoomed in closer than this fraction of that distance: there the camera's
+/// eye (in f32) rounds onto its target.
+const MIN_CAMERA_DISTANCE_PER_TARGET: f32 = 1e-4;
+
+/// True when `camera` is where f32 runs out of digits (see
+/// [`MIN_CAMERA_DISTANCE_PER_TARGET`]).
+fn camera_imprecise(camera: &OrbitCamera) -> bool {
+    let far = camera.target.length();
+    far > 1_000.0 && camera.distance < far * MIN_CAMERA_DISTANCE_PER_TARGET
+}
+
+/// Whether the ray scene fits the 3D view, which draws it in f32.
+fn fits_f32(q: &gfxlab_core::ray_sphere::RaySphereQuery) -> bool {
+    q.eye.as_vec3().is_finite()
+        && (q.eye + q.direction).as_vec3().is_finite()
+        && q.centre.as_vec3().is_finite()
+        && (q.radius as f32).is_finite()
+}
+
+/// What gets typed into text fields and number boxes.
+const EXTREME_TEXT: &[&str] = &[
+    "1e308",
+    "-1e308",
+    "NaN",
+    "nan",
+    "inf",
+    "-inf",
+    "",
+    "-0",
+    "99999999999",
+    "1e-320",
+    "3.5e38",
+    "0",
+    "-1",
+    "abc",
+];
+
+/// What number widgets are set to through the accessibility interface.
+const EXTREME_VALUES: &[f64] = &[
+    f64::NAN,
+    f64::INFINITY,
+    f64::NEG_INFINITY,
+    1e308,
+    -1e308,
+    99_999_999_999.0,
+    -0.0,
+    1e-320,
+    0.0,
+    -1.0,
+];
+
+const PLAIN_KEYS: &[Key] = &[
+    Key::ArrowLeft,
+    Key::ArrowRight,
+    Key::ArrowUp,
+    Key::ArrowDown,
+    Key::F,
+    Key::R,
+    Key::E,
+    Key::Escape,
+    Key::Minus,
+    Key::Plus,
+    Key::Backspace,
+    Key::Delete,
+    Key::Home,
+    Key::End,
+    Key::PageUp,
+    Key::PageDown,
+    Key::Num0,
+    Key::Num1,
+    Key::Num2,
+    Key::Num3,
+    Key::Num4,
+    Key::Num5,
+    Key::Num6,
+    Key::Num7,
+    Key::Num8,
+    Key::Num9,
+    Key::Enter,
+    Key::Space,
+];
+
+const TOPIC_KEYS: [Key; 4] = [Key::Num1, Key::Num2, Key::Num3, Key::Num4];
+
+/// xorshift64*: tiny, fast and the same everywhere.
+struct Rng(u64);
+
+impl Rng {
+    fn new(seed: u64) -> Self {
+        // splitmix64 once, so that nearby seeds give unrelated streams (and 0 works).
+        let mut z = seed.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        Self((z ^ (z >> 31)) | 1)
+    }
+
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
+    }
+
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n.max(1) as u64) as usize
+    }
+
+    /// Uniform in `lo..hi`.
+    fn range(&mut self, lo: f32, hi: f32) -> f32 {
+        let unit = (self.next() >> 40) as f32 / (1u64 << 24) as f32;
+        lo + (hi - lo) * unit
+    }
+
+    fn chance(&mut self, percent: usize) -> bool {
+        self.below(100) < percent
+    }
+
+    fn pick<'a, T>(&mut self, items: &'a [T]) -> &'a T {
+        &items[self.below(items.len())]
+    }
+}
+
+fn seed() -> u64 {
+    match std::env::var("GFXLAB_MONKEY_SEED") {
+        Ok(text) => {
+            let text = text.trim();
+            let parsed = match text.strip_prefix("0x") {
+                Some(hex) => u64::from_str_radix(hex, 16),
+                None => text.parse(),
+            };
+            parsed.unwrap_or_else(|_| panic!("GFXLAB_MONKEY_SEED={text} is not a number"))
+        }
+        Err(_) => DEFAULT_SEED,
+    }
+}
+
+/// `GFXLAB_MONKEY_EVENTS` (for longer runs), else the topic's share of
+/// [`EVENTS_PER_TOPIC`].
+fn events_for(topic: &str) -> usize {
+    std::env::var("GFXLAB_MONKEY_EVENTS")
+        .ok()
+        .and_then(|n| n.trim().parse().ok())
+        .unwrap_or_else(|| {
+            EVENTS_PER_TOPIC
+                .iter()
+                .find(|(t, _)| *t == topic)
+                .map_or(0, |(_, n)| *n)
+        })
+}
+
+/// Widgets the monkey never touches (by their accessible label).
+///
+/// - Labels ending in "…" open a native file dialog (Open…, Save rules…,
+///   Export…), which would make a run depend on the desktop it runs on.
+/// - The sphere's budget slider reaches 10,000,000 triangles: each value above
+///   150,000 starts a build and a comparison of every method on worker
+///   threads that are not stopped when the next value comes, and the
+///   step-through's split stage is built on the UI thread at any size; a few
+///   clicks at its right end keep both cores busy for minutes. Budgets still
+///   change through the "Budget D" text field (typed values).
+fn avoided(label: &str) -> bool {
+    let label = label.trim_end();
+    label.ends_with('\u{2026}') || label == "budget (log scale)"
+}
+
+/// A widget on screen, as the accessibility tree describes it.
+struct Widget {
+    rect: Rect,
+    role: Role,
+    label: String,
+}
+
+impl Widget {
+    fn avoided(&self) -> bool {
+        avoided(&self.label)
+    }
+
+    fn takes_text(&self) -> bool {
+        matches!(
+            self.role,
+            Role::SpinButton | Role::TextInput | Role::Slider | Role::NumberInput
+        )
+    }
+}
+
+/// A file dropped on the window, as the windowing integration hands it over.
+#[derive(Debug)]
+struct DroppedPath(PathBuf);
+
+impl egui::DroppedFile for DroppedPath {
+    fn path(&self) -> &std::path::Path {
+        &self.0
+    }
+
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
+
+/// Files dropped on the window: the bad-input corpus and a few good meshes.
+fn droppable_files() -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(gfxlab_tests::data_path("bad"))
+        .expect("tests/data/bad")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .collect();
+    files.sort();
+    let assets = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets");
+    files.extend(["cube.glb", "patch_v5.glb", "grid.glb"].map(|n| assets.join(n)));
+    files.push(gfxlab_tests::data_path("quad_pyramid.obj"));
+    files
+}
+
+struct Monkey {
+    harness: Harness<'static, GfxApp>,
+    rng: Rng,
+    seed: u64,
+    topic: &'static str,
+    topic_index: usize,
+    /// Actions sent while this monkey's topic was on screen.
+    on_topic: usize,
+    /// Actions sent in all.
+    sent: usize,
+    recent: VecDeque<String>,
+    unnamed: BTreeSet<String>,
+    files: Vec<PathBuf>,
+    size: Vec2,
+}
+
+impl Drop for Monkey {
+    fn drop(&mut self) {
+        if std::thread::panicking() {
+            eprintln!(
+                "\nThe UI monkey failed on the {} topic after {} actions (seed {:#x}).\n\
+                 Replay: GFXLAB_MONKEY_SEED={:#x} cargo test -p gfxlab-tests --test monkey {}\n\
+                 The last actions, oldest first:\n  {}",
+                self.topic,
+                self.sent,
+                self.seed,
+                self.seed,
+                self.topic,
+                self.recent.iter().cloned().collect::<Vec<_>>().join("\n  ")
+            );
+        }
+    }
+}
+
+impl Monkey {
+    fn new(topic: &'static str, seed: u64) -> Self {
+        let topic_index = TOPIC_IDS
+            .iter()
+            .position(|t| *t == topic)
+            .expect("a topic id");
+        let state = AppState {
+            topic: topic.to_owned(),
+            ..AppState::default()
+        };
+        let mut harness = app_harness(state, SIZE);
+        harness.step();
+        Self {
+            harness,
+            // One stream per topic, all from the one seed.
+            rng: Rng::new(seed ^ (topic_index as u64).wrapping_mul(0x1000_0000_01b3)),
+            seed,
+            topic,
+            topic_index,
+            on_topic: 0,
+            sent: 0,
+            recent: VecDeque::new(),
+            unnamed: BTreeSet::new(),
+            files: droppable_files(),
+            size: SIZE,
+        }
+    }
+
+    fn log(&mut self, what: &str) {
+        if self.recent.len() == 24 {
+            self.recent.pop_front();
+        }
+        self.recent.push_back(format!("#{} {what}", self.sent));
+    }
+
+    /// One frame with exactly these events.
+    fn frame(&mut self, events: impl IntoIterator<Item = Event>) {
+        self.harness.input_mut().events.extend(events);
+        self.harness.step();
+    }
+
+    fn window(&self) -> Rect {
+        Rect::from_min_size(Pos2::ZERO, self.size)
+    }
+
+    /// Every visible, enabled input widget.
+    fn widgets(&self) -> Vec<Widget> {
+        let window = self.window();
+        self.harness
+            .root()
+            .children_recursive()
+            .filter_map(|node| {
+                let node = node.accesskit_node();
+                if node.is_hidden() || node.is_disabled() {
+                    return None;
+                }
+                let role = node.role();
+                if !egui::accessibility::is_input(role) {
+                    return None;
+                }
+                let b = node.bounding_box()?;
+                let rect = Rect::from_min_max(
+                    pos2(b.x0 as f32, b.y0 as f32),
+                    pos2(b.x1 as f32, b.y1 as f32),
+                );
+                let visible = rect.intersect(window);
+                (visible.is_positive()).then(|| Widget {
+                    rect: visible,
+                    role,
+                    label: node.label().unwrap_or_default(),
+                })
+            })
+            .collect()
+    }
+
+    /// Rects of the widgets the monkey avoids (any role).
+    fn avoided_rects(&self) -> Vec<Rect> {
+        self.harness
+            .root()
+            .children_recursive()
+            .filter_map(|node| {
+                let node = node.accesskit_node();
+                let label = node.label()?;
+                if !avoided(&label) || node.is_hidden() {
+                    return None;
+                }
+                let b = node.bounding_box()?;
+                Some(
+                    Rect::from_min_max(
+                        pos2(b.x0 as f32, b.y0 as f32),
+                        pos2(b.x1 as f32, b.y1 as f32),
+                    )
+                    .expand(2.0),
+                )
+            })
+            .collect()
+    }
+
+    /// True when the focused widget is one to avoid (Enter or Space would click it).
+    fn avoided_widget_focused(&self) -> bool {
+        self.harness.root().children_recursive().any(|node| {
+            let node = node.accesskit_node();
+            node.is_focused() && node.label().is_some_and(|l| avoided(&l))
+        })
+    }
+
+    /// A random point in the window that is not on an avoided widget.
+    fn safe_point(&mut self) -> Option<Pos2> {
+        let avoid = self.avoided_rects();
+        for _ in 0..8 {
+            let p = pos2(
+                self.rng.range(0.0, self.size.x),
+                self.rng.range(0.0, self.size.y),
+            );
+            if !avoid.iter().any(|r| r.contains(p)) {
+                return Some(p);
+            }
+        }
+        None
+    }
+
+    /// A random point in the 3D view (the central area between the panels).
+    fn viewport_point(&mut self) -> Pos2 {
+        let right = (self.size.x - 330.0).max(180.0);
+        pos2(
+            self.rng.range(178.0, right),
+            self.rng.range(60.0, (self.size.y - 8.0).max(61.0)),
+        )
+    }
+
+    fn random_button(&mut self) -> PointerButton {
+        match self.rng.below(10) {
+            0..=6 => PointerButton::Primary,
+            7 | 8 => PointerButton::Secondary,
+            _ => PointerButton::Middle,
+        }
+    }
+
+    /// Move there, press and release, in one frame.
+    fn click(&mut self, at: Pos2, button: PointerButton) {
+        let press = |pressed| Event::PointerButton {
+            pos: at,
+            button,
+            pressed,
+            modifiers: Modifiers::NONE,
+        };
+        self.frame([Event::PointerMoved(at), press(true), press(false)]);
+    }
+
+    /// Press at `from`, move to `to` in one to three frames, release there.
+    fn drag(&mut self, from: Pos2, to: Pos2, button: PointerButton, modifiers: Modifiers) {
+        let moves = 1 + self.rng.below(3);
+        let press = |pos, pressed| Event::PointerButton {
+            pos,
+            button,
+            pressed,
+            modifiers,
+        };
+        self.frame([
+            Event::ModifiersChanged(modifiers),
+            Event::PointerMoved(from),
+            press(from, true),
+        ]);
+        for i in 1..=moves {
+            let t = i as f32 / moves as f32;
+            let jitter = vec2(self.rng.range(-6.0, 6.0), self.rng.range(-6.0, 6.0));
+            let at = if i == moves {
+                to
+            } else {
+                from.lerp(to, t) + jitter
+            };
+            let mut events = vec![Event::PointerMoved(at)];
+            if i == moves {
+                events.push(press(to, false));
+                events.push(Event::ModifiersChanged(Modifiers::NONE));
+                if self.rng.chance(30) {
+                    events.push(Event::PointerGone);
+                }
+            }
+            self.frame(events);
+        }
+    }
+
+    /// Press and release a key (with modifiers) in one frame.
+    fn key(&mut self, key: Key, modifiers: Modifiers) {
+        let event = |pressed| Event::Key {
+            key,
+            physical_key: None,
+            pressed,
+            repeat: false,
+            modifiers,
+        };
+        self.frame([
+            Event::ModifiersChanged(modifiers),
+            event(true),
+            event(false),
+            Event::ModifiersChanged(Modifiers::NONE),
+        ]);
+    }
+
+    /// One random action.
+    fn act(&mut self) {
+        match self.rng.below(100) {
+            0..=15 => {
+                if let Some(at) = self.safe_point() {
+                    let button = self.random_button();
+                    self.log(&format!("click {button:?} at {at:?}"));
+                    self.click(at, button);
+                }
+            }
+            16..=18 => {
+                let at = self.viewport_point();
+                self.log(&format!("double-click at {at:?}"));
+                let press = |pressed| Event::PointerButton {
+                    pos: at,
+                    button: PointerButton::Primary,
+                    pressed,
+                    modifiers: Modifiers::NONE,
+                };
+                self.frame([
+                    Event::PointerMoved(at),
+                    press(true),
+                    press(false),
+                    press(true),
+                    press(false),
+                ]);
+            }
+            19..=33 => {
+                let from = self.viewport_point();
+                let far = self.rng.chance(15);
+                let reach = if far { 2000.0 } else { 250.0 };
+                let to = from + vec2(self.rng.range(-reach, reach), self.rng.range(-reach, reach));
+                let button = self.random_button();
+                let modifiers = if self.rng.chance(20) {
+                    Modifiers::SHIFT
+                } else {
+                    Modifiers::NONE
+                };
+                self.log(&format!(
+                    "drag {button:?} {modifiers:?} in the view {from:?} -> {to:?}"
+                ));
+                self.drag(from, to, button, modifiers);
+            }
+            34..=43 => {
+                let widgets: Vec<Widget> = self
+                    .widgets()
+                    .into_iter()
+                    .filter(|w| !w.avoided())
+                    .collect();
+                if !widgets.is_empty() {
+                    let w = &widgets[self.rng.below(widgets.len())];
+                    let from = w.rect.center();
+                    let to =
+                        from + vec2(self.rng.range(-300.0, 300.0), self.rng.range(-80.0, 80.0));
+                    let desc = format!("drag widget {:?} {:?} -> {to:?}", w.role, w.label);
+                    self.log(&desc);
+                    self.drag(from, to, PointerButton::Primary, Modifiers::NONE);
+                }
+            }
+            44..=57 => {
+                let widgets: Vec<Widget> = self
+                    .widgets()
+                    .into_iter()
+                    .filter(|w| !w.avoided())
+                    .collect();
+                if !widgets.is_empty() {
+                    let w = &widgets[self.rng.below(widgets.len())];
+                    let at = w.rect.center();
+                    let desc = format!("click widget {:?} {:?} at {at:?}", w.role, w.label);
+                    self.log(&desc);
+                    self.click(at, PointerButton::Primary);
+                }
+            }
+            58..=67 => self.type_extreme_text(),
+            68..=70 => self.set_extreme_value(),
+            71..=82 => {
+                let mut key = *self.rng.pick(PLAIN_KEYS);
+                if matches!(key, Key::Enter | Key::Space) && self.avoided_widget_focused() {
+                    key = Key::Escape;
+                }
+                self.log(&format!("key {key:?}"));
+                self.key(key, Modifiers::NONE);
+            }
+            83..=87 => {
+                let (key, modifiers) = match self.rng.below(6) {
+                    0 | 1 => (Key::Z, Modifiers::COMMAND),
+                    2 => (Key::Z, Modifiers::COMMAND | Modifiers::SHIFT),
+                    3 => (Key::A, Modifiers::COMMAND),
+                    _ => (*self.rng.pick(&TOPIC_KEYS), Modifiers::COMMAND),
+                };
+                self.log(&format!("key {modifiers:?} {key:?}"));
+                self.key(key, modifiers);
+            }
+            88..=94 => {
+                let at = if self.rng.chance(70) {
+                    self.viewport_point()
+                } else {
+                    pos2(
+                        self.rng.range(0.0, self.size.x),
+                        self.rng.range(0.0, self.size.y),
+                    )
+                };
+                let scale = *self.rng.pick(&[1.0, 10.0, 200.0, 1e5]);
+                let delta = vec2(self.rng.range(-scale, scale), self.rng.range(-scale, scale));
+                let unit = *self.rng.pick(&[
+                    MouseWheelUnit::Point,
+                    MouseWheelUnit::Line,
+                    MouseWheelUnit::Page,
+                ]);
+                let modifiers = if self.rng.chance(20) {
+                    Modifiers::COMMAND
+                } else {
+                    Modifiers::NONE
+                };
+                self.log(&format!("wheel {unit:?} {delta:?} {modifiers:?} at {at:?}"));
+                self.frame([
+                    Event::PointerMoved(at),
+                    Event::MouseWheel {
+                        unit,
+                        delta,
+                        phase: TouchPhase::Move,
+                        source: MouseWheelSource::Wheel,
+                        modifiers,
+                    },
+                ]);
+            }
+            95 => {
+                let at = self.viewport_point();
+                let factor = *self.rng.pick(&[0.01, 0.5, 0.9, 1.1, 2.0, 100.0]);
+                self.log(&format!("pinch zoom {factor} at {at:?}"));
+                self.frame([Event::PointerMoved(at), Event::Zoom(factor)]);
+            }
+            96 => {
+                let file = self.files[self.rng.below(self.files.len())].clone();
+                self.log(&format!("drop file {}", file.display()));
+                self.harness
+                    .input_mut()
+                    .dropped_files
+                    .push(std::sync::Arc::new(DroppedPath(file)));
+                self.harness.step();
+            }
+            97 => {
+                let size = vec2(
+                    *self.rng.pick(&[1.0, 16.0, 120.0, 400.0, 1100.0]),
+                    *self.rng.pick(&[1.0, 16.0, 90.0, 300.0, 700.0]),
+                );
+                self.log(&format!("resize the window to {size:?}"));
+                self.size = size;
+                self.harness.set_size(size);
+                self.harness.step();
+            }
+            _ => {
+                let at = pos2(
+                    self.rng.range(0.0, self.size.x),
+                    self.rng.range(0.0, self.size.y),
+                );
+                self.log(&format!("hover at {at:?}"));
+                self.frame([Event::PointerMoved(at)]);
+            }
+        }
+    }
+
+    /// Keeps the meshes small enough for a test's time (see
+    /// [`MAX_SPHERE_BUDGET`] and [`MAX_SUBDIVISION_FACES`]), the way a user
+    /// who waits would pick a smaller size.
+    fn keep_meshes_small(&mut self) {
+        let smaller = 4 + self.rng.next() % (MAX_SPHERE_BUDGET - 4);
+        let app = self.harness.state_mut();
+        let sphere = app.sphere_mut();
+        let mut note = None;
+        if sphere.state.budget > MAX_SPHERE_BUDGET {
+            note = Some(format!(
+                "(sphere budget {} lowered to {smaller})",
+                sphere.state.budget
+            ));
+            sphere.state.budget = smaller;
+            sphere.replan();
+        }
+        let sub = app.subdivision_mut();
+        while sub.state.level > 0
+            && sub
+                .planned_faces()
+                .is_some_and(|f| f > MAX_SUBDIVISION_FACES)
+        {
+            sub.state.level -= 1;
+            note = Some(format!(
+                "(subdivision level lowered to {})",
+                sub.state.level
+            ));
+        }
+        if let Some(note) = note {
+            self.log(&note);
+        }
+    }
+
+    /// Puts the ray scene back to a preset when it does not fit f32 (see [`fits_f32`]).
+    fn keep_ray_scene_in_f32(&mut self) {
+        let q = *self.harness.state().ray().query();
+        if !fits_f32(&q) {
+            self.log(&format!("(ray scene {q:?} does not fit f32: preset)"));
+            self.harness
+                .state_mut()
+                .ray_mut()
+                .apply_preset(gfxlab_core::ray_sphere::Preset::OutsideHit);
+        }
+    }
+
+    /// Resets any view whose camera is where f32 runs out (see [`camera_imprecise`]).
+    fn keep_cameras_near(&mut self) {
+        let app = self.harness.state_mut();
+        let mut reset = Vec::new();
+        let mut check = |name: &'static str, viewport: &mut gfxlab::viewport::Viewport| {
+            if camera_imprecise(&viewport.camera) {
+                viewport.request_reset();
+                reset.push(name);
+            }
+        };
+        check("viewer", &mut app.viewer_mut().viewport);
+        check("ray", &mut app.ray_mut().viewport);
+        check("sphere", &mut app.sphere_mut().viewport);
+        let sub = app.subdivision_mut();
+        check("subdivision", &mut sub.viewport);
+        check("subdivision B", &mut sub.viewport_b);
+        if !reset.is_empty() {
+            self.log(&format!("(imprecise camera reset: {})", reset.join(", ")));
+        }
+    }
+
+    /// Click a number box or text field, select everything and type an
+    /// extreme value, then commit it (Enter, or a click elsewhere).
+    fn type_extreme_text(&mut self) {
+        let widgets: Vec<Widget> = self
+            .widgets()
+            .into_iter()
+            .filter(|w| w.takes_text() && !w.avoided())
+            .collect();
+        if widgets.is_empty() {
+            return;
+        }
+        let w = &widgets[self.rng.below(widgets.len())];
+        let at = w.rect.center();
+        let text = if self.rng.chance(25) {
+            // An ordinary number now and then, so that values really change
+            // (small: as a sphere budget, each one rebuilds and compares).
+            (1 + self.rng.next() % 5_000).to_string()
+        } else {
+            (*self.rng.pick(EXTREME_TEXT)).to_owned()
+        };
+        let commit_with_enter = self.rng.chance(75);
+        let desc = format!(
+            "type {text:?} into {:?} {:?} at {at:?}{}",
+            w.role,
+            w.label,
+            if commit_with_enter {
+                ", Enter"
+            } else {
+                ", click away"
+            }
+        );
+        self.log(&desc);
+        self.click(at, PointerButton::Primary);
+        let select_all = |pressed| Event::Key {
+            key: Key::A,
+            physical_key: None,
+            pressed,
+            repeat: false,
+            modifiers: Modifiers::COMMAND,
+        };
+        self.frame([
+            Event::ModifiersChanged(Modifiers::COMMAND),
+            select_all(true),
+            select_all(false),
+            Event::ModifiersChanged(Modifiers::NONE),
+            Event::Text(text),
+        ]);
+        if commit_with_enter {
+            self.key(Key::Enter, Modifiers::NONE);
+        } else {
+            let away = self.viewport_point();
+            self.click(away, PointerButton::Primary);
+        }
+    }
+
+    /// Set a number widget to an extreme value the way assistive technology
+    /// does (no typing, no clamping by the text parser).
+    fn set_extreme_value(&mut self) {
+        let value = *self.rng.pick(EXTREME_VALUES);
+        let choice = self.rng.next();
+        let label = {
+            let root = self.harness.root();
+            let numeric: Vec<_> = root
+                .children_recursive()
+                .filter(|n| {
+                    let n = n.accesskit_node();
+                    matches!(n.role(), Role::SpinButton | Role::Slider)
+                        && !n.is_hidden()
+                        && !n.is_disabled()
+                        && !avoided(&n.label().unwrap_or_default())
+                })
+                .collect();
+            if numeric.is_empty() {
+                return;
+            }
+            let node = &numeric[(choice % numeric.len() as u64) as usize];
+            node.set_value_accesskit(value);
+            node.accesskit_node().label().unwrap_or_default()
+        };
+        self.log(&format!("set {label:?} to {value} (accessibility)"));
+        self.harness.step();
+    }
+
+    /// The app answers and nothing on screen or in a topic is NaN or infinite.
+    fn check(&mut self) {
+        if self.size != SIZE {
+            self.size = SIZE;
+            self.harness.set_size(SIZE);
+            self.harness.step();
+        }
+        for name in self.harness.unnamed_widgets() {
+            self.unnamed
+                .insert(format!("{}: {name}", self.harness.state().topic_id()));
+        }
+        // The app still answers: Ctrl+N brings this monkey's topic back.
+        let key = TOPIC_KEYS[self.topic_index];
+        self.key(key, Modifiers::COMMAND);
+        let now = self.harness.state().topic_id();
+        assert_eq!(
+            now,
+            self.topic,
+            "Ctrl+{} did not select {}",
+            self.topic_index + 1,
+            self.topic
+        );
+        let sent = self.sent;
+        let app = self.harness.state_mut();
+        for (what, camera) in cameras(app) {
+            assert_camera_finite(&camera, &format!("{what} camera after {sent} actions"));
+        }
+        assert_app_finite(self.harness.state(), sent);
+    }
+
+    fn run(&mut self) {
+        let goal = events_for(self.topic);
+        while self.on_topic < goal {
+            if self.harness.state().topic_id() != self.topic {
+                // A random Ctrl+N or click left the topic: come back.
+                let key = TOPIC_KEYS[self.topic_index];
+                self.key(key, Modifiers::COMMAND);
+            }
+            self.act();
+            self.keep_meshes_small();
+            self.keep_cameras_near();
+            self.keep_ray_scene_in_f32();
+            self.sent += 1;
+            if self.harness.state().topic_id() == self.topic {
+                self.on_topic += 1;
+            }
+            if self.sent.is_multiple_of(CHECK_EVERY) {
+                self.check();
+            }
+        }
+        self.check();
+        if !self.unnamed.is_empty() {
+            eprintln!(
+                "input widgets without an accessible name on the {} topic:\n  {}",
+                self.topic,
+                self.unnamed
+                    .iter()
+                    .cloned()
+                    .collect::<Vec<_>>()
+                    .join("\n  ")
+            );
+        }
+        eprintln!(
+            "{}: {} actions ({} on the topic), seed {:#x}",
+            self.topic, self.sent, self.on_topic, self.seed
+        );
+    }
+}
+
+/// Every topic's 3D view camera.
+fn cameras(app: &mut GfxApp) -> Vec<(&'static str, OrbitCamera)> {
+    let mut out = vec![
+        ("viewer", app.viewer().viewport.camera),
+        ("ray", app.ray().viewport.camera),
+        ("sphere", app.sphere().viewport.camera),
+        ("subdivision", app.subdivision().viewport.camera),
+        ("subdivision B", app.subdivision().viewport_b.camera),
+    ];
+    if let Some(viewport) = app.current_viewport_mut() {
+        out.push(("current", viewport.camera()));
+    }
+    out
+}
+
+fn assert_camera_finite(camera: &OrbitCamera, what: &str) {
+    assert!(
+        camera.target.is_finite()
+            && camera.yaw.is_finite()
+            && camera.pitch.is_finite()
+            && camera.distance.is_finite()
+            && camera.distance > 0.0
+            && camera.fov_y.is_finite(),
+        "{what}: {camera:?}"
+    );
+    for aspect in [0.5, 1.0, 2.0] {
+        assert!(
+            camera.clip_from_world(aspect).is_finite(),
+            "{what}: the projection is not finite: {camera:?}"
+        );
+    }
+}
+
+fn assert_points_finite<'a>(points: impl IntoIterator<Item = &'a glam::Vec3>, what: &str) {
+    if let Some((i, p)) = points.into_iter().enumerate().find(|(_, p)| !p.is_finite()) {
+        panic!("{what}: point {i} is {p}");
+    }
+}
+
+/// What each topic hands its 3D view, and the numbers it shows, are finite.
+fn assert_app_finite(app: &GfxApp, sent: usize) {
+    let at = format!("after {sent} actions");
+    assert_points_finite(
+        app.viewer().mesh().positions(),
+        &format!("viewer mesh {at}"),
+    );
+
+    let q = app.ray().query();
+    assert!(
+        q.eye.is_finite()
+            && q.direction.is_finite()
+            && q.centre.is_finite()
+            && q.radius.is_finite(),
+        "ray query {at}: {q:?}"
+    );
+    assert!(q.validate().is_ok(), "ray query {at} is invalid: {q:?}");
+    // The 3D view draws the scene in f32.
+    assert!(
+        fits_f32(q),
+        "ray scene {at} does not fit the 3D view's f32: {q:?}"
+    );
+    let far = app.ray().state().far_distance_radii;
+    assert!(far.is_finite() && far > 0.0, "ray far distance {at}: {far}");
+    for p in app.ray().section_handles() {
+        assert!(p.x.is_finite() && p.y.is_finite(), "ray handle {at}: {p:?}");
+    }
+    if let Some(hit) = app.ray().intersection() {
+        let quad = hit.quadratic;
+        assert!(
+            quad.a.is_finite() && quad.b.is_finite() && quad.c.is_finite(),
+            "ray quadratic {at}: {quad:?}"
+        );
+        if let Some(h) = hit.hit {
+            assert!(
+                h.t.is_finite() && h.point.is_finite() && h.normal.is_finite(),
+                "ray hit {at}: {h:?}"
+            );
+        }
+    }
+
+    let sphere = app.sphere();
+    if let Some(shown) = &sphere.shown
+        && let Some(mesh) = &shown.mesh
+    {
+        assert_points_finite(mesh.positions(), &format!("sphere mesh {at}"));
+        assert_points_finite(&shown.new_vertices, &format!("sphere new vertices {at}"));
+    }
+
+    let sub = app.subdivision();
+    assert!(
+        sub.state.params.tension.is_finite(),
+        "subdivision tension {at}: {}",
+        sub.state.params.tension
+    );
+    let stripes = sub.state.stripes;
+    assert!(
+        stripes.is_finite() && stripes > 0.0,
+        "subdivision zebra stripes {at}: {stripes}"
+    );
+    assert!(
+        sub.state.level <= gfxlab::topics::subdivision::MAX_LEVEL,
+        "subdivision level {at}: {}",
+        sub.state.level
+    );
+    for (v, rule) in &sub.state.params.rules.entries {
+        for stencil in [&rule.straight, &rule.diagonal] {
+            let all = std::iter::once(&stencil.centre)
+                .chain(&stencil.q)
+                .chain(&stencil.r);
+            for w in all {
+                assert!(w.is_finite(), "subdivision valence-{v} weight {at}: {w}");
+            }
+        }
+    }
+    assert_points_finite(
+        sub.input.mesh.positions(),
+        &format!("subdivision input {at}"),
+    );
+    for (what, built) in [("shown", &sub.built), ("compared", &sub.compare_built)] {
+        let Some(built) = built else { continue };
+        if let Some(mesh) = &built.mesh {
+            assert_points_finite(mesh.positions(), &format!("subdivision {what} mesh {at}"));
+        }
+        assert_points_finite(
+            built.extraordinary.iter().map(|(p, _)| p),
+            &format!("subdivision {what} markers {at}"),
+        );
+        assert_points_finite(
+            built.net.iter().flatten(),
+            &format!("subdivision {what} control net {at}"),
+        );
+    }
+}
+
+fn monkey(topic: &'static str) {
+    let start = std::time::Instant::now();
+    let mut monkey = Monkey::new(topic, seed());
+    monkey.run();
+    eprintln!("{topic}: {:.1} s", start.elapsed().as_secs_f64());
+}
+
+#[test]
+fn monkey_viewer() {
+    monkey("viewer");
+}
+
+#[test]
+fn monkey_ray() {
+    monkey("ray");
+}
+
+#[test]
+fn monkey_sphere() {
+    monkey("sphere");
+}
+
+#[test]
+fn monkey_subdivision() {
+    monkey("subdivision");
+}
+
+#[test]
+fn the_monkey_covers_every_topic() {
+    assert_eq!(TOPIC_IDS, ["viewer", "ray", "sphere", "subdivision"]);
+    let ids: Vec<&str> = EVENTS_PER_TOPIC.iter().map(|(t, _)| *t).collect();
+    assert_eq!(ids, TOPIC_IDS);
+    assert!(EVENTS_PER_TOPIC.iter().map(|(_, n)| n).sum::<usize>() >= 10_000);
+    // The generator is deterministic: a seed replays the same actions.
+    let mut a = Rng::new(DEFAULT_SEED);
+    let mut b = Rng::new(DEFAULT_SEED);
+    assert!((0..1000).all(|_| a.next() == b.next()));
+}
+
+// ------------------------------------------- what the monkey found so far ---
+
+#[test]
+fn a_far_panned_camera_zoomed_in_stays_finite() {
+    let mut camera = OrbitCamera::default();
+    camera.zoom_toward(1e9, None);
+    for _ in 0..40 {
+        camera.pan(glam::Vec2::new(3000.0, 0.0), 500.0);
+    }
+    camera.zoom_toward(1e-12, None);
+    assert!(
+        camera.view_from_world().is_finite() && camera.sanitized().view_from_world().is_finite(),
+        "{camera:?}"
+    );
+}
+
+#[test]
+#[ignore = "bug: the ray topic accepts an eye at y = 1e308 (a finite f64), which the 3D view \
+            draws at infinity in f32"]
+fn a_ray_scene_too_large_for_f32_is_refused() {
+    let state = AppState {
+        topic: "ray".to_owned(),
+        ..AppState::default()
+    };
+    let mut harness = app_harness(state, vec2(800.0, 900.0));
+    harness.step();
+    // The scene fields: E (x, y, z), D (x, y, z), C (x, y, z), r.
+    let eye_y = harness
+        .root()
+        .children_recursive()
+        .filter(|n| {
+            let n = n.accesskit_node();
+            n.role() == Role::SpinButton && n.label().as_deref() == Some("y")
+        })
+        .map(|n| n.rect().center())
+        .next()
+        .expect("the eye's y field");
+    let press = |pressed| Event::PointerButton {
+        pos: eye_y,
+        button: PointerButton::Primary,
+        pressed,
+        modifiers: Modifiers::NONE,
+    };
+    harness
+        .input_mut()
+        .events
+        .extend([Event::PointerMoved(eye_y), press(true), press(false)]);
+    harness.step();
+    let key = |key, pressed, modifiers| Event::Key {
+        key,
+        physical_key: None,
+        pressed,
+        repeat: false,
+        modifiers,
+    };
+    harness.input_mut().events.extend([
+        key(Key::A, true, Modifiers::COMMAND),
+        key(Key::A, false, Modifiers::COMMAND),
+        Event::Text("1e308".to_owned()),
+    ]);
+    harness.step();
+    harness.input_mut().events.extend([
+        key(Key::Enter, true, Modifiers::NONE),
+        key(Key::Enter, false, Modifiers::NONE),
+    ]);
+    harness.step();
+    harness.step();
+    let q = harness.state().ray().query();
+    assert!(fits_f32(q), "the 3D view gets infinite coordinates: {q:?}");
+}
+
+#[test]
+#[ignore = "bug: the sphere topic builds the step-through's split stage on the UI thread at any \
+            size; at the slider's largest budget (level 9, 5.2 million triangles) one frame takes \
+            over a second"]
+fn the_split_stage_of_a_huge_sphere_does_not_block_the_ui() {
+    let state = AppState {
+        topic: "sphere".to_owned(),
+        ..AppState::default()
+    };
+    let mut harness = app_harness(state, SIZE);
+    harness.step();
+    // What the budget slider at its right end and "1. split on the flat faces" do.
+    let sphere = harness.state_mut().sphere_mut();
+    sphere.state.budget = 10_000_000;
+    sphere.state.stage = gfxlab::topics::sphere::Stage::Split;
+    sphere.replan();
+    let start = std::time::Instant::now();
+    harness.step();
+    let frame = start.elapsed();
+    assert!(
+        frame < std::time::Duration::from_millis(250),
+        "one frame took {frame:?}"
+    );
+}
