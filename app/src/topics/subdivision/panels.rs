@@ -279,20 +279,7 @@ fn rules_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
         }
     }
     ui.horizontal(|ui| {
-        if ui
-            .add_enabled(topic.history.can_undo(), egui::Button::new("Undo"))
-            .on_hover_text("Ctrl+Z")
-            .clicked()
-        {
-            topic.undo();
-        }
-        if ui
-            .add_enabled(topic.history.can_redo(), egui::Button::new("Redo"))
-            .on_hover_text("Ctrl+Shift+Z")
-            .clicked()
-        {
-            topic.redo();
-        }
+        undo_redo_ui(topic, ui);
         if ui.button("Save rules\u{2026}").clicked() {
             topic.start_save_rules();
         }
@@ -307,6 +294,24 @@ fn rules_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
             ui.visuals().warn_fg_color,
             format!("The valence-{v} stencil sums to {sum:.4}, not 1."),
         );
+    }
+}
+
+/// Undo and Redo buttons for the rule edits (the same as Ctrl+Z / Ctrl+Shift+Z).
+pub fn undo_redo_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
+    if ui
+        .add_enabled(topic.history.can_undo(), egui::Button::new("Undo"))
+        .on_hover_text("Ctrl+Z")
+        .clicked()
+    {
+        topic.undo();
+    }
+    if ui
+        .add_enabled(topic.history.can_redo(), egui::Button::new("Redo"))
+        .on_hover_text("Ctrl+Shift+Z")
+        .clicked()
+    {
+        topic.redo();
     }
 }
 

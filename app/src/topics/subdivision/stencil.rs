@@ -240,22 +240,7 @@ fn details_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
             });
         }
     });
-    ui.horizontal(|ui| {
-        if ui
-            .add_enabled(topic.history.can_undo(), egui::Button::new("Undo"))
-            .on_hover_text("Ctrl+Z")
-            .clicked()
-        {
-            topic.undo();
-        }
-        if ui
-            .add_enabled(topic.history.can_redo(), egui::Button::new("Redo"))
-            .on_hover_text("Ctrl+Shift+Z")
-            .clicked()
-        {
-            topic.redo();
-        }
-    });
+    ui.horizontal(|ui| super::panels::undo_redo_ui(topic, ui));
     weights_grid_ui(topic, ui, v, part);
     ui.add_space(4.0);
     effective_ui(
