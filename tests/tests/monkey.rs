@@ -81,25 +81,6 @@ const EXTREME_TEXT: &[&str] = &[
     "-0",
     "99999999999",
     "1e-320",
-    "0",
-    "-1",
-    "abc",
-];
-
-/// [`EXTREME_TEXT`] with 3.5e38 (just past f32's range), as the ignored
-/// replay `ray_seed_3_does_not_trip_the_plot` types it; kept out of the
-/// normal runs while that fault is open.
-const EXTREME_TEXT_WITH_F32_OVERFLOW: &[&str] = &[
-    "1e308",
-    "-1e308",
-    "NaN",
-    "nan",
-    "inf",
-    "-inf",
-    "",
-    "-0",
-    "99999999999",
-    "1e-320",
     "3.5e38",
     "0",
     "-1",
@@ -116,6 +97,7 @@ const EXTREME_VALUES: &[f64] = &[
     99_999_999_999.0,
     -0.0,
     1e-320,
+    3.5e38,
     0.0,
     -1.0,
 ];
@@ -712,16 +694,15 @@ impl Monkey {
         }
     }
 
-    /// Puts the ray scene back to a preset when it does not fit f32 (see [`fits_f32`]).
-    fn keep_ray_scene_in_f32(&mut self) {
+    /// The ray topic refuses scenes its f32 views cannot draw (see
+    /// [`fits_f32`]): whatever was typed or dragged, the scene still fits.
+    fn assert_ray_scene_in_f32(&self) {
         let q = *self.harness.state().ray().query();
-        if !fits_f32(&q) {
-            self.log(&format!("(ray scene {q:?} does not fit f32: preset)"));
-            self.harness
-                .state_mut()
-                .ray_mut()
-                .apply_preset(gfxlab_core::ray_sphere::Preset::OutsideHit);
-        }
+        assert!(
+            fits_f32(&q),
+            "after {} actions the ray scene does not fit f32: {q:?}",
+            self.sent
+        );
     }
 
     /// Click a number box or text field, select everything and type an
@@ -847,7 +828,7 @@ impl Monkey {
             }
             self.act();
             self.keep_meshes_small();
-            self.keep_ray_scene_in_f32();
+            self.assert_ray_scene_in_f32();
             self.sent += 1;
             if self.harness.state().topic_id() == self.topic {
                 self.on_topic += 1;
@@ -1064,9 +1045,10 @@ fn a_far_panned_camera_zoomed_in_stays_finite() {
     );
 }
 
+/// Found by the monkey: an eye at y = 1e308 (a finite f64) was accepted and
+/// the 3D view drew it at infinity in f32. Such an edit is refused with the
+/// reason, and the scene stays as it was.
 #[test]
-#[ignore = "bug: the ray topic accepts an eye at y = 1e308 (a finite f64), which the 3D view \
-            draws at infinity in f32"]
 fn a_ray_scene_too_large_for_f32_is_refused() {
     let state = AppState {
         topic: "ray".to_owned(),
@@ -1080,7 +1062,7 @@ fn a_ray_scene_too_large_for_f32_is_refused() {
         .children_recursive()
         .filter(|n| {
             let n = n.accesskit_node();
-            n.role() == Role::SpinButton && n.label().as_deref() == Some("y")
+            n.role() == Role::SpinButton && n.label().as_deref() == Some("Eye E, y")
         })
         .map(|n| n.rect().center())
         .next()
@@ -1115,16 +1097,36 @@ fn a_ray_scene_too_large_for_f32_is_refused() {
     ]);
     harness.step();
     harness.step();
-    let q = harness.state().ray().query();
-    assert!(fits_f32(q), "the 3D view gets infinite coordinates: {q:?}");
+    let q = *harness.state().ray().query();
+    assert!(fits_f32(&q), "the 3D view gets infinite coordinates: {q:?}");
+    assert_eq!(
+        q,
+        gfxlab_core::ray_sphere::Preset::OutsideHit.query(),
+        "the scene is unchanged"
+    );
+    let reason = harness
+        .root()
+        .children_recursive()
+        .filter_map(|n| {
+            let n = n.accesskit_node();
+            n.label().or_else(|| n.value())
+        })
+        .find(|l| l.starts_with("That change was not applied"))
+        .expect("the refusal is shown");
+    assert!(
+        reason.contains("eye point E") && reason.contains("1e308") && reason.contains("1e15"),
+        "{reason}"
+    );
 }
 
+/// Found by the monkey: seed 3's 1,455th action on the ray topic (an eye at
+/// z = 3.5e38 after other edits) gave the f(t) plot bounds of zero width and
+/// egui_plot's "Bad final plot bounds" assertion fired. Such a scene is now
+/// refused (see `a_ray_scene_too_large_for_f32_is_refused`) and the plot
+/// checks its window (`plot_window`).
 #[test]
-#[ignore = "bug: seed 3's 1,455th action on the ray topic (an eye at z = 3.5e38 after other \
-            edits) gives the f(t) plot bounds of zero width: egui_plot's \"Bad final plot \
-            bounds\" assertion panics (in debug builds; release draws a broken plot)"]
 fn ray_seed_3_does_not_trip_the_plot() {
-    Monkey::new("ray", 3, EXTREME_TEXT_WITH_F32_OVERFLOW).run(1_460);
+    Monkey::new("ray", 3, EXTREME_TEXT).run(1_460);
 }
 
 #[test]

@@ -98,7 +98,7 @@ pub struct RayTopic {
 
 impl RayTopic {
     pub fn new(state: &RayState) -> Self {
-        let query = if state.query.validate().is_ok() {
+        let query = if state.query.validate().is_ok() && fits_view(&state.query).is_ok() {
             state.query
         } else {
             Preset::OutsideHit.query()
@@ -170,7 +170,11 @@ impl RayTopic {
         if query == self.edit.query {
             return true;
         }
-        match query.validate() {
+        match query
+            .validate()
+            .map_err(|e| e.to_string())
+            .and_then(|()| fits_view(&query))
+        {
             Ok(()) => {
                 if record {
                     self.history.record(&self.edit);
@@ -181,7 +185,7 @@ impl RayTopic {
                 true
             }
             Err(error) => {
-                self.rejection = Some(format!("That change was not applied: {error}"));
+                self.rejection = Some(format!("That change was not applied: {error}."));
                 false
             }
         }
@@ -390,6 +394,40 @@ impl RayTopic {
             ui.ctx().set_cursor_icon(egui::CursorIcon::Grab);
         }
     }
+}
+
+/// The largest coordinate (and radius) a scene may have in this topic: the 3D
+/// view draws in single precision (f32, good to about 3.4e38), and the ray,
+/// the perpendicular and the labels are sums of these numbers, so the scene
+/// is kept well inside that range. The command line (`gfxlab ray`), which
+/// draws nothing, takes any finite f64.
+pub const VIEW_LIMIT: f64 = 1e15;
+
+/// Refuses a scene the 3D view cannot draw: any coordinate of E, D, C or
+/// E + D, or the radius, beyond ±[`VIEW_LIMIT`].
+pub fn fits_view(query: &RaySphereQuery) -> Result<(), String> {
+    let parts = [
+        ("eye point E", query.eye),
+        ("direction D", query.direction),
+        ("centre C", query.centre),
+        ("direction's tip E + D", query.eye + query.direction),
+    ];
+    for (what, v) in parts {
+        if let Some(x) = v.to_array().into_iter().find(|x| x.abs() > VIEW_LIMIT) {
+            return Err(format!(
+                "the {what} has a coordinate of {x:e}; this view draws in single precision, \
+                 so coordinates must stay between \u{2212}1e15 and 1e15 \
+                 (`gfxlab ray` takes larger ones)"
+            ));
+        }
+    }
+    if query.radius > VIEW_LIMIT {
+        return Err(format!(
+            "the radius {:e} is larger than this view can draw (at most 1e15)",
+            query.radius
+        ));
+    }
+    Ok(())
 }
 
 /// How far to draw the ray: past both roots and the sphere, in units of |D|.

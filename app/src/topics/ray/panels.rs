@@ -156,16 +156,26 @@ fn vec_row(ui: &mut egui::Ui, name: &str, v: &mut DVec3, speed: f64) {
     ui.label(name);
     ui.horizontal(|ui| {
         for (axis, value) in [("x", &mut v.x), ("y", &mut v.y), ("z", &mut v.z)] {
-            ui.add(
-                egui::DragValue::new(value)
-                    .speed(speed)
-                    .max_decimals(6)
-                    .prefix(format!("{axis} ")),
-            )
-            .on_hover_text(format!("{name}, {axis} component"));
+            let response = ui
+                .add(
+                    egui::DragValue::new(value)
+                        .speed(speed)
+                        .max_decimals(6)
+                        .prefix(format!("{axis} ")),
+                )
+                .on_hover_text(format!("{name}, {axis} component"));
+            name_for_screen_readers(ui, &response, &format!("{name}, {axis}"));
         }
     });
     ui.end_row();
+}
+
+/// Names a number box in the accessibility tree by what it edits ("Eye E,
+/// x"), not only by its visible prefix ("x"), so a screen reader (and a
+/// test) can tell the nine coordinate boxes apart.
+fn name_for_screen_readers(ui: &egui::Ui, response: &egui::Response, name: &str) {
+    ui.ctx()
+        .accesskit_node_builder(response.id, |node| node.set_label(name));
 }
 
 fn scene_fields_ui(topic: &mut RayTopic, ui: &mut egui::Ui) {
@@ -186,6 +196,7 @@ fn scene_fields_ui(topic: &mut RayTopic, ui: &mut egui::Ui) {
                     .max_decimals(6)
                     .prefix("r "),
             );
+            name_for_screen_readers(ui, &response, "Radius r");
             any_started |= response.drag_started() || response.gained_focus();
             ui.end_row();
         });
@@ -299,25 +310,31 @@ pub fn plot_ui(topic: &RayTopic, ui: &mut egui::Ui) {
     if let Some((t1, t2)) = result.roots {
         marks.extend([t1, t2]);
     }
-    let lo = marks.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = marks.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let pad = ((hi - lo) * 0.35).max(1.0);
-    let (t_min, t_max) = (lo - pad, hi + pad);
     let f = |t: f64| q.a * t * t + q.b * t + q.c;
+    ui.label(RichText::new("f(t) = a t\u{b2} + b t + c").strong());
+    let Some(window) = plot_window(&marks, f) else {
+        ui.label(
+            "The numbers of this quadratic are too far apart to plot \
+             (the curve's values overflow or its range rounds to a point).",
+        );
+        return;
+    };
     let curve: PlotPoints<'_> = (0..=240)
         .map(|i| {
-            let t = t_min + (t_max - t_min) * f64::from(i) / 240.0;
+            let t = window.t_min + (window.t_max - window.t_min) * f64::from(i) / 240.0;
             [t, f(t)]
         })
         .collect();
-    ui.label(RichText::new("f(t) = a t\u{b2} + b t + c").strong());
     Plot::new("ray quadratic plot")
         .legend(Legend::default().position(egui_plot::Corner::LeftTop))
         .allow_scroll(false)
         .allow_zoom(false)
         .allow_drag(false)
         .x_axis_label("t")
-        .include_y(0.0)
+        .include_x(window.t_min)
+        .include_x(window.t_max)
+        .include_y(window.f_min)
+        .include_y(window.f_max)
         .show(ui, |plot| {
             plot.line(Line::new("f(t)", curve).color(palette::RAY).width(2.0));
             plot.hline(egui_plot::HLine::new("f = 0", 0.0).color(Color32::from_gray(120)));
@@ -349,6 +366,61 @@ pub fn plot_ui(topic: &RayTopic, ui: &mut egui::Ui) {
                     .color(palette::PERPENDICULAR),
             );
         });
+}
+
+/// What the f(t) plot shows: a t range around `marks` and the range of f on it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlotWindow {
+    pub t_min: f64,
+    pub t_max: f64,
+    pub f_min: f64,
+    pub f_max: f64,
+}
+
+/// The window for the f(t) plot: every mark (t = 0, the vertex, the roots)
+/// with a margin, and f's values there and at the ends with 0 included.
+/// `None` when the numbers cannot be drawn: a mark or a value of f is not
+/// finite, or the range is too narrow for its magnitude to have distinct
+/// ends (a plot needs a width and a height above zero).
+pub fn plot_window(marks: &[f64], f: impl Fn(f64) -> f64) -> Option<PlotWindow> {
+    let lo = marks.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = marks.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if !(lo.is_finite() && hi.is_finite()) {
+        return None;
+    }
+    // A margin that is visible whatever the magnitude of the numbers.
+    let magnitude = lo.abs().max(hi.abs());
+    let pad = ((hi - lo) * 0.35).max(1.0).max(magnitude * 1e-6);
+    let (t_min, t_max) = (lo - pad, hi + pad);
+    let mut f_min = 0.0_f64;
+    let mut f_max = 0.0_f64;
+    let samples = (0..=240).map(|i| t_min + (t_max - t_min) * f64::from(i) / 240.0);
+    for t in samples.chain(marks.iter().copied()) {
+        let y = f(t);
+        if !y.is_finite() {
+            return None;
+        }
+        f_min = f_min.min(y);
+        f_max = f_max.max(y);
+    }
+    if f_max == f_min {
+        // A flat curve along f = 0 still gets a visible height.
+        f_max = f_min + 1.0;
+    }
+    let usable = |a: f64, b: f64| a.is_finite() && b.is_finite() && (b - a).is_finite() && b > a;
+    // The plot divides its width and height into pixels: each must be wider
+    // than the numbers' own rounding step.
+    let distinct = |a: f64, b: f64| (b - a) > a.abs().max(b.abs()) * 1e-9;
+    (usable(t_min, t_max)
+        && usable(f_min, f_max)
+        && distinct(t_min, t_max)
+        && distinct(f_min, f_max))
+    .then_some(PlotWindow {
+        t_min,
+        t_max,
+        f_min,
+        f_max,
+    })
 }
 
 /// The explorer's curves (241 distances from 1 to 10^6 radii) and the
@@ -478,7 +550,7 @@ fn precision_ui(topic: &mut RayTopic, ui: &mut egui::Ui) {
 
 #[cfg(test)]
 mod tests {
-    use super::num;
+    use super::{num, plot_window};
 
     #[test]
     fn numbers_print_without_noise() {
@@ -488,5 +560,50 @@ mod tests {
         assert_eq!(num(4_099.000_000_1), "4099");
         assert_eq!(num(0.333_333_333), "0.333333");
         assert_eq!(num(1e-7), "1.0000e-7");
+    }
+
+    fn quadratic(a: f64, b: f64, c: f64) -> impl Fn(f64) -> f64 {
+        move |t| a * t * t + b * t + c
+    }
+
+    #[test]
+    fn the_plot_window_holds_every_mark_and_the_curve() {
+        // The outside-hit preset: t1 = 4, t2 = 6, vertex 5.
+        let f = quadratic(1.0, -10.0, 24.0);
+        let w = plot_window(&[0.0, 5.0, 4.0, 6.0], &f).expect("plottable");
+        assert!(w.t_min < 0.0 && w.t_max > 6.0, "{w:?}");
+        for t in [w.t_min, 0.0, 4.0, 5.0, 6.0, w.t_max] {
+            assert!((w.f_min..=w.f_max).contains(&f(t)), "f({t}) outside {w:?}");
+        }
+        assert_eq!(w.f_min, -1.0, "the vertex f(5) = -1 is the lowest point");
+    }
+
+    #[test]
+    fn a_quadratic_too_wide_to_plot_is_refused_not_drawn() {
+        // f's values overflow f64 on the plotted range.
+        assert_eq!(
+            plot_window(&[0.0, 1e200], quadratic(1.0, -2e200, 1.0)),
+            None
+        );
+        // A mark that is not finite.
+        assert_eq!(
+            plot_window(&[0.0, f64::INFINITY], quadratic(1.0, 0.0, 0.0)),
+            None
+        );
+        assert_eq!(
+            plot_window(&[0.0, f64::NAN], quadratic(1.0, 0.0, 0.0)),
+            None
+        );
+    }
+
+    #[test]
+    fn the_margin_scales_with_the_numbers() {
+        // Marks far from 0 and close together: the window still has ends
+        // that differ at that magnitude.
+        let w = plot_window(&[1e20, 1e20], |_| 1.0e3).expect("plottable");
+        assert!(w.t_max - w.t_min > 1e14, "{w:?}");
+        // A flat curve along f = 0 gets a height.
+        let flat = plot_window(&[0.0, 1.0], |_| 0.0).expect("plottable");
+        assert_eq!((flat.f_min, flat.f_max), (0.0, 1.0));
     }
 }
