@@ -11,5 +11,6 @@ pub mod topic;
 pub mod topics;
 pub mod viewport;
 pub mod widgets;
+pub mod worker;
 
 pub use app::{AppState, GfxApp, ThemeChoice};

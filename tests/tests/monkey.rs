@@ -7,14 +7,13 @@
 //! and `GFXLAB_MONKEY_SEED=<seed>` replays exactly that run;
 //! `GFXLAB_MONKEY_EVENTS=<n>` sends more (or fewer) actions per topic.
 //!
-//! Between actions the monkey keeps a few things in bounds, each logged like
-//! an action, so that a run stays short and deterministic (every computation
-//! then runs on the UI thread) and known faults do not hide new ones:
-//!
-//! - sphere budgets above [`MAX_SPHERE_BUDGET`] and subdivision levels above
-//!   [`MAX_SUBDIVISION_FACES`] are lowered;
-//! - a ray scene that does not fit the 3D view's f32 goes back to a preset
-//!   (the topic accepts it: see `a_ray_scene_too_large_for_f32_is_refused`).
+//! Between actions the monkey keeps sizes in bounds, each logged like an
+//! action, so that a run stays short and deterministic (every computation
+//! then runs on the UI thread): sphere budgets above [`MAX_SPHERE_BUDGET`]
+//! and subdivision levels above [`MAX_SUBDIVISION_FACES`] are lowered. The
+//! background builds of large meshes have tests of their own below. It also
+//! checks that the ray scene always fits the 3D view's f32 (the topic
+//! refuses larger numbers).
 
 use std::collections::{BTreeSet, VecDeque};
 use std::path::PathBuf;
@@ -26,6 +25,7 @@ use egui::{
 };
 use egui_kittest::Harness;
 use egui_kittest::kittest::NodeT as _;
+use egui_kittest::kittest::Queryable;
 use gfxlab::app::TOPIC_IDS;
 use gfxlab::viewport::OrbitCamera;
 use gfxlab::{AppState, GfxApp};
@@ -1121,7 +1121,7 @@ fn a_ray_scene_too_large_for_f32_is_refused() {
 
 /// Found by the monkey: seed 3's 1,455th action on the ray topic (an eye at
 /// z = 3.5e38 after other edits) gave the f(t) plot bounds of zero width and
-/// egui_plot's "Bad final plot bounds" assertion fired. Such a scene is now
+/// `egui_plot`'s "Bad final plot bounds" assertion fired. Such a scene is now
 /// refused (see `a_ray_scene_too_large_for_f32_is_refused`) and the plot
 /// checks its window (`plot_window`).
 #[test]
@@ -1129,27 +1129,140 @@ fn ray_seed_3_does_not_trip_the_plot() {
     Monkey::new("ray", 3, EXTREME_TEXT).run(1_460);
 }
 
+/// Steps the app until the sphere topic's background build is done
+/// (failing after two minutes rather than hanging).
+fn wait_for_sphere(harness: &mut egui_kittest::Harness<'_, GfxApp>) {
+    let start = std::time::Instant::now();
+    while harness.state().sphere().is_busy() {
+        assert!(
+            start.elapsed() < std::time::Duration::from_mins(2),
+            "the sphere never finished building"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        harness.step();
+    }
+    harness.step();
+}
+
+/// Found by the monkey: the sphere topic built the step-through's split
+/// stage on the UI thread at any size (at the slider's largest budget, level
+/// 9 with 5.2 million triangles, one frame took over a second). Large split
+/// stages are built on the worker now, the previous mesh staying on screen.
 #[test]
-#[ignore = "bug: the sphere topic builds the step-through's split stage on the UI thread at any \
-            size; at the slider's largest budget (level 9, 5.2 million triangles) one frame takes \
-            over a second"]
-fn the_split_stage_of_a_huge_sphere_does_not_block_the_ui() {
+fn the_split_stage_of_a_huge_sphere_is_built_in_the_background() {
     let state = AppState {
         topic: "sphere".to_owned(),
         ..AppState::default()
     };
     let mut harness = app_harness(state, SIZE);
     harness.step();
+    let before = harness
+        .state()
+        .sphere()
+        .shown
+        .as_ref()
+        .map(|s| s.spec)
+        .expect("the default sphere is shown");
     // What the budget slider at its right end and "1. split on the flat faces" do.
     let sphere = harness.state_mut().sphere_mut();
     sphere.state.budget = 10_000_000;
     sphere.state.stage = gfxlab::topics::sphere::Stage::Split;
     sphere.replan();
-    let start = std::time::Instant::now();
     harness.step();
-    let frame = start.elapsed();
+    let sphere = harness.state().sphere();
+    assert!(sphere.is_busy(), "the split stage is left to the worker");
+    assert_eq!(
+        sphere.shown.as_ref().map(|s| s.spec),
+        Some(before),
+        "the previous mesh stays on screen meanwhile"
+    );
+    wait_for_sphere(&mut harness);
+    let shown = harness.state().sphere().shown.as_ref().expect("a mesh");
+    assert_eq!(
+        shown.spec,
+        gfxlab_core::tessellation::SphereSpec::Split {
+            base: gfxlab_core::tessellation::Base::Icosahedron,
+            level: 9
+        }
+    );
+    assert_eq!(shown.stage, gfxlab::topics::sphere::Stage::Split);
+    assert_eq!(shown.metrics.faces, 20 * 4_u64.pow(9));
+}
+
+/// Found by the monkey: every budget change near 10 million triangles
+/// started another thread, and the replaced builds ran to the end (twelve
+/// changes left 13 threads and 3.2 GB). One worker builds the newest request
+/// only: replaced builds stop at their next check, queued ones are skipped.
+#[test]
+fn replaced_sphere_builds_are_skipped_not_piled_up() {
+    use gfxlab_core::tessellation::{Base, Method, SphereSpec};
+    let state = AppState {
+        topic: "sphere".to_owned(),
+        ..AppState::default()
+    };
+    let mut harness = app_harness(state, SIZE);
+    harness.step();
+    let bases = [Base::Icosahedron, Base::Octahedron];
+    for change in 0..12 {
+        let sphere = harness.state_mut().sphere_mut();
+        sphere.state.method = Method::Split(bases[change % 2]);
+        sphere.state.budget = 10_000_000;
+        sphere.state.stage = gfxlab::topics::sphere::Stage::Split;
+        sphere.replan();
+        harness.step();
+    }
+    wait_for_sphere(&mut harness);
+    let sphere = harness.state().sphere();
     assert!(
-        frame < std::time::Duration::from_millis(250),
-        "one frame took {frame:?}"
+        sphere.builds_started() <= 3,
+        "{} of 12 requests were built",
+        sphere.builds_started()
+    );
+    assert_eq!(
+        sphere.shown.as_ref().map(|s| s.spec),
+        Some(SphereSpec::Split {
+            base: Base::Octahedron,
+            level: 10
+        }),
+        "the last request is what is shown"
+    );
+}
+
+/// Cancel keeps the mesh on screen and does not start the build again.
+#[test]
+fn cancelling_a_sphere_build_keeps_the_mesh_on_screen() {
+    let state = AppState {
+        topic: "sphere".to_owned(),
+        ..AppState::default()
+    };
+    let mut harness = app_harness(state, SIZE);
+    harness.step();
+    let sphere = harness.state_mut().sphere_mut();
+    let before = sphere.shown.as_ref().map(|s| s.spec);
+    sphere.state.method =
+        gfxlab_core::tessellation::Method::Split(gfxlab_core::tessellation::Base::Octahedron);
+    sphere.state.budget = 10_000_000;
+    sphere.replan();
+    harness.step();
+    assert!(harness.state().sphere().is_busy());
+    harness.get_by_label("Cancel").click();
+    harness.step();
+    harness.step();
+    let sphere = harness.state().sphere();
+    assert!(!sphere.is_busy(), "cancelled, and not started again");
+    assert_eq!(sphere.shown.as_ref().map(|s| s.spec), before);
+    harness.get_by_label_contains("Building was cancelled: the view still shows");
+    // A later change builds again.
+    let sphere = harness.state_mut().sphere_mut();
+    sphere.state.budget = 2000;
+    sphere.replan();
+    harness.step();
+    assert!(
+        !harness.state().sphere().is_busy(),
+        "small meshes are built at once"
+    );
+    assert_ne!(
+        harness.state().sphere().shown.as_ref().map(|s| s.spec),
+        before
     );
 }

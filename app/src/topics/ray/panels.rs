@@ -403,8 +403,8 @@ pub fn plot_window(marks: &[f64], f: impl Fn(f64) -> f64) -> Option<PlotWindow> 
         f_min = f_min.min(y);
         f_max = f_max.max(y);
     }
-    if f_max == f_min {
-        // A flat curve along f = 0 still gets a visible height.
+    if f_max <= f_min {
+        // A flat curve along f = 0 (both ends still 0) gets a visible height.
         f_max = f_min + 1.0;
     }
     let usable = |a: f64, b: f64| a.is_finite() && b.is_finite() && (b - a).is_finite() && b > a;
@@ -575,7 +575,10 @@ mod tests {
         for t in [w.t_min, 0.0, 4.0, 5.0, 6.0, w.t_max] {
             assert!((w.f_min..=w.f_max).contains(&f(t)), "f({t}) outside {w:?}");
         }
-        assert_eq!(w.f_min, -1.0, "the vertex f(5) = -1 is the lowest point");
+        assert!(
+            (w.f_min + 1.0).abs() < 1e-12,
+            "the vertex f(5) = -1 is the lowest point: {w:?}"
+        );
     }
 
     #[test]

@@ -11,6 +11,8 @@ use gfxlab_core::tessellation::{
     Base, Fit, Method, Metrics, SphereSpec, TessError, TriMesh, generate, metrics, plan, platonic,
     split_step,
 };
+
+use crate::worker::LatestWorker;
 use glam::Vec3;
 
 use crate::topic::{Topic, TopicContext};
@@ -88,12 +90,11 @@ pub struct Shown {
     pub colors: MeshColors,
 }
 
-type JobResult = Result<(TriMesh, Metrics), TessError>;
+/// What a build is for: the spec, the half-step shown and the colouring.
+type BuildKey = (SphereSpec, Stage, Coloring);
 
-struct Job {
-    spec: SphereSpec,
-    receiver: mpsc::Receiver<JobResult>,
-}
+/// A background build's answer; `None` when it was cancelled part way.
+type BuildResult = Option<Result<Shown, TessError>>;
 
 pub struct SphereTopic {
     pub state: SphereState,
@@ -101,9 +102,14 @@ pub struct SphereTopic {
     pub planned: Result<SphereSpec, TessError>,
     pub shown: Option<Shown>,
     pub viewport: Viewport,
-    job: Option<Job>,
-    /// The inputs `shown` was built for.
-    built_for: Option<(SphereSpec, Stage, Coloring)>,
+    /// Builds meshes above [`BACKGROUND_ABOVE`] triangles, newest request only.
+    worker: LatestWorker<BuildKey, BuildResult>,
+    /// What the worker is building now.
+    building: Option<BuildKey>,
+    /// The inputs `shown` was built for, or whose build was cancelled.
+    built_for: Option<BuildKey>,
+    /// Set when the user cancelled a build: what was asked for.
+    pub cancelled: Option<SphereSpec>,
     pub(crate) comparison: panels::ComparisonCache,
     pub(crate) budget_text: String,
     /// An export in progress: its dialog, then the write, on a worker thread.
@@ -126,8 +132,12 @@ impl SphereTopic {
             state,
             shown: None,
             viewport,
-            job: None,
+            worker: LatestWorker::new("sphere builder", |(spec, stage, coloring), cancelled| {
+                build(spec, stage, coloring, cancelled)
+            }),
+            building: None,
             built_for: None,
+            cancelled: None,
             comparison: panels::ComparisonCache::default(),
             budget_text,
             export: None,
@@ -240,15 +250,61 @@ impl SphereTopic {
     }
 
     pub fn is_busy(&self) -> bool {
-        self.job.is_some()
+        self.worker.is_busy()
     }
 
+    /// How many background builds have started; requests replaced before
+    /// the worker reached them are skipped and not counted.
+    pub fn builds_started(&self) -> u64 {
+        self.worker.builds_started()
+    }
+
+    /// Stops the background build. The mesh on screen stays, and the
+    /// step-through moves to it when it is a level of the same sphere, so
+    /// what the panel says matches what is drawn.
     pub fn cancel_job(&mut self) {
-        self.job = None;
+        let Some(key) = self.building.take() else {
+            return;
+        };
+        self.worker.cancel();
+        self.cancelled = Some(key.0);
+        self.built_for = Some(key);
+        if let (Some(shown), Some(SphereSpec::Split { base, .. })) =
+            (&self.shown, self.current_spec())
+            && let SphereSpec::Split {
+                base: shown_base,
+                level,
+            } = shown.spec
+            && shown_base == base
+            && level <= self.levels().map_or(0, |(_, planned)| planned)
+        {
+            self.state.shown_level = Some(level);
+            self.state.stage = shown.stage;
+            self.built_for = Some((shown.spec, shown.stage, self.state.coloring));
+            self.cancelled = None;
+        }
     }
 
     /// Build (or fetch from the worker) the mesh for the current inputs.
+    /// Small meshes are built here, on the UI thread; larger ones, and both
+    /// halves of their split step, on the worker, with the previous mesh on
+    /// screen meanwhile.
     fn update_shown(&mut self, ctx: &egui::Context, notices: &mut crate::notices::Notices) {
+        if let Some(answer) = self.worker.poll() {
+            let key = self.building.take();
+            match answer {
+                Ok(Some(Ok(shown))) => {
+                    self.shown = Some(shown);
+                    self.cancelled = None;
+                }
+                Ok(Some(Err(error))) => notices.error(error.to_string()),
+                Ok(None) => {}
+                Err(error) => notices.error(format!("The sphere could not be built: {error}.")),
+            }
+            if key.is_some() {
+                self.built_for = key;
+            }
+        }
         let Some(spec) = self.current_spec() else {
             self.shown = None;
             self.built_for = None;
@@ -260,54 +316,38 @@ impl SphereTopic {
             Stage::Pushed
         };
         let key = (spec, stage, self.state.coloring);
-        if let Some(job) = &self.job {
-            if job.spec == spec {
-                match job.receiver.try_recv() {
-                    Ok(Ok((mesh, measured))) => {
-                        self.job = None;
-                        self.shown = Some(build_shown(
-                            spec,
-                            stage,
-                            &mesh,
-                            measured,
-                            Vec::new(),
-                            self.state.coloring,
-                        ));
-                        self.built_for = Some(key);
-                    }
-                    Ok(Err(error)) => {
-                        self.job = None;
-                        notices.error(error.to_string());
-                        self.built_for = Some(key);
-                    }
-                    Err(mpsc::TryRecvError::Empty) => {
-                        ctx.request_repaint_after(std::time::Duration::from_millis(50));
-                    }
-                    Err(mpsc::TryRecvError::Disconnected) => self.job = None,
-                }
-                return;
-            }
-            self.job = None;
-        }
         if self.built_for == Some(key) {
+            if self.building.is_some() {
+                // Back to what is on screen: the build in progress is not wanted.
+                self.worker.cancel();
+                self.building = None;
+            }
             return;
         }
-        if spec.triangle_count() > BACKGROUND_ABOVE && stage == Stage::Pushed {
-            let (sender, receiver) = mpsc::channel();
-            std::thread::spawn(move || {
-                let result = generate(&spec, RADIUS).map(|mesh| {
-                    let measured = metrics(&mesh, RADIUS);
-                    (mesh, measured)
-                });
-                let _ = sender.send(result);
-            });
-            self.job = Some(Job { spec, receiver });
-            ctx.request_repaint_after(std::time::Duration::from_millis(50));
+        if self.building == Some(key) {
+            ctx.request_repaint_after(std::time::Duration::from_millis(100));
             return;
         }
-        match build_now(spec, stage, self.state.coloring) {
-            Ok(shown) => self.shown = Some(shown),
-            Err(error) => notices.error(error.to_string()),
+        if spec.triangle_count() > BACKGROUND_ABOVE {
+            match self.worker.submit(key, Some(ctx)) {
+                Ok(()) => self.building = Some(key),
+                Err(error) => {
+                    notices.error(format!("The sphere could not be built: {error}."));
+                    self.building = None;
+                    self.built_for = Some(key);
+                }
+            }
+            return;
+        }
+        self.worker.cancel();
+        self.building = None;
+        match build(spec, stage, self.state.coloring, &|| false) {
+            Some(Ok(shown)) => {
+                self.shown = Some(shown);
+                self.cancelled = None;
+            }
+            Some(Err(error)) => notices.error(error.to_string()),
+            None => {}
         }
         self.built_for = Some(key);
     }
@@ -397,16 +437,36 @@ fn reference_key() -> u64 {
     *KEY.get_or_init(next_mesh_key)
 }
 
-/// Build the shown mesh on this thread (small meshes and split sub-steps).
-fn build_now(spec: SphereSpec, stage: Stage, coloring: Coloring) -> Result<Shown, TessError> {
+/// Build what the view shows for `spec` at `stage`. A split level above 0
+/// is rebuilt level by level so the last step's two halves are at hand (the
+/// new vertices are highlighted); the pushed stage of a mesh too large for
+/// the highlight comes straight from [`generate`]. `cancelled` is asked
+/// between levels and stages: `None` when it said stop.
+fn build(
+    spec: SphereSpec,
+    stage: Stage,
+    coloring: Coloring,
+    cancelled: &dyn Fn() -> bool,
+) -> BuildResult {
+    let highlighted = spec.triangle_count() <= BACKGROUND_ABOVE;
     let (mesh, new_vertices) = match spec {
-        SphereSpec::Split { base, level } if spec_is_stepped(&spec) => {
-            // Rebuild level by level so the last step's two halves are at hand.
+        SphereSpec::Split { base, level }
+            if level > 0 && (stage == Stage::Split || highlighted) =>
+        {
             let mut mesh = platonic(base, RADIUS);
             for _ in 1..level {
-                mesh = split_step(&mesh, RADIUS)?.pushed;
+                mesh = match split_step(&mesh, RADIUS) {
+                    Ok(step) => step.pushed,
+                    Err(error) => return Some(Err(error)),
+                };
+                if cancelled() {
+                    return None;
+                }
             }
-            let step = split_step(&mesh, RADIUS)?;
+            let step = match split_step(&mesh, RADIUS) {
+                Ok(step) => step,
+                Err(error) => return Some(Err(error)),
+            };
             let new = step.new_vertices.start as usize..step.new_vertices.end as usize;
             let chosen = match stage {
                 Stage::Split => step.split,
@@ -419,21 +479,26 @@ fn build_now(spec: SphereSpec, stage: Stage, coloring: Coloring) -> Result<Shown
                 .unwrap_or_default();
             (chosen, new_vertices)
         }
-        _ => (generate(&spec, RADIUS)?, Vec::new()),
+        _ => match generate(&spec, RADIUS) {
+            Ok(mesh) => (mesh, Vec::new()),
+            Err(error) => return Some(Err(error)),
+        },
     };
+    if cancelled() {
+        return None;
+    }
     let measured = metrics(&mesh, RADIUS);
-    Ok(build_shown(
+    if cancelled() {
+        return None;
+    }
+    Some(Ok(build_shown(
         spec,
         stage,
         &mesh,
         measured,
         new_vertices,
         coloring,
-    ))
-}
-
-fn spec_is_stepped(spec: &SphereSpec) -> bool {
-    matches!(spec, SphereSpec::Split { level, .. } if *level > 0 && spec.triangle_count() <= BACKGROUND_ABOVE)
+    )))
 }
 
 fn build_shown(

@@ -122,7 +122,31 @@ fn error_curves() -> &'static Vec<(Method, Vec<[f64; 2]>)> {
 }
 
 pub fn view_bar_ui(topic: &mut SphereTopic, ui: &mut egui::Ui) {
-    ui.horizontal(|ui| {
+    // Wrapped, and the build's progress and Cancel first, so they stay in
+    // sight however narrow the view is.
+    ui.horizontal_wrapped(|ui| {
+        if topic.is_busy() {
+            ui.spinner();
+            ui.label("Building the mesh\u{2026}");
+            if ui
+                .button("Cancel")
+                .on_hover_text("Stop building; the mesh on screen stays")
+                .clicked()
+            {
+                topic.cancel_job();
+            }
+        } else if let (Some(wanted), Some(shown)) = (topic.cancelled, &topic.shown)
+            && shown.spec != wanted
+        {
+            ui.colored_label(
+                Color32::from_rgb(230, 170, 90),
+                format!(
+                    "Building was cancelled: the view still shows {} ({} triangles).",
+                    shown.spec.label(),
+                    shown.spec.triangle_count()
+                ),
+            );
+        }
         match (&topic.planned, topic.current_spec()) {
             (Ok(_), Some(spec)) => {
                 ui.label(RichText::new(spec.label()).strong());
@@ -147,14 +171,6 @@ pub fn view_bar_ui(topic: &mut SphereTopic, ui: &mut egui::Ui) {
                 ui.colored_label(Color32::from_rgb(230, 120, 100), error.to_string());
             }
             _ => {}
-        }
-        if topic.is_busy() {
-            ui.spinner();
-            ui.label("Building the mesh\u{2026}");
-            if ui.button("Cancel").clicked() {
-                topic.cancel_job();
-                topic.state.shown_level = None;
-            }
         }
     });
     if let Some(spec) = topic.current_spec()
