@@ -209,12 +209,19 @@ fn subdivide_refuses_absurd_levels_with_the_face_count_they_would_need() {
         .args(["subdivide", "--levels", "30", "--in"])
         .arg(&cube);
     assert_refused(&mut command, "--levels 30", "6917529027641081856");
+    // Beyond 64 bits the count saturates: the message says it is a floor
+    // and never prints the saturated u64::MAX as if it were the count.
     for levels in ["31", "64", "4294967295"] {
         let mut command = gfxlab();
         command
             .args(["subdivide", "--levels", levels, "--in"])
             .arg(&cube);
-        assert_refused(&mut command, &format!("--levels {levels}"), "faces");
+        let message = assert_refused(
+            &mut command,
+            &format!("--levels {levels}"),
+            "would make more than 1.8 \u{d7} 10^19 faces",
+        );
+        assert!(!message.contains("18446744073709551615"), "{message}");
     }
     let out = temp_path("never-subdivided.obj");
     let mut command = gfxlab();
@@ -258,9 +265,26 @@ fn sphere_refuses_absurd_sizes() {
         let out = temp_path("never-sphere.glb");
         let mut command = gfxlab();
         command.arg("sphere").args(args).arg("--out").arg(&out);
-        assert_refused(&mut command, &format!("{args:?}"), "limit");
+        let message = assert_refused(&mut command, &format!("{args:?}"), "limit");
         assert!(!out.exists(), "{args:?}: a mesh was written");
+        // The saturated u64::MAX is never printed as a count (a budget typed
+        // as that number is echoed, as typed).
+        let typed = args.contains(&"18446744073709551615");
+        assert!(
+            typed || !message.contains("18446744073709551615"),
+            "{message}"
+        );
+        assert!(!message.contains("about more"), "{message}");
     }
+    // Level 40: 20 · 4^40 triangles do not fit in 64 bits.
+    let mut command = gfxlab();
+    command.args(["sphere", "--method", "icosahedron", "--level", "40"]);
+    assert_refused(
+        &mut command,
+        "--level 40",
+        "would have more than 1.8 \u{d7} 10^19 triangles, more than the limit of 20000000; \
+         it would need more than 18 EB of memory",
+    );
 }
 
 #[test]

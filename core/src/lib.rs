@@ -17,6 +17,7 @@
 //! * [`tessellation`] — exam part (b): spheres to a triangle budget, and their error measures.
 //! * [`subdivision`] — exam part (c): interpolating 4-point quad subdivision with
 //!   extraordinary-vertex rules as data, and Catmull–Clark.
+//! * [`units`] — counts and byte sizes as messages write them.
 //!
 //! Conventions: right-handed coordinates, Y up, counter-clockwise front faces.
 
@@ -28,6 +29,7 @@ pub mod shapes;
 pub mod stats;
 pub mod subdivision;
 pub mod tessellation;
+pub mod units;
 
 pub use io::{ImportError, MeshFormat, load_mesh_bytes, load_mesh_file};
 pub use mesh::{Aabb, Mesh, MeshError};

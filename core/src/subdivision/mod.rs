@@ -136,8 +136,9 @@ pub enum SubdivisionError {
     Tension(f64),
     /// The result would be too large.
     #[error(
-        "{levels} levels would make {faces} faces, more than the limit of {limit}; \
-         use fewer levels or a smaller mesh"
+        "{levels} levels would make {} faces, more than the limit of {limit}; \
+         use fewer levels or a smaller mesh",
+        crate::units::count(*faces)
     )]
     TooLarge {
         /// Levels asked for.

@@ -430,9 +430,10 @@ pub enum TessError {
     /// The mesh would have more than [`MAX_TRIANGLES`] triangles; nothing
     /// was allocated.
     #[error(
-        "that sphere would have {triangles} triangles, more than the limit of {MAX_TRIANGLES}; \
-         it would need about {} of memory",
-        format_bytes(*bytes_needed)
+        "that sphere would have {} triangles, more than the limit of {MAX_TRIANGLES}; \
+         it would need {} of memory",
+        crate::units::count(*triangles),
+        about_bytes(*bytes_needed)
     )]
     TooLarge {
         /// Triangles the mesh would have.
@@ -466,23 +467,15 @@ pub enum TessError {
 /// A byte count in decimal units with two significant digits where that is
 /// short: `"950 bytes"`, `"12 kB"`, `"1.2 GB"`.
 pub(crate) fn format_bytes(bytes: u64) -> String {
-    const UNITS: [&str; 6] = ["kB", "MB", "GB", "TB", "PB", "EB"];
-    if bytes < 1000 {
-        return format!("{bytes} bytes");
-    }
-    let mut value = bytes as f64;
-    let mut unit = "B";
-    for u in UNITS {
-        if value < 1000.0 {
-            break;
-        }
-        value /= 1000.0;
-        unit = u;
-    }
-    if value < 9.95 {
-        format!("{value:.1} {unit}")
+    crate::units::bytes(bytes)
+}
+
+/// "about 1.2 GB", or "more than 18 EB" when the estimate saturated.
+fn about_bytes(bytes: u64) -> String {
+    if bytes == u64::MAX {
+        crate::units::bytes(bytes)
     } else {
-        format!("{value:.0} {unit}")
+        format!("about {}", crate::units::bytes(bytes))
     }
 }
 

@@ -1084,7 +1084,7 @@ fn byte_counts_read_naturally() {
     assert_eq!(format_bytes(950), "950 bytes");
     assert_eq!(format_bytes(12_345), "12 kB");
     assert_eq!(format_bytes(1_200_000_000), "1.2 GB");
-    assert_eq!(format_bytes(u64::MAX), "18 EB");
+    assert_eq!(format_bytes(u64::MAX), "more than 18 EB");
 }
 
 // ---- names -------------------------------------------------------------
