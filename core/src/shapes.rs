@@ -268,13 +268,12 @@ fn icosahedron() -> (Vec<DVec3>, Vec<[u32; 3]>) {
     // Faces are the triples of mutually adjacent vertices (edge length 2).
     let adjacent = |a: DVec3, b: DVec3| (a.distance_squared(b) - 4.0).abs() < 1e-9;
     let mut faces = Vec::with_capacity(20);
-    let n = v.len() as u32;
-    for a in 0..n {
-        for b in a + 1..n {
-            for c in b + 1..n {
-                let (pa, pb, pc) = (v[a as usize], v[b as usize], v[c as usize]);
+    for (a, &pa) in v.iter().enumerate() {
+        for (b, &pb) in v.iter().enumerate().skip(a + 1) {
+            for (c, &pc) in v.iter().enumerate().skip(b + 1) {
                 if adjacent(pa, pb) && adjacent(pb, pc) && adjacent(pa, pc) {
                     let outward = (pb - pa).cross(pc - pa).dot(pa + pb + pc) > 0.0;
+                    let [a, b, c] = [a, b, c].map(|i| i as u32);
                     faces.push(if outward { [a, b, c] } else { [a, c, b] });
                 }
             }

@@ -94,6 +94,14 @@
 //! All four together are Reif's sufficient condition for a C1 limit surface
 //! at the vertex (the verdict "C1 conditions hold").
 
+// Indexing review (the crate denies `clippy::indexing_slicing`): every
+// index here comes from the neighbourhood layout this module builds for a
+// valence already checked to lie in 3 ..= 16 (`check_valence`), so rows,
+// columns and ring entries are below `Layout::size()` by construction;
+// eigenvalue runs index within `0..values.len()`. The tests build and
+// analyse every valence of that range for every scheme and preset.
+#![allow(clippy::indexing_slicing)]
+
 use std::collections::BTreeMap;
 use std::f64::consts::TAU;
 use std::ops::RangeInclusive;

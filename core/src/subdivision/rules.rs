@@ -224,19 +224,31 @@ impl Preset {
     }
 }
 
+/// Adds `w` to weight `i`. The presets below take every index modulo the
+/// valence, so `i` is always in range; were it not, the weight would be
+/// missing and the tests that every preset's weights sum to 1 would fail.
+fn bump(weights: &mut [f64], i: usize, w: f64) {
+    if let Some(x) = weights.get_mut(i) {
+        *x += w;
+    }
+}
+
 fn exam(v: usize) -> ValenceRule {
     let mut straight = Stencil::zero(v);
     let mut diagonal = Stencil::zero(v);
     if v == 3 {
-        straight.q[1] = 0.5;
-        straight.q[2] = 0.5;
-        diagonal.r[1] = 0.5;
-        diagonal.r[2] = 0.5;
+        for i in [1, 2] {
+            bump(&mut straight.q, i, 0.5);
+            bump(&mut diagonal.r, i, 0.5);
+        }
     } else {
+        // q_2 … q_{v−2} (and the same r's) share it; q_0, q_1, q_{v−1} get none.
         let share = 1.0 / (v - 3) as f64;
-        for i in 2..=v - 2 {
-            straight.q[i] = share;
-            diagonal.r[i] = share;
+        for w in straight.q.iter_mut().take(v - 1).skip(2) {
+            *w = share;
+        }
+        for w in diagonal.r.iter_mut().take(v - 1).skip(2) {
+            *w = share;
         }
     }
     ValenceRule { straight, diagonal }
@@ -246,15 +258,15 @@ fn opposite(v: usize) -> ValenceRule {
     let mut straight = Stencil::zero(v);
     let mut diagonal = Stencil::zero(v);
     if v.is_multiple_of(2) {
-        straight.q[v / 2] = 1.0;
-        diagonal.r[v / 2] = 1.0;
+        bump(&mut straight.q, v / 2, 1.0);
+        bump(&mut diagonal.r, v / 2, 1.0);
     } else {
         // The face's bisector runs through r_0; the r's opposite it are
         // r_{(v−1)/2} and r_{(v+1)/2}, as for the q's opposite q_0.
-        straight.q[(v - 1) / 2] = 0.5;
-        straight.q[v.div_ceil(2)] = 0.5;
-        diagonal.r[(v - 1) / 2] = 0.5;
-        diagonal.r[v.div_ceil(2)] = 0.5;
+        for i in [(v - 1) / 2, v.div_ceil(2)] {
+            bump(&mut straight.q, i, 0.5);
+            bump(&mut diagonal.r, i, 0.5);
+        }
     }
     ValenceRule { straight, diagonal }
 }
@@ -271,10 +283,10 @@ fn kobbelt(v: usize, omega: f64) -> ValenceRule {
     }
     let idx = |i: isize| (i.rem_euclid(v as isize)) as usize;
     for i in [-1, 0, 1] {
-        s.q[idx(i)] -= 1.0;
+        bump(&mut s.q, idx(i), -1.0);
     }
     for i in [-2, -1, 0, 1] {
-        s.r[idx(i)] += c;
+        bump(&mut s.r, idx(i), c);
     }
     // Diagonal: the parallelogram s(q_0) + s(q_1) − p.
     let mut diagonal = s.plus(&s.rotated(1), 1.0);

@@ -464,12 +464,6 @@ pub enum TessError {
     },
 }
 
-/// A byte count in decimal units with two significant digits where that is
-/// short: `"950 bytes"`, `"12 kB"`, `"1.2 GB"`.
-pub(crate) fn format_bytes(bytes: u64) -> String {
-    crate::units::bytes(bytes)
-}
-
 /// "about 1.2 GB", or "more than 18 EB" when the estimate saturated.
 fn about_bytes(bytes: u64) -> String {
     if bytes == u64::MAX {

@@ -1079,14 +1079,6 @@ fn bad_parameters_are_refused() {
     }
 }
 
-#[test]
-fn byte_counts_read_naturally() {
-    assert_eq!(format_bytes(950), "950 bytes");
-    assert_eq!(format_bytes(12_345), "12 kB");
-    assert_eq!(format_bytes(1_200_000_000), "1.2 GB");
-    assert_eq!(format_bytes(u64::MAX), "more than 18 EB");
-}
-
 // ---- names -------------------------------------------------------------
 
 #[test]
