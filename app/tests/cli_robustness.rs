@@ -403,3 +403,83 @@ fn numbers_that_are_not_finite_are_refused() {
         assert_refused(&mut command, &format!("{subcommand} {args:?}"), needle);
     }
 }
+
+/// The most memory a refusal may use: heap and other private data, capped
+/// for the child process with util-linux's `prlimit --data`. Reading any
+/// file of the corpus honestly takes a few megabytes; a reader that trusted
+/// a lying count or length (or expanded a node tree before checking it)
+/// would need gigabytes, hit the cap and abort instead of answering.
+const MEMORY_LIMIT_BYTES: u64 = 512 << 20;
+
+/// `gfxlab` started under [`MEMORY_LIMIT_BYTES`].
+fn gfxlab_with_memory_limit() -> Command {
+    let prlimit = ["/usr/bin/prlimit", "/bin/prlimit"]
+        .into_iter()
+        .find(|p| Path::new(p).exists())
+        .expect("prlimit (Debian: util-linux) caps the memory of the command under test");
+    let mut command = Command::new(prlimit);
+    command
+        .arg(format!("--data={MEMORY_LIMIT_BYTES}"))
+        .arg("--")
+        .arg(env!("CARGO_BIN_EXE_gfxlab"))
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY");
+    command
+}
+
+#[test]
+fn the_memory_cap_is_real() {
+    // Under the cap a mesh is still read; a request for more than the cap
+    // fails. Without this, the tests below could pass with no cap at all.
+    let mut command = gfxlab_with_memory_limit();
+    command.arg("info").arg(asset_path("cube.glb"));
+    let output = command.output().expect("run gfxlab");
+    assert_eq!(output.status.code(), Some(0), "{output:?}");
+    // A sphere of 2 million triangles needs about 140 MB at its peak: fine
+    // under the cap; 16.8 million (about 1 GB) is not.
+    let mut command = gfxlab_with_memory_limit();
+    command.args(["sphere", "--method", "octahedron", "--level", "9"]);
+    let output = command.output().expect("run gfxlab");
+    assert_eq!(output.status.code(), Some(0), "{output:?}");
+    let mut command = gfxlab_with_memory_limit();
+    command.args(["sphere", "--method", "tetrahedron", "--level", "11"]);
+    let output = command.output().expect("run gfxlab");
+    assert_ne!(output.status.code(), Some(0), "the cap did not bite");
+}
+
+#[test]
+fn every_bad_file_is_refused_within_the_memory_cap() {
+    for folder in ["bad", "bad_topology"] {
+        for file in files_in(folder) {
+            let name = file_name(&file);
+            let mut command = gfxlab_with_memory_limit();
+            command.arg("info").arg(&file);
+            if folder == "bad" {
+                assert_refused(&mut command, &format!("info {name} (capped)"), &name);
+            } else {
+                // Not surfaces, but meshes all the same: `info` describes them.
+                let output = command.output().expect("run gfxlab");
+                assert_eq!(output.status.code(), Some(0), "info {name}: {output:?}");
+            }
+            let mut command = gfxlab_with_memory_limit();
+            command
+                .args(["subdivide", "--levels", "1", "--in"])
+                .arg(&file);
+            assert_refused(&mut command, &format!("subdivide {name} (capped)"), &name);
+        }
+    }
+    for file in files_in("bad_rules") {
+        let name = file_name(&file);
+        let mut command = gfxlab_with_memory_limit();
+        command
+            .args(["subdivide", "--levels", "1", "--rules"])
+            .arg(&file)
+            .arg("--in")
+            .arg(asset_path("cube.glb"));
+        assert_refused(
+            &mut command,
+            &format!("subdivide --rules {name} (capped)"),
+            &name,
+        );
+    }
+}
