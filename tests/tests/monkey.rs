@@ -206,11 +206,12 @@ fn events_for(topic: &str) -> usize {
 /// - Labels ending in "…" open a native file dialog (Open…, Save rules…,
 ///   Export…), which would make a run depend on the desktop it runs on.
 /// - The sphere's budget slider reaches 10,000,000 triangles: each value above
-///   150,000 starts a build and a comparison of every method on worker
-///   threads that are not stopped when the next value comes, and the
-///   step-through's split stage is built on the UI thread at any size; a few
-///   clicks at its right end keep both cores busy for minutes. Budgets still
-///   change through the "Budget D" text field (typed values).
+///   150,000 is built, and every method compared, on the topic's workers
+///   (seconds each in a debug build, one at a time; replaced builds stop, a
+///   comparison already running finishes first), so clicks at its right end
+///   would keep a core busy for most of the run. Budgets still change through
+///   the "Budget D" text field (typed values, lowered to
+///   [`MAX_SPHERE_BUDGET`]); the workers have tests of their own below.
 fn avoided(label: &str) -> bool {
     let label = label.trim_end();
     label.ends_with('\u{2026}') || label == "budget (log scale)"

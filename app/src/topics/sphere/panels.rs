@@ -1,8 +1,6 @@
 //! The sphere topic's panels: method and budget, the step-through, the
 //! metrics table and the comparison of every method at the same budget.
 
-use std::sync::mpsc;
-
 use egui::{Color32, RichText};
 use egui_plot::{Line, Plot, Points};
 use gfxlab_core::tessellation::{
@@ -12,6 +10,7 @@ use gfxlab_core::tessellation::{
 
 use super::{Coloring, DRAW_LIMIT, RADIUS, SphereTopic, Stage, ramp};
 use crate::topic::TopicContext;
+use crate::worker::LatestWorker;
 
 /// Budgets above this are compared on a worker thread.
 const COMPARE_IN_BACKGROUND_ABOVE: u64 = 100_000;
@@ -35,7 +34,8 @@ pub struct ComparisonCache {
     pub criterion: Criterion,
     key: Option<(u64, Fit, Criterion)>,
     pub table: Option<Result<Comparison, String>>,
-    pending: Option<mpsc::Receiver<Result<Comparison, String>>>,
+    /// Compares large budgets off the UI thread, the newest budget only.
+    worker: LatestWorker<(u64, Fit, Criterion), Result<Comparison, String>>,
     curves: Option<Vec<(Method, Vec<[f64; 2]>)>>,
 }
 
@@ -45,7 +45,9 @@ impl Default for ComparisonCache {
             criterion: Criterion::MaxDeviation,
             key: None,
             table: None,
-            pending: None,
+            worker: LatestWorker::new("sphere comparison", |(budget, fit, criterion), _| {
+                compare(budget, fit, criterion, RADIUS).map_err(|e| e.to_string())
+            }),
             curves: None,
         }
     }
@@ -57,31 +59,20 @@ impl ComparisonCache {
         if self.key != Some(key) {
             self.key = Some(key);
             self.table = None;
-            let criterion = self.criterion;
             if budget > COMPARE_IN_BACKGROUND_ABOVE {
-                let (sender, receiver) = mpsc::channel();
-                std::thread::spawn(move || {
-                    let _ = sender
-                        .send(compare(budget, fit, criterion, RADIUS).map_err(|e| e.to_string()));
-                });
-                self.pending = Some(receiver);
+                if let Err(error) = self.worker.submit(key, Some(ctx)) {
+                    self.table = Some(Err(error));
+                }
             } else {
-                self.pending = None;
+                self.worker.cancel();
                 self.table =
-                    Some(compare(budget, fit, criterion, RADIUS).map_err(|e| e.to_string()));
+                    Some(compare(budget, fit, self.criterion, RADIUS).map_err(|e| e.to_string()));
             }
         }
-        if let Some(receiver) = &self.pending {
-            match receiver.try_recv() {
-                Ok(result) => {
-                    self.table = Some(result);
-                    self.pending = None;
-                }
-                Err(mpsc::TryRecvError::Empty) => {
-                    ctx.request_repaint_after(std::time::Duration::from_millis(50));
-                }
-                Err(mpsc::TryRecvError::Disconnected) => self.pending = None,
-            }
+        if let Some(answer) = self.worker.poll() {
+            self.table = Some(answer.and_then(|result| result));
+        } else if self.worker.is_busy() {
+            ctx.request_repaint_after(std::time::Duration::from_millis(100));
         }
     }
 
