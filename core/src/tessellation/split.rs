@@ -16,9 +16,15 @@
 //!   end) and `2e + 1`, and triangle `t`'s three inner edges are
 //!   `2E + 3t + k`. [`super::generate`] builds level after level this way.
 //!
-//! [`split_step`] allocates each output array once, at its final size;
-//! [`super::generate`] allocates only its output, once, and builds every
-//! level inside it.
+//! Midpoints are made in the order of their edges, so the positions are
+//! appended, never scattered, and in batches ([`Midpoints`]) whose square
+//! roots and divisions run side by side in SIMD lanes.
+//!
+//! [`split_step`] allocates each output array once, at its final size.
+//! [`super::generate`] allocates its output once, keeps the levels before
+//! the last two on the side (a sixteenth of the output or less: the peak
+//! is about 1.1 times the output) and writes the last two levels'
+//! triangles straight into the output.
 
 use std::ops::Range;
 
@@ -68,20 +74,25 @@ pub struct SplitStep {
 pub fn split_step(mesh: &TriMesh, radius: f32) -> Result<SplitStep, TessError> {
     check_radius(radius)?;
     check_input(mesh)?;
-    let r = f64::from(radius);
     let table = EdgeTable::build(mesh.positions.len(), &mesh.triangles);
     let vertex_count = mesh.positions.len() as u32;
     let total = mesh.positions.len() + table.edges.len();
     let mut pushed = Vec::with_capacity(total);
     pushed.extend_from_slice(&mesh.positions);
+    let mut midpoints = Midpoints::new(f64::from(radius));
+    for &[lo, hi] in &table.edges {
+        let sum = at(&mesh.positions, lo) + at(&mesh.positions, hi);
+        midpoints.push(&mut pushed, sum);
+    }
+    midpoints.flush(&mut pushed);
     let mut flat = Vec::with_capacity(total);
     flat.extend_from_slice(&mesh.positions);
-    for &[lo, hi] in &table.edges {
-        let sum = mesh.positions[lo as usize].as_dvec3() + mesh.positions[hi as usize].as_dvec3();
-        let middle = sum * 0.5;
-        pushed.push(push_to_sphere(sum, middle, r));
-        flat.push(middle.as_vec3());
-    }
+    flat.extend(
+        table
+            .edges
+            .iter()
+            .map(|&[lo, hi]| ((at(&mesh.positions, lo) + at(&mesh.positions, hi)) * 0.5).as_vec3()),
+    );
     let triangles = split_triangles(&mesh.triangles, &table, vertex_count);
     let end = pushed.len() as u32;
     Ok(SplitStep {
@@ -100,72 +111,264 @@ pub fn split_step(mesh: &TriMesh, radius: f32) -> Result<SplitStep, TessError> {
 /// `base` split `level` times, pushing at each step (the generator behind
 /// [`super::SphereSpec::Split`]; the caller has checked the size and radius).
 ///
-/// All levels are built inside the final triangle array, so nothing but the
-/// output is allocated (the positions at their final size, the triangles at
-/// theirs). Level `k`'s triangles and their edge numbers are stored
-/// interleaved in the last `2F_k` entries; each step reads them from the
-/// front and writes the finer level's `8F_k` entries to end where the array
-/// ends (the last step writes plain triangles from the start). Writing runs
-/// ahead four times as fast as reading but starts `6F_k` entries earlier,
-/// so it never reaches an entry not yet read:
-/// `S − 8F + 8(t + 1) ≤ S − 2F + 2(t + 1)` for every `t < F`.
+/// The levels before the last two are kept as [`Level`]s (a sixteenth of
+/// the output or less). The last two are never stored: each triangle of
+/// level `L − 2` is split twice at once and its sixteen grandchildren are
+/// written straight into the output, in the order level-by-level splitting
+/// gives them (triangle `t`'s children are `4t … 4t + 3`).
 ///
-/// The midpoint of edge `e` is vertex `V_k + e`, written once, by the
-/// triangle that runs along the edge from its smaller end (every edge of
-/// these closed, consistently oriented meshes has exactly one).
+/// The midpoint of level-`k` edge `e` is vertex `V_k + e`, so each level's
+/// new vertices are appended edge by edge: level `k + 1`'s from level
+/// `k`'s edge table, and level `L`'s from level `L − 1`'s edges in the
+/// order [`Level::next_midpoints`] derives them (both ends of every edge
+/// exist by then). No edge is looked up twice, no triangle decides whether
+/// it owns an edge, and nothing is zero-filled first.
 pub(crate) fn split_sphere(base: Base, level: u32, radius: f32) -> TriMesh {
     let solid = platonic(base, radius);
     if level == 0 {
         return solid;
     }
-    let r = f64::from(radius);
     let table = EdgeTable::build(solid.positions.len(), &solid.triangles);
-    let mut f = solid.triangles.len();
-    let size = f << (2 * level);
+    let size = solid.triangles.len() << (2 * level);
     // V = F/2 + 2 at the last level.
-    let mut positions = vec![Vec3::ZERO; size / 2 + 2];
-    positions[..solid.positions.len()].copy_from_slice(&solid.positions);
-    let mut buf = vec![[0u32; 3]; size];
-    for (t, (tri, te)) in solid.triangles.iter().zip(&table.tri_edges).enumerate() {
-        buf[size - 2 * f + 2 * t] = *tri;
-        buf[size - 2 * f + 2 * t + 1] = *te;
+    let mut positions = Vec::with_capacity(size / 2 + 2);
+    positions.extend_from_slice(&solid.positions);
+    let mut midpoints = Midpoints::new(f64::from(radius));
+    let mut coarse = Level {
+        v: solid.positions.len() as u32,
+        edge_count: table.edges.len() as u32,
+        triangles: solid.triangles,
+        tri_edges: table.tri_edges,
+        edges: table.edges,
+    };
+    coarse.midpoints(&mut positions, &mut midpoints);
+    // Split one level at a time up to L − 2 (or L − 1 when L = 1).
+    let fused = level.min(2);
+    for _ in fused..level {
+        coarse = coarse.next();
+        coarse.midpoints(&mut positions, &mut midpoints);
     }
-    let mut v = solid.positions.len() as u32;
-    let mut edges = table.edges.len() as u32;
-    for step in 0..level {
-        let last = step + 1 == level;
-        let src = size - 2 * f;
-        let dst = if last { 0 } else { size - 8 * f };
-        for t in 0..f {
-            let tri = buf[src + 2 * t];
-            let te = buf[src + 2 * t + 1];
-            for k in 0..3 {
-                let (x, y) = (tri[k], tri[(k + 1) % 3]);
-                if x < y {
-                    let sum = positions[x as usize].as_dvec3() + positions[y as usize].as_dvec3();
-                    positions[(v + te[k]) as usize] = push_to_sphere(sum, sum * 0.5, r);
-                }
-            }
-            let inner = 2 * edges + 3 * t as u32;
-            let (kids, kid_edges) = children(tri, te, v, inner);
-            if last {
-                buf[4 * t..4 * t + 4].copy_from_slice(&kids);
-            } else {
-                let at = dst + 8 * t;
-                for (j, (kid, kid_edge)) in kids.iter().zip(&kid_edges).enumerate() {
-                    buf[at + 2 * j] = *kid;
-                    buf[at + 2 * j + 1] = *kid_edge;
-                }
-            }
-        }
-        v += edges;
-        edges = 2 * edges + 3 * f as u32;
-        f *= 4;
-    }
+    let triangles = if fused == 1 {
+        coarse.children().into_flattened()
+    } else {
+        coarse.next_midpoints(&mut positions, &mut midpoints);
+        // Only the count is needed from here on.
+        coarse.edges = Vec::new();
+        coarse.grandchildren().into_flattened().into_flattened()
+    };
     TriMesh {
         positions,
-        triangles: buf,
+        triangles,
     }
+}
+
+/// One level of a split sphere: its triangles with the numbers of their
+/// edges, and the ends of each edge.
+struct Level {
+    /// Vertex count `V`: the midpoint of edge `e` is vertex `V + e`.
+    v: u32,
+    /// Number of edges `E`.
+    edge_count: u32,
+    /// Triangles `(a, b, c)`.
+    triangles: Vec<[u32; 3]>,
+    /// For each triangle the numbers of its edges `ab`, `bc`, `ca`.
+    tri_edges: Vec<[u32; 3]>,
+    /// The ends of each edge, smaller first.
+    edges: Vec<[u32; 2]>,
+}
+
+impl Level {
+    /// Appends the next level's new vertices: the midpoints of this level's
+    /// edges.
+    fn midpoints(&self, positions: &mut Vec<Vec3>, midpoints: &mut Midpoints) {
+        for &[lo, hi] in &self.edges {
+            let sum = at(positions, lo) + at(positions, hi);
+            midpoints.push(positions, sum);
+        }
+        midpoints.flush(positions);
+    }
+
+    /// Appends the new vertices two levels on: the midpoints of the next
+    /// level's edges, in their number order (see [`children`]): on the halves
+    /// `2e` (from the smaller end to the midpoint `m`) and `2e + 1` (from
+    /// the larger end) of every edge, then on the three inner edges
+    /// `ab–bc`, `bc–ca`, `ca–ab` of every triangle. The next level's
+    /// vertices must be in `positions`.
+    fn next_midpoints(&self, positions: &mut Vec<Vec3>, midpoints: &mut Midpoints) {
+        for (&[lo, hi], m) in self.edges.iter().zip(self.v..) {
+            let pm = at(positions, m);
+            let (first, second) = (at(positions, lo) + pm, at(positions, hi) + pm);
+            midpoints.push(positions, first);
+            midpoints.push(positions, second);
+        }
+        for te in &self.tri_edges {
+            let [ab, bc, ca] = te.map(|e| at(positions, self.v + e));
+            midpoints.push(positions, ab + bc);
+            midpoints.push(positions, bc + ca);
+            midpoints.push(positions, ca + ab);
+        }
+        midpoints.flush(positions);
+    }
+
+    /// Each triangle with its edge numbers and the number of its first
+    /// inner edge in the next level.
+    fn each(&self) -> impl Iterator<Item = ([u32; 3], [u32; 3], u32)> + '_ {
+        let inner = 2 * self.edge_count;
+        self.triangles
+            .iter()
+            .zip(&self.tri_edges)
+            .enumerate()
+            .map(move |(t, (&tri, &te))| (tri, te, inner + 3 * t as u32))
+    }
+
+    /// The next finer level.
+    fn next(&self) -> Level {
+        let v = self.v;
+        let triangles: Vec<[[u32; 3]; 4]> = self
+            .each()
+            .map(|(tri, te, inner)| children(tri, te, v, inner).0)
+            .collect();
+        let tri_edges: Vec<[[u32; 3]; 4]> = self
+            .each()
+            .map(|(tri, te, inner)| children(tri, te, v, inner).1)
+            .collect();
+        // Its edges in number order, as in `next_midpoints`.
+        let mut edges = Vec::with_capacity(2 * self.edges.len() + 3 * self.triangles.len());
+        for (&[lo, hi], m) in self.edges.iter().zip(v..) {
+            edges.extend_from_slice(&[[lo, m], [hi, m]]);
+        }
+        let sorted = |x: u32, y: u32| [x.min(y), x.max(y)];
+        for te in &self.tri_edges {
+            let [ab, bc, ca] = te.map(|e| v + e);
+            edges.extend_from_slice(&[sorted(ab, bc), sorted(bc, ca), sorted(ca, ab)]);
+        }
+        Level {
+            v: v + self.edge_count,
+            edge_count: edges.len() as u32,
+            triangles: triangles.into_flattened(),
+            tri_edges: tri_edges.into_flattened(),
+            edges,
+        }
+    }
+
+    /// The next level's triangles, four per triangle.
+    fn children(&self) -> Vec<[[u32; 3]; 4]> {
+        let v = self.v;
+        self.each()
+            .map(|(tri, te, inner)| children(tri, te, v, inner).0)
+            .collect()
+    }
+
+    /// The triangles two levels on, sixteen per triangle.
+    fn grandchildren(&self) -> Vec<[[[u32; 3]; 4]; 4]> {
+        let v = self.v;
+        let e = self.edge_count;
+        // The next level's vertex count and first inner edge (2E' = 4E + 6F).
+        let v1 = v + e;
+        let inner1 = 2 * (2 * e + 3 * self.triangles.len() as u32);
+        self.each()
+            .enumerate()
+            .map(|(t, (tri, te, inner))| {
+                let (kids, kid_edges) = children(tri, te, v, inner);
+                // Child j is triangle 4t + j of the next level.
+                let mut grandchildren = [[[0u32; 3]; 4]; 4];
+                let inner = (inner1 + 12 * t as u32..).step_by(3);
+                for (out, ((kid, kid_edge), inner)) in grandchildren
+                    .iter_mut()
+                    .zip(kids.into_iter().zip(kid_edges).zip(inner))
+                {
+                    *out = children(kid, kid_edge, v1, inner).0;
+                }
+                grandchildren
+            })
+            .collect()
+    }
+}
+
+/// Midpoints of edges pushed onto the sphere, appended to a position array
+/// in the order they are asked for.
+///
+/// Each is `radius · s/|s|` with `s = p + q` (or `s/2` where `s` is zero or
+/// not finite), in `f64`, rounded to `f32` once. The sums are collected in
+/// [`Self::BATCH`]-long columns and the lengths, scales and products are
+/// taken a column at a time, where the compiler runs neighbouring square
+/// roots and divisions in one SIMD instruction. Each lane does the same
+/// IEEE operations as one midpoint at a time in `DVec3` (`p.length()`,
+/// `p * (radius / length)`), so the bits are the same.
+struct Midpoints {
+    radius: f64,
+    len: usize,
+    x: [f64; Self::BATCH],
+    y: [f64; Self::BATCH],
+    z: [f64; Self::BATCH],
+}
+
+impl Midpoints {
+    const BATCH: usize = 64;
+
+    fn new(radius: f64) -> Midpoints {
+        Midpoints {
+            radius,
+            len: 0,
+            x: [0.0; Self::BATCH],
+            y: [0.0; Self::BATCH],
+            z: [0.0; Self::BATCH],
+        }
+    }
+
+    /// Asks for the midpoint whose ends sum to `sum` (`p + q` in `f64`);
+    /// it is appended to `positions` by this call or a later one (at the
+    /// latest by [`Self::flush`]), in the order asked.
+    #[inline]
+    fn push(&mut self, positions: &mut Vec<Vec3>, sum: DVec3) {
+        let i = self.len % Self::BATCH;
+        if let (Some(x), Some(y), Some(z)) =
+            (self.x.get_mut(i), self.y.get_mut(i), self.z.get_mut(i))
+        {
+            (*x, *y, *z) = (sum.x, sum.y, sum.z);
+        }
+        self.len = i + 1;
+        if self.len == Self::BATCH {
+            self.flush(positions);
+        }
+    }
+
+    /// Appends every midpoint asked for so far.
+    fn flush(&mut self, positions: &mut Vec<Vec3>) {
+        let r = self.radius;
+        let [mut ox, mut oy, mut oz] = [[0f32; Self::BATCH]; 3];
+        // The whole column, whatever its fill: fixed-length loops vectorise.
+        let lanes = self.x.iter().zip(&self.y).zip(&self.z);
+        let outs = ox.iter_mut().zip(oy.iter_mut()).zip(oz.iter_mut());
+        for (((ox, oy), oz), ((&x, &y), &z)) in outs.zip(lanes) {
+            let length = ((x * x) + (y * y) + (z * z)).sqrt();
+            let scale = if length > 0.0 && length.is_finite() {
+                r / length
+            } else {
+                0.5
+            };
+            (*ox, *oy, *oz) = ((x * scale) as f32, (y * scale) as f32, (z * scale) as f32);
+        }
+        positions.extend(
+            ox.iter()
+                .zip(&oy)
+                .zip(&oz)
+                .take(self.len)
+                .map(|((&x, &y), &z)| Vec3::new(x, y, z)),
+        );
+        self.len = 0;
+    }
+}
+
+/// The position of vertex `i` in `f64` (the caller knows it exists; zero
+/// otherwise).
+#[inline]
+fn at(positions: &[Vec3], i: u32) -> DVec3 {
+    positions
+        .get(i as usize)
+        .copied()
+        .unwrap_or(Vec3::ZERO)
+        .as_dvec3()
 }
 
 /// The four children of triangle `tri = (a, b, c)` whose edges `ab`, `bc`,
@@ -255,27 +458,30 @@ impl EdgeTable {
     /// number given to each distinct larger end, and written back to every
     /// half-edge.
     fn build(vertex_count: usize, triangles: &[[u32; 3]]) -> EdgeTable {
+        // Each half-edge as (smaller end, larger end).
+        let ends =
+            |&[a, b, c]: &[u32; 3]| [(a, b), (b, c), (c, a)].map(|(x, y)| (x.min(y), x.max(y)));
         let mut start = vec![0u32; vertex_count + 1];
-        for &[a, b, c] in triangles {
-            start[a.min(b) as usize + 1] += 1;
-            start[b.min(c) as usize + 1] += 1;
-            start[c.min(a) as usize + 1] += 1;
+        for tri in triangles {
+            for (lo, _) in ends(tri) {
+                if let Some(count) = start.get_mut(lo as usize + 1) {
+                    *count += 1;
+                }
+            }
         }
         let mut sum = 0u32;
         for s in &mut start {
             sum += *s;
             *s = sum;
         }
-        let mut fill = start[..vertex_count].to_vec();
+        let mut fill = start.clone();
         let mut slots = vec![0u64; sum as usize];
-        let mut half_edge = 0u32;
-        for &[a, b, c] in triangles {
-            for (x, y) in [(a, b), (b, c), (c, a)] {
-                let (lo, hi) = (x.min(y), x.max(y));
-                let at = &mut fill[lo as usize];
-                slots[*at as usize] = (u64::from(hi) << 32) | u64::from(half_edge);
+        for (half_edge, (lo, hi)) in (0u32..).zip(triangles.iter().flat_map(ends)) {
+            if let Some(at) = fill.get_mut(lo as usize)
+                && let Some(slot) = slots.get_mut(*at as usize)
+            {
+                *slot = (u64::from(hi) << 32) | u64::from(half_edge);
                 *at += 1;
-                half_edge += 1;
             }
         }
         drop(fill);
@@ -283,19 +489,26 @@ impl EdgeTable {
         // A closed mesh has exactly 3F/2 edges; others may grow the list.
         let mut edges: Vec<[u32; 2]> = Vec::with_capacity(triangles.len() * 3 / 2);
         let mut tri_edges = vec![[0u32; 3]; triangles.len()];
-        for (lo, range) in start.windows(2).enumerate() {
-            let bucket = &mut slots[range[0] as usize..range[1] as usize];
+        for (lo, range) in (0u32..).zip(start.windows(2)) {
+            let &[from, to] = range else {
+                continue;
+            };
+            let Some(bucket) = slots.get_mut(from as usize..to as usize) else {
+                continue;
+            };
             // By larger end (then half-edge): repeats become neighbours.
             bucket.sort_unstable();
             let mut previous = None;
             for &slot in bucket.iter() {
                 let hi = (slot >> 32) as u32;
                 if previous != Some(hi) {
-                    edges.push([lo as u32, hi]);
+                    edges.push([lo, hi]);
                     previous = Some(hi);
                 }
                 let h = (slot as u32) as usize;
-                tri_edges[h / 3][h % 3] = (edges.len() - 1) as u32;
+                if let Some(e) = tri_edges.get_mut(h / 3).and_then(|te| te.get_mut(h % 3)) {
+                    *e = (edges.len() - 1) as u32;
+                }
             }
         }
         EdgeTable { edges, tri_edges }
@@ -305,28 +518,175 @@ impl EdgeTable {
 /// The 1-to-4 split of `triangles`, whose midpoints are vertex
 /// `vertex_count + e` for edge `e` of `table`.
 fn split_triangles(triangles: &[[u32; 3]], table: &EdgeTable, vertex_count: u32) -> Vec<[u32; 3]> {
-    let mut out = Vec::with_capacity(triangles.len() * 4);
-    for (&tri, &te) in triangles.iter().zip(&table.tri_edges) {
-        out.extend_from_slice(&children(tri, te, vertex_count, 0).0);
-    }
-    out
-}
-
-/// `radius · direction / |direction|`, or `fallback` when the direction is
-/// zero (or not finite).
-#[inline]
-fn push_to_sphere(direction: DVec3, fallback: DVec3, radius: f64) -> Vec3 {
-    let length = direction.length();
-    if length > 0.0 && length.is_finite() {
-        (direction * (radius / length)).as_vec3()
-    } else {
-        fallback.as_vec3()
-    }
+    triangles
+        .iter()
+        .zip(&table.tri_edges)
+        .flat_map(|(&tri, &te)| children(tri, te, vertex_count, 0).0)
+        .collect()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `radius · direction / |direction|`, or `fallback` when the direction
+    /// is zero (or not finite): one midpoint at a time.
+    fn push_to_sphere(direction: DVec3, fallback: DVec3, radius: f64) -> Vec3 {
+        let length = direction.length();
+        if length > 0.0 && length.is_finite() {
+            (direction * (radius / length)).as_vec3()
+        } else {
+            fallback.as_vec3()
+        }
+    }
+
+    /// The generator as it was before positions were made in edge order:
+    /// each triangle makes the midpoints of the edges it runs along from
+    /// their smaller end, written by vertex number into a zero-filled array.
+    /// Kept to pin the output bit for bit.
+    fn previous_split_sphere(base: Base, level: u32, radius: f32) -> TriMesh {
+        let solid = platonic(base, radius);
+        if level == 0 {
+            return solid;
+        }
+        let r = f64::from(radius);
+        let table = EdgeTable::build(solid.positions.len(), &solid.triangles);
+        let mut f = solid.triangles.len();
+        let size = f << (2 * level);
+        let mut positions = vec![Vec3::ZERO; size / 2 + 2];
+        positions[..solid.positions.len()].copy_from_slice(&solid.positions);
+        let mut buf = vec![[0u32; 3]; size];
+        for (t, (tri, te)) in solid.triangles.iter().zip(&table.tri_edges).enumerate() {
+            buf[size - 2 * f + 2 * t] = *tri;
+            buf[size - 2 * f + 2 * t + 1] = *te;
+        }
+        let mut v = solid.positions.len() as u32;
+        let mut edges = table.edges.len() as u32;
+        for step in 0..level {
+            let last = step + 1 == level;
+            let src = size - 2 * f;
+            let dst = if last { 0 } else { size - 8 * f };
+            for t in 0..f {
+                let tri = buf[src + 2 * t];
+                let te = buf[src + 2 * t + 1];
+                for k in 0..3 {
+                    let (x, y) = (tri[k], tri[(k + 1) % 3]);
+                    if x < y {
+                        let sum =
+                            positions[x as usize].as_dvec3() + positions[y as usize].as_dvec3();
+                        positions[(v + te[k]) as usize] = push_to_sphere(sum, sum * 0.5, r);
+                    }
+                }
+                let inner = 2 * edges + 3 * t as u32;
+                let (kids, kid_edges) = children(tri, te, v, inner);
+                if last {
+                    buf[4 * t..4 * t + 4].copy_from_slice(&kids);
+                } else {
+                    let at = dst + 8 * t;
+                    for (j, (kid, kid_edge)) in kids.iter().zip(&kid_edges).enumerate() {
+                        buf[at + 2 * j] = *kid;
+                        buf[at + 2 * j + 1] = *kid_edge;
+                    }
+                }
+            }
+            v += edges;
+            edges = 2 * edges + 3 * f as u32;
+            f *= 4;
+        }
+        TriMesh {
+            positions,
+            triangles: buf,
+        }
+    }
+
+    /// [`split_step`]'s two halves made one midpoint at a time.
+    fn previous_split_step(mesh: &TriMesh, radius: f32) -> SplitStep {
+        let r = f64::from(radius);
+        let table = EdgeTable::build(mesh.positions.len(), &mesh.triangles);
+        let (mut pushed, mut flat) = (mesh.positions.clone(), mesh.positions.clone());
+        for &[lo, hi] in &table.edges {
+            let sum =
+                mesh.positions[lo as usize].as_dvec3() + mesh.positions[hi as usize].as_dvec3();
+            pushed.push(push_to_sphere(sum, sum * 0.5, r));
+            flat.push((sum * 0.5).as_vec3());
+        }
+        let triangles = split_triangles(&mesh.triangles, &table, mesh.positions.len() as u32);
+        let new_vertices = mesh.positions.len() as u32..pushed.len() as u32;
+        SplitStep {
+            split: TriMesh {
+                positions: flat,
+                triangles: triangles.clone(),
+            },
+            pushed: TriMesh {
+                positions: pushed,
+                triangles,
+            },
+            new_vertices,
+        }
+    }
+
+    /// Positions compared by their bits (`assert_eq!` on floats would take
+    /// −0 for +0).
+    fn bits(mesh: &TriMesh) -> (Vec<[u32; 3]>, &[[u32; 3]]) {
+        let positions = mesh
+            .positions
+            .iter()
+            .map(|p| p.to_array().map(f32::to_bits))
+            .collect();
+        (positions, &mesh.triangles)
+    }
+
+    #[test]
+    fn generator_output_is_pinned_bit_for_bit() {
+        for base in Base::ALL {
+            for level in 0..=6 {
+                for radius in [1.0, 1.25, 3e5] {
+                    let new = split_sphere(base, level, radius);
+                    let old = previous_split_sphere(base, level, radius);
+                    assert!(
+                        bits(&new) == bits(&old),
+                        "{base:?} level {level} radius {radius}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn split_step_output_is_pinned_bit_for_bit() {
+        let mut meshes = vec![
+            // Open, with a degenerate triangle and a midpoint at the centre.
+            TriMesh {
+                positions: vec![
+                    Vec3::X,
+                    -Vec3::X,
+                    Vec3::Y,
+                    Vec3::Z,
+                    Vec3::new(0.3, -2.0, 0.1),
+                ],
+                triangles: vec![[0, 2, 3], [0, 0, 1], [1, 3, 2], [4, 2, 0], [4, 4, 4]],
+            },
+            super::super::uv::uv_sphere(5, 7, 2.0),
+        ];
+        for base in Base::ALL {
+            meshes.push(split_sphere(base, 2, 1.5));
+        }
+        for mesh in &meshes {
+            for radius in [1.0, 1.5, 7e-6] {
+                let new = split_step(mesh, radius).unwrap();
+                let old = previous_split_step(mesh, radius);
+                assert_eq!(new.new_vertices, old.new_vertices);
+                assert!(
+                    bits(&new.pushed) == bits(&old.pushed),
+                    "pushed, radius {radius}"
+                );
+                assert!(
+                    bits(&new.split) == bits(&old.split),
+                    "split, radius {radius}"
+                );
+            }
+        }
+    }
 
     /// The split sphere built the plain way, one level after another with
     /// separate arrays and an explicit edge list per level.
@@ -368,7 +728,7 @@ mod tests {
     #[test]
     fn in_place_levels_equal_the_plain_construction() {
         for base in Base::ALL {
-            for level in 0..=5 {
+            for level in 0..=6 {
                 let fast = split_sphere(base, level, 1.25);
                 let plain = reference_split_sphere(base, level, 1.25);
                 assert_eq!(fast, plain, "{base:?} level {level}");
