@@ -117,9 +117,9 @@ pub(crate) fn cube_sphere(subdivisions: u32, map: CubeMap, radius: f64) -> TriMe
     let mut triangles = Vec::with_capacity(12 * k as usize * k as usize);
     for (face, own) in FACES.iter().zip(&face_edges) {
         // Grid point (u, v) is ids[v * grid + u].
-        for v in 0..=k {
-            for u in 0..=k {
-                ids[v as usize * grid + u as usize] = match (u, v) {
+        for (v, row) in (0..=k).zip(ids.chunks_exact_mut(grid)) {
+            for (u, id) in (0..=k).zip(row.iter_mut()) {
+                *id = match (u, v) {
                     (0, 0) => face[0],
                     (u, 0) if u == k => face[1],
                     (u, v) if u == k && v == k => face[2],
@@ -139,13 +139,20 @@ pub(crate) fn cube_sphere(subdivisions: u32, map: CubeMap, radius: f64) -> TriMe
                 };
             }
         }
-        for v in 0..k as usize {
-            for u in 0..k as usize {
-                let p00 = ids[v * grid + u];
-                let p10 = ids[v * grid + u + 1];
-                let p11 = ids[(v + 1) * grid + u + 1];
-                let p01 = ids[(v + 1) * grid + u];
-                let at = |i: u32| positions[i as usize].as_dvec3();
+        let rows = ids.chunks_exact(grid);
+        for (row, above) in rows.clone().zip(rows.skip(1)) {
+            for (bottom, top) in row.windows(2).zip(above.windows(2)) {
+                let (&[p00, p10], &[p01, p11]) = (bottom, top) else {
+                    continue;
+                };
+                // Every id is a vertex made above.
+                let at = |i: u32| {
+                    positions
+                        .get(i as usize)
+                        .copied()
+                        .unwrap_or(Vec3::ZERO)
+                        .as_dvec3()
+                };
                 let main = at(p00).distance(at(p11));
                 let other = at(p10).distance(at(p01));
                 if other < main * (1.0 - 1e-9) {

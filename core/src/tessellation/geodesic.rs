@@ -20,8 +20,9 @@ pub(crate) fn number_edges<const N: usize>(faces: &[[u32; N]]) -> BaseEdges<N> {
     let mut face_edges = Vec::with_capacity(faces.len());
     for face in faces {
         let mut own = [(0usize, true); N];
-        for (k, slot) in own.iter_mut().enumerate() {
-            let (a, b) = (face[k], face[(k + 1) % N]);
+        // Corner k and the next one, k + 1 (mod N).
+        let next = face.iter().cycle().skip(1);
+        for (slot, (&a, &b)) in own.iter_mut().zip(face.iter().zip(next)) {
             let key = [a.min(b), a.max(b)];
             let index = edges.iter().position(|e| *e == key).unwrap_or_else(|| {
                 edges.push(key);
@@ -71,8 +72,11 @@ pub(crate) fn geodesic(base: Base, frequency: u32, radius: f64) -> TriMesh {
     let mut positions: Vec<Vec3> = Vec::with_capacity(total);
     positions.extend(corners.iter().map(|c| (*c * radius).as_vec3()));
     let edge_start = positions.len();
+    // The base's indices are in range (its faces are constants over its
+    // corners), so `corner` never falls back.
+    let corner = |i: u32| corners.get(i as usize).copied().unwrap_or(DVec3::ZERO);
     for &[lo, hi] in &edges {
-        let (a, b) = (corners[lo as usize], corners[hi as usize]);
+        let (a, b) = (corner(lo), corner(hi));
         for s in 1..f {
             let p = a * (f64::from(f - s) / ff) + b * (f64::from(s) / ff);
             positions.push(project(p, radius));
@@ -89,50 +93,50 @@ pub(crate) fn geodesic(base: Base, frequency: u32, radius: f64) -> TriMesh {
     let mut triangles = Vec::with_capacity(faces.len() * f as usize * f as usize);
     for (face, own) in faces.iter().zip(&face_edges) {
         let [ia, ib, ic] = *face;
-        let (a, b, c) = (
-            corners[ia as usize],
-            corners[ib as usize],
-            corners[ic as usize],
-        );
+        let (a, b, c) = (corner(ia), corner(ib), corner(ic));
         // Row j holds i = 0..=f − j.
-        let mut slot = 0;
-        for j in 0..=f {
-            for i in 0..=f - j {
-                ids[slot] = if j == 0 && i == 0 {
-                    ia
-                } else if j == 0 && i == f {
-                    ib
-                } else if j == f {
-                    ic
-                } else if j == 0 {
-                    edge_point(own[0], i)
-                } else if i + j == f {
-                    edge_point(own[1], j)
-                } else if i == 0 {
-                    // Edge (c, a) runs from C: j parts from A is f − j from C.
-                    edge_point(own[2], f - j)
-                } else {
-                    let p = a * (f64::from(f - i - j) / ff)
-                        + b * (f64::from(i) / ff)
-                        + c * (f64::from(j) / ff);
-                    positions.push(project(p, radius));
-                    (positions.len() - 1) as u32
-                };
-                slot += 1;
-            }
+        let points = (0..=f).flat_map(|j| (0..=f - j).map(move |i| (i, j)));
+        for (id, (i, j)) in ids.iter_mut().zip(points) {
+            *id = if j == 0 && i == 0 {
+                ia
+            } else if j == 0 && i == f {
+                ib
+            } else if j == f {
+                ic
+            } else if j == 0 {
+                edge_point(own[0], i)
+            } else if i + j == f {
+                edge_point(own[1], j)
+            } else if i == 0 {
+                // Edge (c, a) runs from C: j parts from A is f − j from C.
+                edge_point(own[2], f - j)
+            } else {
+                let p = a * (f64::from(f - i - j) / ff)
+                    + b * (f64::from(i) / ff)
+                    + c * (f64::from(j) / ff);
+                positions.push(project(p, radius));
+                (positions.len() - 1) as u32
+            };
         }
-        let mut row = 0usize;
+        let mut rest: &[u32] = &ids;
         for j in 0..f {
             let len = (f - j) as usize + 1;
-            let next = row + len;
-            for i in 0..(f - j) as usize {
-                let (p00, p10, p01) = (ids[row + i], ids[row + i + 1], ids[next + i]);
+            let Some((row, tail)) = rest.split_at_checked(len) else {
+                break;
+            };
+            let next = tail.get(..len - 1).unwrap_or_default();
+            // The up triangle at each (i, j), i < f − j, then the down
+            // triangle after it, except after the last.
+            for (i, (pair, &p01)) in row.windows(2).zip(next).enumerate() {
+                let &[p00, p10] = pair else {
+                    continue;
+                };
                 triangles.push([p00, p10, p01]);
-                if i + 1 < len - 1 {
-                    triangles.push([p10, ids[next + i + 1], p01]);
+                if let Some(&p11) = next.get(i + 1) {
+                    triangles.push([p10, p11, p01]);
                 }
             }
-            row = next;
+            rest = tail;
         }
     }
     TriMesh {

@@ -228,18 +228,26 @@ impl Accumulator {
             c.distance_squared(a),
             a.distance_squared(b),
         ];
-        let corner = [(a, b, c), (b, c, a), (c, a, b)];
-        let shortest = (0..3).fold(0, |k, i| if sides[i] < sides[k] { i } else { k });
-        let longest = (0..3).fold(0, |k, i| if sides[i] > sides[k] { i } else { k });
-        let (p, q, s) = corner[shortest];
+        // Side k with its opposite corner (first ties kept).
+        let mut shortest = (sides[0], (a, b, c));
+        let mut longest = shortest;
+        for (side, corner) in [(sides[1], (b, c, a)), (sides[2], (c, a, b))] {
+            if side < shortest.0 {
+                shortest = (side, corner);
+            }
+            if side > longest.0 {
+                longest = (side, corner);
+            }
+        }
+        let (p, q, s) = shortest.1;
         self.min_angle = self.min_angle.min(corner_angle(p, q, s));
-        let (p, q, s) = corner[longest];
+        let (p, q, s) = longest.1;
         self.max_angle = self.max_angle.max(corner_angle(p, q, s));
         let nearest = distance_to_triangle(a, b, c);
         let farthest = a.length().max(b.length()).max(c.length());
         self.max_deviation = self.max_deviation.max((farthest - r).max(r - nearest));
         if area > 0.0 {
-            let longest = sides[longest].sqrt();
+            let longest = longest.0.sqrt();
             let parts = if nearest > 0.0 {
                 (longest / (QUADRATURE_STEP * nearest))
                     .ceil()
@@ -393,7 +401,9 @@ fn topology(vertex_count: usize, triangles: &[[u32; 3]]) -> Topology {
     for t in triangles {
         if valid(t) {
             for &i in t {
-                start[i as usize + 1] += 1;
+                if let Some(count) = start.get_mut(i as usize + 1) {
+                    *count += 1;
+                }
             }
         } else {
             all_valid = false;
@@ -406,11 +416,15 @@ fn topology(vertex_count: usize, triangles: &[[u32; 3]]) -> Topology {
     }
     let mut fill = start.clone();
     let mut corners = vec![(0u32, 0u32); sum];
-    for t in triangles.iter().filter(|t| valid(t)) {
-        for k in 0..3 {
-            let v = t[k] as usize;
-            corners[fill[v]] = (t[(k + 1) % 3], t[(k + 2) % 3]);
-            fill[v] += 1;
+    for &[a, b, c] in triangles.iter().filter(|t| valid(t)) {
+        // Each corner with the next and the previous corner.
+        for (v, next_prev) in [(a, (b, c)), (b, (c, a)), (c, (a, b))] {
+            if let Some(at) = fill.get_mut(v as usize)
+                && let Some(slot) = corners.get_mut(*at)
+            {
+                *slot = next_prev;
+                *at += 1;
+            }
         }
     }
 
@@ -424,8 +438,12 @@ fn topology(vertex_count: usize, triangles: &[[u32; 3]]) -> Topology {
             let mut scratch = Scratch::default();
             let mut edges = 0u64;
             let mut manifold = true;
-            for v in first..end {
-                let fan = &corners[start[v]..start[v + 1]];
+            let starts = start.get(first..=end).unwrap_or_default();
+            for (v, range) in (first..end).zip(starts.windows(2)) {
+                let &[from, to] = range else {
+                    continue;
+                };
+                let fan = corners.get(from..to).unwrap_or_default();
                 let (e, ok) = scratch.vertex(v as u32, fan);
                 edges += e;
                 manifold &= ok;
@@ -467,8 +485,14 @@ impl Scratch {
         self.prev_sorted.clear();
         self.prev_sorted.extend(fan.iter().map(|&(_, prev)| prev));
         self.prev_sorted.sort_unstable();
-        let distinct = self.by_next.windows(2).all(|w| w[0].0 != w[1].0)
-            && self.prev_sorted.windows(2).all(|w| w[0] != w[1]);
+        let distinct = self
+            .by_next
+            .windows(2)
+            .all(|w| matches!(w, [x, y] if x.0 != y.0))
+            && self
+                .prev_sorted
+                .windows(2)
+                .all(|w| matches!(w, [x, y] if x != y));
         let same = self
             .by_next
             .iter()
@@ -481,7 +505,9 @@ impl Scratch {
         // One cycle: follow corner -> corner whose next is this one's prev.
         let mut at = 0usize;
         for step in 1..=self.by_next.len() {
-            let prev = self.by_next[at].1;
+            let Some(&(_, prev)) = self.by_next.get(at) else {
+                return (edges, false);
+            };
             match self.by_next.binary_search_by_key(&prev, |&(next, _)| next) {
                 Ok(i) => at = i,
                 Err(_) => return (edges, false),
