@@ -1,6 +1,7 @@
 //! Catmull–Clark (1978), the well-known approximating reference, and the
 //! linear split that makes any polygon mesh all-quad. Both share the
-//! refinement connectivity of [`PolyMesh::refine_topology`].
+//! refinement connectivity of [`PolyMesh::refine_topology_into`], and fill
+//! the caller's buffers (their capacity is reused).
 //!
 //! Catmull–Clark on faces of any size:
 //!
@@ -27,12 +28,12 @@ use glam::{Vec3, Vec3A};
 
 use super::topology::{NONE, PolyMesh, quad_next, quad_prev};
 
-/// One Catmull–Clark step.
-pub(crate) fn step(mesh: &PolyMesh) -> PolyMesh {
+/// One Catmull–Clark step of `mesh` into `out`; `ring` is work space.
+pub(crate) fn step_into(mesh: &PolyMesh, out: &mut PolyMesh, ring: &mut Vec<u32>) {
     let v_count = mesh.positions.len();
     let e_count = mesh.edge_count as usize;
     let f_count = mesh.face_count();
-    let mut out = mesh.refine_topology();
+    mesh.refine_topology_into(out);
     out.positions
         .resize(v_count + e_count + f_count, Vec3::ZERO);
     let (olds, new) = out.positions.split_at_mut(v_count);
@@ -45,7 +46,6 @@ pub(crate) fn step(mesh: &PolyMesh) -> PolyMesh {
     let faces = &*faces;
     let pos = &mesh.positions[..];
     let at = |i: u32| Vec3A::from(pos[i as usize]);
-    let mut ring = Vec::new();
     for (p, np) in olds.iter_mut().enumerate() {
         let s = at(p as u32);
         let start = mesh.vertex_start[p];
@@ -61,10 +61,10 @@ pub(crate) fn step(mesh: &PolyMesh) -> PolyMesh {
             }
             (fsum / 4.0 + nbr / 4.0 + 2.0 * s) / 4.0
         } else {
-            outgoing_sorted(mesh, start, &mut ring);
+            outgoing_sorted(mesh, start, ring);
             let mut nbr = Vec3A::ZERO;
             let mut fsum = Vec3A::ZERO;
-            for &h in &ring {
+            for &h in ring.iter() {
                 nbr += at(mesh.dest(h));
                 fsum += Vec3A::from(faces[mesh.face_of(h) as usize]);
             }
@@ -72,7 +72,6 @@ pub(crate) fn step(mesh: &PolyMesh) -> PolyMesh {
             (fsum / n + nbr / n + (n - 2.0) * s) / n
         });
     }
-    out
 }
 
 /// Face points, and the edge points whose faces are both made: a boundary
@@ -208,10 +207,17 @@ fn outgoing_sorted(mesh: &PolyMesh, start: u32, ring: &mut Vec<u32>) {
 /// One linear split: face centroids and edge midpoints, old vertices kept
 /// (every face of `n` corners becomes `n` quads, the surface does not move).
 pub(crate) fn linear_split(mesh: &PolyMesh) -> PolyMesh {
+    let mut out = PolyMesh::empty();
+    linear_split_into(mesh, &mut out);
+    out
+}
+
+/// [`linear_split`] into `out`.
+pub(crate) fn linear_split_into(mesh: &PolyMesh, out: &mut PolyMesh) {
     let v_count = mesh.positions.len();
     let e_count = mesh.edge_count as usize;
     let f_count = mesh.face_count();
-    let mut out = mesh.refine_topology();
+    mesh.refine_topology_into(out);
     out.positions.extend_from_slice(&mesh.positions);
     out.positions
         .resize(v_count + e_count + f_count, Vec3::ZERO);
@@ -233,5 +239,4 @@ pub(crate) fn linear_split(mesh: &PolyMesh) -> PolyMesh {
         }
         *fp = sum / corners.len() as f32;
     }
-    out
 }

@@ -117,13 +117,12 @@ impl<'a> Rules32<'a> {
 /// corner, diagonal]`.
 type Beyond = [Vec3; 3];
 
-/// The points beyond the corners at irregular vertices (boundary, or
-/// interior of valence ≠ 4), made on first use.
-struct Irregular<'m, 'r, 's> {
-    mesh: &'m PolyMesh,
-    rules: &'r mut Rules32<'s>,
+/// Work space of [`step_into`], kept between steps so that refining again
+/// allocates nothing new.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Scratch {
     /// Per vertex: where its entries start in `entries`, or [`NONE`] before
-    /// it is made. Allocated on the first irregular corner only.
+    /// it is made. Filled on the first irregular corner of a step only.
     first: Vec<u32>,
     /// One entry per outgoing half-edge of each irregular vertex made so
     /// far, in ring order.
@@ -132,39 +131,57 @@ struct Irregular<'m, 'r, 's> {
     straight: Vec<Vec3>,
 }
 
-impl Irregular<'_, '_, '_> {
+/// The points beyond the corners at irregular vertices (boundary, or
+/// interior of valence ≠ 4), made on first use.
+struct Irregular<'m, 'r, 's, 'w> {
+    mesh: &'m PolyMesh,
+    rules: &'r mut Rules32<'s>,
+    work: &'w mut Scratch,
+    /// `work.first` and `work.entries` have been reset for this mesh.
+    started: bool,
+}
+
+impl Irregular<'_, '_, '_, '_> {
     /// The points beyond vertex `p` at its outgoing half-edge `h`. Rare
     /// next to regular corners: marked cold so the face loop keeps its
     /// registers for the regular path.
     #[cold]
     fn beyond(&mut self, p: u32, h: u32) -> Beyond {
-        if self.first.is_empty() {
-            self.first = vec![NONE; self.mesh.positions.len()];
+        if !self.started {
+            self.work.first.clear();
+            self.work.first.resize(self.mesh.positions.len(), NONE);
+            self.work.entries.clear();
+            self.started = true;
         }
-        if self.first[p as usize] == NONE {
-            self.first[p as usize] = self.entries.len() as u32;
+        if self.work.first[p as usize] == NONE {
+            self.work.first[p as usize] = self.work.entries.len() as u32;
             self.make(p);
         }
         // The vertex's entries hold every outgoing half-edge, so this stops
         // inside them.
-        let mut at = self.first[p as usize] as usize;
-        while self.entries[at].0 != h {
+        let entries = &self.work.entries;
+        let mut at = self.work.first[p as usize] as usize;
+        while entries[at].0 != h {
             at += 1;
         }
-        self.entries[at].1
+        entries[at].1
     }
 
     /// Appends the entries of vertex `p`, following the rules in the module
     /// documentation.
     fn make(&mut self, p: u32) {
         let pos = &self.mesh.positions[..];
-        let ring = &mut self.ring;
+        let Scratch {
+            entries,
+            ring,
+            straight: s,
+            ..
+        } = &mut *self.work;
         self.mesh.ring_into(p, ring);
         let m = ring.out.len();
         let (q, r) = (&ring.q, &ring.r);
         let pp = pos[p as usize];
         let at = |i: u32| pos[i as usize];
-        let s = &mut self.straight;
         s.clear();
         if ring.boundary {
             // m faces, m + 1 neighbours.
@@ -191,14 +208,14 @@ impl Irregular<'_, '_, '_> {
                         _ => s[k] + s[k + 1] - pp,
                     },
                 };
-                self.entries.push((ring.out[k], [s[k], s[k + 1], diagonal]));
+                entries.push((ring.out[k], [s[k], s[k + 1], diagonal]));
             }
         } else if m == 4 {
             // Interior valence 4, the real vertices. The fast test in `step`
             // catches these first; kept so this function covers every vertex.
             for k in 0..4 {
                 let beyond = [at(q[(k + 2) & 3]), at(q[(k + 3) & 3]), at(r[(k + 2) & 3])];
-                self.entries.push((ring.out[k], beyond));
+                entries.push((ring.out[k], beyond));
             }
         } else {
             let (straight, diagonal) = self.rules.get(m);
@@ -207,7 +224,7 @@ impl Irregular<'_, '_, '_> {
             }
             for k in 0..m {
                 let d = diagonal.apply(pos, pp, ring, k);
-                self.entries.push((ring.out[k], [s[k], s[(k + 1) % m], d]));
+                entries.push((ring.out[k], [s[k], s[(k + 1) % m], d]));
             }
         }
     }
@@ -239,8 +256,15 @@ fn walk_corners(twin: &[u32], h0: u32, t: &[u32; 4]) -> [Option<(u32, u32)>; 4] 
     })
 }
 
-/// One refinement step of an all-quad mesh.
-pub(crate) fn step(mesh: &PolyMesh, tension: f32, rules: &mut Rules32) -> PolyMesh {
+/// One refinement step of the all-quad `mesh` into `out` (whose arrays are
+/// refilled), with `work` as work space.
+pub(crate) fn step_into(
+    mesh: &PolyMesh,
+    tension: f32,
+    rules: &mut Rules32,
+    work: &mut Scratch,
+    out: &mut PolyMesh,
+) {
     debug_assert!(mesh.quads);
     let (a, b) = {
         let (a, b) = four_point(f64::from(tension));
@@ -255,13 +279,11 @@ pub(crate) fn step(mesh: &PolyMesh, tension: f32, rules: &mut Rules32) -> PolyMe
     let mut irregular = Irregular {
         mesh,
         rules,
-        first: Vec::new(),
-        entries: Vec::new(),
-        ring: Ring::default(),
-        straight: Vec::new(),
+        work,
+        started: false,
     };
 
-    let mut out = mesh.refine_topology();
+    mesh.refine_topology_into(out);
     // Old vertices are kept; edge points are written by edge id (in no
     // particular order), so their part is zero-filled first.
     out.positions.extend_from_slice(pos);
@@ -319,5 +341,4 @@ pub(crate) fn step(mesh: &PolyMesh, tension: f32, rules: &mut Rules32) -> PolyMe
             }
         }
     }
-    out
 }

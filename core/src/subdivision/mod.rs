@@ -7,7 +7,9 @@
 //!   presets exam / Kobbelt / opposite, custom tables, JSON files).
 //! * [`step`] / [`subdivide`] — one or more refinement steps of
 //!   [`Scheme::Interpolating`] (the 4-point tensor scheme, old vertices kept,
-//!   see [`interpolating`](self#interpolating)) or [`Scheme::CatmullClark`].
+//!   see [`interpolating`](self#interpolating)) or [`Scheme::CatmullClark`];
+//!   [`Refiner`] and [`step_into`] do the same in buffers kept between
+//!   calls, for refining again and again.
 //!
 //! Every step makes one vertex per edge and one per face and keeps the old
 //! ones (moved by Catmull–Clark, kept bit for bit by the interpolating
@@ -209,17 +211,117 @@ pub fn check_size(mesh: &PolyMesh, levels: u32) -> Result<u64, SubdivisionError>
 /// One step. The interpolating scheme needs an all-quad mesh; given
 /// anything else it first splits linearly (see [`prepare`]).
 pub fn step(mesh: &PolyMesh, params: &Params) -> PolyMesh {
+    let mut out = PolyMesh::empty();
+    step_into(mesh, params, &mut out);
+    out
+}
+
+/// [`step`] into `out`, whatever it held: its arrays are cleared and
+/// refilled, so their capacity is reused and a step into a buffer that
+/// has held a mesh this large allocates nothing for the result. The
+/// result is the same, bit for bit, as [`step`]'s. (To refine several
+/// levels again and again, [`Refiner`] keeps every level and the steps'
+/// work space too.)
+pub fn step_into(mesh: &PolyMesh, params: &Params, out: &mut PolyMesh) {
+    step_with(mesh, params, out, &mut Work::default());
+}
+
+/// Work space of the steps, kept by a [`Refiner`] between calls.
+#[derive(Clone, Debug, Default)]
+struct Work {
+    /// The interpolating step's tables of irregular vertices.
+    irregular: interpolating::Scratch,
+    /// Catmull–Clark's outgoing half-edges of one vertex.
+    ring: Vec<u32>,
+    /// A mesh with other faces than quads, split linearly for the
+    /// interpolating scheme.
+    quads: Option<PolyMesh>,
+}
+
+/// The one implementation of a step: into `out`, with `work` as work space.
+fn step_with(mesh: &PolyMesh, params: &Params, out: &mut PolyMesh, work: &mut Work) {
     match params.scheme {
-        Scheme::CatmullClark => catmull_clark::step(mesh),
+        Scheme::CatmullClark => catmull_clark::step_into(mesh, out, &mut work.ring),
         Scheme::Interpolating => {
             let mut rules = interpolating::Rules32::new(&params.rules);
+            let tension = params.tension as f32;
             if mesh.is_all_quads() {
-                interpolating::step(mesh, params.tension as f32, &mut rules)
+                interpolating::step_into(mesh, tension, &mut rules, &mut work.irregular, out);
             } else {
-                let quads = catmull_clark::linear_split(mesh);
-                interpolating::step(&quads, params.tension as f32, &mut rules)
+                let quads = work.quads.get_or_insert_with(PolyMesh::empty);
+                catmull_clark::linear_split_into(mesh, quads);
+                interpolating::step_into(quads, tension, &mut rules, &mut work.irregular, out);
             }
         }
+    }
+}
+
+/// Refines a mesh again and again without asking for new memory: the
+/// arrays of every level and the steps' work space are kept between calls
+/// and refilled. The subdivision topic refines again on every weight edit;
+/// with a `Refiner` that costs only the arithmetic (fresh arrays of this
+/// size are pages the kernel must fault in and zero each time).
+///
+/// Whatever was refined before (a larger mesh, more levels, the other
+/// scheme), [`Refiner::subdivide`] gives the same mesh, bit for bit, as
+/// the same number of [`step`]s. It holds the buffers of its last
+/// subdivision (their capacity may be that of an earlier, larger mesh);
+/// drop it to free them.
+#[derive(Clone, Debug, Default)]
+pub struct Refiner {
+    /// Level `k + 1` of the last subdivision is `levels[k]`.
+    levels: Vec<PolyMesh>,
+    work: Work,
+}
+
+impl Refiner {
+    /// A refiner with no buffers yet.
+    pub fn new() -> Refiner {
+        Refiner::default()
+    }
+
+    /// `base` refined `levels` times (checked as [`subdivide_levels`]
+    /// checks: the parameters, then the size); `base` itself for 0.
+    pub fn subdivide<'a>(
+        &'a mut self,
+        base: &'a PolyMesh,
+        params: &Params,
+        levels: u32,
+    ) -> Result<&'a PolyMesh, SubdivisionError> {
+        self.subdivide_with(base, params, levels, &mut |_| true)
+    }
+
+    /// [`Refiner::subdivide`], asking `keep_going(level)` after each
+    /// finished level and stopping with [`SubdivisionError::Cancelled`]
+    /// when it returns false.
+    pub fn subdivide_with<'a>(
+        &'a mut self,
+        base: &'a PolyMesh,
+        params: &Params,
+        levels: u32,
+        keep_going: &mut dyn FnMut(u32) -> bool,
+    ) -> Result<&'a PolyMesh, SubdivisionError> {
+        params.validate()?;
+        check_size(base, levels)?;
+        let n = levels as usize;
+        self.levels.truncate(n);
+        self.levels.resize_with(n, PolyMesh::empty);
+        for level in 1..=n {
+            let (done, rest) = self.levels.split_at_mut(level - 1);
+            let coarse = done.last().unwrap_or(base);
+            let Some(out) = rest.first_mut() else { break };
+            step_with(coarse, params, out, &mut self.work);
+            if !keep_going(level as u32) {
+                return Err(SubdivisionError::Cancelled);
+            }
+        }
+        Ok(self.levels.last().unwrap_or(base))
+    }
+
+    /// The finest level of the last subdivision, taken out (`None` after 0
+    /// levels).
+    fn take_finest(&mut self) -> Option<PolyMesh> {
+        self.levels.pop()
     }
 }
 
@@ -293,11 +395,9 @@ pub fn subdivide(
 ) -> Result<Subdivision, SubdivisionError> {
     params.validate()?;
     let prepared = prepare(mesh, params.scheme)?;
-    check_size(&prepared.mesh, levels)?;
-    let mut poly = prepared.mesh;
-    for _ in 0..levels {
-        poly = step(&poly, params);
-    }
+    let mut refiner = Refiner::new();
+    refiner.subdivide(&prepared.mesh, params, levels)?;
+    let poly = refiner.take_finest().unwrap_or(prepared.mesh);
     let mesh = poly.to_mesh()?;
     Ok(Subdivision {
         mesh,

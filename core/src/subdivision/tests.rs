@@ -532,3 +532,165 @@ fn sizes_are_refused_before_allocating() {
     };
     assert!(matches!(bad.validate(), Err(SubdivisionError::Tension(_))));
 }
+
+/// Panics unless `a` and `b` are the same mesh: positions bit for bit and
+/// every adjacency array.
+#[track_caller]
+fn assert_same_mesh(a: &PolyMesh, b: &PolyMesh, what: &str) {
+    let bits = |m: &PolyMesh| -> Vec<[u32; 3]> {
+        m.positions
+            .iter()
+            .map(|p| p.to_array().map(f32::to_bits))
+            .collect()
+    };
+    assert!(bits(a) == bits(b), "{what}: positions differ");
+    assert_eq!(a.corner_vertex, b.corner_vertex, "{what}: corners");
+    assert_eq!(a.twin, b.twin, "{what}: twins");
+    assert_eq!(a.edge, b.edge, "{what}: edge ids");
+    assert_eq!(a.edge_count, b.edge_count, "{what}: edge count");
+    assert_eq!(a.vertex_start, b.vertex_start, "{what}: vertex starts");
+    assert_eq!(a.face_start, b.face_start, "{what}: face starts");
+    assert_eq!(a.corner_face, b.corner_face, "{what}: corner faces");
+    assert_eq!(a.quads, b.quads, "{what}: all quads");
+}
+
+/// `levels` fresh steps.
+fn fresh(base: &PolyMesh, p: &Params, levels: u32) -> PolyMesh {
+    let mut mesh = base.clone();
+    for _ in 0..levels {
+        mesh = step(&mesh, p);
+    }
+    mesh
+}
+
+/// Two triangles and a quad: not all quads, with a boundary.
+fn mixed_mesh() -> Mesh {
+    Mesh::new(
+        vec![
+            Vec3::ZERO,
+            Vec3::X,
+            Vec3::new(0.0, 0.0, -1.0),
+            Vec3::new(1.0, 0.2, -1.0),
+            Vec3::new(2.0, 0.0, 0.0),
+            Vec3::new(2.0, -0.3, -1.0),
+        ],
+        vec![vec![0, 1, 3], vec![0, 3, 2], vec![1, 4, 5, 3]],
+    )
+    .unwrap()
+}
+
+#[test]
+fn a_refiner_gives_the_bits_of_fresh_steps_whatever_it_refined_before() {
+    let kobbelt = Params {
+        tension: 0.1,
+        ..params(Scheme::Interpolating, Preset::Kobbelt { omega: 1.0 })
+    };
+    let exam = params(Scheme::Interpolating, Preset::Exam);
+    let cc = params(Scheme::CatmullClark, Preset::Exam);
+    let torus = shapes::torus(12, 9, 1.0, 0.35).unwrap();
+    let patch5 = shapes::extraordinary_patch(5, 3).unwrap();
+    let patch3 = shapes::extraordinary_patch(3, 2).unwrap();
+    // Larger to smaller meshes, deeper to shallower, scheme and rules
+    // changing, the same request twice, and 0 levels.
+    let runs: [(&str, &Mesh, &Params, u32); 11] = [
+        ("torus", &torus, &exam, 3),
+        ("patch5", &patch5, &exam, 3),
+        ("patch5", &patch5, &exam, 3),
+        ("cube", &shapes::cube(), &cc, 4),
+        ("patch3", &patch3, &kobbelt, 2),
+        ("torus", &torus, &cc, 1),
+        ("mixed", &mixed_mesh(), &exam, 3),
+        ("mixed", &mixed_mesh(), &cc, 2),
+        ("icosahedron", &shapes::icosahedron_quads(), &kobbelt, 3),
+        ("cube", &shapes::cube(), &exam, 0),
+        ("patch5", &patch5, &cc, 2),
+    ];
+    let mut refiner = Refiner::new();
+    for (i, &(name, mesh, p, levels)) in runs.iter().enumerate() {
+        let what = format!("run {i}: {name}, {}, {levels} levels", p.scheme.id());
+        let base = prepare(mesh, p.scheme).unwrap().mesh;
+        let reused = refiner.subdivide(&base, p, levels).unwrap();
+        assert_same_mesh(reused, &fresh(&base, p, levels), &what);
+        assert_same_mesh(reused, &subdivide(mesh, p, levels).unwrap().poly, &what);
+    }
+}
+
+#[test]
+fn a_refiner_splits_other_faces_linearly_like_step() {
+    // Given an unprepared mesh that is not all quads, the interpolating
+    // step splits it first; the split is kept in the refiner's work space.
+    let p = Params::default();
+    let mut refiner = Refiner::new();
+    for mesh in [mixed_mesh(), shapes::cube(), mixed_mesh()] {
+        let base = PolyMesh::from_mesh(&mesh).unwrap();
+        let reused = refiner.subdivide(&base, &p, 2).unwrap();
+        assert_same_mesh(reused, &fresh(&base, &p, 2), "unprepared");
+    }
+}
+
+#[test]
+fn step_into_a_used_buffer_equals_a_fresh_step() {
+    let exam = Params::default();
+    let cc = params(Scheme::CatmullClark, Preset::Exam);
+    let big = prepare(
+        &shapes::torus(16, 12, 1.0, 0.3).unwrap(),
+        Scheme::Interpolating,
+    )
+    .unwrap()
+    .mesh;
+    let mut out = PolyMesh::empty();
+    step_into(&fresh(&big, &cc, 1), &cc, &mut out);
+    for (mesh, p) in [
+        (shapes::extraordinary_patch(5, 2).unwrap(), &exam),
+        (mixed_mesh(), &exam),
+        (mixed_mesh(), &cc),
+        (shapes::cube(), &cc),
+    ] {
+        let base = PolyMesh::from_mesh(&mesh).unwrap();
+        step_into(&base, p, &mut out);
+        assert_same_mesh(&out, &step(&base, p), p.scheme.id());
+    }
+}
+
+#[test]
+fn a_refiner_refuses_and_cancels_like_subdivide_levels_and_recovers() {
+    let base = prepare(&shapes::cube(), Scheme::Interpolating)
+        .unwrap()
+        .mesh;
+    let p = Params::default();
+    let mut refiner = Refiner::new();
+    assert!(matches!(
+        refiner.subdivide(&base, &p, 12),
+        Err(SubdivisionError::TooLarge { levels: 12, .. })
+    ));
+    let bad = Params {
+        tension: 1.0,
+        ..Params::default()
+    };
+    assert_eq!(
+        refiner.subdivide(&base, &bad, 2).unwrap_err(),
+        SubdivisionError::Tension(1.0)
+    );
+    let mut seen = Vec::new();
+    let e = refiner
+        .subdivide_with(&base, &p, 4, &mut |level| {
+            seen.push(level);
+            level < 2
+        })
+        .unwrap_err();
+    assert_eq!(e, SubdivisionError::Cancelled);
+    assert_eq!(seen, [1, 2]);
+    // A cancelled refinement leaves nothing behind that changes the next.
+    let mut levels_done = 0;
+    let reused = refiner
+        .subdivide_with(&base, &p, 3, &mut |level| {
+            levels_done = level;
+            true
+        })
+        .unwrap();
+    assert_eq!(levels_done, 3);
+    assert_same_mesh(reused, &fresh(&base, &p, 3), "after a cancel");
+    // No levels: the base itself.
+    let same = refiner.subdivide(&base, &p, 0).unwrap();
+    assert!(std::ptr::eq(same, &raw const base));
+}

@@ -500,28 +500,50 @@ impl PolyMesh {
         }
     }
 
-    /// Derives the connectivity of one refinement step (every face of `n`
-    /// corners becomes `n` quads: corner, edge point, face point, edge point).
-    /// Vertices of the result: the old ones, then one per edge (by edge id),
-    /// then one per face. Positions are left for the scheme to fill in; the
-    /// returned vector has room for them.
-    pub(crate) fn refine_topology(&self) -> PolyMesh {
+    /// A mesh with nothing in it: the buffers a refinement fills.
+    pub(crate) fn empty() -> PolyMesh {
+        PolyMesh {
+            positions: Vec::new(),
+            face_start: Vec::new(),
+            corner_vertex: Vec::new(),
+            corner_face: Vec::new(),
+            twin: Vec::new(),
+            edge: Vec::new(),
+            edge_count: 0,
+            vertex_start: Vec::new(),
+            quads: true,
+        }
+    }
+
+    /// Derives the connectivity of one refinement step into `out`, whose
+    /// arrays are cleared and refilled (their capacity is kept). Every face
+    /// of `n` corners becomes `n` quads: corner, edge point, face point,
+    /// edge point. Vertices of the result: the old ones, then one per edge
+    /// (by edge id), then one per face. `out`'s positions are left empty,
+    /// with room for all of them, for the scheme to fill in.
+    pub(crate) fn refine_topology_into(&self, out: &mut PolyMesh) {
         let v = self.positions.len() as u32;
         let e = self.edge_count;
         let n = self.corner_vertex.len();
         let face_count = self.face_count() as u32;
         let child_vertices = (v + e + face_count) as usize;
-        let (corner_vertex, twin, edge) = if self.quads {
-            self.refine_quads()
+        for array in [&mut out.corner_vertex, &mut out.twin, &mut out.edge] {
+            array.clear();
+            array.reserve(4 * n);
+        }
+        if self.quads {
+            self.refine_quads(out);
         } else {
-            self.refine_polygons()
-        };
+            self.refine_polygons(out);
+        }
         // Vertex starts: the old vertices keep their corner (its first
         // child), an edge vertex starts at the child of its representative
         // half-edge that runs inwards (from the boundary on a boundary), a
         // face vertex at the child of the face's first corner. Only the
         // edge part is written out of order, so only it is zero-filled.
-        let mut vertex_start = Vec::with_capacity(child_vertices);
+        let vertex_start = &mut out.vertex_start;
+        vertex_start.clear();
+        vertex_start.reserve(child_vertices);
         vertex_start.extend(self.vertex_start.iter().map(|&s| 4 * s));
         vertex_start.resize((v + e) as usize, 0);
         let edge_start = &mut vertex_start[v as usize..];
@@ -534,27 +556,23 @@ impl PolyMesh {
             }
         }
         vertex_start.extend((0..face_count as usize).map(|f| 4 * self.face_range(f).0 + 2));
-        PolyMesh {
-            positions: Vec::with_capacity(child_vertices),
-            face_start: Vec::new(),
-            corner_vertex,
-            corner_face: Vec::new(),
-            twin,
-            edge,
-            edge_count: 2 * e + n as u32,
-            vertex_start,
-            quads: true,
-        }
+        out.positions.clear();
+        out.positions.reserve(child_vertices);
+        out.face_start.clear();
+        out.corner_face.clear();
+        out.edge_count = 2 * e + n as u32;
+        out.quads = true;
     }
 
-    /// The child corner, twin and edge arrays of an all-quad mesh.
+    /// The child corner, twin and edge arrays of an all-quad mesh, appended
+    /// to `out`'s (empty) arrays.
     ///
     /// Parent face `f` (half-edges `4f + i`) becomes 16 child half-edges,
-    /// so each array is collected face by face as `[[u32; 4]; 4]` blocks
-    /// from an exact-size iterator (written in place, no per-element
-    /// capacity checks, no zero-fill) and flattened without copying.
-    /// Each array is its own pass, reading only the parent arrays it needs.
-    fn refine_quads(&self) -> (Vec<u32>, Vec<u32>, Vec<u32>) {
+    /// so each array is extended face by face with `[u32; 16]` blocks from
+    /// an exact-size iterator (written in place, no per-element capacity
+    /// checks, no zero-fill). Each array is its own pass, reading only the
+    /// parent arrays it needs.
+    fn refine_quads(&self, out: &mut PolyMesh) {
         let v = self.positions.len() as u32;
         let e = self.edge_count;
         let (cv4, _) = self.corner_vertex.as_chunks::<4>();
@@ -562,72 +580,54 @@ impl PolyMesh {
         let (ed4, _) = self.edge.as_chunks::<4>();
         // Corner i of a face: its previous corner is i + 3 (mod 4).
         let p = |i: usize| (i + 3) & 3;
-        let corner_vertex: Vec<[[u32; 4]; 4]> = cv4
-            .iter()
-            .zip(ed4)
-            .enumerate()
-            .map(|(f, (c, ed))| {
+        out.corner_vertex
+            .extend(cv4.iter().zip(ed4).enumerate().flat_map(|(f, (c, ed))| {
                 let face_vertex = v + e + f as u32;
-                std::array::from_fn(|i| [c[i], v + ed[i], face_vertex, v + ed[p(i)]])
-            })
-            .collect();
-        let twin: Vec<[[u32; 4]; 4]> = tw4
-            .iter()
-            .enumerate()
-            .map(|(f, t)| {
+                flat16(std::array::from_fn(|i| {
+                    [c[i], v + ed[i], face_vertex, v + ed[p(i)]]
+                }))
+            }));
+        out.twin.extend(tw4.iter().enumerate().flat_map(|(f, t)| {
+            let h0 = 4 * f as u32;
+            flat16(std::array::from_fn(|i| {
+                let (th, tp) = (t[i], t[p(i)]);
+                [
+                    if th == NONE {
+                        NONE
+                    } else {
+                        4 * quad_next(th) + 3
+                    },
+                    4 * (h0 + ((i as u32 + 1) & 3)) + 2,
+                    4 * (h0 + p(i) as u32) + 1,
+                    if tp == NONE { NONE } else { 4 * tp },
+                ]
+            }))
+        }));
+        out.edge
+            .extend(tw4.iter().zip(ed4).enumerate().flat_map(|(f, (t, ed))| {
                 let h0 = 4 * f as u32;
-                std::array::from_fn(|i| {
-                    let (th, tp) = (t[i], t[p(i)]);
-                    [
-                        if th == NONE {
-                            NONE
-                        } else {
-                            4 * quad_next(th) + 3
-                        },
-                        4 * (h0 + ((i as u32 + 1) & 3)) + 2,
-                        4 * (h0 + p(i) as u32) + 1,
-                        if tp == NONE { NONE } else { 4 * tp },
-                    ]
-                })
-            })
-            .collect();
-        let edge: Vec<[[u32; 4]; 4]> = tw4
-            .iter()
-            .zip(ed4)
-            .enumerate()
-            .map(|(f, (t, ed))| {
-                let h0 = 4 * f as u32;
-                std::array::from_fn(|i| {
+                flat16(std::array::from_fn(|i| {
                     let (h, pv) = (h0 + i as u32, h0 + p(i) as u32);
                     // The half of edge `ed[i]` at h's origin: 2e for the
-                    // representative half-edge (the lower index, or the only
-                    // one), 2e + 1 otherwise. NONE is u32::MAX, so `t < h`
-                    // is false on a boundary.
+                    // representative half-edge (the lower index, or the
+                    // only one), 2e + 1 otherwise. NONE is u32::MAX, so
+                    // `t < h` is false on a boundary.
                     [
                         2 * ed[i] + u32::from(t[i] < h),
                         2 * e + h,
                         2 * e + pv,
                         2 * ed[p(i)] + u32::from(pv < t[p(i)]),
                     ]
-                })
-            })
-            .collect();
-        (
-            corner_vertex.into_flattened().into_flattened(),
-            twin.into_flattened().into_flattened(),
-            edge.into_flattened().into_flattened(),
-        )
+                }))
+            }));
     }
 
     /// The child corner, twin and edge arrays of a mesh with faces of any
-    /// size (level 0 only: every refined mesh is all quads).
-    fn refine_polygons(&self) -> (Vec<u32>, Vec<u32>, Vec<u32>) {
+    /// size (level 0 only: every refined mesh is all quads), appended to
+    /// `out`'s (empty) arrays.
+    fn refine_polygons(&self, out: &mut PolyMesh) {
         let v = self.positions.len() as u32;
         let e = self.edge_count;
-        let n = self.corner_vertex.len();
-        let mut corner_vertex = Vec::with_capacity(4 * n);
-        let mut twin = Vec::with_capacity(4 * n);
-        let mut edge = Vec::with_capacity(4 * n);
         for f in 0..self.face_count() {
             let (s, end) = (self.face_start[f], self.face_start[f + 1]);
             for h in s..end {
@@ -637,13 +637,13 @@ impl PolyMesh {
                 let ep = self.edge[pv as usize];
                 let th = self.twin[h as usize];
                 let tp = self.twin[pv as usize];
-                corner_vertex.extend_from_slice(&[
+                out.corner_vertex.extend_from_slice(&[
                     self.corner_vertex[h as usize],
                     v + eh,
                     v + e + f as u32,
                     v + ep,
                 ]);
-                twin.extend_from_slice(&[
+                out.twin.extend_from_slice(&[
                     if th == NONE {
                         NONE
                     } else {
@@ -653,7 +653,7 @@ impl PolyMesh {
                     4 * pv + 1,
                     if tp == NONE { NONE } else { 4 * tp },
                 ]);
-                edge.extend_from_slice(&[
+                out.edge.extend_from_slice(&[
                     2 * eh + u32::from(th < h),
                     2 * e + h,
                     2 * e + pv,
@@ -661,8 +661,17 @@ impl PolyMesh {
                 ]);
             }
         }
-        (corner_vertex, twin, edge)
     }
+}
+
+/// The sixteen child half-edges of a quad, corner by corner, as one array.
+#[inline]
+fn flat16(blocks: [[u32; 4]; 4]) -> [u32; 16] {
+    let mut flat = [0u32; 16];
+    for (out, &x) in flat.iter_mut().zip(blocks.iter().flatten()) {
+        *out = x;
+    }
+    flat
 }
 
 /// The next corner of a quad: half-edges `4f .. 4f + 3` form face `f`.
