@@ -86,6 +86,9 @@ def icospheres():
 
 
 def subdivision():
+    """Refinement rows: the repeated refine with kept buffers (the app's use,
+    which the targets are for), then the same with fresh arrays each time as
+    extra rows, each against the output-arrays floor written the same way."""
     inputs = subdivision_inputs()
     for name in inputs:
         times = {}
@@ -96,9 +99,9 @@ def subdivision():
             times[scheme] = t
             rate = n / t if t and n else None
             row(
-                f"{scheme}, {name}, 2 levels",
-                "—" if rate is None else f"{rate / 1e6:.1f} M vertices/s",
-                f"output-arrays floor {ms(floor)}",
+                f"{scheme}, {name}, 2 levels (buffers kept)",
+                "—" if rate is None else f"{rate / 1e6:.1f} M vertices/s ({ms(t)})",
+                f"output-arrays floor, kept {ms(floor)}",
                 "—" if not (t and floor) else f"{t / floor:.2f}× floor",
                 "≥ 20 M vertices/s",
                 None if rate is None else rate >= 20e6,
@@ -112,6 +115,19 @@ def subdivision():
             "≤ 1.5×",
             None if not (a and b) else a / b <= 1.5,
         )
+        for scheme in ("interpolating", "catmull-clark"):
+            t = seconds("refine_2_levels", f"{scheme}_fresh", name)
+            n = elements("refine_2_levels", f"{scheme}_fresh", name)
+            floor = seconds("refine_2_levels", "output_arrays_floor_fresh", name)
+            rate = n / t if t and n else None
+            row(
+                f"{scheme}, {name}, 2 levels (fresh arrays)",
+                "—" if rate is None else f"{rate / 1e6:.1f} M vertices/s ({ms(t)})",
+                f"output-arrays floor, fresh {ms(floor)}",
+                "—" if not (t and floor) else f"{t / floor:.2f}× floor",
+                "extra row (no target)",
+                None,
+            )
     t = seconds("edit_to_surface_4_levels", "interpolating", "cube")
     cc = seconds("edit_to_surface_4_levels", "catmull-clark", "cube")
     row(

@@ -3,13 +3,24 @@
 //! * `refine_2_levels`: two steps from a ~10 k-quad mesh (a closed torus and
 //!   an open valence-5 patch), interpolating (default parameters, exam
 //!   rules) and Catmull–Clark. `prepare` runs once outside the loop;
-//!   throughput is counted in output (level-2) vertices. Against them, two
-//!   floors: the write-only floor (allocate and fill the result's positions
-//!   and four corner indices per face, nothing else) and the output-arrays
-//!   floor (allocate and fill every array both levels hold, adjacency
-//!   included, which is what a step must at least do).
-//! * `edit_to_surface`: what the app does after a weight edit — four levels
-//!   with `subdivide` and the vertex normals of the result.
+//!   throughput is counted in output (level-2) vertices.
+//!   - `interpolating`, `catmull-clark`: the use that matters, refining the
+//!     same mesh again and again as the app does on every weight edit, with
+//!     one [`Refiner`] whose buffers are kept between iterations.
+//!   - `interpolating_fresh`, `catmull-clark_fresh`: two plain `step`s,
+//!     every array freshly allocated each time (too large for the allocator
+//!     to keep, so the kernel faults in and zeroes new pages each time).
+//!
+//!   Against them, floors: the write-only floor (allocate and fill the
+//!   result's positions and four corner indices per face, nothing else),
+//!   and the output-arrays floor (fill every array both levels hold,
+//!   adjacency included, which is what a step must at least do), both into
+//!   buffers kept between iterations (`output_arrays_floor`, the baseline of
+//!   the reused rows) and into fresh ones (`output_arrays_floor_fresh`, the
+//!   baseline of the fresh rows).
+//! * `edit_to_surface`: what the app does after a weight edit — validate
+//!   the mesh, four levels with a kept [`Refiner`], the plain mesh and its
+//!   vertex normals.
 //!
 //! Everything runs on one core. The machine is shared and noisy: compare
 //! numbers from the same run only.
@@ -19,7 +30,7 @@ use std::hint::black_box;
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use gfxlab_core::Mesh;
 use gfxlab_core::shapes;
-use gfxlab_core::subdivision::{self, Params, Scheme};
+use gfxlab_core::subdivision::{self, Params, Refiner, Scheme};
 use glam::Vec3;
 
 /// The ~10 k-quad inputs of the refinement benchmark.
@@ -45,14 +56,40 @@ fn params(scheme: Scheme) -> Params {
     }
 }
 
-/// The arrays one refined level holds, allocated and written in order:
-/// positions, and the corner, twin and edge index of every half-edge and the
-/// start half-edge of every vertex.
-fn write_level(vertices: usize, half_edges: usize) -> (Vec<Vec3>, [Vec<u32>; 4]) {
-    let positions = (0..vertices).map(|i| Vec3::splat(i as f32)).collect();
-    let index = |k: u32| (0..half_edges as u32).map(|i| i ^ k).collect();
-    let starts = (0..vertices as u32).collect();
-    (positions, [index(0), index(1), index(2), starts])
+/// The arrays one refined level holds: positions, and the corner, twin and
+/// edge index of every half-edge and the start half-edge of every vertex.
+#[derive(Default)]
+struct LevelArrays {
+    positions: Vec<Vec3>,
+    corners: Vec<u32>,
+    twins: Vec<u32>,
+    edges: Vec<u32>,
+    starts: Vec<u32>,
+}
+
+impl LevelArrays {
+    /// Clears and refills every array (capacity kept), in order.
+    fn write(&mut self, vertices: usize, half_edges: usize) {
+        self.positions.clear();
+        self.positions
+            .extend((0..vertices).map(|i| Vec3::splat(i as f32)));
+        for (k, index) in [&mut self.corners, &mut self.twins, &mut self.edges]
+            .into_iter()
+            .enumerate()
+        {
+            index.clear();
+            index.extend((0..half_edges as u32).map(|i| i ^ k as u32));
+        }
+        self.starts.clear();
+        self.starts.extend(0..vertices as u32);
+    }
+
+    /// The same arrays, freshly allocated.
+    fn fresh(vertices: usize, half_edges: usize) -> LevelArrays {
+        let mut level = LevelArrays::default();
+        level.write(vertices, half_edges);
+        level
+    }
 }
 
 fn refine_two_levels(c: &mut Criterion) {
@@ -68,9 +105,19 @@ fn refine_two_levels(c: &mut Criterion) {
             let fine = subdivision::step(&coarse, &p);
             let (vertices, faces) = (fine.vertex_count(), fine.face_count());
             group.throughput(Throughput::Elements(vertices as u64));
+            let mut refiner = Refiner::new();
             group.bench_with_input(BenchmarkId::new(scheme.id(), name), &base, |b, base| {
-                b.iter(|| black_box(subdivision::step(&subdivision::step(base, &p), &p)));
+                b.iter(|| {
+                    black_box(refiner.subdivide(base, &p, 2).expect("fits the cap"));
+                });
             });
+            group.bench_with_input(
+                BenchmarkId::new(format!("{}_fresh", scheme.id()), name),
+                &base,
+                |b, base| {
+                    b.iter(|| black_box(subdivision::step(&subdivision::step(base, &p), &p)));
+                },
+            );
             if scheme != Scheme::Interpolating {
                 // Both schemes give the same counts: one set of floors per mesh.
                 continue;
@@ -92,22 +139,35 @@ fn refine_two_levels(c: &mut Criterion) {
                 },
             );
             // Every array the two levels hold (adjacency included), in the
-            // sizes and lifetimes of the real loop: level 1 lives while
-            // level 2 is written. Unlike the floor above these are too large
-            // for the allocator to keep between iterations, so fresh pages
-            // are faulted in each time, as in the real loop.
-            let levels = [
-                (coarse.vertex_count(), coarse.half_edge_count()),
-                (vertices, fine.half_edge_count()),
-            ];
+            // sizes of the real loop, into buffers kept between iterations
+            // as a Refiner keeps its levels.
+            let (v1, h1) = (coarse.vertex_count(), coarse.half_edge_count());
+            let h2 = fine.half_edge_count();
+            let mut kept = [LevelArrays::default(), LevelArrays::default()];
             group.bench_with_input(
                 BenchmarkId::new("output_arrays_floor", name),
-                &levels,
-                |b, &[(v1, h1), (v2, h2)]| {
+                &(v1, h1, vertices, h2),
+                |b, &(v1, h1, v2, h2)| {
                     b.iter(|| {
-                        let first = write_level(v1, h1);
+                        let [first, second] = &mut kept;
+                        first.write(v1, h1);
+                        second.write(v2, h2);
+                        black_box(&kept);
+                    });
+                },
+            );
+            // The same, freshly allocated, with the lifetimes of two plain
+            // steps: level 1 lives while level 2 is written. These are too
+            // large for the allocator to keep between iterations, so fresh
+            // pages are faulted in each time, as in the fresh rows.
+            group.bench_with_input(
+                BenchmarkId::new("output_arrays_floor_fresh", name),
+                &(v1, h1, vertices, h2),
+                |b, &(v1, h1, v2, h2)| {
+                    b.iter(|| {
+                        let first = LevelArrays::fresh(v1, h1);
                         black_box(&first);
-                        black_box(write_level(v2, h2))
+                        black_box(LevelArrays::fresh(v2, h2))
                     });
                 },
             );
@@ -125,21 +185,28 @@ fn edit_to_surface(c: &mut Criterion) {
             shapes::extraordinary_patch(5, 4).expect("valid patch"),
         ),
     ];
-    let p = Params::default();
     let mut group = c.benchmark_group("edit_to_surface_4_levels");
     group.sample_size(20);
     for (name, mesh) in inputs {
-        let vertices = subdivision::subdivide(&mesh, &p, 4)
-            .expect("fits the cap")
-            .mesh
-            .vertex_count();
-        group.throughput(Throughput::Elements(vertices as u64));
-        group.bench_with_input(BenchmarkId::new("interpolating", name), &mesh, |b, mesh| {
-            b.iter(|| {
-                let s = subdivision::subdivide(mesh, &p, 4).expect("fits the cap");
-                black_box(s.mesh.vertex_normals())
+        for scheme in Scheme::ALL {
+            let p = params(scheme);
+            let vertices = subdivision::subdivide(&mesh, &p, 4)
+                .expect("fits the cap")
+                .mesh
+                .vertex_count();
+            group.throughput(Throughput::Elements(vertices as u64));
+            let mut refiner = Refiner::new();
+            group.bench_with_input(BenchmarkId::new(scheme.id(), name), &mesh, |b, mesh| {
+                b.iter(|| {
+                    let base = subdivision::prepare(mesh, scheme)
+                        .expect("a valid surface")
+                        .mesh;
+                    let finest = refiner.subdivide(&base, &p, 4).expect("fits the cap");
+                    let surface = finest.to_mesh().expect("finite");
+                    black_box(surface.vertex_normals())
+                });
             });
-        });
+        }
     }
     group.finish();
 }
