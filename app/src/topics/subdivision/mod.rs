@@ -12,7 +12,7 @@ use std::sync::{Arc, mpsc};
 use egui::Color32;
 use gfxlab_core::Mesh;
 use gfxlab_core::subdivision::{
-    self, Params, Preset, RuleSet, Scheme, SubdivisionError, faces_after, prepare,
+    self, Params, Preset, Refiner, RuleSet, Scheme, SubdivisionError, faces_after, prepare,
 };
 use glam::Vec3;
 
@@ -280,6 +280,9 @@ pub struct SubdivisionTopic {
     /// last frame, with their valence.
     pub markers_on_screen: Vec<(egui::Pos2, usize)>,
     dialogs: Option<mpsc::Receiver<DialogResult>>,
+    /// Buffers of the builds on the UI thread, kept between edits so that
+    /// rebuilding while a weight is dragged allocates nothing (not saved).
+    refiner: Refiner,
 }
 
 enum DialogResult {
@@ -331,15 +334,26 @@ pub fn build(
     cancel: &AtomicBool,
     progress: &AtomicU32,
 ) -> Result<Built, String> {
+    build_with(&mut Refiner::new(), mesh, params, level, cancel, progress)
+}
+
+/// [`build`] in `refiner`'s buffers, kept by the caller between builds.
+fn build_with(
+    refiner: &mut Refiner,
+    mesh: &Mesh,
+    params: &Params,
+    level: u32,
+    cancel: &AtomicBool,
+    progress: &AtomicU32,
+) -> Result<Built, String> {
     let prepared = prepare(mesh, params.scheme).map_err(|e| plain(&e.into()))?;
-    let levels = subdivision::subdivide_levels(&prepared.mesh, params, level, &mut |done| {
-        progress.store(done, Ordering::Relaxed);
-        !cancel.load(Ordering::Relaxed)
-    })
-    .map_err(|e| plain(&e))?;
-    let (Some(base), Some(last)) = (levels.first(), levels.last()) else {
-        return Err("nothing was computed".to_owned());
-    };
+    let base = &prepared.mesh;
+    let last = refiner
+        .subdivide_with(base, params, level, &mut |done| {
+            progress.store(done, Ordering::Relaxed);
+            !cancel.load(Ordering::Relaxed)
+        })
+        .map_err(|e| plain(&e))?;
     let net = base
         .edge_segments()
         .into_iter()
@@ -436,6 +450,7 @@ impl SubdivisionTopic {
                 path_text: String::new(),
                 markers_on_screen: Vec::new(),
                 dialogs: None,
+                refiner: Refiner::new(),
             },
             problem,
         )
@@ -567,7 +582,8 @@ impl SubdivisionTopic {
         if self.compare_for.as_ref() != Some(&key) {
             // The comparison is drawn only where it is quick.
             self.compare_built = if planned(&self.input.mesh, &key) <= SYNC_FACES {
-                build(
+                build_with(
+                    &mut self.refiner,
                     &self.input.mesh,
                     &key.params,
                     key.level,
@@ -590,7 +606,8 @@ impl SubdivisionTopic {
         }
         if planned(&self.input.mesh, &key) <= SYNC_FACES {
             self.job = None;
-            let result = build(
+            let result = build_with(
+                &mut self.refiner,
                 &self.input.mesh,
                 &key.params,
                 key.level,
