@@ -21,7 +21,7 @@ use base64::Engine as _;
 use glam::{Mat4, Quat, Vec3};
 use serde::Serialize;
 
-use super::{ImportReason, MAX_FILE_BYTES, read_limited};
+use super::{ImportReason, MAX_COORDINATE, MAX_FILE_BYTES, read_limited};
 use crate::mesh::{MAX_ELEMENTS, Mesh};
 
 /// Key in a primitive's `extras` listing the polygon sizes that the
@@ -36,6 +36,12 @@ const MAX_NODE_VISITS: usize = 1_000_000;
 // ---------------------------------------------------------------- import ---
 
 /// Imports glTF JSON (`is_glb == false`) or binary glTF.
+///
+/// The scene's node tree is measured before anything is read from the
+/// buffers: how many mesh instances it places and how many vertices and
+/// face corners they add up to ([`scene_roots`], [`Totals`]), so a small
+/// file whose nodes share children over and over is refused with the
+/// figure it would need, before any vertex array is built.
 pub(super) fn import(
     bytes: &[u8],
     is_glb: bool,
@@ -48,7 +54,15 @@ pub(super) fn import(
     };
     let root = parse_root(json_bytes)?;
     check_root(&root)?;
-    let instances = mesh_instances(&root)?;
+    if root.meshes.is_empty() {
+        return Err(ImportReason::NoMeshes);
+    }
+    let roots = scene_roots(&root)?;
+    Totals::of_scene(&root, roots.as_deref())?.check()?;
+    let instances = mesh_instances(&root, roots.as_deref())?;
+    if instances.is_empty() {
+        return Err(ImportReason::EmptyScene);
+    }
     let mut buffers = Buffers::new(&root, bin, base_dir);
     let mut out = Builder::default();
     for (mesh_index, world) in instances {
@@ -66,7 +80,11 @@ pub(super) fn import(
         }
     }
     if out.sizes.is_empty() {
-        return Err(ImportReason::NoTriangles);
+        return Err(if out.triangle_primitives > 0 {
+            ImportReason::NoFaces
+        } else {
+            ImportReason::NoTriangles
+        });
     }
     Ok(Mesh::from_flat(out.positions, &out.sizes, out.indices)?)
 }
@@ -598,39 +616,221 @@ fn read_indices(
 
 // ----------------------------------------------------------------- scene ---
 
-/// Every mesh placed in the scene, with its node's world transform.
-///
-/// Uses the default scene, else the first scene; a file without scenes uses
-/// its root nodes (nodes that are nobody's child), and one without nodes
-/// every mesh untransformed.
-fn mesh_instances(root: &Root) -> Result<Vec<(usize, Mat4)>, ImportReason> {
+/// The root nodes of the scene that is shown: the default scene's, else the
+/// first scene's; a file without scenes uses its root nodes (nodes that are
+/// nobody's child), and one without nodes `None`: every mesh, untransformed.
+fn scene_roots(root: &Root) -> Result<Option<Vec<usize>>, ImportReason> {
     let scene = match root.scene {
         Some(s) => Some(root.scenes.get(s.value()).ok_or_else(|| {
             ImportReason::Invalid(format!("the default scene {} does not exist", s.value()))
         })?),
         None => root.scenes.first(),
     };
-    let roots: Vec<usize> = if let Some(scene) = scene {
-        scene.nodes.iter().map(json::Index::value).collect()
-    } else if root.nodes.is_empty() {
+    if let Some(scene) = scene {
+        return Ok(Some(scene.nodes.iter().map(json::Index::value).collect()));
+    }
+    if root.nodes.is_empty() {
+        return Ok(None);
+    }
+    let mut is_child = vec![false; root.nodes.len()];
+    for child in root
+        .nodes
+        .iter()
+        .filter_map(|n| n.children.as_ref())
+        .flatten()
+    {
+        if let Some(flag) = is_child.get_mut(child.value()) {
+            *flag = true;
+        }
+    }
+    let roots: Vec<usize> = (0..root.nodes.len())
+        .filter(|&i| !is_child.get(i).copied().unwrap_or(true))
+        .collect();
+    if roots.is_empty() {
+        return Err(ImportReason::Invalid(
+            "every node is the child of another node, so the node hierarchy has a loop".into(),
+        ));
+    }
+    Ok(Some(roots))
+}
+
+/// What the node tree below a node (or a whole scene) adds up to, counted
+/// with saturating arithmetic from the accessors' declared counts, without
+/// reading any data.
+#[derive(Clone, Copy, Default, Debug, PartialEq)]
+struct Totals {
+    /// Nodes visited while walking the tree (a shared child once per parent).
+    visits: u64,
+    /// Meshes placed.
+    instances: u64,
+    /// Vertices those instances add (upper bound).
+    vertices: u64,
+    /// Face corners those instances add (upper bound: 3 per triangle).
+    corners: u64,
+}
+
+impl Totals {
+    fn add(self, other: Totals) -> Totals {
+        Totals {
+            visits: self.visits.saturating_add(other.visits),
+            instances: self.instances.saturating_add(other.instances),
+            vertices: self.vertices.saturating_add(other.vertices),
+            corners: self.corners.saturating_add(other.corners),
+        }
+    }
+
+    /// One instance of each mesh: its triangle primitives' vertex counts and
+    /// at most three corners per triangle. Dangling references count 0 here
+    /// and are reported when the mesh is read.
+    fn of_meshes(root: &Root) -> Vec<Totals> {
+        let count =
+            |i: json::Index<json::Accessor>| root.accessors.get(i.value()).map_or(0, |a| a.count.0);
+        root.meshes
+            .iter()
+            .map(|mesh| {
+                let mut t = Totals {
+                    instances: 1,
+                    ..Totals::default()
+                };
+                for primitive in &mesh.primitives {
+                    let Checked::Valid(mode) = primitive.mode else {
+                        continue;
+                    };
+                    let vertices = primitive
+                        .attributes
+                        .get(&Checked::Valid(Semantic::Positions))
+                        .map_or(0, |&i| count(i));
+                    let n = primitive.indices.map_or(vertices, count);
+                    let corners = match mode {
+                        Mode::Triangles => n,
+                        Mode::TriangleStrip | Mode::TriangleFan => {
+                            n.saturating_sub(2).saturating_mul(3)
+                        }
+                        _ => continue, // Points and lines add nothing.
+                    };
+                    t.vertices = t.vertices.saturating_add(vertices);
+                    t.corners = t.corners.saturating_add(corners);
+                }
+                t
+            })
+            .collect()
+    }
+
+    /// The totals of the scene with root nodes `roots` (`None`: every mesh
+    /// once). Refuses node loops and hierarchies deeper than
+    /// [`MAX_NODE_DEPTH`]. Each node's totals are computed once and reused
+    /// for every parent that shares it, so this is linear in the number of
+    /// nodes and child references however often the tree repeats itself.
+    fn of_scene(root: &Root, roots: Option<&[usize]>) -> Result<Totals, ImportReason> {
+        let meshes = Totals::of_meshes(root);
+        let Some(roots) = roots else {
+            return Ok(meshes.into_iter().fold(Totals::default(), Totals::add));
+        };
+        let mut count = NodeCount {
+            root,
+            meshes: &meshes,
+            memo: vec![NodeState::Unseen; root.nodes.len()],
+        };
+        let mut total = Totals::default();
+        for &node in roots {
+            total = total.add(count.node(node, 0)?);
+        }
+        Ok(total)
+    }
+
+    /// Refuses a scene that needs more than the limits, naming the figure:
+    /// vertices, face corners, then node visits.
+    fn check(&self) -> Result<(), ImportReason> {
+        let instances = self.instances;
+        for (what, count) in [("vertices", self.vertices), ("face corners", self.corners)] {
+            if count > MAX_ELEMENTS as u64 {
+                return Err(ImportReason::TooLarge {
+                    what: format!(
+                        "the number of {what} of the {instances} mesh instances its nodes place"
+                    ),
+                    count,
+                    limit: MAX_ELEMENTS as u64,
+                });
+            }
+        }
+        if self.visits > MAX_NODE_VISITS as u64 {
+            return Err(ImportReason::TooLarge {
+                what: "the number of node visits in the scene".into(),
+                count: self.visits,
+                limit: MAX_NODE_VISITS as u64,
+            });
+        }
+        Ok(())
+    }
+}
+
+#[derive(Clone, Copy)]
+enum NodeState {
+    Unseen,
+    /// On the path from the root being counted: meeting it again is a loop.
+    Open,
+    Done(Totals),
+}
+
+/// Memoised [`Totals`] of each node's subtree.
+struct NodeCount<'a> {
+    root: &'a Root,
+    meshes: &'a [Totals],
+    memo: Vec<NodeState>,
+}
+
+impl NodeCount<'_> {
+    fn node(&mut self, index: usize, depth: usize) -> Result<Totals, ImportReason> {
+        if depth > MAX_NODE_DEPTH {
+            return Err(ImportReason::Unsupported(format!(
+                "a node hierarchy deeper than {MAX_NODE_DEPTH} levels"
+            )));
+        }
+        let missing = || ImportReason::Invalid(format!("node {index} is used but does not exist"));
+        let node = self.root.nodes.get(index).ok_or_else(missing)?;
+        let slot = self.memo.get_mut(index).ok_or_else(missing)?;
+        match *slot {
+            NodeState::Done(totals) => return Ok(totals),
+            NodeState::Open => {
+                return Err(ImportReason::Invalid(format!(
+                    "node {index} is its own ancestor (the node hierarchy has a loop)"
+                )));
+            }
+            NodeState::Unseen => *slot = NodeState::Open,
+        }
+        let mut totals = Totals {
+            visits: 1,
+            ..Totals::default()
+        };
+        if let Some(mesh) = node.mesh {
+            // A dangling mesh reference is reported when the mesh is read.
+            let mesh = self.meshes.get(mesh.value()).copied().unwrap_or(Totals {
+                instances: 1,
+                ..Totals::default()
+            });
+            totals = totals.add(mesh);
+        }
+        for child in node.children.iter().flatten() {
+            totals = totals.add(self.node(child.value(), depth + 1)?);
+        }
+        if let Some(slot) = self.memo.get_mut(index) {
+            *slot = NodeState::Done(totals);
+        }
+        Ok(totals)
+    }
+}
+
+/// Every mesh placed in the scene with root nodes `roots` (see
+/// [`scene_roots`]), with its node's world transform. Call it only after
+/// [`Totals::check`]: the list has one entry per instance.
+fn mesh_instances(
+    root: &Root,
+    roots: Option<&[usize]>,
+) -> Result<Vec<(usize, Mat4)>, ImportReason> {
+    let Some(roots) = roots else {
         return Ok((0..root.meshes.len())
             .map(|m| (m, Mat4::IDENTITY))
             .collect());
-    } else {
-        let mut is_child = vec![false; root.nodes.len()];
-        for child in root
-            .nodes
-            .iter()
-            .filter_map(|n| n.children.as_ref())
-            .flatten()
-        {
-            if let Some(flag) = is_child.get_mut(child.value()) {
-                *flag = true;
-            }
-        }
-        (0..root.nodes.len())
-            .filter(|&i| !is_child.get(i).copied().unwrap_or(true))
-            .collect()
     };
     let mut walk = Walk {
         root,
@@ -638,7 +838,7 @@ fn mesh_instances(root: &Root) -> Result<Vec<(usize, Mat4)>, ImportReason> {
         visits: 0,
         out: Vec::new(),
     };
-    for node in roots {
+    for &node in roots {
         walk.visit(node, Mat4::IDENTITY, 0)?;
     }
     Ok(walk.out)
@@ -728,6 +928,8 @@ struct Builder {
     positions: Vec<Vec3>,
     sizes: Vec<u32>,
     indices: Vec<u32>,
+    /// Primitives drawn as triangles, strips or fans that were read.
+    triangle_primitives: usize,
 }
 
 fn add_primitive(
@@ -750,6 +952,7 @@ fn add_primitive(
     ) {
         return Ok(()); // Points and lines have no faces.
     }
+    out.triangle_primitives += 1;
     let positions_index = primitive
         .attributes
         .get(&Checked::Valid(Semantic::Positions))
@@ -806,6 +1009,14 @@ fn add_primitive(
         if !q.is_finite() {
             return Err(non_finite(vertex));
         }
+        if let Some(&value) = q.to_array().iter().find(|c| c.abs() > MAX_COORDINATE) {
+            return Err(ImportReason::CoordinateTooLarge {
+                mesh: at.mesh,
+                primitive: at.primitive,
+                vertex,
+                value,
+            });
+        }
         out.positions.push(q);
     }
     // A mirroring transform turns counter-clockwise faces clockwise; reverse
@@ -849,25 +1060,26 @@ fn assemble_triangles(
             }
             corners
                 .chunks_exact(3)
-                .map(|c| [c[0], c[1], c[2]])
+                .filter_map(|c| <[u32; 3]>::try_from(c).ok())
                 .collect()
         }
         Mode::TriangleStrip => corners
             .windows(3)
             .enumerate()
-            .map(|(i, w)| {
-                if i % 2 == 0 {
-                    [w[0], w[1], w[2]]
-                } else {
-                    [w[0], w[2], w[1]]
-                }
+            .filter_map(|(i, w)| match *w {
+                [a, b, c] if i % 2 == 0 => Some([a, b, c]),
+                [a, b, c] => Some([a, c, b]),
+                _ => None,
             })
             .filter(|t| !degenerate(*t))
             .collect(),
         Mode::TriangleFan => match corners.split_first() {
             Some((&first, rest)) => rest
                 .windows(2)
-                .map(|w| [first, w[0], w[1]])
+                .filter_map(|w| match *w {
+                    [b, c] => Some([first, b, c]),
+                    _ => None,
+                })
                 .filter(|t| !degenerate(*t))
                 .collect(),
             None => Vec::new(),
@@ -1558,6 +1770,164 @@ mod tests {
                 "cannot open foreign.gltf: it contains only points or lines, no triangles"
             );
         }
+    }
+
+    /// A file whose nodes form a binary tree `depth` levels deep, every
+    /// node using its child twice, with the default test mesh at the leaf:
+    /// `2^depth` instances of 5 vertices and 9 corners.
+    fn shared_tree(depth: usize) -> String {
+        let mut nodes: Vec<String> = (1..=depth)
+            .map(|i| format!(r#"{{"children": [{i}, {i}]}}"#))
+            .collect();
+        nodes.push(r#"{"mesh": 0}"#.into());
+        Foreign::default().json().replace(
+            r#""nodes": [{"mesh": 0}]"#,
+            &format!(r#""nodes": [{}]"#, nodes.join(", ")),
+        )
+    }
+
+    #[test]
+    fn shared_children_are_counted_before_anything_is_built() {
+        // Small enough: every instance is really there.
+        let m = load_mesh_bytes("tree.gltf", shared_tree(3).as_bytes(), None).unwrap();
+        assert_eq!((m.vertex_count(), m.face_count()), (8 * 5, 8 * 3));
+        // 2^24 instances need 83,886,080 vertices: refused with that figure
+        // from the accessors' counts, before any vertex is read.
+        let e = load_mesh_bytes("tree.gltf", shared_tree(24).as_bytes(), None).unwrap_err();
+        assert_eq!(
+            e.reason,
+            ImportReason::TooLarge {
+                what: "the number of vertices of the 16777216 mesh instances its nodes place"
+                    .into(),
+                count: 5 << 24,
+                limit: MAX_ELEMENTS as u64,
+            }
+        );
+        assert!(
+            e.to_string()
+                .contains("is 83886080, more than the limit of 50000000"),
+            "{e}"
+        );
+        // Deep enough that even the counts saturate: still a clean refusal.
+        let e = load_mesh_bytes("tree.gltf", shared_tree(200).as_bytes(), None).unwrap_err();
+        assert!(
+            matches!(&e.reason, ImportReason::TooLarge { count, .. } if *count == u64::MAX),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn node_visits_are_limited_before_walking() {
+        // Nodes without meshes: nothing to build, but 2^21 visits to walk.
+        let mut nodes: Vec<String> = (1..=20)
+            .map(|i| format!(r#"{{"children": [{i}, {i}]}}"#))
+            .collect();
+        nodes.push("{}".into());
+        nodes.push(r#"{"mesh": 0}"#.into());
+        let json = Foreign::default()
+            .json()
+            .replace(
+                r#""nodes": [{"mesh": 0}]"#,
+                &format!(r#""nodes": [{}]"#, nodes.join(", ")),
+            )
+            .replace(r#""nodes": [0]"#, r#""nodes": [0, 21]"#);
+        let e = reason(load_mesh_bytes("visits.gltf", json.as_bytes(), None));
+        assert_eq!(
+            e,
+            ImportReason::TooLarge {
+                what: "the number of node visits in the scene".into(),
+                count: (1 << 21) - 1 + 1,
+                limit: MAX_NODE_VISITS as u64,
+            }
+        );
+    }
+
+    #[test]
+    fn files_without_anything_to_show_say_so() {
+        let none = br#"{"asset": {"version": "2.0"}}"#;
+        let e = load_mesh_bytes("none.gltf", none, None).unwrap_err();
+        assert_eq!(e.reason, ImportReason::NoMeshes);
+        assert_eq!(e.to_string(), "cannot open none.gltf: it has no meshes");
+        // Meshes, but the scene places none of them.
+        let json = Foreign::default()
+            .json()
+            .replace(r#""nodes": [{"mesh": 0}]"#, r#""nodes": [{}]"#);
+        assert_eq!(
+            reason(load_mesh_bytes("e.gltf", json.as_bytes(), None)),
+            ImportReason::EmptyScene
+        );
+        // A triangle primitive with no triangles.
+        let json = Foreign::default().json().replace(
+            r#""count": 9, "type": "SCALAR""#,
+            r#""count": 0, "type": "SCALAR""#,
+        );
+        assert!(json.contains(r#""count": 0"#));
+        assert_eq!(
+            reason(load_mesh_bytes("f.gltf", json.as_bytes(), None)),
+            ImportReason::NoFaces
+        );
+        // No scene, and every node is some node's child: a loop, not an
+        // empty file.
+        let json = Foreign::default()
+            .json()
+            .replace(r#""scene": 0,"#, "")
+            .replace(r#""scenes": [{"nodes": [0]}],"#, "")
+            .replace(
+                r#""nodes": [{"mesh": 0}]"#,
+                r#""nodes": [{"mesh": 0, "children": [1]}, {"children": [0]}]"#,
+            );
+        assert!(!json.contains("scene"));
+        assert!(matches!(
+            reason(load_mesh_bytes("l.gltf", json.as_bytes(), None)),
+            ImportReason::Invalid(msg) if msg.contains("loop")
+        ));
+    }
+
+    #[test]
+    fn coordinates_beyond_the_bound_are_refused() {
+        // Within the bound after the transform: fine.
+        let m = Foreign {
+            node: r#"{"mesh": 0, "scale": [5e17, 5e17, 5e17]}"#,
+            ..Foreign::default()
+        }
+        .load()
+        .unwrap();
+        assert_eq!(m.bounding_box().size(), Vec3::new(1e18, 5e17, 0.0));
+        // The node's scale takes vertex 4 (2, 0, 0) to 2e18.
+        let e = Foreign {
+            node: r#"{"mesh": 0, "scale": [1e18, 1e18, 1e18]}"#,
+            ..Foreign::default()
+        }
+        .load()
+        .unwrap_err();
+        assert_eq!(
+            e.reason,
+            ImportReason::CoordinateTooLarge {
+                mesh: 0,
+                primitive: 0,
+                vertex: 4,
+                value: 2e18
+            }
+        );
+        assert!(
+            e.to_string()
+                .ends_with("has the coordinate 2e18, beyond the limit of ±1e18"),
+            "{e}"
+        );
+        // A finite coordinate near f32::MAX, whose box size would overflow.
+        let mut positions = Foreign::default().positions;
+        positions[3] = 3e38;
+        positions[0] = -3e38;
+        let e = Foreign {
+            positions,
+            ..Foreign::default()
+        }
+        .load()
+        .unwrap_err();
+        assert!(
+            matches!(e.reason, ImportReason::CoordinateTooLarge { vertex: 0, .. }),
+            "{e}"
+        );
     }
 
     #[test]

@@ -22,6 +22,17 @@ pub use self::pairing::{Paired, pair_triangles};
 /// Largest file (or external glTF buffer) that is read, in bytes (1 GiB).
 pub const MAX_FILE_BYTES: u64 = 1 << 30;
 
+/// Largest magnitude of a vertex coordinate that import accepts (10¹⁸), in
+/// OBJ files and in glTF files after the node transforms are applied.
+///
+/// Larger coordinates are finite `f32` numbers, but leave no room for the
+/// arithmetic done on them: with every coordinate within ±10¹⁸ the
+/// difference of two is at most 2·10¹⁸ and the squared distance between
+/// two vertices at most 1.2·10³⁷, well below `f32::MAX` ≈ 3.4·10³⁸, so the
+/// bounding box, edge lengths and normals stay finite. Near ±3·10³⁸ even
+/// the bounding box's size overflows to infinity.
+pub const MAX_COORDINATE: f32 = 1e18;
+
 /// The mesh file formats gfxlab reads.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MeshFormat {
@@ -151,6 +162,15 @@ pub enum ImportReason {
     /// Only points or lines, nothing with area.
     #[error("it contains only points or lines, no triangles")]
     NoTriangles,
+    /// A glTF file without any mesh.
+    #[error("it has no meshes")]
+    NoMeshes,
+    /// A glTF file whose scene places none of its meshes.
+    #[error("its scene shows none of its meshes (no node of the scene refers to a mesh)")]
+    EmptyScene,
+    /// Vertices, or triangle primitives, but not a single face.
+    #[error("it has no faces")]
+    NoFaces,
     /// A triangle refers to a vertex that does not exist.
     #[error(
         "mesh {mesh}, primitive {primitive} refers to vertex {index}, but it has only \
@@ -178,6 +198,22 @@ pub enum ImportReason {
         primitive: usize,
         /// Vertex index within the primitive.
         vertex: usize,
+    },
+    /// A vertex position, after the node transforms, has a coordinate
+    /// beyond [`MAX_COORDINATE`].
+    #[error(
+        "vertex {vertex} of mesh {mesh}, primitive {primitive} has the coordinate {value:e}, \
+         beyond the limit of ±{MAX_COORDINATE:e}"
+    )]
+    CoordinateTooLarge {
+        /// glTF mesh index.
+        mesh: usize,
+        /// Primitive index within the mesh.
+        primitive: usize,
+        /// Vertex index within the primitive.
+        vertex: usize,
+        /// The coordinate (after the node's transform).
+        value: f32,
     },
     /// An accessor reaches past the end of its buffer view.
     #[error(

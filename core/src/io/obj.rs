@@ -10,7 +10,7 @@
 
 use glam::Vec3;
 
-use super::ImportReason;
+use super::{ImportReason, MAX_COORDINATE};
 use crate::mesh::{MAX_ELEMENTS, Mesh};
 
 pub(super) fn import(bytes: &[u8]) -> Result<Mesh, ImportReason> {
@@ -20,7 +20,10 @@ pub(super) fn import(bytes: &[u8]) -> Result<Mesh, ImportReason> {
             e.valid_up_to()
         ))
     })?;
-    let cleaned = clean(text)?;
+    let Cleaned {
+        text: cleaned,
+        has_elements,
+    } = clean(text)?;
     let options = tobj::LoadOptions {
         single_index: false,
         triangulate: false,
@@ -38,11 +41,10 @@ pub(super) fn import(bytes: &[u8]) -> Result<Mesh, ImportReason> {
     for model in models {
         let mesh = model.mesh;
         let base = positions.len() as u32;
-        positions.extend(
-            mesh.positions
-                .chunks_exact(3)
-                .map(|c| Vec3::new(c[0], c[1], c[2])),
-        );
+        positions.extend(mesh.positions.chunks_exact(3).filter_map(|c| match *c {
+            [x, y, z] => Some(Vec3::new(x, y, z)),
+            _ => None,
+        }));
         if mesh.face_arities.is_empty() {
             // tobj leaves the arities empty when every face is a triangle.
             sizes.extend(std::iter::repeat_n(3, mesh.indices.len() / 3));
@@ -52,15 +54,29 @@ pub(super) fn import(bytes: &[u8]) -> Result<Mesh, ImportReason> {
         indices.extend(mesh.indices.iter().map(|&i| base.saturating_add(i)));
     }
     if sizes.is_empty() {
-        return Err(ImportReason::NoTriangles);
+        // Faces of fewer than three corners are lines too.
+        return Err(if has_elements {
+            ImportReason::NoTriangles
+        } else {
+            ImportReason::NoFaces
+        });
     }
     Ok(Mesh::from_flat(positions, &sizes, indices)?)
 }
 
-/// Keeps only `v x y z` and `f a b c …` (vertex numbers only).
-fn clean(text: &str) -> Result<String, ImportReason> {
+/// The text reduced to `v` and `f` lines, and whether it had any face, line
+/// or point element at all.
+struct Cleaned {
+    text: String,
+    has_elements: bool,
+}
+
+/// Keeps only `v x y z` and `f a b c …` (vertex numbers only). Refuses
+/// coordinates that are not finite or beyond [`MAX_COORDINATE`].
+fn clean(text: &str) -> Result<Cleaned, ImportReason> {
     let mut out = String::with_capacity(text.len() / 2);
     let mut vertices = 0usize;
+    let mut has_elements = false;
     for (n, line) in text.lines().enumerate() {
         let line_no = n + 1;
         let mut words = line.split_whitespace();
@@ -90,12 +106,20 @@ fn clean(text: &str) -> Result<String, ImportReason> {
                              finite number (NaN or infinity)"
                         )));
                     }
+                    if value.abs() > MAX_COORDINATE {
+                        return Err(ImportReason::Obj(format!(
+                            "line {line_no}: vertex {vertices} has the coordinate {word}, beyond \
+                             the limit of ±{MAX_COORDINATE:e}"
+                        )));
+                    }
                     out.push(' ');
                     out.push_str(word);
                 }
                 out.push('\n');
             }
+            Some("l" | "p") => has_elements = true,
             Some("f") => {
+                has_elements = true;
                 out.push('f');
                 for word in words {
                     let vertex = word.split('/').next().unwrap_or("");
@@ -112,7 +136,10 @@ fn clean(text: &str) -> Result<String, ImportReason> {
             _ => {}
         }
     }
-    Ok(out)
+    Ok(Cleaned {
+        text: out,
+        has_elements,
+    })
 }
 
 fn explain(e: tobj::LoadError) -> &'static str {
@@ -268,6 +295,44 @@ f 1//1 2//1 6//1 5//1
             "cannot open a.obj: the OBJ text is broken: a face refers to a vertex number that \
              does not exist"
         );
+    }
+
+    #[test]
+    fn vertices_without_faces() {
+        assert_eq!(
+            reason(b"v 0 0 0\nv 1 0 0\nv 0 1 0\n"),
+            ImportReason::NoFaces
+        );
+        let e = load_mesh_bytes("v.obj", b"v 0 0 0\n# no faces\n", None).unwrap_err();
+        assert_eq!(e.to_string(), "cannot open v.obj: it has no faces");
+        // Lines and points are still called what they are.
+        assert_eq!(
+            reason(b"v 0 0 0\nv 1 0 0\nl 1 2\n"),
+            ImportReason::NoTriangles
+        );
+    }
+
+    #[test]
+    fn coordinates_beyond_the_bound_are_refused() {
+        // At the bound: accepted, and the box size stays finite.
+        let m = load_mesh_bytes(
+            "big.obj",
+            b"v -1e18 0 0\nv 1e18 0 0\nv 0 1e18 0\nf 1 2 3\n",
+            None,
+        )
+        .unwrap();
+        assert_eq!(m.bounding_box().size(), Vec3::new(2e18, 1e18, 0.0));
+        // Finite in f32, but the box size would overflow to infinity.
+        assert_eq!(
+            reason(b"v -3e38 0 0\nv 3e38 0 0\nv 0 1 0\nf 1 2 3\n"),
+            ImportReason::Obj(
+                "line 1: vertex 1 has the coordinate -3e38, beyond the limit of ±1e18".into()
+            )
+        );
+        assert!(matches!(
+            reason(b"v 0 0 0\nv 1 0 0\nv 0 0 1.5e18\nf 1 2 3\n"),
+            ImportReason::Obj(msg) if msg.starts_with("line 3: vertex 3 has the coordinate 1.5e18")
+        ));
     }
 
     #[test]
