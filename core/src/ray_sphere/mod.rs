@@ -786,9 +786,13 @@ pub fn cross_section_basis(query: &RaySphereQuery) -> Result<(DVec3, DVec3), Ray
         return Err(not_representable);
     }
     let scene = robust_length(f).max(query.radius);
+    // In units of the scene's size: with tiny (subnormal) inputs the
+    // products below would lose most of their bits, and v would not come
+    // out perpendicular to u.
+    let f = f / scene;
     let perp = f - f.dot(u) * u;
     let perp = perp - perp.dot(u) * u; // second pass: orthogonal to rounding
-    let from_eye = if robust_length(perp) > 1e-9 * scene {
+    let from_eye = if robust_length(perp) > 1e-9 {
         robust_normalize(perp)
     } else {
         None
