@@ -21,6 +21,12 @@
 //!
 //! Conventions: right-handed coordinates, Y up, counter-clockwise front faces.
 
+// No panics on any input: `unwrap` is denied workspace-wide; here `expect`
+// and indexing that can go out of range are denied too (tests may use them,
+// see clippy.toml). The few hot loops that index by validated topology say
+// why in a module-level `allow` with its reason.
+#![deny(clippy::expect_used, clippy::indexing_slicing)]
+
 pub mod assets;
 pub mod io;
 pub mod mesh;
