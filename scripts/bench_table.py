@@ -186,7 +186,10 @@ def spectrum():
             t = seconds("update", scheme, n)
             if t is not None and (worst is None or t > worst[0]):
                 worst = (t, scheme, n)
-    dense = seconds("dense_baseline", "eigenvalues", 12)
+    # No dense baseline exists (see core/benches/spectrum.rs); the parts of
+    # the n = 12 interpolating update are shown instead.
+    matrix = seconds("parts", "matrix_12")
+    eigen = seconds("parts", "spectrum_12")
     if worst is None:
         row("spectrum update, n ≤ 12", "—", "—", "—", "≤ 5 ms", None)
         return
@@ -194,8 +197,8 @@ def spectrum():
     row(
         f"spectrum update, slowest n ≤ 12 ({scheme}, n={n})",
         ms(t),
-        f"dense eigenvalues n=12 {ms(dense)}",
-        "—" if not dense else f"{t / dense:.2f}×",
+        f"parts at n=12: local matrix {ms(matrix)}, spectrum {ms(eigen)}",
+        "—",
         "≤ 5 ms",
         t <= 0.005,
     )
