@@ -746,7 +746,8 @@ impl Totals {
             if count > MAX_ELEMENTS as u64 {
                 return Err(ImportReason::TooLarge {
                     what: format!(
-                        "the number of {what} of the {instances} mesh instances its nodes place"
+                        "the number of {what} of the {} mesh instances its nodes place",
+                        crate::units::count(instances)
                     ),
                     count,
                     limit: MAX_ELEMENTS as u64,
@@ -1812,6 +1813,14 @@ mod tests {
         let e = load_mesh_bytes("tree.gltf", shared_tree(200).as_bytes(), None).unwrap_err();
         assert!(
             matches!(&e.reason, ImportReason::TooLarge { count, .. } if *count == u64::MAX),
+            "{e}"
+        );
+        // The saturated figures read as floors, never as u64::MAX.
+        assert!(
+            e.to_string().ends_with(
+                "the number of vertices of the more than 1.8 \u{d7} 10^19 mesh instances its \
+                 nodes place is more than 1.8 \u{d7} 10^19, more than the limit of 50000000"
+            ),
             "{e}"
         );
     }

@@ -142,7 +142,10 @@ pub enum ImportReason {
     #[error("the glTF content is inconsistent: {0}")]
     Invalid(String),
     /// More data than gfxlab is willing to load.
-    #[error("it is too large: {what} is {count}, more than the limit of {limit}")]
+    #[error(
+        "it is too large: {what} is {}, more than the limit of {limit}",
+        crate::units::count(*count)
+    )]
     TooLarge {
         /// What was counted.
         what: String,
