@@ -1,34 +1,11 @@
 //! The command line, run as a user would run it.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use image::GenericImageView as _;
 
-fn gfxlab() -> Command {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_gfxlab"));
-    // Headless commands must not need a display.
-    command.env_remove("DISPLAY").env_remove("WAYLAND_DISPLAY");
-    command
-}
-
-fn asset_path(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../assets")
-        .join(name)
-}
-
-fn data_path(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../tests/data")
-        .join(name)
-}
-
-fn temp_path(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("gfxlab-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir.join(name)
-}
+mod common;
+use common::{asset_path, data_path, gfxlab, temp_path};
 
 #[test]
 fn info_json_reports_the_cube_exactly() {

@@ -6,38 +6,16 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
+mod common;
+use common::{asset_path, data_path, gfxlab, temp_path};
+
 /// Longest a refusal may take. A limit check, not a benchmark: a refusal
 /// normally takes milliseconds.
 const TIME_LIMIT: Duration = Duration::from_secs(5);
 
-fn gfxlab() -> Command {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_gfxlab"));
-    // Headless commands must not need a display.
-    command.env_remove("DISPLAY").env_remove("WAYLAND_DISPLAY");
-    command
-}
-
-fn asset_path(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../assets")
-        .join(name)
-}
-
-fn data_dir(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../tests/data")
-        .join(name)
-}
-
-fn temp_path(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("gfxlab-cli-robustness-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir.join(name)
-}
-
 /// Every file in a folder of `tests/data`, sorted.
 fn files_in(folder: &str) -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(data_dir(folder))
+    let mut files: Vec<PathBuf> = std::fs::read_dir(data_path(folder))
         .unwrap_or_else(|e| panic!("tests/data/{folder}: {e}"))
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.is_file())

@@ -1,20 +1,9 @@
 //! `gfxlab stencil`, run as a user would run it.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn gfxlab() -> Command {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_gfxlab"));
-    // Headless commands must not need a display.
-    command.env_remove("DISPLAY").env_remove("WAYLAND_DISPLAY");
-    command
-}
-
-fn temp_path(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("gfxlab-cli-stencil-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir.join(name)
-}
+mod common;
+use common::{gfxlab, temp_path};
 
 fn run(args: &[&str]) -> Output {
     gfxlab()

@@ -1046,17 +1046,23 @@ fn a_far_panned_camera_zoomed_in_stays_finite() {
     );
 }
 
+/// The app at its first frame on `topic`.
+fn started_on(topic: &str, size: Vec2) -> egui_kittest::Harness<'static, GfxApp> {
+    let state = AppState {
+        topic: topic.to_owned(),
+        ..AppState::default()
+    };
+    let mut harness = app_harness(state, size);
+    harness.step();
+    harness
+}
+
 /// Found by the monkey: an eye at y = 1e308 (a finite f64) was accepted and
 /// the 3D view drew it at infinity in f32. Such an edit is refused with the
 /// reason, and the scene stays as it was.
 #[test]
 fn a_ray_scene_too_large_for_f32_is_refused() {
-    let state = AppState {
-        topic: "ray".to_owned(),
-        ..AppState::default()
-    };
-    let mut harness = app_harness(state, vec2(800.0, 900.0));
-    harness.step();
+    let mut harness = started_on("ray", vec2(800.0, 900.0));
     // The scene fields: E (x, y, z), D (x, y, z), C (x, y, z), r.
     let eye_y = harness
         .root()
@@ -1151,12 +1157,7 @@ fn wait_for_sphere(harness: &mut egui_kittest::Harness<'_, GfxApp>) {
 /// stages are built on the worker now, the previous mesh staying on screen.
 #[test]
 fn the_split_stage_of_a_huge_sphere_is_built_in_the_background() {
-    let state = AppState {
-        topic: "sphere".to_owned(),
-        ..AppState::default()
-    };
-    let mut harness = app_harness(state, SIZE);
-    harness.step();
+    let mut harness = started_on("sphere", SIZE);
     let before = harness
         .state()
         .sphere()
@@ -1197,12 +1198,7 @@ fn the_split_stage_of_a_huge_sphere_is_built_in_the_background() {
 #[test]
 fn replaced_sphere_builds_are_skipped_not_piled_up() {
     use gfxlab_core::tessellation::{Base, Method, SphereSpec};
-    let state = AppState {
-        topic: "sphere".to_owned(),
-        ..AppState::default()
-    };
-    let mut harness = app_harness(state, SIZE);
-    harness.step();
+    let mut harness = started_on("sphere", SIZE);
     let bases = [Base::Icosahedron, Base::Octahedron];
     for change in 0..12 {
         let sphere = harness.state_mut().sphere_mut();
@@ -1232,12 +1228,7 @@ fn replaced_sphere_builds_are_skipped_not_piled_up() {
 /// Cancel keeps the mesh on screen and does not start the build again.
 #[test]
 fn cancelling_a_sphere_build_keeps_the_mesh_on_screen() {
-    let state = AppState {
-        topic: "sphere".to_owned(),
-        ..AppState::default()
-    };
-    let mut harness = app_harness(state, SIZE);
-    harness.step();
+    let mut harness = started_on("sphere", SIZE);
     let sphere = harness.state_mut().sphere_mut();
     let before = sphere.shown.as_ref().map(|s| s.spec);
     sphere.state.method =
