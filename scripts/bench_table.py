@@ -2,10 +2,14 @@
 """Print the benchmark table from criterion's results and a timed screenshot.
 
 Reads target/criterion/<group>/<function>/<parameter>/new/estimates.json
-(written by `cargo bench -p gfxlab-core`), times the release binary's
-headless screenshot, and prints one Markdown table: measure, ours, baseline,
-ratio, target, pass/fail. Every ratio compares two figures from the same run.
-Exit code 1 when a target is missed.
+(written by `cargo bench -p gfxlab-core`) and the side-by-side ratios in
+$GFXLAB_SIDE_BY_SIDE (default target/side_by_side; see
+core/benches/common/mod.rs), times the release binary's headless screenshot,
+and prints one Markdown table: measure, ours, baseline, ratio, target,
+pass/fail. Every ratio compares two figures from the same run. Where a
+target is a ratio it is judged on the side-by-side median (the two timed in
+alternating pairs); the ratio of criterion's two means, measured seconds
+apart, is shown next to it as "apart". Exit code 1 when a target is missed.
 """
 
 import json
@@ -19,6 +23,7 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TARGET = os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target"))
 CRITERION = os.path.join(TARGET, "criterion")
+SIDE_BY_SIDE = os.environ.get("GFXLAB_SIDE_BY_SIDE") or os.path.join(TARGET, "side_by_side")
 
 
 def seconds(group, function, parameter=None):
@@ -42,6 +47,28 @@ def elements(group, function, parameter=None):
         return throughput.get("Elements")
     except (OSError, ValueError):
         return None
+
+
+def side_by_side_ratio(name):
+    """Median ratio ours/baseline of the alternating pairs, or None."""
+    try:
+        with open(os.path.join(SIDE_BY_SIDE, f"{name}.json"), encoding="utf-8") as f:
+            return json.load(f)["ratio_median"]
+    except (OSError, KeyError, ValueError):
+        return None
+
+
+def judged_ratio(name, ours, baseline, unit="×"):
+    """(ratio a target is judged on, its text): the side-by-side median when
+    measured, else the ratio of the two criterion means."""
+    apart = ours / baseline if ours and baseline else None
+    paired = side_by_side_ratio(name)
+    if paired is not None:
+        text = f"{paired:.2f}{unit} side by side"
+        if apart is not None:
+            text += f" ({apart:.2f}{unit} apart)"
+        return paired, text
+    return apart, "—" if apart is None else f"{apart:.2f}{unit} apart"
 
 
 def ms(t):
@@ -74,14 +101,14 @@ def icospheres():
         )
     ours = seconds("icosphere", "gfxlab", 8)
     floor = seconds("icosphere", "write_only_floor", 8)
-    ratio = ours / floor if ours and floor else None
+    ratio, text = judged_ratio("icosphere_8_vs_write_only_floor", ours, floor, "× floor")
     row(
         "icosphere level 8 (1,310,720 triangles)",
         ms(ours),
         f"write-only floor {ms(floor)}",
-        "—" if ratio is None else f"{ratio:.2f}× floor",
+        text,
         "≤ 15 ms; ≤ 5× floor",
-        None if ratio is None else (ours <= 0.015 and ratio <= 5.0),
+        None if ratio is None or ours is None else (ours <= 0.015 and ratio <= 5.0),
     )
 
 
@@ -107,13 +134,14 @@ def subdivision():
                 None if rate is None else rate >= 20e6,
             )
         a, b = times.get("interpolating"), times.get("catmull-clark")
+        ratio, text = judged_ratio(f"interpolating_vs_catmull-clark_{name}", a, b)
         row(
             f"interpolating vs Catmull–Clark, {name}",
             ms(a),
             f"Catmull–Clark {ms(b)}",
-            "—" if not (a and b) else f"{a / b:.2f}×",
+            text,
             "≤ 1.5×",
-            None if not (a and b) else a / b <= 1.5,
+            None if ratio is None else ratio <= 1.5,
         )
         for scheme in ("interpolating", "catmull-clark"):
             t = seconds("refine_2_levels", f"{scheme}_fresh", name)
@@ -154,16 +182,19 @@ def rays():
         stable = seconds("ray_sphere_1M", f"stable_{precision}")
         textbook = seconds("ray_sphere_1M", f"textbook_{precision}")
         rate = n / stable if stable else None
-        ratio = stable / textbook if stable and textbook else None
-        target = "≥ 250 M rays/s; stable/textbook ≤ 1.3" if precision == "f32" else "stable/textbook ≤ 1.3"
-        ok = None
-        if ratio is not None:
-            ok = ratio <= 1.3 and (precision != "f32" or rate >= 250e6)
+        ratio, text = judged_ratio(f"ray_sphere_1M_stable_{precision}", stable, textbook)
+        # The targets are the f32 row's; f64 is measured alongside.
+        if precision == "f32":
+            target = "≥ 250 M rays/s; stable/textbook ≤ 1.3"
+            ok = None if ratio is None or rate is None else (ratio <= 1.3 and rate >= 250e6)
+        else:
+            target = "extra row (the targets are for f32)"
+            ok = None
         row(
             f"ray–sphere stable {precision}, 1 M rays",
             "—" if rate is None else f"{rate / 1e6:.0f} M rays/s",
             f"textbook {ms(textbook)}",
-            "—" if ratio is None else f"{ratio:.2f}×",
+            text,
             target,
             ok,
         )

@@ -6,7 +6,11 @@
 //! formulas, not branchy against vectorised code. Per ray, textbook costs one
 //! square root and one division (`1/a`); stable one square root and two
 //! divisions (`c/q`, `q/a`) plus the cross product for `a·l²`. The machine
-//! is shared and noisy: compare numbers from the same run only.
+//! is shared and noisy: compare numbers from the same run only; the ratio
+//! the target is for comes from `side_by_side/ray_sphere_1M_stable_*`, the
+//! two solvers timed in alternating pairs.
+
+mod common;
 
 use std::hint::black_box;
 
@@ -34,8 +38,16 @@ impl Rng {
     }
 }
 
+/// The benchmark's rays in both precisions.
+struct Rays {
+    origins: Vec<DVec3>,
+    directions: Vec<DVec3>,
+    origins32: Vec<Vec3>,
+    directions32: Vec<Vec3>,
+}
+
 /// Eyes in a box around a unit sphere, aimed roughly at it (about half hit).
-fn rays() -> (Vec<DVec3>, Vec<DVec3>) {
+fn rays() -> Rays {
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
     let mut origins = Vec::with_capacity(RAYS);
     let mut directions = Vec::with_capacity(RAYS);
@@ -45,13 +57,21 @@ fn rays() -> (Vec<DVec3>, Vec<DVec3>) {
         origins.push(o);
         directions.push(aim - o);
     }
-    (origins, directions)
+    Rays {
+        origins32: origins.iter().map(|v| v.as_vec3()).collect(),
+        directions32: directions.iter().map(|v| v.as_vec3()).collect(),
+        origins,
+        directions,
+    }
 }
 
 fn batch(c: &mut Criterion) {
-    let (origins, directions) = rays();
-    let origins32: Vec<Vec3> = origins.iter().map(|v| v.as_vec3()).collect();
-    let directions32: Vec<Vec3> = directions.iter().map(|v| v.as_vec3()).collect();
+    let Rays {
+        origins,
+        directions,
+        origins32,
+        directions32,
+    } = rays();
     let mut out32 = vec![0.0f32; RAYS];
     let mut out64 = vec![0.0f64; RAYS];
     let mut group = c.benchmark_group("ray_sphere_1M");
@@ -81,6 +101,48 @@ fn batch(c: &mut Criterion) {
     group.finish();
 }
 
+/// Stable against textbook timed in alternating pairs (see `common`): the
+/// ratio the target is for.
+fn batch_side_by_side(c: &mut Criterion) {
+    let rays = rays();
+    let run32 = |solver: Solver, out: &mut Vec<f32>| {
+        intersect_batch_f32(
+            &rays.origins32,
+            &rays.directions32,
+            Vec3::ZERO,
+            1.0,
+            solver,
+            out,
+        );
+        black_box(&*out);
+    };
+    let run64 = |solver: Solver, out: &mut Vec<f64>| {
+        intersect_batch_f64(
+            &rays.origins,
+            &rays.directions,
+            DVec3::ZERO,
+            1.0,
+            solver,
+            out,
+        );
+        black_box(&*out);
+    };
+    let (mut textbook32, mut stable32) = (vec![0.0f32; RAYS], vec![0.0f32; RAYS]);
+    common::pair(
+        c,
+        "ray_sphere_1M_stable_f32",
+        || run32(Solver::Textbook, &mut textbook32),
+        || run32(Solver::Stable, &mut stable32),
+    );
+    let (mut textbook64, mut stable64) = (vec![0.0f64; RAYS], vec![0.0f64; RAYS]);
+    common::pair(
+        c,
+        "ray_sphere_1M_stable_f64",
+        || run64(Solver::Textbook, &mut textbook64),
+        || run64(Solver::Stable, &mut stable64),
+    );
+}
+
 fn eye_view(c: &mut Criterion) {
     let query = RaySphereQuery {
         eye: DVec3::new(0.0, 0.5, -4.0),
@@ -103,5 +165,5 @@ fn eye_view(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, batch, eye_view);
+criterion_group!(benches, batch, batch_side_by_side, eye_view);
 criterion_main!(benches);

@@ -25,6 +25,8 @@
 //! Everything runs on one core. The machine is shared and noisy: compare
 //! numbers from the same run only.
 
+mod common;
+
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
@@ -176,6 +178,41 @@ fn refine_two_levels(c: &mut Criterion) {
     group.finish();
 }
 
+/// Interpolating against Catmull–Clark on each input, both with kept
+/// buffers, timed in alternating pairs (see `common`): the ratio the
+/// "≤ 1.5× its time" target is for.
+fn schemes_side_by_side(c: &mut Criterion) {
+    for (name, mesh) in refine_inputs() {
+        let base = |scheme| {
+            subdivision::prepare(&mesh, scheme)
+                .expect("a valid surface")
+                .mesh
+        };
+        let (cc_base, interpolating_base) =
+            (base(Scheme::CatmullClark), base(Scheme::Interpolating));
+        let (cc, interpolating) = (params(Scheme::CatmullClark), params(Scheme::Interpolating));
+        let (mut cc_refiner, mut interpolating_refiner) = (Refiner::new(), Refiner::new());
+        common::pair(
+            c,
+            &format!("interpolating_vs_catmull-clark_{name}"),
+            || {
+                black_box(
+                    cc_refiner
+                        .subdivide(&cc_base, &cc, 2)
+                        .expect("fits the cap"),
+                );
+            },
+            || {
+                black_box(
+                    interpolating_refiner
+                        .subdivide(&interpolating_base, &interpolating, 2)
+                        .expect("fits the cap"),
+                );
+            },
+        );
+    }
+}
+
 fn edit_to_surface(c: &mut Criterion) {
     let inputs = [
         ("cube", shapes::cube()),
@@ -211,5 +248,10 @@ fn edit_to_surface(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, refine_two_levels, edit_to_surface);
+criterion_group!(
+    benches,
+    refine_two_levels,
+    schemes_side_by_side,
+    edit_to_surface
+);
 criterion_main!(benches);

@@ -3,6 +3,8 @@
 //! (allocate and fill the output arrays), the UV sphere at equal counts, and
 //! the metrics pass.
 
+mod common;
+
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
@@ -51,6 +53,28 @@ fn icosphere(c: &mut Criterion) {
     group.finish();
 }
 
+/// Level 8 against the write-only floor timed in alternating pairs (see
+/// `common`): the ratio the "≤ 5× the floor" target is for.
+fn level_8_side_by_side(c: &mut Criterion) {
+    let spec = SphereSpec::Split {
+        base: Base::Icosahedron,
+        level: 8,
+    };
+    let (vertices, triangles) = (spec.vertex_count() as usize, spec.triangle_count());
+    common::pair(
+        c,
+        "icosphere_8_vs_write_only_floor",
+        || {
+            let positions: Vec<Vec3> = (0..vertices).map(|i| Vec3::splat(i as f32)).collect();
+            let indices: Vec<[u32; 3]> = (0..triangles as u32).map(|i| [i, i + 1, i + 2]).collect();
+            black_box((positions, indices));
+        },
+        || {
+            black_box(generate(&spec, 1.0).expect("fits the cap"));
+        },
+    );
+}
+
 fn metrics_pass(c: &mut Criterion) {
     let spec = SphereSpec::Split {
         base: Base::Icosahedron,
@@ -65,5 +89,5 @@ fn metrics_pass(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, icosphere, metrics_pass);
+criterion_group!(benches, icosphere, level_8_side_by_side, metrics_pass);
 criterion_main!(benches);
