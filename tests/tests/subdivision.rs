@@ -2,7 +2,7 @@
 
 use egui_kittest::kittest::Queryable as _;
 use gfxlab::AppState;
-use gfxlab::topics::subdivision::{Compare, Part, SavedParams, SubdivisionState, View};
+use gfxlab::topics::subdivision::{Compare, Input, Part, SavedParams, SubdivisionState, View};
 use gfxlab::topics::viewer::MeshSource;
 use gfxlab_core::subdivision::{Preset, RuleSet, Scheme};
 use gfxlab_tests::{WINDOW_SIZE, app_harness, snapshot_options};
@@ -286,4 +286,145 @@ fn spectrum_panel_valence_5_each_preset() {
     ] {
         results.extend(spectrum_snapshot("patch_v5", 5, preset));
     }
+}
+
+// --- Background builds --------------------------------------------------------
+
+/// The torus asset (288 quads) at level 4 is 73,728 faces, built on the UI
+/// thread; levels 5 (294,912) and 6 (1,179,648) go to the worker.
+fn torus_at_level_4() -> egui_kittest::Harness<'static, gfxlab::GfxApp> {
+    let mut harness = app_harness(state("torus", 4, Preset::Exam), SMALL);
+    harness.step();
+    let topic = harness.state().subdivision();
+    assert!(!topic.is_busy(), "level 4 is built at once");
+    assert_eq!(topic.built.as_ref().map(|b| b.faces), Some(73_728));
+    harness
+}
+
+fn set_level(harness: &mut egui_kittest::Harness<'_, gfxlab::GfxApp>, level: u32) {
+    harness.state_mut().subdivision_mut().state.level = level;
+    harness.step();
+}
+
+/// Steps the app until the background build is done (failing after two
+/// minutes rather than hanging).
+fn wait_for_surface(harness: &mut egui_kittest::Harness<'_, gfxlab::GfxApp>) {
+    let start = std::time::Instant::now();
+    while harness.state().subdivision().is_busy() {
+        assert!(
+            start.elapsed() < std::time::Duration::from_mins(2),
+            "the surface never finished building"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        harness.step();
+    }
+    harness.step();
+}
+
+#[test]
+fn a_heavy_level_is_built_in_the_background() {
+    let mut harness = torus_at_level_4();
+    set_level(&mut harness, 5);
+    let topic = harness.state().subdivision();
+    assert!(topic.is_busy(), "level 5 is left to the worker");
+    assert_eq!(topic.progress().map(|(_, of)| of), Some(5));
+    assert_eq!(
+        topic.built.as_ref().map(|b| b.level),
+        Some(4),
+        "the previous surface stays on screen meanwhile"
+    );
+    harness.get_by_label("Cancel");
+    wait_for_surface(&mut harness);
+    let topic = harness.state().subdivision();
+    let built = topic.built.as_ref().expect("a surface");
+    assert_eq!((built.level, built.faces), (5, 294_912));
+    assert_eq!(topic.build_error, None);
+    assert_eq!(topic.builds_started(), 1);
+}
+
+/// Twelve level changes, one per frame, while heavy levels build: one
+/// worker builds them one at a time, each replaced build stops at its next
+/// level and its result is dropped, and the last request is what is shown.
+/// (How many of the twelve get started depends on how long a frame takes
+/// against a level here; that queued requests are skipped is tested in
+/// `worker.rs`.)
+#[test]
+fn replaced_background_builds_are_dropped_and_the_last_is_shown() {
+    let mut harness = big_torus_at_level_1();
+    for change in 0..12 {
+        set_level(&mut harness, if change % 2 == 0 { 4 } else { 3 });
+        let topic = harness.state().subdivision();
+        assert!(topic.is_busy(), "change {change} is left to the worker");
+        assert!(topic.builds_started() <= change + 1);
+    }
+    wait_for_surface(&mut harness);
+    let topic = harness.state().subdivision();
+    assert_eq!(
+        topic.built.as_ref().map(|b| (b.level, b.faces)),
+        Some((3, 640_000)),
+        "the last request is what is shown"
+    );
+    assert_eq!(topic.build_error, None);
+    assert_eq!(topic.cancelled, None);
+}
+
+/// The app on a 10,000-quad torus at level 1 (40,000 faces, built at once);
+/// level 3 (640,000 faces), level 4 (2,560,000) and level 5 (10,240,000)
+/// go to the worker.
+fn big_torus_at_level_1() -> egui_kittest::Harness<'static, gfxlab::GfxApp> {
+    let mut harness = app_harness(state("cube", 1, Preset::Exam), SMALL);
+    harness.step();
+    harness.state_mut().subdivision_mut().set_input(Input {
+        source: MeshSource::Dropped("torus_10000.obj".to_owned()),
+        mesh: gfxlab_core::shapes::torus(100, 100, 1.0, 0.35).expect("a valid torus"),
+        paired: None,
+    });
+    harness.step();
+    let topic = harness.state().subdivision();
+    assert!(!topic.is_busy());
+    assert_eq!(topic.built.as_ref().map(|b| b.faces), Some(40_000));
+    harness
+}
+
+/// Cancel keeps the surface on screen and does not start the build again;
+/// going back to the level on screen stops the build too.
+#[test]
+fn cancelling_a_background_build_keeps_the_surface() {
+    let mut harness = big_torus_at_level_1();
+
+    // Level 5 (10,240,000 faces) takes seconds: the click comes long before.
+    set_level(&mut harness, 5);
+    assert!(harness.state().subdivision().is_busy());
+    harness.get_by_label("Cancel").click();
+    harness.step();
+    harness.step();
+    let topic = harness.state().subdivision();
+    assert!(!topic.is_busy(), "cancelled, and not started again");
+    assert_eq!(topic.built.as_ref().map(|b| b.level), Some(1));
+    assert!(harness.query_by_label("Cancel").is_none());
+    harness.get_by_label("Building level 5 was cancelled: the view still shows level 1.");
+
+    // Back to level 1 while level 3 builds: nothing more is built.
+    set_level(&mut harness, 3);
+    assert!(harness.state().subdivision().is_busy());
+    set_level(&mut harness, 1);
+    let topic = harness.state().subdivision();
+    assert!(
+        !topic.is_busy(),
+        "the build of level 3 is not wanted any more"
+    );
+    assert_eq!(topic.built.as_ref().map(|b| b.level), Some(1));
+    assert_eq!(topic.cancelled, None, "nothing the user cancelled");
+    // Whatever the worker was doing, its result is never shown.
+    std::thread::sleep(std::time::Duration::from_millis(500));
+    harness.step();
+    assert_eq!(
+        harness
+            .state()
+            .subdivision()
+            .built
+            .as_ref()
+            .map(|b| b.level),
+        Some(1)
+    );
 }

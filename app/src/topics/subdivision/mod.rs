@@ -6,7 +6,7 @@ mod spectrum;
 mod stencil;
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
+use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::{Arc, mpsc};
 
 use egui::Color32;
@@ -23,6 +23,7 @@ use crate::viewport::{
     Label, LineSet, Material, MeshColors, OrbitCamera, PointSet, Scene, SceneMesh, Shading,
     Surface, Viewport, Wireframe, scene::next_mesh_key,
 };
+use crate::worker::LatestWorker;
 
 pub use spectrum::SweepChoice;
 pub use stencil::{Part, mirror_index};
@@ -249,12 +250,8 @@ struct BuildKey {
     level: u32,
 }
 
-struct Job {
-    key: BuildKey,
-    cancel: Arc<AtomicBool>,
-    progress: Arc<AtomicU32>,
-    receiver: mpsc::Receiver<Result<Built, String>>,
-}
+/// A background build: the input mesh, the parameters and the level.
+type Request = (Mesh, Params, u32);
 
 /// The editable model that undo/redo steps through.
 pub type Edit = SavedParams;
@@ -267,7 +264,15 @@ pub struct SubdivisionTopic {
     built_for: Option<BuildKey>,
     pub compare_built: Option<Built>,
     compare_for: Option<BuildKey>,
-    job: Option<Job>,
+    /// Builds surfaces above [`SYNC_FACES`] faces, newest request only.
+    worker: LatestWorker<Request, Result<Built, String>>,
+    /// Levels the worker's build in progress has finished.
+    progress: Arc<AtomicU32>,
+    /// What the worker is building now.
+    building: Option<BuildKey>,
+    /// The level whose build the user cancelled, until something else is
+    /// built.
+    pub cancelled: Option<u32>,
     pub history: History<Edit>,
     pub viewport: Viewport,
     pub viewport_b: Viewport,
@@ -325,33 +330,27 @@ fn next_input_id() -> u64 {
     NEXT.fetch_add(1, Ordering::Relaxed)
 }
 
-/// Subdivide `mesh` and prepare what the view draws. `cancel` stops it
-/// between levels; `progress` counts finished levels.
-pub fn build(
-    mesh: &Mesh,
-    params: &Params,
-    level: u32,
-    cancel: &AtomicBool,
-    progress: &AtomicU32,
-) -> Result<Built, String> {
-    build_with(&mut Refiner::new(), mesh, params, level, cancel, progress)
-}
-
-/// [`build`] in `refiner`'s buffers, kept by the caller between builds.
+/// Subdivide `mesh` in `refiner`'s buffers (kept by the caller between
+/// builds) and prepare what the view draws. `cancelled` is asked between
+/// levels and stops the build when it says true; `progress` counts finished
+/// levels.
 fn build_with(
     refiner: &mut Refiner,
     mesh: &Mesh,
     params: &Params,
     level: u32,
-    cancel: &AtomicBool,
+    cancelled: &dyn Fn() -> bool,
     progress: &AtomicU32,
 ) -> Result<Built, String> {
     let prepared = prepare(mesh, params.scheme).map_err(|e| plain(&e.into()))?;
     let base = &prepared.mesh;
     let last = refiner
         .subdivide_with(base, params, level, &mut |done| {
+            if cancelled() {
+                return false;
+            }
             progress.store(done, Ordering::Relaxed);
-            !cancel.load(Ordering::Relaxed)
+            true
         })
         .map_err(|e| plain(&e))?;
     let net = base
@@ -431,6 +430,7 @@ impl SubdivisionTopic {
             viewport.request_frame();
         }
         let viewport_b = Viewport::new(viewport.camera());
+        let progress = Arc::new(AtomicU32::new(0));
         (
             Self {
                 state,
@@ -440,7 +440,25 @@ impl SubdivisionTopic {
                 built_for: None,
                 compare_built: None,
                 compare_for: None,
-                job: None,
+                worker: LatestWorker::new("subdivision builder", {
+                    let progress = Arc::clone(&progress);
+                    move |(mesh, params, level): Request, cancelled| {
+                        progress.store(0, Ordering::Relaxed);
+                        // Fresh buffers: a kept refiner would hold on to
+                        // the largest surface's memory after it is shown.
+                        build_with(
+                            &mut Refiner::new(),
+                            &mesh,
+                            &params,
+                            level,
+                            cancelled,
+                            &progress,
+                        )
+                    }
+                }),
+                progress,
+                building: None,
+                cancelled: None,
                 history: History::default(),
                 viewport,
                 viewport_b,
@@ -479,7 +497,10 @@ impl SubdivisionTopic {
         self.built_for = None;
         self.compare_built = None;
         self.compare_for = None;
-        self.job = None;
+        // The build in progress is for the previous mesh.
+        self.worker.cancel();
+        self.building = None;
+        self.cancelled = None;
         self.viewport.request_frame();
     }
 
@@ -534,21 +555,32 @@ impl SubdivisionTopic {
 
     /// True while a heavy level is computed in the background.
     pub fn is_busy(&self) -> bool {
-        self.job.is_some()
+        self.building.is_some()
     }
 
-    /// Finished levels of the background job and its target level.
+    /// How many background builds have started; requests replaced before
+    /// the worker reached them are skipped and not counted.
+    pub fn builds_started(&self) -> u64 {
+        self.worker.builds_started()
+    }
+
+    /// Finished levels of the background build and its target level.
     pub fn progress(&self) -> Option<(u32, u32)> {
-        self.job
-            .as_ref()
-            .map(|j| (j.progress.load(Ordering::Relaxed), j.key.level))
+        self.building.as_ref().map(|key| {
+            (
+                self.progress.load(Ordering::Relaxed).min(key.level),
+                key.level,
+            )
+        })
     }
 
+    /// Stops the background build (at its next level). The surface on
+    /// screen stays, and nothing more is asked for these settings.
     pub fn cancel_job(&mut self) {
-        if let Some(job) = self.job.take() {
-            job.cancel.store(true, Ordering::Relaxed);
-            // Keep what is shown; ask for nothing more at this level.
-            self.built_for = Some(job.key);
+        if let Some(key) = self.building.take() {
+            self.worker.cancel();
+            self.cancelled = Some(key.level);
+            self.built_for = Some(key);
         }
     }
 
@@ -567,7 +599,12 @@ impl SubdivisionTopic {
             level: self.state.level,
         };
         self.poll_job(ctx);
-        if self.built_for.as_ref() != Some(&key) && self.job.as_ref().is_none_or(|j| j.key != key) {
+        if self.built_for.as_ref() == Some(&key) {
+            if self.building.take().is_some() {
+                // Back to what is on screen: the build in progress is not wanted.
+                self.worker.cancel();
+            }
+        } else if self.building.as_ref() != Some(&key) {
             self.start_build(ctx, key.clone());
         }
         let Some(compare) = self.state.compare else {
@@ -587,7 +624,7 @@ impl SubdivisionTopic {
                     &self.input.mesh,
                     &key.params,
                     key.level,
-                    &AtomicBool::new(false),
+                    &|| false,
                     &AtomicU32::new(0),
                 )
                 .ok()
@@ -599,69 +636,56 @@ impl SubdivisionTopic {
     }
 
     fn start_build(&mut self, ctx: &egui::Context, key: BuildKey) {
+        self.cancelled = None;
         if let Err(e) = key.params.validate() {
             self.build_error = Some(plain(&e));
             self.built_for = Some(key);
             return;
         }
         if planned(&self.input.mesh, &key) <= SYNC_FACES {
-            self.job = None;
+            self.worker.cancel();
+            self.building = None;
             let result = build_with(
                 &mut self.refiner,
                 &self.input.mesh,
                 &key.params,
                 key.level,
-                &AtomicBool::new(false),
+                &|| false,
                 &AtomicU32::new(0),
             );
             self.finish(result);
             self.built_for = Some(key);
             return;
         }
-        if let Some(old) = self.job.take() {
-            old.cancel.store(true, Ordering::Relaxed);
+        // A build still running is replaced: the worker tells it to stop.
+        self.progress.store(0, Ordering::Relaxed);
+        let request = (self.input.mesh.clone(), key.params.clone(), key.level);
+        match self.worker.submit(request, Some(ctx)) {
+            Ok(()) => self.building = Some(key),
+            Err(error) => {
+                self.building = None;
+                self.build_error = Some(format!("The surface could not be built: {error}."));
+                self.built_for = Some(key);
+            }
         }
-        let cancel = Arc::new(AtomicBool::new(false));
-        let progress = Arc::new(AtomicU32::new(0));
-        let (sender, receiver) = mpsc::channel();
-        let mesh = self.input.mesh.clone();
-        let (job_params, level) = (key.params.clone(), key.level);
-        let (c, p) = (Arc::clone(&cancel), Arc::clone(&progress));
-        let repaint = ctx.clone();
-        std::thread::spawn(move || {
-            let result = build(&mesh, &job_params, level, &c, &p);
-            // Gone when the job was replaced or cancelled.
-            let _ = sender.send(result);
-            repaint.request_repaint();
-        });
-        self.job = Some(Job {
-            key,
-            cancel,
-            progress,
-            receiver,
-        });
         ctx.request_repaint_after(std::time::Duration::from_millis(50));
     }
 
     fn poll_job(&mut self, ctx: &egui::Context) {
-        let Some(job) = &self.job else { return };
-        match job.receiver.try_recv() {
-            Ok(result) => {
-                let key = job.key.clone();
-                self.job = None;
-                if result.as_ref().is_err_and(|e| e == "Cancelled.") {
-                    return;
-                }
+        if self.building.is_none() {
+            return;
+        }
+        match self.worker.poll() {
+            Some(Ok(result)) => {
+                self.built_for = self.building.take();
                 self.finish(result);
-                self.built_for = Some(key);
             }
-            Err(mpsc::TryRecvError::Empty) => {
-                ctx.request_repaint_after(std::time::Duration::from_millis(50));
+            Some(Err(error)) => {
+                // Not asked again for these settings: the thread is gone.
+                self.built_for = self.building.take();
+                self.build_error = Some(format!("The surface could not be built: {error}."));
             }
-            Err(mpsc::TryRecvError::Disconnected) => {
-                self.job = None;
-                self.build_error = Some("The computation stopped unexpectedly.".to_owned());
-            }
+            None => ctx.request_repaint_after(std::time::Duration::from_millis(50)),
         }
     }
 

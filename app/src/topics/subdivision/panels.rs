@@ -29,7 +29,31 @@ pub fn params_title(p: &Params) -> String {
 }
 
 pub fn view_bar_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
-    ui.horizontal(|ui| {
+    // Wrapped, and the build's progress and Cancel first, so they stay in
+    // sight however narrow the view is.
+    ui.horizontal_wrapped(|ui| {
+        if let Some((done, of)) = topic.progress() {
+            ui.add(
+                egui::ProgressBar::new(done as f32 / of.max(1) as f32)
+                    .desired_width(120.0)
+                    .text(format!("level {done} of {of}")),
+            );
+            if ui
+                .button("Cancel")
+                .on_hover_text("Stop building; the surface on screen stays")
+                .clicked()
+            {
+                topic.cancel_job();
+            }
+        } else if let (Some(wanted), Some(shown)) = (topic.cancelled, &topic.built) {
+            ui.colored_label(
+                egui::Color32::from_rgb(230, 170, 90),
+                format!(
+                    "Building level {wanted} was cancelled: the view still shows level {}.",
+                    shown.level
+                ),
+            );
+        }
         let level = topic.state.level;
         if ui
             .add_enabled(level > 0, egui::Button::new("Coarser"))
@@ -51,16 +75,6 @@ pub fn view_bar_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
                 .on_hover_text(format!("{} vertices, {} edges", b.vertices, b.edges)),
             None => ui.label(format!("Level {level}")),
         };
-        if let Some((done, of)) = topic.progress() {
-            ui.add(
-                egui::ProgressBar::new(done as f32 / of.max(1) as f32)
-                    .desired_width(120.0)
-                    .text(format!("level {done} of {of}")),
-            );
-            if ui.button("Cancel").clicked() {
-                topic.cancel_job();
-            }
-        }
         ui.separator();
         for view in View::ALL {
             ui.selectable_value(&mut topic.state.view, view, view.short_title());
