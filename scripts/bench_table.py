@@ -99,6 +99,27 @@ def icospheres():
             "≥ 2× faster",
             None if ratio is None else ratio >= 2.0,
         )
+    for k in range(4, 9):
+        uv = seconds("icosphere", "uv_equal_count", k)
+        ico = seconds("icosphere", "gfxlab", k)
+        row(
+            f"UV sphere at the count of icosphere k={k}",
+            ms(uv),
+            f"icosphere {ms(ico)}",
+            "—" if not (uv and ico) else f"{uv / ico:.2f}×",
+            "extra row (no target)",
+            None,
+        )
+    t = seconds("metrics", "icosphere_level_6")
+    n = elements("metrics", "icosphere_level_6")
+    row(
+        "metrics pass, icosphere level 6",
+        "—" if t is None else ms(t) + ("" if not n else f" ({n / t / 1e6:.1f} M triangles/s)"),
+        "—",
+        "—",
+        "extra row (no target)",
+        None,
+    )
     ours = seconds("icosphere", "gfxlab", 8)
     floor = seconds("icosphere", "write_only_floor", 8)
     ratio, text = judged_ratio("icosphere_8_vs_write_only_floor", ours, floor, "× floor")
