@@ -141,19 +141,7 @@ def subdivision():
     for name in inputs:
         times = {}
         for scheme in ("interpolating", "catmull-clark"):
-            t = seconds("refine_2_levels", scheme, name)
-            n = elements("refine_2_levels", scheme, name)
-            floor = seconds("refine_2_levels", "output_arrays_floor", name)
-            times[scheme] = t
-            rate = n / t if t and n else None
-            row(
-                f"{scheme}, {name}, 2 levels (buffers kept)",
-                "—" if rate is None else f"{rate / 1e6:.1f} M vertices/s ({ms(t)})",
-                f"output-arrays floor, kept {ms(floor)}",
-                "—" if not (t and floor) else f"{t / floor:.2f}× floor",
-                "≥ 20 M vertices/s",
-                None if rate is None else rate >= 20e6,
-            )
+            times[scheme] = refine_row(scheme, name, fresh=False)
         a, b = times.get("interpolating"), times.get("catmull-clark")
         ratio, text = judged_ratio(f"interpolating_vs_catmull-clark_{name}", a, b)
         row(
@@ -165,18 +153,7 @@ def subdivision():
             None if ratio is None else ratio <= 1.5,
         )
         for scheme in ("interpolating", "catmull-clark"):
-            t = seconds("refine_2_levels", f"{scheme}_fresh", name)
-            n = elements("refine_2_levels", f"{scheme}_fresh", name)
-            floor = seconds("refine_2_levels", "output_arrays_floor_fresh", name)
-            rate = n / t if t and n else None
-            row(
-                f"{scheme}, {name}, 2 levels (fresh arrays)",
-                "—" if rate is None else f"{rate / 1e6:.1f} M vertices/s ({ms(t)})",
-                f"output-arrays floor, fresh {ms(floor)}",
-                "—" if not (t and floor) else f"{t / floor:.2f}× floor",
-                "extra row (no target)",
-                None,
-            )
+            refine_row(scheme, name, fresh=True)
     t = seconds("edit_to_surface_4_levels", "interpolating", "cube")
     cc = seconds("edit_to_surface_4_levels", "catmull-clark", "cube")
     row(
@@ -187,6 +164,26 @@ def subdivision():
         "≤ 16 ms",
         None if t is None else t <= 0.016,
     )
+
+
+def refine_row(scheme, name, fresh):
+    """One two-level refine row against the output-arrays floor written the
+    same way (kept buffers: the ≥ 20 M vertices/s target; fresh arrays: an
+    extra row). Returns the refine's time."""
+    suffix, kind = ("_fresh", "fresh") if fresh else ("", "kept")
+    t = seconds("refine_2_levels", scheme + suffix, name)
+    n = elements("refine_2_levels", scheme + suffix, name)
+    floor = seconds("refine_2_levels", "output_arrays_floor" + suffix, name)
+    rate = n / t if t and n else None
+    row(
+        f"{scheme}, {name}, 2 levels ({'fresh arrays' if fresh else 'buffers kept'})",
+        "—" if rate is None else f"{rate / 1e6:.1f} M vertices/s ({ms(t)})",
+        f"output-arrays floor, {kind} {ms(floor)}",
+        "—" if not (t and floor) else f"{t / floor:.2f}× floor",
+        "extra row (no target)" if fresh else "≥ 20 M vertices/s",
+        None if fresh or rate is None else rate >= 20e6,
+    )
+    return t
 
 
 def subdivision_inputs():

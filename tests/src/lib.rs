@@ -45,3 +45,23 @@ pub fn data_path(name: &str) -> std::path::PathBuf {
         .join("data")
         .join(name)
 }
+
+/// Steps the app while `busy` says a background build is running, then once
+/// more so its result is shown. Fails after two minutes (naming `what`)
+/// rather than hang.
+pub fn step_while_busy(
+    harness: &mut Harness<'_, GfxApp>,
+    busy: impl Fn(&GfxApp) -> bool,
+    what: &str,
+) {
+    let start = std::time::Instant::now();
+    while busy(harness.state()) {
+        assert!(
+            start.elapsed() < std::time::Duration::from_mins(2),
+            "{what} never finished building"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        harness.step();
+    }
+    harness.step();
+}

@@ -1136,19 +1136,9 @@ fn ray_seed_3_does_not_trip_the_plot() {
     Monkey::new("ray", 3, EXTREME_TEXT).run(1_460);
 }
 
-/// Steps the app until the sphere topic's background build is done
-/// (failing after two minutes rather than hanging).
-fn wait_for_sphere(harness: &mut egui_kittest::Harness<'_, GfxApp>) {
-    let start = std::time::Instant::now();
-    while harness.state().sphere().is_busy() {
-        assert!(
-            start.elapsed() < std::time::Duration::from_mins(2),
-            "the sphere never finished building"
-        );
-        std::thread::sleep(std::time::Duration::from_millis(20));
-        harness.step();
-    }
-    harness.step();
+/// Steps the app until the sphere topic's background build is done.
+fn wait_for_sphere(harness: &mut Harness<'_, GfxApp>) {
+    gfxlab_tests::step_while_busy(harness, |app| app.sphere().is_busy(), "the sphere");
 }
 
 /// Found by the monkey: the sphere topic built the step-through's split

@@ -5,7 +5,7 @@ use gfxlab::AppState;
 use gfxlab::topics::subdivision::{Compare, Input, Part, SavedParams, SubdivisionState, View};
 use gfxlab::topics::viewer::MeshSource;
 use gfxlab_core::subdivision::{Preset, RuleSet, Scheme};
-use gfxlab_tests::{WINDOW_SIZE, app_harness, snapshot_options};
+use gfxlab_tests::{WINDOW_SIZE, app_harness, snapshot_options, step_while_busy};
 
 /// Smaller frames for the many preset-by-level figures.
 const SMALL: egui::Vec2 = egui::vec2(900.0, 560.0);
@@ -306,19 +306,9 @@ fn set_level(harness: &mut egui_kittest::Harness<'_, gfxlab::GfxApp>, level: u32
     harness.step();
 }
 
-/// Steps the app until the background build is done (failing after two
-/// minutes rather than hanging).
+/// Steps the app until the background build is done.
 fn wait_for_surface(harness: &mut egui_kittest::Harness<'_, gfxlab::GfxApp>) {
-    let start = std::time::Instant::now();
-    while harness.state().subdivision().is_busy() {
-        assert!(
-            start.elapsed() < std::time::Duration::from_mins(2),
-            "the surface never finished building"
-        );
-        std::thread::sleep(std::time::Duration::from_millis(20));
-        harness.step();
-    }
-    harness.step();
+    step_while_busy(harness, |app| app.subdivision().is_busy(), "the surface");
 }
 
 #[test]

@@ -25,11 +25,8 @@ struct Pairs {
 }
 
 impl Pairs {
-    fn median(mut values: Vec<f64>) -> f64 {
-        values.sort_by(f64::total_cmp);
-        values[values.len() / 2]
-    }
-
+    /// The `q` quantile, the nearest sample (`q = 0.5`: the median, the
+    /// upper one of an even count).
     fn quantile(values: &[f64], q: f64) -> f64 {
         let mut v = values.to_vec();
         v.sort_by(f64::total_cmp);
@@ -44,9 +41,9 @@ impl Pairs {
                 "\"ratio_median\": {}, \"ratio_q1\": {}, \"ratio_q3\": {}}}\n"
             ),
             self.times.len(),
-            Self::median(self.times.iter().map(|t| t.0).collect()),
-            Self::median(self.times.iter().map(|t| t.1).collect()),
-            Self::median(ratios.clone()),
+            Self::quantile(&self.times.iter().map(|t| t.0).collect::<Vec<_>>(), 0.5),
+            Self::quantile(&self.times.iter().map(|t| t.1).collect::<Vec<_>>(), 0.5),
+            Self::quantile(&ratios, 0.5),
             Self::quantile(&ratios, 0.25),
             Self::quantile(&ratios, 0.75),
         )
