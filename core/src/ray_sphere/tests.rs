@@ -1,3 +1,4 @@
+use super::precision::sweep_query;
 use super::*;
 use proptest::prelude::*;
 

@@ -3,15 +3,14 @@
 //! refinement connectivity of [`PolyMesh::refine_topology_into`], and fill
 //! the caller's buffers (their capacity is reused).
 //!
-//! Catmull–Clark on faces of any size:
-//!
-//! * face point: the centroid of the face's corners;
-//! * edge point: inside `(p + q + F_1 + F_2)/4`, on a boundary `(p + q)/2`;
-//! * vertex point: inside, valence `n`: `(Q + R_n + (n − 2)S)/n` with `Q` the
-//!   mean of the adjacent face points, `R_n` the mean of the neighbours and
-//!   `S` the vertex (the same as the usual `(Q + 2R + (n−3)S)/n` with edge
-//!   midpoints `R`); on a boundary with two faces or more, the cubic B-spline
-//!   rule along the boundary `(p_− + 6p + p_+)/8`; a corner (one face) stays.
+//! Catmull–Clark's rules are written in [`weights`](super::weights)
+//! ([`catmull_clark_vertex`](super::weights::catmull_clark_vertex),
+//! [`CATMULL_CLARK_EDGE`](super::weights::CATMULL_CLARK_EDGE)): the face
+//! point is the centroid, the edge point `(p + q + F_1 + F_2)/4` (on a
+//! boundary `(p + q)/2`), the vertex point `(Q + R + (n − 2)S)/n` (on a
+//! boundary `(p_− + 6p + p_+)/8`, a corner stays). This step evaluates them
+//! in `f32` in the grouping written here (sums first, then the divisions),
+//! which a test holds to the symbolic evaluation of the same rules.
 //!
 //! The step makes the face points and, in the same pass, every edge point
 //! whose two faces are done (an interior edge at its second half-edge, a

@@ -52,8 +52,9 @@
 
 use glam::{Vec3, Vec3A};
 
-use super::rules::{RuleSet, Stencil, four_point};
+use super::rules::{RuleSet, Stencil};
 use super::topology::{NONE, PolyMesh, Ring, quad_next, quad_prev};
+use super::weights::{FaceRule, FourPoint};
 
 /// The rule set's stencils in `f32`, looked up by valence and converted on
 /// first use (a mesh without extraordinary vertices never converts, nor
@@ -97,6 +98,11 @@ impl<'a> Rules32<'a> {
             by_valence: Vec::new(),
             set,
         }
+    }
+
+    /// How the rule set makes face points.
+    pub(crate) fn faces(&self) -> FaceRule {
+        self.set.faces
     }
 
     fn get(&mut self, v: usize) -> &(Stencil32, Stencil32) {
@@ -257,20 +263,20 @@ fn walk_corners(twin: &[u32], h0: u32, t: &[u32; 4]) -> [Option<(u32, u32)>; 4] 
 }
 
 /// One refinement step of the all-quad `mesh` into `out` (whose arrays are
-/// refilled), with `work` as work space.
+/// refilled), with `work` as work space, by the 4-point `rule` (its weights
+/// taken once, in `f32`).
 pub(crate) fn step_into(
     mesh: &PolyMesh,
-    tension: f32,
+    rule: FourPoint,
     rules: &mut Rules32,
     work: &mut Scratch,
     out: &mut PolyMesh,
 ) {
     debug_assert!(mesh.quads);
-    let (a, b) = {
-        let (a, b) = four_point(f64::from(tension));
-        (a as f32, b as f32)
-    };
+    let (a, b) = (rule.outer as f32, rule.inner as f32);
+    // The tensor face's weights, `inner²`, `inner·outer`, `outer²`, in f32.
     let (ab, aa, bb) = (a * b, a * a, b * b);
+    let faces_from_edges = rules.faces() == FaceRule::FromEdgePoints;
     let v_count = mesh.positions.len();
     let e_count = mesh.edge_count as usize;
     let f_count = mesh.face_count();
@@ -340,5 +346,42 @@ pub(crate) fn step_into(
                 edges[edge_ids[f][i] as usize] = Vec3::from(point);
             }
         }
+    }
+    if faces_from_edges {
+        faces_from_edge_points(mesh, rule, edges, faces);
+    }
+}
+
+/// Kobbelt's face points ([`FourPoint::face_from_edge_points`]), once every
+/// edge point is made: for each face, the 4-point rule through its two
+/// pairs of opposite edges, each continued by the edge opposite it in the
+/// face across (a boundary edge has none: the row is continued straight,
+/// `E_−1 = 2E_0 − E_1`, as the boundary rules extrapolate vertices).
+fn faces_from_edge_points(mesh: &PolyMesh, rule: FourPoint, edges: &[Vec3], faces: &mut [Vec3]) {
+    let w = rule.face_from_edge_points().map(|w| w as f32);
+    let edge_of = |h: u32| Vec3A::from(edges[mesh.edge[h as usize] as usize]);
+    // The edge point beyond half-edge h's edge, away from its own face.
+    let beyond = |h: u32, near: Vec3A, far: Vec3A| {
+        let t = mesh.twin[h as usize];
+        if t == NONE {
+            2.0 * near - far
+        } else {
+            edge_of(quad_next(quad_next(t)))
+        }
+    };
+    // The face's edge h and the one opposite it, each continued beyond.
+    let line = |h: u32| {
+        let o = quad_next(quad_next(h));
+        let (e0, e1) = (edge_of(h), edge_of(o));
+        [beyond(h, e0, e1), e0, e1, beyond(o, e1, e0)]
+    };
+    for (f, face_point) in faces.iter_mut().enumerate() {
+        let h0 = 4 * f as u32;
+        let (rows, columns) = (line(h0), line(h0 + 1));
+        let mut point = Vec3A::ZERO;
+        for k in 0..4 {
+            point += w[k] * (rows[k] + columns[k]);
+        }
+        *face_point = Vec3::from(point);
     }
 }

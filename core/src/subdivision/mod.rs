@@ -26,7 +26,9 @@ pub mod analysis;
 mod catmull_clark;
 mod interpolating;
 pub mod rules;
+mod symbolic;
 mod topology;
+pub mod weights;
 
 use std::collections::BTreeMap;
 
@@ -42,6 +44,7 @@ pub use rules::{
     edge_point_weights, face_point_weights,
 };
 pub use topology::{PolyMesh, Ring, TopologyError};
+pub use weights::{FaceRule, FourPoint};
 
 /// Largest number of faces a subdivision may produce. Requests above it are
 /// refused before anything is allocated.
@@ -90,8 +93,10 @@ impl Scheme {
     }
 }
 
-/// Everything a subdivision step depends on.
-#[derive(Clone, Debug, PartialEq)]
+/// Everything a subdivision step depends on. Serialised as
+/// `{"scheme", "tension", "rules"}` (the rules as their file, validated on
+/// reading; call [`Params::validate`] for the tension).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Params {
     /// The scheme.
     pub scheme: Scheme,
@@ -112,6 +117,11 @@ impl Default for Params {
 }
 
 impl Params {
+    /// The 4-point rule with this tension.
+    pub fn four_point(&self) -> FourPoint {
+        FourPoint::new(self.tension)
+    }
+
     /// Checks the tension and the rules.
     pub fn validate(&self) -> Result<(), SubdivisionError> {
         if !(self.tension.is_finite()
@@ -244,13 +254,15 @@ fn step_with(mesh: &PolyMesh, params: &Params, out: &mut PolyMesh, work: &mut Wo
         Scheme::CatmullClark => catmull_clark::step_into(mesh, out, &mut work.ring),
         Scheme::Interpolating => {
             let mut rules = interpolating::Rules32::new(&params.rules);
-            let tension = params.tension as f32;
+            // The fast step computes in f32: the tension is taken to f32
+            // first, the weights made from it in f64 and stored in f32.
+            let rule = FourPoint::new(f64::from(params.tension as f32));
             if mesh.is_all_quads() {
-                interpolating::step_into(mesh, tension, &mut rules, &mut work.irregular, out);
+                interpolating::step_into(mesh, rule, &mut rules, &mut work.irregular, out);
             } else {
                 let quads = work.quads.get_or_insert_with(PolyMesh::empty);
                 catmull_clark::linear_split_into(mesh, quads);
-                interpolating::step_into(quads, tension, &mut rules, &mut work.irregular, out);
+                interpolating::step_into(quads, rule, &mut rules, &mut work.irregular, out);
             }
         }
     }

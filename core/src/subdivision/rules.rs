@@ -27,12 +27,15 @@
 //!   other neighbours `q_1, q_2` share the straight-on point (½ each) and the
 //!   two other diagonals `r_1, r_2` the diagonal one. Valence 5 keeps its own
 //!   entry in the table, by default the formula's.
-//! * **Kobbelt 1996**: his virtual point with tension `ω` (`ω = 1` standard):
-//!   `(4/n)Σq_i − (q_{−1} + q_0 + q_1) + (ω/(4+ω))(r_{−2} + r_{−1} + r_0 + r_1)
-//!   − (4ω/((4+ω)n))Σr_i`, which is the real opposite vertex `q_2` at `n = 4`.
-//!   Kobbelt makes face points by applying the 4-point rule to edge points; in
-//!   this tensor-product form the diagonal is the parallelogram those virtual
-//!   points span, `s(q_0) + s(q_1) − p`, which is exact on a flat regular grid.
+//! * **Kobbelt 1996**: his virtual point ([`kobbelt_virtual_point`]) with
+//!   tension `ω` (`ω = 1` standard), which is the real opposite vertex `q_2`
+//!   at `n = 4`; and his face points, the 4-point rule applied to the new
+//!   edge points ([`FaceRule::FromEdgePoints`]), so the diagonal stencil is
+//!   not used. In the paper `ω` is also the 4-point tension (`w = ω/16`);
+//!   here the virtual point's `ω` and the tension `w` of the edge and face
+//!   rules are two numbers, and they agree at the defaults (`ω = 1`,
+//!   `w = 1/16`): any other pair is a hybrid ([`RuleSet::kobbelt_tension`]
+//!   says which `w` the paper's scheme would use).
 //! * **Opposite only**: the single opposite neighbour `q_{v/2}` for even `v`,
 //!   the two most opposite averaged for odd `v`; the diagonal likewise from
 //!   the `r`s opposite the face.
@@ -46,6 +49,8 @@
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
+
+pub use super::weights::FaceRule;
 
 /// Valences with an explicit, editable entry in every preset's table.
 pub const TABLE_VALENCES: [usize; 9] = [3, 5, 6, 7, 8, 9, 10, 11, 12];
@@ -104,14 +109,21 @@ impl Stencil {
         }
     }
 
-    /// The same stencil counted from neighbour `k` instead of 0.
-    fn rotated(&self, k: usize) -> Stencil {
-        let v = self.valence();
-        let at = |w: &[f64], i: usize| w.get((i + v - k % v) % v).copied().unwrap_or(0.0);
+    /// The same stencil counted from neighbour `k` instead of 0: the weight
+    /// on `q_{i+k}` is this stencil's weight on `q_i`.
+    pub fn rotated(&self, k: usize) -> Stencil {
+        let turn = |w: &[f64]| {
+            let mut w = w.to_vec();
+            if !w.is_empty() {
+                let k = k % w.len();
+                w.rotate_right(k);
+            }
+            w
+        };
         Stencil {
             centre: self.centre,
-            q: (0..v).map(|i| at(&self.q, i)).collect(),
-            r: (0..v).map(|i| at(&self.r, i)).collect(),
+            q: turn(&self.q),
+            r: turn(&self.r),
         }
     }
 
@@ -209,6 +221,15 @@ impl Preset {
         }
     }
 
+    /// How the preset makes face points: the exam's and the opposite rule
+    /// by the tensor product, Kobbelt's from the edge points.
+    pub fn face_rule(self) -> FaceRule {
+        match self {
+            Preset::Exam | Preset::Opposite => FaceRule::TensorProduct,
+            Preset::Kobbelt { .. } => FaceRule::FromEdgePoints,
+        }
+    }
+
     /// The preset's rule for valence `v ≥ 2` (`v = 4` gives the real
     /// opposite vertices, as the regular scheme uses).
     pub fn rule(self, v: usize) -> ValenceRule {
@@ -217,84 +238,138 @@ impl Preset {
             return opposite(v);
         }
         match self {
-            Preset::Exam => exam(v),
+            Preset::Exam => exam_rule(v, 1.0),
             Preset::Kobbelt { omega } => kobbelt(v, omega),
             Preset::Opposite => opposite(v),
         }
     }
 }
 
-/// Adds `w` to weight `i`. The presets below take every index modulo the
-/// valence, so `i` is always in range; were it not, the weight would be
-/// missing and the tests that every preset's weights sum to 1 would fail.
-fn bump(weights: &mut [f64], i: usize, w: f64) {
-    if let Some(x) = weights.get_mut(i) {
-        *x += w;
-    }
+/// Weights `0 … v − 1`, each `weight(i)`.
+fn weights(v: usize, weight: impl Fn(usize) -> f64) -> Vec<f64> {
+    (0..v).map(weight).collect()
 }
 
-fn exam(v: usize) -> ValenceRule {
-    let mut straight = Stencil::zero(v);
-    let mut diagonal = Stencil::zero(v);
-    if v == 3 {
-        for i in [1, 2] {
-            bump(&mut straight.q, i, 0.5);
-            bump(&mut diagonal.r, i, 0.5);
+/// The exam answer's proposal for the vertex straight on beyond `p`
+/// (opposite `q_0`) and diagonally beyond it (opposite the face
+/// `(p, q_0, r_0, q_1)`), at valence `v ≥ 3`, with the far neighbours'
+/// share `t` (`t = 1` is the exam's answer; the stencil analysis sweeps it).
+///
+/// # Equation
+///
+/// The two neighbours next to `q_0` get `(1 − t)/2` each (zero in the
+/// exam's answer), the rest share `t` equally:
+///
+/// ```text
+/// s = ((1 − t)/2)(q_1 + q_{v−1}) + (t/(v − 3))(q_2 + q_3 + … + q_{v−2})   (v ≥ 5)
+/// d = ((1 − t)/2)(r_1 + r_{v−1}) + (t/(v − 3))(r_2 + r_3 + … + r_{v−2})
+/// ```
+///
+/// so at `t = 1` the edge point gives each far neighbour `−1/(16(v − 3))`
+/// where the regular rule gives the opposite vertex `−1/16`. At valence 3
+/// (`v − 3 = 0`, no far neighbours) the two other neighbours share it,
+/// whatever `t`: `s = (q_1 + q_2)/2`, `d = (r_1 + r_2)/2`.
+pub fn exam_rule(v: usize, t: f64) -> ValenceRule {
+    let share = |i: usize| {
+        if v == 3 {
+            if i == 1 || i == 2 { 0.5 } else { 0.0 }
+        } else if (2..=v - 2).contains(&i) {
+            t / (v - 3) as f64
+        } else if i == 1 || i == v - 1 {
+            (1.0 - t) / 2.0
+        } else {
+            0.0
         }
-    } else {
-        // q_2 … q_{v−2} (and the same r's) share it; q_0, q_1, q_{v−1} get none.
-        let share = 1.0 / (v - 3) as f64;
-        for w in straight.q.iter_mut().take(v - 1).skip(2) {
-            *w = share;
-        }
-        for w in diagonal.r.iter_mut().take(v - 1).skip(2) {
-            *w = share;
-        }
-    }
-    ValenceRule { straight, diagonal }
-}
-
-fn opposite(v: usize) -> ValenceRule {
-    let mut straight = Stencil::zero(v);
-    let mut diagonal = Stencil::zero(v);
-    if v.is_multiple_of(2) {
-        bump(&mut straight.q, v / 2, 1.0);
-        bump(&mut diagonal.r, v / 2, 1.0);
-    } else {
-        // The face's bisector runs through r_0; the r's opposite it are
-        // r_{(v−1)/2} and r_{(v+1)/2}, as for the q's opposite q_0.
-        for i in [(v - 1) / 2, v.div_ceil(2)] {
-            bump(&mut straight.q, i, 0.5);
-            bump(&mut diagonal.r, i, 0.5);
-        }
-    }
-    ValenceRule { straight, diagonal }
-}
-
-fn kobbelt(v: usize, omega: f64) -> ValenceRule {
-    let n = v as f64;
-    let c = omega / (4.0 + omega);
-    let mut s = Stencil::zero(v);
-    for w in &mut s.q {
-        *w = 4.0 / n;
-    }
-    for w in &mut s.r {
-        *w = -4.0 * c / n;
-    }
-    let idx = |i: isize| (i.rem_euclid(v as isize)) as usize;
-    for i in [-1, 0, 1] {
-        bump(&mut s.q, idx(i), -1.0);
-    }
-    for i in [-2, -1, 0, 1] {
-        bump(&mut s.r, idx(i), c);
-    }
-    // Diagonal: the parallelogram s(q_0) + s(q_1) − p.
-    let mut diagonal = s.plus(&s.rotated(1), 1.0);
-    diagonal.centre -= 1.0;
+    };
     ValenceRule {
-        straight: s,
-        diagonal,
+        straight: Stencil {
+            centre: 0.0,
+            q: weights(v, share),
+            r: vec![0.0; v],
+        },
+        diagonal: Stencil {
+            centre: 0.0,
+            q: vec![0.0; v],
+            r: weights(v, share),
+        },
     }
+}
+
+/// The opposite neighbour(s) only, at valence `v ≥ 2`.
+///
+/// # Equation
+///
+/// ```text
+/// s = q_{v/2},                      d = r_{v/2}                      (v even)
+/// s = (q_{(v−1)/2} + q_{(v+1)/2})/2, d = (r_{(v−1)/2} + r_{(v+1)/2})/2 (v odd)
+/// ```
+///
+/// (the face's bisector runs through `r_0`, so the `r`s opposite it are
+/// numbered as the `q`s opposite `q_0`).
+fn opposite(v: usize) -> ValenceRule {
+    let share = |i: usize| {
+        if v.is_multiple_of(2) {
+            if i == v / 2 { 1.0 } else { 0.0 }
+        } else if i == (v - 1) / 2 || i == v.div_ceil(2) {
+            0.5
+        } else {
+            0.0
+        }
+    };
+    ValenceRule {
+        straight: Stencil {
+            centre: 0.0,
+            q: weights(v, share),
+            r: vec![0.0; v],
+        },
+        diagonal: Stencil {
+            centre: 0.0,
+            q: vec![0.0; v],
+            r: weights(v, share),
+        },
+    }
+}
+
+/// Kobbelt's (1996) virtual point: the vertex straight on beyond `p`
+/// (opposite `q_0`) at valence `n ≥ 3`, with tension `ω` (1 standard).
+///
+/// # Equation
+///
+/// ```text
+/// v = (4/n) Σ q_i − (q_{−1} + q_0 + q_1)
+///     + (ω/(4 + ω)) (r_{−2} + r_{−1} + r_0 + r_1) − (4ω/((4 + ω) n)) Σ r_i
+/// ```
+///
+/// (indices modulo `n`; at `n = 3` the index `−2` is `1`, so `r_1` has the
+/// term twice). At `n = 4` it is the real opposite vertex `q_2`. The
+/// weights sum to 1.
+pub fn kobbelt_virtual_point(n: usize, omega: f64) -> Stencil {
+    let nf = n as f64;
+    let c = omega / (4.0 + omega);
+    // How many of `offsets` (taken modulo n) land on i.
+    let hits = |offsets: &[isize], i: usize| {
+        offsets
+            .iter()
+            .filter(|&&o| o.rem_euclid(n as isize) as usize == i)
+            .count() as f64
+    };
+    Stencil {
+        centre: 0.0,
+        q: weights(n, |i| 4.0 / nf - hits(&[-1, 0, 1], i)),
+        r: weights(n, |i| -4.0 * c / nf + c * hits(&[-2, -1, 0, 1], i)),
+    }
+}
+
+/// Kobbelt's rule at valence `v`: his virtual point straight on, and for
+/// the tensor-product face rule (which Kobbelt does not use: his face
+/// points come from the edge points, [`FaceRule::FromEdgePoints`]) the
+/// parallelogram of the two virtual points next to the face,
+/// `s(q_0) + s(q_1) − p`, which is exact on a flat regular grid.
+fn kobbelt(v: usize, omega: f64) -> ValenceRule {
+    let straight = kobbelt_virtual_point(v, omega);
+    let mut diagonal = straight.plus(&straight.rotated(1), 1.0);
+    diagonal.centre -= 1.0;
+    ValenceRule { straight, diagonal }
 }
 
 /// Why a rule set was refused.
@@ -351,6 +426,26 @@ pub enum RulesError {
     Omega(f64),
 }
 
+/// Largest rule-set file read: 1 MiB (a full table is a few kilobytes).
+pub const MAX_RULE_FILE_BYTES: u64 = 1 << 20;
+
+/// Why a rule-set file could not be read.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RuleFileError {
+    /// The file could not be read.
+    #[error("{0}")]
+    Io(String),
+    /// Larger than [`MAX_RULE_FILE_BYTES`].
+    #[error("it is {0} bytes, too large for a rule set (at most 1 MiB)")]
+    TooLarge(u64),
+    /// Not UTF-8 text.
+    #[error("it is not a gfxlab rule-set file: it is not text")]
+    NotText,
+    /// Read, but refused.
+    #[error(transparent)]
+    Rules(#[from] RulesError),
+}
+
 /// A complete set of extraordinary-vertex rules: a base preset (the formula
 /// for any valence) and a table of explicit entries, editable, for the
 /// valences in [`TABLE_VALENCES`] (and any other a file gives).
@@ -360,6 +455,10 @@ pub struct RuleSet {
     /// The formula for valences without an entry, and the starting point of
     /// the table.
     pub base: Preset,
+    /// How face points are made ([`Preset::face_rule`] for a preset's
+    /// table; with [`FaceRule::FromEdgePoints`] the diagonal stencils are
+    /// not used).
+    pub faces: FaceRule,
     /// Explicit rules by valence.
     pub entries: BTreeMap<usize, ValenceRule>,
 }
@@ -378,6 +477,10 @@ struct RuleFile {
     /// Human note: which preset the table started from, or "custom".
     name: String,
     base: Preset,
+    /// Missing in files written before face rules were a choice: the base
+    /// preset's own rule.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    faces: Option<FaceRule>,
     valences: BTreeMap<String, ValenceRule>,
 }
 
@@ -390,6 +493,7 @@ impl From<RuleSet> for RuleFile {
             version: 1,
             name: set.id().into(),
             base: set.base,
+            faces: Some(set.faces),
             valences: set
                 .entries
                 .into_iter()
@@ -418,6 +522,7 @@ impl TryFrom<RuleFile> for RuleSet {
         }
         let set = RuleSet {
             base: file.base,
+            faces: file.faces.unwrap_or(file.base.face_rule()),
             entries,
         };
         set.validate()?;
@@ -430,6 +535,7 @@ impl RuleSet {
     pub fn preset(base: Preset) -> RuleSet {
         RuleSet {
             base,
+            faces: base.face_rule(),
             entries: TABLE_VALENCES.iter().map(|&v| (v, base.rule(v))).collect(),
         }
     }
@@ -442,9 +548,10 @@ impl RuleSet {
             .unwrap_or_else(|| self.base.rule(v))
     }
 
-    /// True when the table is exactly the base preset's.
+    /// True when the table and the face rule are exactly the base preset's.
     pub fn is_preset(&self) -> bool {
-        self.entries.iter().all(|(&v, r)| *r == self.base.rule(v))
+        self.faces == self.base.face_rule()
+            && self.entries.iter().all(|(&v, r)| *r == self.base.rule(v))
     }
 
     /// `exam`, `kobbelt`, `opposite`, or `custom` once any entry was edited.
@@ -462,6 +569,16 @@ impl RuleSet {
             .iter()
             .flat_map(|(&v, r)| [(v, r.straight.sum()), (v, r.diagonal.sum())])
             .max_by(|a, b| (a.1 - 1.0).abs().total_cmp(&(b.1 - 1.0).abs()))
+    }
+
+    /// For a Kobbelt base, the tension `w = ω/16` at which the 4-point
+    /// rule is the paper's (Kobbelt writes the rule with `ω` as its
+    /// tension); `None` for the other presets.
+    pub fn kobbelt_tension(&self) -> Option<f64> {
+        match self.base {
+            Preset::Kobbelt { omega } => Some(omega / 16.0),
+            Preset::Exam | Preset::Opposite => None,
+        }
     }
 
     /// Checks every entry and the preset's parameter.
@@ -483,7 +600,36 @@ impl RuleSet {
 
     /// The human-readable file (JSON).
     pub fn to_json(&self) -> String {
-        serde_json::to_string_pretty(&RuleFile::from(self.clone())).unwrap_or_default()
+        #[expect(
+            clippy::expect_used,
+            reason = "the file is strings, numbers and maps with string keys, \
+                      which serde_json always writes (non-finite numbers as null)"
+        )]
+        serde_json::to_string_pretty(&RuleFile::from(self.clone()))
+            .expect("a rule file always serialises")
+    }
+
+    /// Reads a rule-set file's bytes (at most [`MAX_RULE_FILE_BYTES`]),
+    /// refusing anything corrupt or out of range.
+    pub fn from_bytes(bytes: &[u8]) -> Result<RuleSet, RuleFileError> {
+        if bytes.len() as u64 > MAX_RULE_FILE_BYTES {
+            return Err(RuleFileError::TooLarge(bytes.len() as u64));
+        }
+        let text = std::str::from_utf8(bytes).map_err(|_| RuleFileError::NotText)?;
+        Ok(RuleSet::from_json(text)?)
+    }
+
+    /// Reads a rule-set file (at most [`MAX_RULE_FILE_BYTES`]; its size is
+    /// checked before it is read).
+    pub fn read_file(path: &std::path::Path) -> Result<RuleSet, RuleFileError> {
+        let size = std::fs::metadata(path)
+            .map_err(|e| RuleFileError::Io(e.to_string()))?
+            .len();
+        if size > MAX_RULE_FILE_BYTES {
+            return Err(RuleFileError::TooLarge(size));
+        }
+        let bytes = std::fs::read(path).map_err(|e| RuleFileError::Io(e.to_string()))?;
+        RuleSet::from_bytes(&bytes)
     }
 
     /// Reads a file written by [`RuleSet::to_json`], refusing anything

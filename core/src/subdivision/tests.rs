@@ -694,3 +694,193 @@ fn a_refiner_refuses_and_cancels_like_subdivide_levels_and_recovers() {
     let same = refiner.subdivide(&base, &p, 0).unwrap();
     assert!(std::ptr::eq(same, &raw const base));
 }
+
+/// The face point of face `k` of vertex 0 in the fine mesh, and the edge
+/// points around it, of an isolated extraordinary vertex of valence `n`.
+fn kobbelt_face_by_hand(n: u32, omega: f64, tension: f64) -> (Vec3, Vec3, Vec3) {
+    // Four rings: every edge point the face point of p's face 0 reads is
+    // made from interior vertices.
+    let mesh = shapes::extraordinary_patch(n, 4).unwrap();
+    let poly = PolyMesh::from_mesh(&mesh).unwrap();
+    let p = Params {
+        scheme: Scheme::Interpolating,
+        tension,
+        rules: RuleSet::preset(Preset::Kobbelt { omega }),
+    };
+    let fine = step(&poly, &p);
+    let v = poly.vertex_count();
+    let e = poly.edge_count();
+    let edge_point = |a: u32, b: u32| {
+        let ring = poly.ring(a as usize);
+        let k = ring.q.iter().position(|&x| x == b).unwrap();
+        fine.positions()[v + poly.edge[ring.out[k] as usize] as usize]
+    };
+    // The quad across edge (a, b) from the face holding a's other
+    // neighbour `other`: its edge opposite (a, b).
+    let across = |a: u32, b: u32, other: u32| {
+        let ring = poly.ring(a as usize);
+        let m = ring.q.len();
+        let k = ring.q.iter().position(|&x| x == b).unwrap();
+        if ring.q[(k + 1) % m] == other {
+            (ring.q[(k + m - 1) % m], ring.r[(k + m - 1) % m])
+        } else {
+            (ring.q[(k + 1) % m], ring.r[k])
+        }
+    };
+    let ring = poly.ring(0);
+    let (c0, c1, c2, c3) = (0, ring.q[0], ring.r[0], ring.q[1]);
+    let rule = FourPoint::new(tension);
+    let [wo, wi, _, _] = rule.weights().map(|w| w as f32);
+    let line = |first: (u32, u32), second: (u32, u32), other0: u32, other1: u32| {
+        let beyond0 = across(first.0, first.1, other0);
+        let beyond1 = across(second.0, second.1, other1);
+        wi * (edge_point(first.0, first.1) + edge_point(second.0, second.1))
+            + wo * (edge_point(beyond0.0, beyond0.1) + edge_point(beyond1.0, beyond1.1))
+    };
+    let rows = line((c0, c1), (c3, c2), c3, c0);
+    let columns = line((c1, c2), (c0, c3), c0, c1);
+    // Face 0 of vertex 0 is the face of half-edge ring.out[0].
+    let face = (ring.out[0] / 4) as usize;
+    let got = fine.positions()[v + e + face];
+    (got, rows, columns)
+}
+
+#[test]
+fn kobbelt_face_points_are_the_four_point_rule_on_the_edge_points() {
+    for n in [3, 5, 6] {
+        for (omega, tension) in [(1.0, DEFAULT_TENSION), (0.5, 0.03)] {
+            let (got, rows, columns) = kobbelt_face_by_hand(n, omega, tension);
+            let mean = 0.5 * (rows + columns);
+            assert!(
+                got.distance(mean) < 1e-5,
+                "valence {n}, ω {omega}: {got} vs {mean}"
+            );
+        }
+    }
+}
+
+#[test]
+fn kobbelt_rows_and_columns_differ_next_to_an_extraordinary_vertex() {
+    // Rows minus columns is w(w − (½ + w)c)(r_{−2} − r_2) for face 0 of p,
+    // c = ω/(4 + ω) (see `FourPoint::face_from_edge_points`); on the flat
+    // patch the r's differ, so the two orders give different points and
+    // only their mean treats both alike.
+    for n in [3u32, 5, 6] {
+        let (omega, tension) = (1.0, DEFAULT_TENSION);
+        let (_, rows, columns) = kobbelt_face_by_hand(n, omega, tension);
+        let mesh = shapes::extraordinary_patch(n, 4).unwrap();
+        let poly = PolyMesh::from_mesh(&mesh).unwrap();
+        let ring = poly.ring(0);
+        let pos = poly.positions();
+        let m = n as usize;
+        let r = |i: usize| pos[ring.r[i % m] as usize];
+        let c = omega / (4.0 + omega);
+        let factor = (tension * (tension - (0.5 + tension) * c)) as f32;
+        let expected = factor * (r(m - 2) - r(2));
+        assert!(
+            (rows - columns).distance(expected) < 1e-5,
+            "valence {n}: {} vs {expected}",
+            rows - columns
+        );
+        assert!(expected.length() > 1e-4, "valence {n}: the orders agree");
+    }
+}
+
+#[test]
+fn kobbelt_virtual_point_weights_at_valence_three_and_five() {
+    // n = 3, ω = 1 (c = 1/5): q_i = 4/3 − 1; r_{−2} = r_1 has c twice:
+    // r = −4c/3 + c·(1, 2, 1).
+    let s = rules::kobbelt_virtual_point(3, 1.0);
+    let c = 0.2;
+    for (got, want) in s.q.iter().zip([1.0 / 3.0; 3]) {
+        assert!((got - want).abs() < 1e-15, "{:?}", s.q);
+    }
+    for (got, want) in s.r.iter().zip([c, 2.0 * c, c].map(|x| x - 4.0 * c / 3.0)) {
+        assert!((got - want).abs() < 1e-15, "{:?}", s.r);
+    }
+    assert!((s.sum() - 1.0).abs() < 1e-15);
+    // n = 5: q = 4/5 − (1 at −1, 0, 1); r = −4c/5 + c at −2, −1, 0, 1.
+    let s = rules::kobbelt_virtual_point(5, 1.0);
+    let q = [-0.2, -0.2, 0.8, 0.8, -0.2];
+    let r = [0.2 * c, 0.2 * c, -0.8 * c, 0.2 * c, 0.2 * c];
+    for (got, want) in s.q.iter().zip(q) {
+        assert!((got - want).abs() < 1e-15, "{:?}", s.q);
+    }
+    for (got, want) in s.r.iter().zip(r) {
+        assert!((got - want).abs() < 1e-15, "{:?} vs {r:?}", s.r);
+    }
+    // Valence 4: the real opposite vertex q_2.
+    let s = rules::kobbelt_virtual_point(4, 0.7);
+    assert!(
+        s.q.iter()
+            .zip([0.0, 0.0, 1.0, 0.0])
+            .all(|(a, b)| (a - b).abs() < 1e-15)
+    );
+    assert!(s.r.iter().all(|w| w.abs() < 1e-15), "{:?}", s.r);
+}
+
+#[test]
+fn rule_files_keep_the_face_rule_and_old_files_get_the_presets() {
+    let kobbelt = RuleSet::preset(Preset::Kobbelt { omega: 1.0 });
+    assert_eq!(kobbelt.faces, FaceRule::FromEdgePoints);
+    assert_eq!(RuleSet::preset(Preset::Exam).faces, FaceRule::TensorProduct);
+    let back = RuleSet::from_json(&kobbelt.to_json()).unwrap();
+    assert_eq!(back, kobbelt);
+    // Kobbelt's virtual points with tensor-product faces: its own table,
+    // read back as such, named custom.
+    let mut hybrid = kobbelt.clone();
+    hybrid.faces = FaceRule::TensorProduct;
+    assert_eq!(hybrid.id(), "custom");
+    assert_eq!(RuleSet::from_json(&hybrid.to_json()).unwrap(), hybrid);
+    // A file without "faces" (written before it was a choice) takes the
+    // base preset's rule.
+    let old = kobbelt
+        .to_json()
+        .replace("\"faces\": \"from-edge-points\",", "");
+    assert!(!old.contains("faces"), "{old}");
+    assert_eq!(RuleSet::from_json(&old).unwrap(), kobbelt);
+}
+
+#[test]
+fn rule_files_are_read_with_a_size_cap() {
+    let dir = std::env::temp_dir().join(format!("gfxlab-rules-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let good = dir.join("good.json");
+    std::fs::write(&good, RuleSet::preset(Preset::Opposite).to_json()).unwrap();
+    assert_eq!(
+        RuleSet::read_file(&good).unwrap(),
+        RuleSet::preset(Preset::Opposite)
+    );
+    let big = dir.join("big.json");
+    std::fs::write(&big, vec![b' '; (rules::MAX_RULE_FILE_BYTES + 1) as usize]).unwrap();
+    assert_eq!(
+        RuleSet::read_file(&big),
+        Err(rules::RuleFileError::TooLarge(
+            rules::MAX_RULE_FILE_BYTES + 1
+        ))
+    );
+    assert_eq!(
+        RuleSet::from_bytes(&[0xff, 0xfe]),
+        Err(rules::RuleFileError::NotText)
+    );
+    assert!(matches!(
+        RuleSet::read_file(&dir.join("missing.json")),
+        Err(rules::RuleFileError::Io(_))
+    ));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn params_serialise_as_scheme_tension_and_rules() {
+    let p = params(Scheme::Interpolating, Preset::Kobbelt { omega: 0.8 });
+    let text = serde_json::to_string(&p).unwrap();
+    let value: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(value["scheme"], "interpolating");
+    assert_eq!(value["tension"], DEFAULT_TENSION);
+    assert_eq!(value["rules"]["format"], "gfxlab-rules");
+    let back: Params = serde_json::from_str(&text).unwrap();
+    assert_eq!(back, p);
+    // The rules are validated on reading.
+    let bad = text.replace("\"omega\":0.8", "\"omega\":80.0");
+    assert!(serde_json::from_str::<Params>(&bad).is_err(), "{bad}");
+}
