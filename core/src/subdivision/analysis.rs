@@ -102,15 +102,15 @@
 // analyse every valence of that range for every scheme and preset.
 #![allow(clippy::indexing_slicing)]
 
-use std::collections::BTreeMap;
 use std::f64::consts::TAU;
 use std::ops::RangeInclusive;
 
 use nalgebra::{Complex, DMatrix, DVector, Schur};
 use serde::{Deserialize, Serialize};
 
-use super::rules::{MAX_RULE_VALENCE, Preset, RuleSet, Stencil, ValenceRule, four_point};
-use super::topology::{PolyMesh, Ring};
+use super::rules::{MAX_RULE_VALENCE, Preset, RuleSet, exam_rule};
+use super::symbolic::{Evaluator, PatchError};
+use super::topology::PolyMesh;
 use super::{Params, Scheme, SubdivisionError};
 use crate::shapes;
 
@@ -427,21 +427,43 @@ pub fn local_matrix_with_rings(
         });
     }
     let layout = Layout { n: valence, rings };
+    // One ring more than the rows: every vertex whose ring a rule reads
+    // is then interior (Kobbelt's face points read the rings of ring-R
+    // vertices); no row reaches the extra ring, which is checked.
+    let big = Layout {
+        n: valence,
+        rings: rings + 1,
+    };
     let internal = |e: &dyn std::fmt::Display| AnalysisError::Internal(e.to_string());
     let mesh =
-        shapes::extraordinary_patch(valence as u32, rings as u32).map_err(|e| internal(&e))?;
+        shapes::extraordinary_patch(valence as u32, big.rings as u32).map_err(|e| internal(&e))?;
     let poly = PolyMesh::from_mesh(&mesh).map_err(|e| internal(&e))?;
-    let size = layout.size();
-    if poly.vertex_count() != size {
+    if poly.vertex_count() != big.size() {
         return Err(AnalysisError::Internal(format!(
-            "{} vertices, expected {size}",
-            poly.vertex_count()
+            "{} vertices, expected {}",
+            poly.vertex_count(),
+            big.size()
         )));
     }
+    let size = layout.size();
     let eval = Evaluator::new(&poly, params);
     let mut weights = vec![0.0; size * size];
+    let mut wide = vec![0.0; big.size()];
     for (index, row) in weights.chunks_exact_mut(size).enumerate() {
-        eval.fine_vertex(layout, layout.site(index), row)?;
+        wide.fill(0.0);
+        fine_vertex(&eval, big, layout.site(index), &mut wide).map_err(|e| internal(&e))?;
+        for (col, &w) in wide.iter().enumerate() {
+            if w == 0.0 {
+                continue;
+            }
+            let site = big.site(col);
+            if site.ring() > rings {
+                return Err(AnalysisError::Internal(format!(
+                    "row {index} reads {site:?}, outside the {rings} rings"
+                )));
+            }
+            row[layout.id(site.sector, site.i, site.j)] += w;
+        }
     }
     Ok(LocalMatrix {
         valence,
@@ -451,224 +473,126 @@ pub fn local_matrix_with_rings(
     })
 }
 
-/// Evaluates the step's rules symbolically: each point as weights over the
-/// coarse vertices.
-struct Evaluator {
-    rings: Vec<Ring>,
-    scheme: Scheme,
-    /// 4-point weights: outer `a = −w`, inner `b = ½ + w`.
-    a: f64,
-    b: f64,
-    rules: BTreeMap<usize, ValenceRule>,
+/// Fine vertex `site` (fine coordinates) as weights over the coarse
+/// vertices of the patch laid out by `layout`, added to `row`: an old
+/// vertex, an edge point or a face point by the parity of its coordinates.
+fn fine_vertex(
+    eval: &Evaluator,
+    layout: Layout,
+    site: Site,
+    row: &mut [f64],
+) -> Result<(), PatchError> {
+    let Site { sector: s, i, j } = site;
+    let id = |i: usize, j: usize| layout.id(s, i, j);
+    match (i % 2, j % 2) {
+        (0, 0) => eval.vertex(row, 1.0, id(i / 2, j / 2)),
+        (1, 0) => eval.edge(row, 1.0, id((i - 1) / 2, j / 2), id(i.div_ceil(2), j / 2)),
+        (0, _) => eval.edge(row, 1.0, id(i / 2, (j - 1) / 2), id(i / 2, j.div_ceil(2))),
+        _ => {
+            let (i0, j0) = ((i - 1) / 2, (j - 1) / 2);
+            let corners = [
+                id(i0, j0),
+                id(i0 + 1, j0),
+                id(i0 + 1, j0 + 1),
+                id(i0, j0 + 1),
+            ];
+            eval.face(row, 1.0, corners)
+        }
+    }
 }
 
-impl Evaluator {
-    fn new(poly: &PolyMesh, params: &Params) -> Evaluator {
-        let rings: Vec<Ring> = (0..poly.vertex_count()).map(|v| poly.ring(v)).collect();
-        let mut rules = BTreeMap::new();
-        for ring in &rings {
-            let v = ring.q.len();
-            if !ring.boundary && v != 4 {
-                rules.entry(v).or_insert_with(|| params.rules.rule(v));
-            }
-        }
-        let (a, b) = four_point(params.tension);
-        Evaluator {
-            rings,
-            scheme: params.scheme,
-            a,
-            b,
-            rules,
-        }
-    }
+/// Effective weights of the real vertices in one new point next to an
+/// extraordinary vertex `p`, labelled by their place in `p`'s ring.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RingWeights {
+    /// Weight on the extraordinary vertex `p`.
+    pub centre: f64,
+    /// Weights on `q_0 … q_{v−1}`.
+    pub q: Vec<f64>,
+    /// Weights on `r_0 … r_{v−1}`.
+    pub r: Vec<f64>,
+    /// Weights on vertices outside `p`'s ring, which the regular part of the
+    /// stencil uses (named as in the exam: `q_0'` is the vertex beyond `q_0`).
+    pub outer: Vec<(String, f64)>,
+}
 
-    /// The ring of an interior vertex (every vertex whose rules are asked
-    /// for lies at least one ring inside the patch).
-    fn interior(&self, u: usize) -> Result<&Ring, AnalysisError> {
-        match self.rings.get(u) {
-            Some(ring) if !ring.boundary && ring.r.len() == ring.q.len() => Ok(ring),
-            _ => Err(AnalysisError::Internal(format!(
-                "vertex {u} is not an interior vertex of the patch"
-            ))),
-        }
+impl RingWeights {
+    /// Sum of all weights.
+    pub fn sum(&self) -> f64 {
+        self.centre
+            + self.q.iter().sum::<f64>()
+            + self.r.iter().sum::<f64>()
+            + self.outer.iter().map(|(_, w)| w).sum::<f64>()
     }
+}
 
-    /// Position of `w` among `u`'s edge neighbours.
-    fn position(&self, u: usize, w: usize) -> Result<usize, AnalysisError> {
-        self.interior(u)?
-            .q
+/// The effective weights of the edge point of `p q_0` and of the face
+/// point of the face `(p, q_0, r_0, q_1)`, where `p` has valence `valence`
+/// in an otherwise regular net: the rules of `params` evaluated on the real
+/// vertices (the same evaluation as the rows of [`local_matrix`]).
+pub fn effective_weights(
+    valence: usize,
+    params: &Params,
+) -> Result<(RingWeights, RingWeights), AnalysisError> {
+    check_valence(valence)?;
+    // Three rings: the rules of the face point read the rings of ring-2
+    // vertices, which are then interior.
+    let layout = Layout {
+        n: valence,
+        rings: 3,
+    };
+    let internal = |e: &dyn std::fmt::Display| AnalysisError::Internal(e.to_string());
+    let mesh = shapes::extraordinary_patch(valence as u32, layout.rings as u32)
+        .map_err(|e| internal(&e))?;
+    let poly = PolyMesh::from_mesh(&mesh).map_err(|e| internal(&e))?;
+    let eval = Evaluator::new(&poly, params);
+    let id = |s: usize, i: usize, j: usize| layout.id(s, i, j);
+    let mut edge = vec![0.0; layout.size()];
+    eval.edge(&mut edge, 1.0, 0, id(0, 1, 0))
+        .map_err(|e| internal(&e))?;
+    let mut face = vec![0.0; layout.size()];
+    eval.face(&mut face, 1.0, [0, id(0, 1, 0), id(0, 1, 1), id(0, 0, 1)])
+        .map_err(|e| internal(&e))?;
+    let n = valence;
+    // The outer vertices the tensor-product rules read, in the order and
+    // with the names of the exam's working.
+    let edge_names = [(id(0, 2, 0), "q_0'")];
+    let face_names = [
+        (id(0, 2, 0), "q_0' (beyond q_0 along p q_0)"),
+        (id(1, 2, 0), "q_1' (beyond q_1 along p q_1)"),
+        (id(0, 1, 2), "beyond r_0 along q_0 r_0"),
+        (id(0, 2, 1), "beyond r_0 along q_1 r_0"),
+        (id(n - 1, 1, 2), "diagonal beyond q_0"),
+        (id(1, 2, 1), "diagonal beyond q_1"),
+        (id(0, 2, 2), "diagonal beyond r_0"),
+    ];
+    let label = |row: &[f64], names: &[(usize, &str)]| {
+        let ring: Vec<usize> = (0..n).map(|k| id(k, 1, 0)).collect();
+        let diagonal: Vec<usize> = (0..n).map(|k| id(k, 1, 1)).collect();
+        let mut outer: Vec<(String, f64)> = names
             .iter()
-            .position(|&x| x as usize == w)
-            .ok_or_else(|| AnalysisError::Internal(format!("{w} is not a neighbour of {u}")))
-    }
-
-    fn rule(&self, v: usize) -> Result<&ValenceRule, AnalysisError> {
-        self.rules
-            .get(&v)
-            .ok_or_else(|| AnalysisError::Internal(format!("no rule for valence {v}")))
-    }
-
-    /// Fine vertex `site` (fine coordinates) as weights over the coarse
-    /// vertices, added to `row`.
-    fn fine_vertex(
-        &self,
-        layout: Layout,
-        site: Site,
-        row: &mut [f64],
-    ) -> Result<(), AnalysisError> {
-        let Site { sector: s, i, j } = site;
-        let id = |i: usize, j: usize| layout.id(s, i, j);
-        match (i % 2, j % 2) {
-            (0, 0) => self.vertex(row, id(i / 2, j / 2)),
-            (1, 0) => self.edge(row, id((i - 1) / 2, j / 2), id(i.div_ceil(2), j / 2)),
-            (0, _) => self.edge(row, id(i / 2, (j - 1) / 2), id(i / 2, j.div_ceil(2))),
-            _ => {
-                let (i0, j0) = ((i - 1) / 2, (j - 1) / 2);
-                let corners = [
-                    id(i0, j0),
-                    id(i0 + 1, j0),
-                    id(i0 + 1, j0 + 1),
-                    id(i0, j0 + 1),
-                ];
-                self.face(row, corners)
+            .map(|&(i, name)| (name.to_owned(), row[i]))
+            .collect();
+        // Any other vertex a rule reads (Kobbelt's face points read more
+        // of the second ring), by its place in the net.
+        for (i, &w) in row.iter().enumerate() {
+            let known = i == 0
+                || ring.contains(&i)
+                || diagonal.contains(&i)
+                || names.iter().any(|&(k, _)| k == i);
+            if !known && w != 0.0 {
+                let Site { sector, i, j } = layout.site(i);
+                outer.push((format!("({i}, {j}) of sector {sector}"), w));
             }
         }
-    }
-
-    fn vertex(&self, row: &mut [f64], u: usize) -> Result<(), AnalysisError> {
-        match self.scheme {
-            Scheme::Interpolating => {
-                row[u] += 1.0;
-                Ok(())
-            }
-            Scheme::CatmullClark => {
-                // (Q + R + (n − 2)S)/n: Q the mean of the face points, R of
-                // the neighbours.
-                let ring = self.interior(u)?;
-                let v = ring.q.len();
-                let n = v as f64;
-                row[u] += (n - 2.0) / n;
-                let share = 1.0 / (n * n);
-                for k in 0..v {
-                    row[ring.q[k] as usize] += share;
-                    add_centroid(row, share, ring_face(u, ring, k));
-                }
-                Ok(())
-            }
+        RingWeights {
+            centre: row[0],
+            q: ring.iter().map(|&i| row[i]).collect(),
+            r: diagonal.iter().map(|&i| row[i]).collect(),
+            outer,
         }
-    }
-
-    fn edge(&self, row: &mut [f64], u: usize, w: usize) -> Result<(), AnalysisError> {
-        match self.scheme {
-            Scheme::Interpolating => {
-                // b(u + w) + a(beyond u from w + beyond w from u).
-                row[u] += self.b;
-                row[w] += self.b;
-                self.add_straight(row, self.a, u, self.position(u, w)?)?;
-                self.add_straight(row, self.a, w, self.position(w, u)?)
-            }
-            Scheme::CatmullClark => {
-                // (u + w + F_1 + F_2)/4 with the two faces at the edge.
-                let ring = self.interior(u)?;
-                let v = ring.q.len();
-                let k = self.position(u, w)?;
-                row[u] += 0.25;
-                row[w] += 0.25;
-                add_centroid(row, 0.25, ring_face(u, ring, k));
-                add_centroid(row, 0.25, ring_face(u, ring, (k + v - 1) % v));
-                Ok(())
-            }
-        }
-    }
-
-    fn face(&self, row: &mut [f64], corners: [usize; 4]) -> Result<(), AnalysisError> {
-        if self.scheme == Scheme::CatmullClark {
-            add_centroid(row, 1.0, corners);
-            return Ok(());
-        }
-        let (a, b) = (self.a, self.b);
-        for c in 0..4 {
-            let u = corners[c];
-            let ring = self.interior(u)?;
-            let v = ring.q.len();
-            // Face k of u is (u, q_k, r_k, q_{k+1}) = this face from corner c.
-            let k = self.position(u, corners[(c + 1) % 4])?;
-            if ring.q[(k + 1) % v] as usize != corners[(c + 3) % 4] {
-                return Err(AnalysisError::Internal(format!(
-                    "face {corners:?} does not turn like the ring of {u}"
-                )));
-            }
-            row[u] += b * b;
-            // Beyond u coming from the next corner and from the previous one,
-            // and diagonally beyond u opposite the face.
-            self.add_straight(row, a * b, u, k)?;
-            self.add_straight(row, a * b, u, (k + 1) % v)?;
-            self.add_diagonal(row, a * a, u, k)?;
-        }
-        Ok(())
-    }
-
-    /// The point straight on beyond `u`, opposite its neighbour `q_k`.
-    fn add_straight(
-        &self,
-        row: &mut [f64],
-        scale: f64,
-        u: usize,
-        k: usize,
-    ) -> Result<(), AnalysisError> {
-        let ring = self.interior(u)?;
-        if ring.q.len() == 4 {
-            row[ring.q[(k + 2) % 4] as usize] += scale;
-            return Ok(());
-        }
-        add_stencil(row, scale, &self.rule(ring.q.len())?.straight, u, ring, k);
-        Ok(())
-    }
-
-    /// The point diagonally beyond `u`, opposite its face `k`.
-    fn add_diagonal(
-        &self,
-        row: &mut [f64],
-        scale: f64,
-        u: usize,
-        k: usize,
-    ) -> Result<(), AnalysisError> {
-        let ring = self.interior(u)?;
-        if ring.q.len() == 4 {
-            row[ring.r[(k + 2) % 4] as usize] += scale;
-            return Ok(());
-        }
-        add_stencil(row, scale, &self.rule(ring.q.len())?.diagonal, u, ring, k);
-        Ok(())
-    }
-}
-
-/// Face `k` of `u`'s ring: `(u, q_k, r_k, q_{k+1})`.
-fn ring_face(u: usize, ring: &Ring, k: usize) -> [usize; 4] {
-    let v = ring.q.len();
-    [
-        u,
-        ring.q[k] as usize,
-        ring.r[k] as usize,
-        ring.q[(k + 1) % v] as usize,
-    ]
-}
-
-fn add_centroid(row: &mut [f64], scale: f64, corners: [usize; 4]) {
-    for c in corners {
-        row[c] += 0.25 * scale;
-    }
-}
-
-/// A rule's stencil counted from neighbour `k` of `u`, as the step applies it.
-fn add_stencil(row: &mut [f64], scale: f64, st: &Stencil, u: usize, ring: &Ring, k: usize) {
-    let v = ring.q.len();
-    row[u] += scale * st.centre;
-    for i in 0..v {
-        let j = (k + i) % v;
-        row[ring.q[j] as usize] += scale * st.q.get(i).copied().unwrap_or(0.0);
-        row[ring.r[j] as usize] += scale * st.r.get(i).copied().unwrap_or(0.0);
-    }
+    };
+    Ok((label(&edge, &edge_names), label(&face, &face_names)))
 }
 
 /// One eigenvalue of `S`.
@@ -1716,21 +1640,7 @@ impl SweepParameter {
                          the exam share is swept at valence 5 or more"
                     )));
                 }
-                let far = value / (valence - 3) as f64;
-                let near = (1.0 - value) / 2.0;
-                let mut straight = Stencil::zero(valence);
-                let mut diagonal = Stencil::zero(valence);
-                for i in 2..=valence - 2 {
-                    straight.q[i] = far;
-                    diagonal.r[i] = far;
-                }
-                for i in [1, valence - 1] {
-                    straight.q[i] = near;
-                    diagonal.r[i] = near;
-                }
-                out.rules
-                    .entries
-                    .insert(valence, ValenceRule { straight, diagonal });
+                out.rules.entries.insert(valence, exam_rule(valence, value));
             }
             SweepParameter::Weight {
                 valence: v,
@@ -2151,7 +2061,8 @@ mod tests {
 
     /// The 1-D 4-point scheme's matrix on the points −3 … 3.
     fn four_point_1d(w: f64) -> DMatrix<f64> {
-        let (a, b) = four_point(w);
+        let rule = super::super::FourPoint::new(w);
+        let (a, b) = (rule.outer, rule.inner);
         DMatrix::from_fn(7, 7, |fine, coarse| {
             let f = fine as i64 - 3;
             let c = coarse as i64 - 3;

@@ -36,13 +36,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::mesh::{Mesh, MeshError};
 pub use analysis::{
-    AnalysisError, LocalMatrix, StencilAnalysis, SweepParameter, SweepSample, analyse,
-    local_matrix, sweep,
+    AnalysisError, LocalMatrix, RingWeights, StencilAnalysis, SweepParameter, SweepSample, analyse,
+    effective_weights, local_matrix, sweep,
 };
-pub use rules::{
-    Preset, RingWeights, RuleSet, RulesError, Stencil, TABLE_VALENCES, ValenceRule,
-    edge_point_weights, face_point_weights,
-};
+pub use rules::{Preset, RuleFileError, RuleSet, RulesError, Stencil, TABLE_VALENCES, ValenceRule};
 pub use topology::{PolyMesh, Ring, TopologyError};
 pub use weights::{FaceRule, FourPoint};
 

@@ -267,7 +267,9 @@ fn valence_four_rules_are_the_real_opposite_vertices() {
 #[test]
 fn exam_preset_gives_minus_one_over_sixteen_v_minus_three() {
     for v in 5..=12 {
-        let w = edge_point_weights(&Preset::Exam.rule(v), DEFAULT_TENSION);
+        let w = effective_weights(v, &params(Scheme::Interpolating, Preset::Exam))
+            .unwrap()
+            .0;
         assert_eq!(w.centre, 9.0 / 16.0);
         assert_eq!(w.q[0], 9.0 / 16.0);
         assert_eq!(w.q[1], 0.0);
@@ -280,14 +282,18 @@ fn exam_preset_gives_minus_one_over_sixteen_v_minus_three() {
         assert!((w.sum() - 1.0).abs() < 1e-12);
     }
     // Valence 3: the −1/16 shared by the two other neighbours.
-    let w = edge_point_weights(&Preset::Exam.rule(3), DEFAULT_TENSION);
+    let w = effective_weights(3, &params(Scheme::Interpolating, Preset::Exam))
+        .unwrap()
+        .0;
     assert_eq!(w.q, vec![9.0 / 16.0, -1.0 / 32.0, -1.0 / 32.0]);
 }
 
 #[test]
 fn face_point_weights_reduce_to_the_tensor_weights_at_valence_four() {
     for base in [Preset::Exam, Preset::Opposite] {
-        let w = face_point_weights(&base.rule(4), DEFAULT_TENSION);
+        let w = effective_weights(4, &params(Scheme::Interpolating, base))
+            .unwrap()
+            .1;
         assert_eq!(w.centre, 81.0 / 256.0);
         assert_eq!(
             w.q,
@@ -301,7 +307,9 @@ fn face_point_weights_reduce_to_the_tensor_weights_at_valence_four() {
     }
     for v in 3..=9 {
         for base in PRESETS {
-            let w = face_point_weights(&base.rule(v), DEFAULT_TENSION);
+            let w = effective_weights(v, &params(Scheme::Interpolating, base))
+                .unwrap()
+                .1;
             assert!((w.sum() - 1.0).abs() < 1e-12, "{base:?} {v}");
         }
     }
@@ -317,7 +325,7 @@ fn effective_weights_match_the_surface() {
         let fine = step(&poly, &p);
         let ring = poly.ring(0);
         let pos = poly.positions();
-        let w = edge_point_weights(&p.rules.rule(5), p.tension);
+        let w = effective_weights(5, &p).unwrap().0;
         // Edge 0 - q_0: q_0' is the vertex beyond q_0 on the same sector ray.
         let q0 = ring.q[0];
         let q0_ring = poly.ring(q0 as usize);
