@@ -892,3 +892,37 @@ fn params_serialise_as_scheme_tension_and_rules() {
     let bad = text.replace("\"omega\":0.8", "\"omega\":80.0");
     assert!(serde_json::from_str::<Params>(&bad).is_err(), "{bad}");
 }
+
+#[test]
+fn kobbelt_faces_are_the_tensor_faces_on_a_regular_mesh() {
+    // A torus has no extraordinary vertex: Kobbelt's face points from the
+    // edge points are the tensor product there, up to f32 rounding.
+    let torus = shapes::torus(10, 8, 1.0, 0.4).unwrap();
+    let base = prepare(&torus, Scheme::Interpolating).unwrap().mesh;
+    let kobbelt = params(Scheme::Interpolating, Preset::Kobbelt { omega: 1.0 });
+    let mut tensor = kobbelt.clone();
+    tensor.rules.faces = FaceRule::TensorProduct;
+    let a = step(&base, &kobbelt);
+    let b = step(&base, &tensor);
+    assert_eq!(a.vertex_count(), b.vertex_count());
+    let worst = a
+        .positions()
+        .iter()
+        .zip(b.positions())
+        .map(|(x, y)| x.distance(*y))
+        .fold(0.0, f32::max);
+    assert!(worst < 1e-6, "{worst}");
+    // Next to an extraordinary vertex they are not.
+    let patch = prepare(&shapes::extraordinary_patch(5, 3).unwrap(), Scheme::Interpolating)
+        .unwrap()
+        .mesh;
+    let a = step(&patch, &kobbelt);
+    let b = step(&patch, &tensor);
+    let worst = a
+        .positions()
+        .iter()
+        .zip(b.positions())
+        .map(|(x, y)| x.distance(*y))
+        .fold(0.0, f32::max);
+    assert!(worst > 1e-4, "{worst}");
+}

@@ -931,17 +931,7 @@ pub fn valence_color(n: usize) -> Color32 {
 
 /// Read a rule-set file (at most 1 MiB), refusing anything corrupt.
 pub fn read_rules(path: &Path) -> Result<RuleSet, String> {
-    let name = path.display();
-    let size = std::fs::metadata(path)
-        .map_err(|e| format!("cannot open {name}: {e}"))?
-        .len();
-    if size > 1 << 20 {
-        return Err(format!(
-            "cannot open {name}: it is {size} bytes, too large for a rule set (at most 1 MiB)"
-        ));
-    }
-    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot open {name}: {e}"))?;
-    RuleSet::from_json(&text).map_err(|e| format!("cannot open {name}: {e}"))
+    RuleSet::read_file(path).map_err(|e| format!("cannot open {}: {e}", path.display()))
 }
 
 /// Write `rules` to `path` atomically.

@@ -3,9 +3,7 @@
 //! sum, and the effective weights of the final edge and face points.
 
 use egui::{Color32, Pos2, Rect, Sense, Stroke, Vec2};
-use gfxlab_core::subdivision::{
-    RingWeights, Stencil, ValenceRule, edge_point_weights, face_point_weights,
-};
+use gfxlab_core::subdivision::{Params, RingWeights, Stencil, ValenceRule, effective_weights};
 
 use super::SubdivisionTopic;
 
@@ -243,12 +241,7 @@ fn details_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
     ui.horizontal(|ui| super::panels::undo_redo_ui(topic, ui));
     weights_grid_ui(topic, ui, v, part);
     ui.add_space(4.0);
-    effective_ui(
-        ui,
-        v,
-        &topic.state.params.rules.rule(v),
-        topic.state.params.tension,
-    );
+    effective_ui(ui, v, &topic.state.params.to_params());
 }
 
 /// Screen positions of p, the q's, the r's and the virtual point.
@@ -420,8 +413,15 @@ fn weights_grid_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui, v: usize, pa
         });
 }
 
-fn effective_ui(ui: &mut egui::Ui, v: usize, rule: &ValenceRule, tension: f64) {
+fn effective_ui(ui: &mut egui::Ui, v: usize, params: &Params) {
     ui.strong("Effective weights of the real vertices");
+    let (edge, face) = match effective_weights(v, params) {
+        Ok(weights) => weights,
+        Err(e) => {
+            ui.label(format!("The effective weights could not be found: {e}."));
+            return;
+        }
+    };
     ui.label(
         "What each vertex of p's ring finally gets in the new points (the exam states its \
          answer this way).",
@@ -461,7 +461,7 @@ fn effective_ui(ui: &mut egui::Ui, v: usize, rule: &ValenceRule, tension: f64) {
             show(
                 ui,
                 "effective edge grid",
-                &edge_point_weights(rule, tension),
+                &edge,
             );
         });
     egui::CollapsingHeader::new(format!("Face point of p q0 r0 q1 (valence {v})"))
@@ -471,7 +471,7 @@ fn effective_ui(ui: &mut egui::Ui, v: usize, rule: &ValenceRule, tension: f64) {
             show(
                 ui,
                 "effective face grid",
-                &face_point_weights(rule, tension),
+                &face,
             );
         });
 }
