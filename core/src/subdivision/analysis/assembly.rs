@@ -1,0 +1,532 @@
+//! The local subdivision matrix `S`: one row per fine vertex of the
+//! neighbourhood, the step's rules evaluated symbolically as weights over
+//! the coarse vertices.
+
+// Indexing review (the crate denies `clippy::indexing_slicing`): every
+// index here comes from the neighbourhood layout built for a valence already
+// checked to lie in 3 ..= 16 (`check_valence`), so rows, columns and ring
+// entries are below `Layout::size()` by construction. The tests build and
+// analyse every valence of that range for every scheme and preset.
+#![allow(clippy::indexing_slicing)]
+
+use std::collections::BTreeMap;
+
+use super::AnalysisError;
+use super::layout::{Layout, Site, check_valence, minimal_rings, neighbourhood_rings};
+use crate::shapes;
+use crate::subdivision::rules::{Stencil, ValenceRule, four_point};
+use crate::subdivision::topology::{PolyMesh, Ring};
+use crate::subdivision::{Params, Scheme};
+
+/// Largest neighbourhood [`local_matrix_with_rings`] builds.
+pub const MAX_RINGS: usize = 6;
+
+/// The local subdivision matrix `S` of a vertex (see the module
+/// documentation), in `f64`, row-major.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LocalMatrix {
+    pub(super) valence: usize,
+    pub(super) scheme: Scheme,
+    pub(super) layout: Layout,
+    weights: Vec<f64>,
+}
+
+impl LocalMatrix {
+    /// Valence of the centre vertex.
+    pub fn valence(&self) -> usize {
+        self.valence
+    }
+
+    /// The scheme it was built for.
+    pub fn scheme(&self) -> Scheme {
+        self.scheme
+    }
+
+    /// Rings of the neighbourhood.
+    pub fn rings(&self) -> usize {
+        self.layout.rings
+    }
+
+    /// Rows (= columns): vertices of the neighbourhood.
+    pub fn size(&self) -> usize {
+        self.layout.size()
+    }
+
+    /// The weight of coarse vertex `col` in fine vertex `row` (0 outside).
+    pub fn weight(&self, row: usize, col: usize) -> f64 {
+        let n = self.size();
+        if row >= n || col >= n {
+            return 0.0;
+        }
+        self.weights[row * n + col]
+    }
+
+    /// Row `row`: the weights of fine vertex `row` over the coarse vertices.
+    pub fn row(&self, row: usize) -> &[f64] {
+        let n = self.size();
+        self.weights.get(row * n..(row + 1) * n).unwrap_or(&[])
+    }
+
+    /// Where vertex `index` lies (the same for rows and columns).
+    pub fn site(&self, index: usize) -> Site {
+        self.layout.site(index)
+    }
+
+    /// The index of `site`, if it lies in the neighbourhood.
+    pub fn index(&self, site: Site) -> Option<usize> {
+        let ok = site.sector < self.valence && site.ring() <= self.layout.rings;
+        ok.then(|| self.layout.id(site.sector, site.i, site.j))
+    }
+
+    /// The neighbourhood's quads (vertex indices, counter-clockwise).
+    pub fn quads(&self) -> Vec<[usize; 4]> {
+        self.layout.quads()
+    }
+
+    /// The outermost ring as a closed loop of vertex indices.
+    pub fn outer_loop(&self) -> Vec<usize> {
+        self.layout.outer_loop()
+    }
+
+    /// Largest deviation of a row sum from 1 (0 for an affine scheme).
+    pub fn row_sum_error(&self) -> f64 {
+        (0..self.size())
+            .map(|r| (self.row(r).iter().sum::<f64>() - 1.0).abs())
+            .fold(0.0, f64::max)
+    }
+
+    /// `S · x` for a vector of coarse values (one per vertex).
+    pub fn apply(&self, x: &[f64]) -> Vec<f64> {
+        (0..self.size())
+            .map(|r| self.row(r).iter().zip(x).map(|(w, v)| w * v).sum())
+            .collect()
+    }
+
+    pub(super) fn at(&self, row: usize, col: usize) -> f64 {
+        self.weights[row * self.size() + col]
+    }
+}
+
+/// The local subdivision matrix of a vertex of `valence` in an otherwise
+/// regular quad net, for `params` (its tension and rules for the
+/// interpolating scheme), over [`neighbourhood_rings`] rings.
+pub fn local_matrix(valence: usize, params: &Params) -> Result<LocalMatrix, AnalysisError> {
+    local_matrix_with_rings(valence, params, neighbourhood_rings(params.scheme))
+}
+
+/// [`local_matrix`] over `rings` rings ([`minimal_rings`] … [`MAX_RINGS`]).
+pub fn local_matrix_with_rings(
+    valence: usize,
+    params: &Params,
+    rings: usize,
+) -> Result<LocalMatrix, AnalysisError> {
+    check_valence(valence)?;
+    params.validate()?;
+    let min = minimal_rings(params.scheme);
+    if !(min..=MAX_RINGS).contains(&rings) {
+        return Err(AnalysisError::Rings {
+            scheme: params.scheme,
+            rings,
+            min,
+            max: MAX_RINGS,
+        });
+    }
+    let layout = Layout { n: valence, rings };
+    let internal = |e: &dyn std::fmt::Display| AnalysisError::Internal(e.to_string());
+    let mesh =
+        shapes::extraordinary_patch(valence as u32, rings as u32).map_err(|e| internal(&e))?;
+    let poly = PolyMesh::from_mesh(&mesh).map_err(|e| internal(&e))?;
+    let size = layout.size();
+    if poly.vertex_count() != size {
+        return Err(AnalysisError::Internal(format!(
+            "{} vertices, expected {size}",
+            poly.vertex_count()
+        )));
+    }
+    let eval = Evaluator::new(&poly, params);
+    let mut weights = vec![0.0; size * size];
+    for (index, row) in weights.chunks_exact_mut(size).enumerate() {
+        eval.fine_vertex(layout, layout.site(index), row)?;
+    }
+    Ok(LocalMatrix {
+        valence,
+        scheme: params.scheme,
+        layout,
+        weights,
+    })
+}
+
+/// Evaluates the step's rules symbolically: each point as weights over the
+/// coarse vertices.
+struct Evaluator {
+    rings: Vec<Ring>,
+    scheme: Scheme,
+    /// 4-point weights: outer `a = −w`, inner `b = ½ + w`.
+    a: f64,
+    b: f64,
+    rules: BTreeMap<usize, ValenceRule>,
+}
+
+impl Evaluator {
+    fn new(poly: &PolyMesh, params: &Params) -> Evaluator {
+        let rings: Vec<Ring> = (0..poly.vertex_count()).map(|v| poly.ring(v)).collect();
+        let mut rules = BTreeMap::new();
+        for ring in &rings {
+            let v = ring.q.len();
+            if !ring.boundary && v != 4 {
+                rules.entry(v).or_insert_with(|| params.rules.rule(v));
+            }
+        }
+        let (a, b) = four_point(params.tension);
+        Evaluator {
+            rings,
+            scheme: params.scheme,
+            a,
+            b,
+            rules,
+        }
+    }
+
+    /// The ring of an interior vertex (every vertex whose rules are asked
+    /// for lies at least one ring inside the patch).
+    fn interior(&self, u: usize) -> Result<&Ring, AnalysisError> {
+        match self.rings.get(u) {
+            Some(ring) if !ring.boundary && ring.r.len() == ring.q.len() => Ok(ring),
+            _ => Err(AnalysisError::Internal(format!(
+                "vertex {u} is not an interior vertex of the patch"
+            ))),
+        }
+    }
+
+    /// Position of `w` among `u`'s edge neighbours.
+    fn position(&self, u: usize, w: usize) -> Result<usize, AnalysisError> {
+        self.interior(u)?
+            .q
+            .iter()
+            .position(|&x| x as usize == w)
+            .ok_or_else(|| AnalysisError::Internal(format!("{w} is not a neighbour of {u}")))
+    }
+
+    fn rule(&self, v: usize) -> Result<&ValenceRule, AnalysisError> {
+        self.rules
+            .get(&v)
+            .ok_or_else(|| AnalysisError::Internal(format!("no rule for valence {v}")))
+    }
+
+    /// Fine vertex `site` (fine coordinates) as weights over the coarse
+    /// vertices, added to `row`.
+    fn fine_vertex(
+        &self,
+        layout: Layout,
+        site: Site,
+        row: &mut [f64],
+    ) -> Result<(), AnalysisError> {
+        let Site { sector: s, i, j } = site;
+        let id = |i: usize, j: usize| layout.id(s, i, j);
+        match (i % 2, j % 2) {
+            (0, 0) => self.vertex(row, id(i / 2, j / 2)),
+            (1, 0) => self.edge(row, id((i - 1) / 2, j / 2), id(i.div_ceil(2), j / 2)),
+            (0, _) => self.edge(row, id(i / 2, (j - 1) / 2), id(i / 2, j.div_ceil(2))),
+            _ => {
+                let (i0, j0) = ((i - 1) / 2, (j - 1) / 2);
+                let corners = [
+                    id(i0, j0),
+                    id(i0 + 1, j0),
+                    id(i0 + 1, j0 + 1),
+                    id(i0, j0 + 1),
+                ];
+                self.face(row, corners)
+            }
+        }
+    }
+
+    fn vertex(&self, row: &mut [f64], u: usize) -> Result<(), AnalysisError> {
+        match self.scheme {
+            Scheme::Interpolating => {
+                row[u] += 1.0;
+                Ok(())
+            }
+            Scheme::CatmullClark => {
+                // (Q + R + (n − 2)S)/n: Q the mean of the face points, R of
+                // the neighbours.
+                let ring = self.interior(u)?;
+                let v = ring.q.len();
+                let n = v as f64;
+                row[u] += (n - 2.0) / n;
+                let share = 1.0 / (n * n);
+                for k in 0..v {
+                    row[ring.q[k] as usize] += share;
+                    add_centroid(row, share, ring_face(u, ring, k));
+                }
+                Ok(())
+            }
+        }
+    }
+
+    fn edge(&self, row: &mut [f64], u: usize, w: usize) -> Result<(), AnalysisError> {
+        match self.scheme {
+            Scheme::Interpolating => {
+                // b(u + w) + a(beyond u from w + beyond w from u).
+                row[u] += self.b;
+                row[w] += self.b;
+                self.add_straight(row, self.a, u, self.position(u, w)?)?;
+                self.add_straight(row, self.a, w, self.position(w, u)?)
+            }
+            Scheme::CatmullClark => {
+                // (u + w + F_1 + F_2)/4 with the two faces at the edge.
+                let ring = self.interior(u)?;
+                let v = ring.q.len();
+                let k = self.position(u, w)?;
+                row[u] += 0.25;
+                row[w] += 0.25;
+                add_centroid(row, 0.25, ring_face(u, ring, k));
+                add_centroid(row, 0.25, ring_face(u, ring, (k + v - 1) % v));
+                Ok(())
+            }
+        }
+    }
+
+    fn face(&self, row: &mut [f64], corners: [usize; 4]) -> Result<(), AnalysisError> {
+        if self.scheme == Scheme::CatmullClark {
+            add_centroid(row, 1.0, corners);
+            return Ok(());
+        }
+        let (a, b) = (self.a, self.b);
+        for c in 0..4 {
+            let u = corners[c];
+            let ring = self.interior(u)?;
+            let v = ring.q.len();
+            // Face k of u is (u, q_k, r_k, q_{k+1}) = this face from corner c.
+            let k = self.position(u, corners[(c + 1) % 4])?;
+            if ring.q[(k + 1) % v] as usize != corners[(c + 3) % 4] {
+                return Err(AnalysisError::Internal(format!(
+                    "face {corners:?} does not turn like the ring of {u}"
+                )));
+            }
+            row[u] += b * b;
+            // Beyond u coming from the next corner and from the previous one,
+            // and diagonally beyond u opposite the face.
+            self.add_straight(row, a * b, u, k)?;
+            self.add_straight(row, a * b, u, (k + 1) % v)?;
+            self.add_diagonal(row, a * a, u, k)?;
+        }
+        Ok(())
+    }
+
+    /// The point straight on beyond `u`, opposite its neighbour `q_k`.
+    fn add_straight(
+        &self,
+        row: &mut [f64],
+        scale: f64,
+        u: usize,
+        k: usize,
+    ) -> Result<(), AnalysisError> {
+        let ring = self.interior(u)?;
+        if ring.q.len() == 4 {
+            row[ring.q[(k + 2) % 4] as usize] += scale;
+            return Ok(());
+        }
+        add_stencil(row, scale, &self.rule(ring.q.len())?.straight, u, ring, k);
+        Ok(())
+    }
+
+    /// The point diagonally beyond `u`, opposite its face `k`.
+    fn add_diagonal(
+        &self,
+        row: &mut [f64],
+        scale: f64,
+        u: usize,
+        k: usize,
+    ) -> Result<(), AnalysisError> {
+        let ring = self.interior(u)?;
+        if ring.q.len() == 4 {
+            row[ring.r[(k + 2) % 4] as usize] += scale;
+            return Ok(());
+        }
+        add_stencil(row, scale, &self.rule(ring.q.len())?.diagonal, u, ring, k);
+        Ok(())
+    }
+}
+
+/// Face `k` of `u`'s ring: `(u, q_k, r_k, q_{k+1})`.
+fn ring_face(u: usize, ring: &Ring, k: usize) -> [usize; 4] {
+    let v = ring.q.len();
+    [
+        u,
+        ring.q[k] as usize,
+        ring.r[k] as usize,
+        ring.q[(k + 1) % v] as usize,
+    ]
+}
+
+fn add_centroid(row: &mut [f64], scale: f64, corners: [usize; 4]) {
+    for c in corners {
+        row[c] += 0.25 * scale;
+    }
+}
+
+/// A rule's stencil counted from neighbour `k` of `u`, as the step applies it.
+fn add_stencil(row: &mut [f64], scale: f64, st: &Stencil, u: usize, ring: &Ring, k: usize) {
+    let v = ring.q.len();
+    row[u] += scale * st.centre;
+    for i in 0..v {
+        let j = (k + i) % v;
+        row[ring.q[j] as usize] += scale * st.q.get(i).copied().unwrap_or(0.0);
+        row[ring.r[j] as usize] += scale * st.r.get(i).copied().unwrap_or(0.0);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::float_cmp)]
+
+    use glam::Vec3;
+
+    use super::*;
+    use crate::Mesh;
+    use crate::subdivision::analysis::test_support::{every_params, params};
+    use crate::subdivision::rules::Preset;
+    use crate::subdivision::step;
+
+    /// Points of the fine mesh that the neighbourhood's rows describe, found
+    /// through the fine mesh's rings (old vertices keep their index; an edge
+    /// point is the one fine neighbour its two ends share; a face point the
+    /// one fine diagonal two opposite corners share).
+    fn fine_index(coarse_layout: Layout, fine: &PolyMesh, site: Site) -> usize {
+        let Site { sector: s, i, j } = site;
+        let id = |i: usize, j: usize| coarse_layout.id(s, i, j);
+        let common = |a: usize, b: usize, diagonal: bool| -> usize {
+            let (ra, rb) = (fine.ring(a), fine.ring(b));
+            let (la, lb) = if diagonal { (ra.r, rb.r) } else { (ra.q, rb.q) };
+            let hits: Vec<u32> = la.into_iter().filter(|x| lb.contains(x)).collect();
+            assert_eq!(hits.len(), 1, "{site:?}");
+            hits[0] as usize
+        };
+        match (i % 2, j % 2) {
+            (0, 0) => id(i / 2, j / 2),
+            (1, 0) => common(id((i - 1) / 2, j / 2), id(i.div_ceil(2), j / 2), false),
+            (0, _) => common(id(i / 2, (j - 1) / 2), id(i / 2, j.div_ceil(2)), false),
+            _ => {
+                let (i0, j0) = ((i - 1) / 2, (j - 1) / 2);
+                common(id(i0, j0), id(i0 + 1, j0 + 1), true)
+            }
+        }
+    }
+
+    /// `S` against the real step: positions = geometry + unit vectors, so by
+    /// linearity the difference of the two fine meshes is a column of `S`.
+    fn check_against_step(n: usize, p: &Params) {
+        let m = local_matrix(n, p).unwrap();
+        let rings = m.rings();
+        let size = m.size();
+        // One ring more, so the patch's boundary rules stay outside.
+        let big = Layout {
+            n,
+            rings: rings + 1,
+        };
+        let mesh = shapes::extraordinary_patch(n as u32, big.rings as u32).unwrap();
+        let faces: Vec<Vec<u32>> = mesh.faces().map(<[u32]>::to_vec).collect();
+        let base = mesh.positions().to_vec();
+        let small = m.layout;
+        // Neighbourhood vertex k of the small layout in the big patch.
+        let in_big: Vec<usize> = (0..size)
+            .map(|k| {
+                let s = small.site(k);
+                big.id(s.sector, s.i, s.j)
+            })
+            .collect();
+        let poly = PolyMesh::from_mesh(&mesh).unwrap();
+        let fine0 = step(&poly, p);
+        let rows: Vec<usize> = (0..size)
+            .map(|k| {
+                let s = small.site(k);
+                fine_index(big, &fine0, s)
+            })
+            .collect();
+        for first in (0..size).step_by(3) {
+            let mut moved = base.clone();
+            for (axis, col) in (first..(first + 3).min(size)).enumerate() {
+                moved[in_big[col]][axis] += 1.0;
+            }
+            let moved = Mesh::new(moved, faces.clone()).unwrap();
+            let fine = step(&PolyMesh::from_mesh(&moved).unwrap(), p);
+            for (row, &f) in rows.iter().enumerate() {
+                let d: Vec3 = fine.positions()[f] - fine0.positions()[f];
+                for axis in 0..3 {
+                    let col = first + axis;
+                    let expected = if col < size { m.weight(row, col) } else { 0.0 };
+                    let got = f64::from(d[axis]);
+                    assert!(
+                        (got - expected).abs() < 1e-5,
+                        "{:?} n={n} row {row} ({:?}) col {col}: step {got} vs S {expected}",
+                        p.scheme,
+                        small.site(row)
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_matrix_is_the_step_by_linearity() {
+        let mut custom = params(Scheme::Interpolating, Preset::Kobbelt { omega: 0.6 });
+        // An asymmetric edit, so a mirrored or rotated stencil would show.
+        let rule = custom.rules.entries.get_mut(&5).unwrap();
+        rule.straight.q[1] += 0.2;
+        rule.straight.q[3] -= 0.15;
+        rule.diagonal.r[4] += 0.1;
+        rule.diagonal.centre -= 0.05;
+        custom.tension = 0.1;
+        let mut all = every_params();
+        all.push(custom);
+        for p in &all {
+            for n in [3, 4, 5, 6, 9] {
+                check_against_step(n, p);
+            }
+        }
+    }
+
+    #[test]
+    fn the_matrix_turns_with_the_sectors() {
+        for p in every_params() {
+            for n in [3, 5, 7] {
+                let m = local_matrix(n, &p).unwrap();
+                let l = m.layout;
+                let ps = l.per_sector();
+                for s in 0..n {
+                    for t in 0..n {
+                        for a in 0..ps {
+                            for b in 0..ps {
+                                let here = m.weight(l.offset(s, a), l.offset(t, b));
+                                let there = m.weight(l.offset(0, a), l.offset((t + n - s) % n, b));
+                                assert!((here - there).abs() < 1e-14);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn bad_input_is_refused() {
+        let p = Params::default();
+        assert_eq!(local_matrix(2, &p).unwrap_err(), AnalysisError::Valence(2));
+        assert_eq!(
+            local_matrix(17, &p).unwrap_err(),
+            AnalysisError::Valence(17)
+        );
+        assert!(matches!(
+            local_matrix_with_rings(5, &p, 1),
+            Err(AnalysisError::Rings { min: 2, .. })
+        ));
+        let bad = Params {
+            tension: 0.3,
+            ..Params::default()
+        };
+        assert!(matches!(
+            local_matrix(5, &bad),
+            Err(AnalysisError::Params(_))
+        ));
+    }
+}

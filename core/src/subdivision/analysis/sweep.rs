@@ -1,0 +1,305 @@
+//! Parameter sweeps: the subdominant eigenvalues against one parameter of
+//! the rules (Kobbelt's ω, the exam's far share, the tension, one weight).
+
+// Indexing review (the crate denies `clippy::indexing_slicing`): the exam
+// share writes `q_1 … q_{v−1}` and `r_1 … r_{v−1}` of stencils made for
+// valence `v` (5 or more).
+#![allow(clippy::indexing_slicing)]
+
+use std::ops::RangeInclusive;
+
+use serde::{Deserialize, Serialize};
+
+use super::layout::check_valence;
+use super::{AnalysisError, local_matrix, spectrum};
+use crate::subdivision::Params;
+use crate::subdivision::rules::{MAX_RULE_VALENCE, Preset, RuleSet, Stencil, ValenceRule};
+
+/// Most samples one [`sweep`] takes.
+pub const MAX_SAMPLES: usize = 10_000;
+
+/// Which stencil of a valence's rule.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StencilPart {
+    /// The point straight on beyond the vertex.
+    Straight,
+    /// The point diagonally beyond it.
+    Diagonal,
+}
+
+/// One weight of a stencil.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WeightSlot {
+    /// The weight on the vertex itself.
+    Centre,
+    /// The weight on edge neighbour `q_i`.
+    Q(usize),
+    /// The weight on face-diagonal vertex `r_i`.
+    R(usize),
+}
+
+/// The parameter a [`sweep`] varies.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "parameter", rename_all = "kebab-case")]
+pub enum SweepParameter {
+    /// Kobbelt's tension ω: the rules become the Kobbelt preset with that ω.
+    KobbeltOmega,
+    /// The exam preset's far-neighbour share `t` at the analysed valence
+    /// (5 or more): the straight stencil gives `t/(v − 3)` to each of
+    /// `q_2 … q_{v−2}` and `(1 − t)/2` to each of `q_1`, `q_{v−1}`; the
+    /// diagonal likewise `r_2 … r_{v−2}` and `r_1`, `r_{v−1}`. `t = 1` is the
+    /// exam preset; every stencil still sums to 1.
+    ExamFarWeight,
+    /// The 4-point tension `w`.
+    Tension,
+    /// One weight of one stencil of the rule for `valence` (only the
+    /// analysed valence's entry changes its spectrum).
+    Weight {
+        /// The rule's valence.
+        valence: usize,
+        /// Which stencil.
+        part: StencilPart,
+        /// Which weight.
+        slot: WeightSlot,
+    },
+}
+
+impl SweepParameter {
+    /// A name for people.
+    pub fn title(self) -> String {
+        match self {
+            SweepParameter::KobbeltOmega => "Kobbelt's ω".to_owned(),
+            SweepParameter::ExamFarWeight => "exam far-neighbour share t".to_owned(),
+            SweepParameter::Tension => "tension w".to_owned(),
+            SweepParameter::Weight {
+                valence,
+                part,
+                slot,
+            } => {
+                let part = match part {
+                    StencilPart::Straight => "straight",
+                    StencilPart::Diagonal => "diagonal",
+                };
+                let slot = match slot {
+                    WeightSlot::Centre => "p".to_owned(),
+                    WeightSlot::Q(i) => format!("q_{i}"),
+                    WeightSlot::R(i) => format!("r_{i}"),
+                };
+                format!("valence {valence} {part} weight on {slot}")
+            }
+        }
+    }
+
+    /// The parameter's value in `params` at `valence`, where it has one.
+    pub fn current(self, params: &Params, valence: usize) -> Option<f64> {
+        match self {
+            SweepParameter::KobbeltOmega => match params.rules.base {
+                Preset::Kobbelt { omega } => Some(omega),
+                _ => None,
+            },
+            SweepParameter::ExamFarWeight => (valence >= 5).then(|| {
+                let rule = params.rules.rule(valence);
+                rule.straight.q.iter().take(valence - 1).skip(2).sum()
+            }),
+            SweepParameter::Tension => Some(params.tension),
+            SweepParameter::Weight {
+                valence,
+                part,
+                slot,
+            } => {
+                let rule = params.rules.rule(valence);
+                let st = match part {
+                    StencilPart::Straight => &rule.straight,
+                    StencilPart::Diagonal => &rule.diagonal,
+                };
+                match slot {
+                    WeightSlot::Centre => Some(st.centre),
+                    WeightSlot::Q(i) => st.q.get(i).copied(),
+                    WeightSlot::R(i) => st.r.get(i).copied(),
+                }
+            }
+        }
+    }
+
+    /// `params` with the parameter set to `value` (at `valence` for the
+    /// exam share), checked.
+    pub fn apply(
+        self,
+        params: &Params,
+        valence: usize,
+        value: f64,
+    ) -> Result<Params, AnalysisError> {
+        let mut out = params.clone();
+        match self {
+            SweepParameter::KobbeltOmega => {
+                out.rules = RuleSet::preset(Preset::Kobbelt { omega: value });
+            }
+            SweepParameter::Tension => out.tension = value,
+            SweepParameter::ExamFarWeight => {
+                if valence < 5 {
+                    return Err(AnalysisError::Sweep(format!(
+                        "valence {valence} has no far neighbours (q_2 … q_{{v−2}} is empty); \
+                         the exam share is swept at valence 5 or more"
+                    )));
+                }
+                let far = value / (valence - 3) as f64;
+                let near = (1.0 - value) / 2.0;
+                let mut straight = Stencil::zero(valence);
+                let mut diagonal = Stencil::zero(valence);
+                for i in 2..=valence - 2 {
+                    straight.q[i] = far;
+                    diagonal.r[i] = far;
+                }
+                for i in [1, valence - 1] {
+                    straight.q[i] = near;
+                    diagonal.r[i] = near;
+                }
+                out.rules
+                    .entries
+                    .insert(valence, ValenceRule { straight, diagonal });
+            }
+            SweepParameter::Weight {
+                valence: v,
+                part,
+                slot,
+            } => {
+                if !(3..=MAX_RULE_VALENCE).contains(&v) || v == 4 {
+                    return Err(AnalysisError::Sweep(format!(
+                        "valence {v} has no editable rule (3 and 5 to {MAX_RULE_VALENCE} do)"
+                    )));
+                }
+                let mut rule = out.rules.rule(v);
+                let st = match part {
+                    StencilPart::Straight => &mut rule.straight,
+                    StencilPart::Diagonal => &mut rule.diagonal,
+                };
+                let target = match slot {
+                    WeightSlot::Centre => Some(&mut st.centre),
+                    WeightSlot::Q(i) => st.q.get_mut(i),
+                    WeightSlot::R(i) => st.r.get_mut(i),
+                };
+                let Some(target) = target else {
+                    return Err(AnalysisError::Sweep(format!(
+                        "a valence-{v} stencil has weights 0 to {} on q and r",
+                        v - 1
+                    )));
+                };
+                *target = value;
+                out.rules.entries.insert(v, rule);
+            }
+        }
+        out.validate()?;
+        Ok(out)
+    }
+}
+
+/// One sample of a [`sweep`].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SweepSample {
+    /// The parameter's value.
+    pub value: f64,
+    /// `λ1`, `[re, im]`.
+    pub lambda1: [f64; 2],
+    /// `λ2`, `[re, im]`.
+    pub lambda2: [f64; 2],
+    /// `|λ3|`.
+    pub lambda3_modulus: f64,
+}
+
+/// `λ1`, `λ2` and `|λ3|` at `samples` evenly spaced values of `parameter`
+/// across `range` (both ends included), every other setting from `params`.
+pub fn sweep(
+    valence: usize,
+    params: &Params,
+    parameter: SweepParameter,
+    range: RangeInclusive<f64>,
+    samples: usize,
+) -> Result<Vec<SweepSample>, AnalysisError> {
+    check_valence(valence)?;
+    let (lo, hi) = range.into_inner();
+    if !(lo.is_finite() && hi.is_finite()) {
+        return Err(AnalysisError::Sweep(format!(
+            "the range {lo} … {hi} is not finite"
+        )));
+    }
+    if !(1..=MAX_SAMPLES).contains(&samples) {
+        return Err(AnalysisError::Sweep(format!(
+            "a sweep takes 1 to {MAX_SAMPLES} samples, not {samples}"
+        )));
+    }
+    (0..samples)
+        .map(|i| {
+            let t = if samples == 1 {
+                0.0
+            } else {
+                i as f64 / (samples - 1) as f64
+            };
+            let value = lo + (hi - lo) * t;
+            let p = parameter.apply(params, valence, value)?;
+            let s = spectrum(&local_matrix(valence, &p)?)?;
+            Ok(SweepSample {
+                value,
+                lambda1: s.lambda(1).pair(),
+                lambda2: s.lambda(2).pair(),
+                lambda3_modulus: s.lambda(3).modulus,
+            })
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::float_cmp)]
+
+    use super::*;
+    use crate::subdivision::Scheme;
+    use crate::subdivision::analysis::test_support::params;
+
+    #[test]
+    fn sweeps_vary_the_chosen_parameter() {
+        let exam = params(Scheme::Interpolating, Preset::Exam);
+        // The regular scheme has λ1 = ½ whatever the tension.
+        let s = sweep(4, &exam, SweepParameter::Tension, 0.0..=0.12, 7).unwrap();
+        assert_eq!(s.len(), 7);
+        assert!((s[6].value - 0.12).abs() < 1e-15);
+        for x in &s {
+            assert!((x.lambda1[0] - 0.5).abs() < 1e-9 && (x.lambda2[0] - 0.5).abs() < 1e-9);
+        }
+        // t = 1 is the exam preset itself.
+        let s = sweep(6, &exam, SweepParameter::ExamFarWeight, 0.0..=1.0, 3).unwrap();
+        let own = spectrum(&local_matrix(6, &exam).unwrap()).unwrap();
+        assert!((s[2].lambda1[0] - own.lambda(1).re).abs() < 1e-12);
+        assert!((s[2].lambda3_modulus - own.lambda(3).modulus).abs() < 1e-12);
+        assert_eq!(SweepParameter::ExamFarWeight.current(&exam, 6), Some(1.0));
+        // ω = 1 is the Kobbelt preset.
+        let kobbelt = params(Scheme::Interpolating, Preset::Kobbelt { omega: 1.0 });
+        let s = sweep(5, &exam, SweepParameter::KobbeltOmega, 0.5..=1.0, 2).unwrap();
+        let own = spectrum(&local_matrix(5, &kobbelt).unwrap()).unwrap();
+        assert!((s[1].lambda1[0] - own.lambda(1).re).abs() < 1e-12);
+        assert!((s[0].lambda1[0] - s[1].lambda1[0]).abs() > 1e-6);
+        // One custom weight: its current value reproduces the preset.
+        let slot = SweepParameter::Weight {
+            valence: 5,
+            part: StencilPart::Straight,
+            slot: WeightSlot::Q(2),
+        };
+        let now = slot.current(&exam, 5).unwrap();
+        let s = sweep(5, &exam, slot, now..=now + 0.1, 2).unwrap();
+        let own = spectrum(&local_matrix(5, &exam).unwrap()).unwrap();
+        assert!((s[0].lambda1[0] - own.lambda(1).re).abs() < 1e-12);
+        assert!((s[1].lambda1[0] - own.lambda(1).re).abs() > 1e-6);
+        // Refused: no far neighbours at valence 3, out-of-range values, no samples.
+        assert!(matches!(
+            sweep(3, &exam, SweepParameter::ExamFarWeight, 0.0..=1.0, 3),
+            Err(AnalysisError::Sweep(_))
+        ));
+        assert!(matches!(
+            sweep(5, &exam, SweepParameter::Tension, 0.0..=0.5, 3),
+            Err(AnalysisError::Params(_))
+        ));
+        assert!(sweep(5, &exam, SweepParameter::Tension, 0.0..=0.1, 0).is_err());
+        assert!(sweep(5, &exam, SweepParameter::Tension, 0.0..=f64::NAN, 2).is_err());
+    }
+}
