@@ -913,9 +913,12 @@ fn kobbelt_faces_are_the_tensor_faces_on_a_regular_mesh() {
         .fold(0.0, f32::max);
     assert!(worst < 1e-6, "{worst}");
     // Next to an extraordinary vertex they are not.
-    let patch = prepare(&shapes::extraordinary_patch(5, 3).unwrap(), Scheme::Interpolating)
-        .unwrap()
-        .mesh;
+    let patch = prepare(
+        &shapes::extraordinary_patch(5, 3).unwrap(),
+        Scheme::Interpolating,
+    )
+    .unwrap()
+    .mesh;
     let a = step(&patch, &kobbelt);
     let b = step(&patch, &tensor);
     let worst = a

@@ -458,21 +458,13 @@ fn effective_ui(ui: &mut egui::Ui, v: usize, params: &Params) {
         .id_salt("effective edge")
         .default_open(true)
         .show(ui, |ui| {
-            show(
-                ui,
-                "effective edge grid",
-                &edge,
-            );
+            show(ui, "effective edge grid", &edge);
         });
     egui::CollapsingHeader::new(format!("Face point of p q0 r0 q1 (valence {v})"))
         .id_salt("effective face")
         .default_open(false)
         .show(ui, |ui| {
-            show(
-                ui,
-                "effective face grid",
-                &face,
-            );
+            show(ui, "effective face grid", &face);
         });
 }
 
