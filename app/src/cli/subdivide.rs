@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use clap::ValueEnum;
-use gfxlab_core::subdivision::{self, Counts, Params, Preset, RuleSet, Scheme};
+use gfxlab_core::subdivision::{self, Counts, FaceRule, Params, Preset, RuleSet, Scheme};
 
 use super::{Failure, ScreenshotArgs, write_atomically};
 use crate::topics::subdivision::{Compare, Part, SavedParams, SubdivisionState, View, plain};
@@ -38,9 +38,19 @@ pub struct SchemeArgs {
     /// 4-point tension w (0 … 0.25; 1/16 = 0.0625 standard).
     #[arg(long, allow_hyphen_values = true)]
     pub tension: Option<f64>,
-    /// Kobbelt's tension ω with --rules kobbelt (0 … 8; 1 standard).
+    /// Kobbelt's tension ω of the virtual point, with --rules kobbelt (0 … 8;
+    /// 1 standard). In Kobbelt's paper ω is also the 4-point tension,
+    /// w = ω/16; here --tension sets w for the edge and face rules, so the
+    /// paper's scheme is ω = 16w (the defaults, ω = 1 and w = 1/16, are it)
+    /// and any other pair is a hybrid.
     #[arg(long, allow_hyphen_values = true)]
     pub omega: Option<f64>,
+    /// How face points are made: tensor-product (the 4×4 tensor product, with
+    /// the rules' diagonal stencils; exam and opposite) or from-edge-points
+    /// (the 4-point rule on the new edge points, Kobbelt's; the default of
+    /// --rules kobbelt).
+    #[arg(long, value_name = "tensor-product|from-edge-points")]
+    pub faces: Option<String>,
 }
 
 impl SchemeArgs {
@@ -70,6 +80,14 @@ impl SchemeArgs {
                 return Err(Failure::input("--omega goes with --rules kobbelt"));
             }
             params.rules = RuleSet::preset(Preset::Kobbelt { omega });
+        }
+        if let Some(faces) = &self.faces {
+            params.rules.faces = FaceRule::from_id(faces).ok_or_else(|| {
+                Failure::input(format!(
+                    "there is no face rule called \u{201c}{faces}\u{201d}; choose {}",
+                    FaceRule::ALL.map(FaceRule::id).join(" or ")
+                ))
+            })?;
         }
         if let Some(w) = self.tension {
             params.tension = w;
@@ -128,6 +146,7 @@ pub fn subdivide(args: &SubdivideArgs) -> Result<(), Failure> {
         let json = serde_json::json!({
             "scheme": params.scheme.id(),
             "rules": rules,
+            "face_rule": params.rules.faces.id(),
             "levels": args.levels,
             "faces": counts.faces,
             "vertices": counts.vertices,

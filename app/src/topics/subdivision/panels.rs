@@ -283,7 +283,10 @@ fn rules_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
             .add(egui::Slider::new(&mut w, OMEGA_RANGE.0..=OMEGA_RANGE.1).max_decimals(3))
             .labelled_by(label.id)
             .on_hover_text(
-                "Tension of Kobbelt's virtual point; 1 is standard. Rebuilds the table.",
+                "Tension of Kobbelt's virtual point; 1 is standard. Rebuilds the table. In \
+                 Kobbelt's paper \u{3c9} is also the 4-point tension (w = \u{3c9}/16); here \
+                 the tension w above sets the edge and face rules, so the paper's scheme \
+                 is \u{3c9} = 16w (the defaults, \u{3c9} = 1 and w = 1/16).",
             );
         if response.changed() {
             let started = response.drag_started() || !response.dragged();

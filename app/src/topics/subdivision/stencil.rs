@@ -3,7 +3,9 @@
 //! sum, and the effective weights of the final edge and face points.
 
 use egui::{Color32, Pos2, Rect, Sense, Stroke, Vec2};
-use gfxlab_core::subdivision::{Params, RingWeights, Stencil, ValenceRule, effective_weights};
+use gfxlab_core::subdivision::{
+    FaceRule, Params, RingWeights, Stencil, ValenceRule, effective_weights,
+};
 
 use super::SubdivisionTopic;
 
@@ -199,6 +201,14 @@ fn details_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
              down to change its weight."
             .to_owned(),
     });
+    if part == Part::Diagonal && topic.state.params.rules.faces == FaceRule::FromEdgePoints {
+        ui.colored_label(
+            ui.visuals().warn_fg_color,
+            "These rules make face points as Kobbelt does, by the 4-point rule on the new \
+             edge points, so this diagonal stencil is not used: editing it changes nothing \
+             on the surface. (A rule file with \"faces\": \"tensor-product\" uses it.)",
+        );
+    }
     let rule = topic.state.params.rules.rule(v);
     let stencil = stencil_of(&rule, part);
     let sum = stencil.sum();
