@@ -29,7 +29,7 @@ use std::path::Path;
 use self::buffers::Buffers;
 use self::container::{check_root, parse_glb, parse_root};
 use self::primitives::{Builder, Where, add_primitive};
-use self::scene::{Totals, mesh_instances, scene_roots};
+use self::scene::Scene;
 use super::ImportReason;
 use crate::mesh::Mesh;
 
@@ -41,11 +41,10 @@ const FACE_SIZES_KEY: &str = "gfxlab_face_sizes";
 
 /// Imports glTF JSON (`is_glb == false`) or binary glTF.
 ///
-/// The scene's node tree is measured before anything is read from the
-/// buffers: how many mesh instances it places and how many vertices and
-/// face corners they add up to ([`scene_roots`], [`Totals`]), so a small
-/// file whose nodes share children over and over is refused with the
-/// figure it would need, before any vertex array is built.
+/// The scene's node tree is walked and measured once before anything is
+/// read from the buffers ([`Scene::walk`]): a small file whose nodes share
+/// children over and over is refused with the figure it would need, before
+/// any vertex array is built ([`Scene::instances`]).
 pub(super) fn import(
     bytes: &[u8],
     is_glb: bool,
@@ -61,26 +60,19 @@ pub(super) fn import(
     if root.meshes.is_empty() {
         return Err(ImportReason::NoMeshes);
     }
-    let roots = scene_roots(&root)?;
-    Totals::of_scene(&root, roots.as_deref())?.check()?;
-    let instances = mesh_instances(&root, roots.as_deref())?;
+    let instances = Scene::walk(&root)?.instances()?;
     if instances.is_empty() {
         return Err(ImportReason::EmptyScene);
     }
     let mut buffers = Buffers::new(&root, bin, base_dir);
     let mut out = Builder::default();
-    for (mesh_index, world) in instances {
-        let mesh = root.meshes.get(mesh_index).ok_or_else(|| {
-            ImportReason::Invalid(format!(
-                "a node uses mesh {mesh_index}, which does not exist"
-            ))
-        })?;
-        for (primitive_index, primitive) in mesh.primitives.iter().enumerate() {
+    for instance in instances {
+        for (primitive_index, primitive) in instance.mesh.primitives.iter().enumerate() {
             let at = Where {
-                mesh: mesh_index,
+                mesh: instance.index,
                 primitive: primitive_index,
             };
-            add_primitive(&root, &mut buffers, primitive, at, world, &mut out)?;
+            add_primitive(&root, &mut buffers, primitive, at, instance.world, &mut out)?;
         }
     }
     if out.sizes.is_empty() {

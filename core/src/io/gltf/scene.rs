@@ -1,4 +1,21 @@
-//! The node tree of the scene that is shown.
+//! The node tree of the scene that is shown, walked once.
+//!
+//! [`Scene::walk`] follows the tree from the scene's root nodes and checks
+//! every node it reaches: that it exists, is not its own ancestor, lies at
+//! most [`MAX_NODE_DEPTH`] levels deep, has a finite transform and refers to
+//! a mesh that exists. On the way it adds up what the tree places
+//! ([`Totals`]) from the accessors' declared counts, without reading any
+//! data. A node shared by several parents is checked once and its subtree
+//! kept once (reference-counted), so the walk is linear in the number of
+//! nodes and child references however often the tree repeats itself.
+//!
+//! Only [`Scene::instances`] expands the checked tree into one entry per
+//! placed mesh, and it refuses first a scene whose totals are beyond the
+//! limits, with the figure it would need ([`Totals::check`]): a small file
+//! whose nodes share children over and over is refused before any vertex
+//! array is built. The expansion itself cannot fail.
+
+use std::rc::Rc;
 
 use ::gltf::json::{
     self, Root,
@@ -16,10 +33,110 @@ const MAX_NODE_DEPTH: usize = 256;
 /// that share children over and over).
 const MAX_NODE_VISITS: usize = 1_000_000;
 
-/// The root nodes of the scene that is shown: the default scene's, else the
-/// first scene's; a file without scenes uses its root nodes (nodes that are
-/// nobody's child), and one without nodes `None`: every mesh, untransformed.
-pub(super) fn scene_roots(root: &Root) -> Result<Option<Vec<usize>>, ImportReason> {
+/// The scene that is shown, checked: the trees below its root nodes and
+/// what they add up to.
+pub(super) struct Scene<'a> {
+    roots: Vec<Rc<Subtree<'a>>>,
+    totals: Totals,
+}
+
+/// One mesh placed by the scene.
+pub(super) struct Instance<'a> {
+    /// Its index in the file's meshes.
+    pub(super) index: usize,
+    pub(super) mesh: &'a json::Mesh,
+    /// The transform from the mesh to the scene.
+    pub(super) world: Mat4,
+}
+
+/// A checked node and everything below it.
+struct Subtree<'a> {
+    /// The node's own transform.
+    local: Mat4,
+    /// The mesh the node places, with its index.
+    mesh: Option<(usize, &'a json::Mesh)>,
+    children: Vec<Rc<Subtree<'a>>>,
+    /// Levels below this node (0 when it has no children).
+    height: usize,
+    /// What the node and everything below it add up to.
+    totals: Totals,
+}
+
+impl<'a> Scene<'a> {
+    /// Walks the scene that is shown: the default scene, else the first
+    /// scene; a file without scenes shows its root nodes (nodes that are
+    /// nobody's child), and one without nodes every mesh once,
+    /// untransformed. Refuses the first broken node it meets (see the
+    /// module documentation).
+    pub(super) fn walk(root: &'a Root) -> Result<Scene<'a>, ImportReason> {
+        let meshes: Vec<(&json::Mesh, Totals)> = root
+            .meshes
+            .iter()
+            .map(|mesh| (mesh, Totals::of_mesh(root, mesh)))
+            .collect();
+        let Some(roots) = scene_roots(root)? else {
+            // Every mesh as a root of its own; no node is visited.
+            let roots = meshes
+                .into_iter()
+                .enumerate()
+                .map(|(index, (mesh, totals))| {
+                    Rc::new(Subtree {
+                        local: Mat4::IDENTITY,
+                        mesh: Some((index, mesh)),
+                        children: Vec::new(),
+                        height: 0,
+                        totals,
+                    })
+                })
+                .collect();
+            return Ok(Scene::new(roots));
+        };
+        let mut walk = Walk {
+            meshes,
+            nodes: root.nodes.iter().map(|n| (n, NodeState::Unseen)).collect(),
+        };
+        let roots = roots
+            .into_iter()
+            .map(|node| walk.node(node, 0))
+            .collect::<Result<_, _>>()?;
+        Ok(Scene::new(roots))
+    }
+
+    fn new(roots: Vec<Rc<Subtree<'a>>>) -> Scene<'a> {
+        let totals = roots
+            .iter()
+            .fold(Totals::default(), |sum, tree| sum.add(tree.totals));
+        Scene { roots, totals }
+    }
+
+    /// Every mesh the scene places, with its world transform, in the order
+    /// of the walk (a node's mesh before its children's). Refuses a scene
+    /// beyond the limits ([`Totals::check`]) before expanding anything.
+    pub(super) fn instances(&self) -> Result<Vec<Instance<'a>>, ImportReason> {
+        self.totals.check()?;
+        let mut out = Vec::new();
+        for tree in &self.roots {
+            tree.place(Mat4::IDENTITY, &mut out);
+        }
+        Ok(out)
+    }
+}
+
+impl<'a> Subtree<'a> {
+    fn place(&self, parent: Mat4, out: &mut Vec<Instance<'a>>) {
+        let world = parent * self.local;
+        if let Some((index, mesh)) = self.mesh {
+            out.push(Instance { index, mesh, world });
+        }
+        for child in &self.children {
+            child.place(world, out);
+        }
+    }
+}
+
+/// The root nodes of the scene that is shown (see [`Scene::walk`]); `None`
+/// for a file without scenes and nodes.
+fn scene_roots(root: &Root) -> Result<Option<Vec<usize>>, ImportReason> {
     let scene = match root.scene {
         Some(s) => Some(root.scenes.get(s.value()).ok_or_else(|| {
             ImportReason::Invalid(format!("the default scene {} does not exist", s.value()))
@@ -58,7 +175,7 @@ pub(super) fn scene_roots(root: &Root) -> Result<Option<Vec<usize>>, ImportReaso
 /// with saturating arithmetic from the accessors' declared counts, without
 /// reading any data.
 #[derive(Clone, Copy, Default, Debug, PartialEq)]
-pub(super) struct Totals {
+struct Totals {
     /// Nodes visited while walking the tree (a shared child once per parent).
     visits: u64,
     /// Meshes placed.
@@ -79,68 +196,39 @@ impl Totals {
         }
     }
 
-    /// One instance of each mesh: its triangle primitives' vertex counts and
-    /// at most three corners per triangle. Dangling references count 0 here
-    /// and are reported when the mesh is read.
-    fn of_meshes(root: &Root) -> Vec<Totals> {
+    /// One instance of `mesh`: its triangle primitives' vertex counts and
+    /// at most three corners per triangle. A dangling accessor counts 0
+    /// here and is reported when the mesh is read.
+    fn of_mesh(root: &Root, mesh: &json::Mesh) -> Totals {
         let count =
             |i: json::Index<json::Accessor>| root.accessors.get(i.value()).map_or(0, |a| a.count.0);
-        root.meshes
-            .iter()
-            .map(|mesh| {
-                let mut t = Totals {
-                    instances: 1,
-                    ..Totals::default()
-                };
-                for primitive in &mesh.primitives {
-                    let Checked::Valid(mode) = primitive.mode else {
-                        continue;
-                    };
-                    let vertices = primitive
-                        .attributes
-                        .get(&Checked::Valid(Semantic::Positions))
-                        .map_or(0, |&i| count(i));
-                    let n = primitive.indices.map_or(vertices, count);
-                    let corners = match mode {
-                        Mode::Triangles => n,
-                        Mode::TriangleStrip | Mode::TriangleFan => {
-                            n.saturating_sub(2).saturating_mul(3)
-                        }
-                        _ => continue, // Points and lines add nothing.
-                    };
-                    t.vertices = t.vertices.saturating_add(vertices);
-                    t.corners = t.corners.saturating_add(corners);
-                }
-                t
-            })
-            .collect()
-    }
-
-    /// The totals of the scene with root nodes `roots` (`None`: every mesh
-    /// once). Refuses node loops and hierarchies deeper than
-    /// [`MAX_NODE_DEPTH`]. Each node's totals are computed once and reused
-    /// for every parent that shares it, so this is linear in the number of
-    /// nodes and child references however often the tree repeats itself.
-    pub(super) fn of_scene(root: &Root, roots: Option<&[usize]>) -> Result<Totals, ImportReason> {
-        let meshes = Totals::of_meshes(root);
-        let Some(roots) = roots else {
-            return Ok(meshes.into_iter().fold(Totals::default(), Totals::add));
+        let mut t = Totals {
+            instances: 1,
+            ..Totals::default()
         };
-        let mut count = NodeCount {
-            root,
-            meshes: &meshes,
-            memo: vec![NodeState::Unseen; root.nodes.len()],
-        };
-        let mut total = Totals::default();
-        for &node in roots {
-            total = total.add(count.node(node, 0)?);
+        for primitive in &mesh.primitives {
+            let Checked::Valid(mode) = primitive.mode else {
+                continue;
+            };
+            let vertices = primitive
+                .attributes
+                .get(&Checked::Valid(Semantic::Positions))
+                .map_or(0, |&i| count(i));
+            let n = primitive.indices.map_or(vertices, count);
+            let corners = match mode {
+                Mode::Triangles => n,
+                Mode::TriangleStrip | Mode::TriangleFan => n.saturating_sub(2).saturating_mul(3),
+                _ => continue, // Points and lines add nothing.
+            };
+            t.vertices = t.vertices.saturating_add(vertices);
+            t.corners = t.corners.saturating_add(corners);
         }
-        Ok(total)
+        t
     }
 
     /// Refuses a scene that needs more than the limits, naming the figure:
     /// vertices, face corners, then node visits.
-    pub(super) fn check(&self) -> Result<(), ImportReason> {
+    fn check(&self) -> Result<(), ImportReason> {
         let instances = self.instances;
         for (what, count) in [("vertices", self.vertices), ("face corners", self.corners)] {
             if count > MAX_ELEMENTS as u64 {
@@ -165,130 +253,96 @@ impl Totals {
     }
 }
 
-#[derive(Clone, Copy)]
-enum NodeState {
+enum NodeState<'a> {
     Unseen,
-    /// On the path from the root being counted: meeting it again is a loop.
+    /// On the path from the root being walked: meeting it again is a loop.
     Open,
-    Done(Totals),
+    Done(Rc<Subtree<'a>>),
 }
 
-/// Memoised [`Totals`] of each node's subtree.
-struct NodeCount<'a> {
-    root: &'a Root,
-    meshes: &'a [Totals],
-    memo: Vec<NodeState>,
+/// The walk of [`Scene::walk`]: every node with its state, and every mesh
+/// with its [`Totals`].
+struct Walk<'a> {
+    meshes: Vec<(&'a json::Mesh, Totals)>,
+    nodes: Vec<(&'a json::Node, NodeState<'a>)>,
 }
 
-impl NodeCount<'_> {
-    fn node(&mut self, index: usize, depth: usize) -> Result<Totals, ImportReason> {
-        if depth > MAX_NODE_DEPTH {
-            return Err(ImportReason::Unsupported(format!(
+impl<'a> Walk<'a> {
+    /// The checked subtree of node `index`, reached `depth` levels below a
+    /// root.
+    fn node(&mut self, index: usize, depth: usize) -> Result<Rc<Subtree<'a>>, ImportReason> {
+        let too_deep = || {
+            ImportReason::Unsupported(format!(
                 "a node hierarchy deeper than {MAX_NODE_DEPTH} levels"
-            )));
+            ))
+        };
+        if depth > MAX_NODE_DEPTH {
+            return Err(too_deep());
         }
-        let missing = || ImportReason::Invalid(format!("node {index} is used but does not exist"));
-        let node = self.root.nodes.get(index).ok_or_else(missing)?;
-        let slot = self.memo.get_mut(index).ok_or_else(missing)?;
-        match *slot {
-            NodeState::Done(totals) => return Ok(totals),
+        let (node, state) = self.nodes.get_mut(index).ok_or_else(|| {
+            ImportReason::Invalid(format!("node {index} is used but does not exist"))
+        })?;
+        let node: &'a json::Node = node;
+        match state {
+            // Checked below another parent; here its levels start deeper.
+            NodeState::Done(tree) if depth + tree.height > MAX_NODE_DEPTH => {
+                return Err(too_deep());
+            }
+            NodeState::Done(tree) => return Ok(Rc::clone(tree)),
             NodeState::Open => {
                 return Err(ImportReason::Invalid(format!(
                     "node {index} is its own ancestor (the node hierarchy has a loop)"
                 )));
             }
-            NodeState::Unseen => *slot = NodeState::Open,
+            NodeState::Unseen => *state = NodeState::Open,
         }
+        let local = local_transform(index, node)?;
         let mut totals = Totals {
             visits: 1,
             ..Totals::default()
         };
-        if let Some(mesh) = node.mesh {
-            // A dangling mesh reference is reported when the mesh is read.
-            let mesh = self.meshes.get(mesh.value()).copied().unwrap_or(Totals {
-                instances: 1,
-                ..Totals::default()
-            });
-            totals = totals.add(mesh);
-        }
-        for child in node.children.iter().flatten() {
-            totals = totals.add(self.node(child.value(), depth + 1)?);
-        }
-        if let Some(slot) = self.memo.get_mut(index) {
-            *slot = NodeState::Done(totals);
-        }
-        Ok(totals)
-    }
-}
-
-/// Every mesh placed in the scene with root nodes `roots` (see
-/// [`scene_roots`]), with its node's world transform. Call it only after
-/// [`Totals::check`]: the list has one entry per instance.
-pub(super) fn mesh_instances(
-    root: &Root,
-    roots: Option<&[usize]>,
-) -> Result<Vec<(usize, Mat4)>, ImportReason> {
-    let Some(roots) = roots else {
-        return Ok((0..root.meshes.len())
-            .map(|m| (m, Mat4::IDENTITY))
-            .collect());
-    };
-    let mut walk = Walk {
-        root,
-        on_path: vec![false; root.nodes.len()],
-        visits: 0,
-        out: Vec::new(),
-    };
-    for &node in roots {
-        walk.visit(node, Mat4::IDENTITY, 0)?;
-    }
-    Ok(walk.out)
-}
-
-struct Walk<'a> {
-    root: &'a Root,
-    on_path: Vec<bool>,
-    visits: usize,
-    out: Vec<(usize, Mat4)>,
-}
-
-impl Walk<'_> {
-    fn visit(&mut self, index: usize, parent: Mat4, depth: usize) -> Result<(), ImportReason> {
-        if depth > MAX_NODE_DEPTH {
-            return Err(ImportReason::Unsupported(format!(
-                "a node hierarchy deeper than {MAX_NODE_DEPTH} levels"
-            )));
-        }
-        self.visits += 1;
-        if self.visits > MAX_NODE_VISITS {
-            return Err(ImportReason::TooLarge {
-                what: "the number of node visits in the scene".into(),
-                count: self.visits as u64,
-                limit: MAX_NODE_VISITS as u64,
-            });
-        }
-        let node = self.root.nodes.get(index).ok_or_else(|| {
-            ImportReason::Invalid(format!("node {index} is used but does not exist"))
-        })?;
-        match self.on_path.get_mut(index) {
-            Some(flag) if !*flag => *flag = true,
-            _ => {
-                return Err(ImportReason::Invalid(format!(
-                    "node {index} is its own ancestor (the node hierarchy has a loop)"
-                )));
+        let mesh = match node.mesh {
+            None => None,
+            Some(mesh) => {
+                let mesh_index = mesh.value();
+                let &(mesh, mesh_totals) = self.meshes.get(mesh_index).ok_or_else(|| {
+                    ImportReason::Invalid(format!(
+                        "a node uses mesh {mesh_index}, which does not exist"
+                    ))
+                })?;
+                totals = totals.add(mesh_totals);
+                Some((mesh_index, mesh))
             }
-        }
-        let world = parent * local_transform(index, node)?;
-        if let Some(mesh) = node.mesh {
-            self.out.push((mesh.value(), world));
-        }
+        };
+        let mut children = Vec::with_capacity(node.children.as_ref().map_or(0, Vec::len));
+        let mut height = 0;
         for child in node.children.iter().flatten() {
-            self.visit(child.value(), world, depth + 1)?;
+            let tree = self.node(child.value(), depth + 1)?;
+            height = height.max(tree.height + 1);
+            totals = totals.add(tree.totals);
+            children.push(tree);
         }
-        if let Some(flag) = self.on_path.get_mut(index) {
-            *flag = false;
-        }
-        Ok(())
+        let tree = Rc::new(Subtree {
+            local,
+            mesh,
+            children,
+            height,
+            totals,
+        });
+        self.set_done(index, &tree);
+        Ok(tree)
+    }
+
+    #[expect(
+        clippy::expect_used,
+        reason = "`node` looked the index up before walking the node's children"
+    )]
+    fn set_done(&mut self, index: usize, tree: &Rc<Subtree<'a>>) {
+        let (_, state) = self
+            .nodes
+            .get_mut(index)
+            .expect("the node was found before its children were walked");
+        *state = NodeState::Done(Rc::clone(tree));
     }
 }
 
@@ -443,5 +497,131 @@ mod tests {
                 limit: MAX_NODE_VISITS as u64,
             }
         );
+    }
+
+    /// The default test file with these nodes and scene roots.
+    fn with_nodes(nodes: &[String], roots: &[usize]) -> String {
+        let roots: Vec<String> = roots.iter().map(usize::to_string).collect();
+        Foreign::default()
+            .json()
+            .replace(
+                r#""nodes": [{"mesh": 0}]"#,
+                &format!(r#""nodes": [{}]"#, nodes.join(", ")),
+            )
+            .replace(
+                r#""nodes": [0]"#,
+                &format!(r#""nodes": [{}]"#, roots.join(", ")),
+            )
+    }
+
+    /// `len` nodes numbered from `first`, each the parent of the next; the
+    /// last one is the parent of `last_child`, or places mesh 0.
+    fn chain(first: usize, len: usize, last_child: Option<usize>) -> Vec<String> {
+        (first..first + len)
+            .map(|i| match (i + 1 < first + len, last_child) {
+                (true, _) => format!(r#"{{"children": [{}]}}"#, i + 1),
+                (false, Some(child)) => format!(r#"{{"children": [{child}]}}"#),
+                (false, None) => r#"{"mesh": 0}"#.to_owned(),
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_walk_measures_what_it_places() {
+        // The default file: one node with the mesh of 5 vertices and 9
+        // corners; a shared tree of 8 instances; a file without nodes.
+        let no_nodes = Foreign::default()
+            .json()
+            .replace(r#""scene": 0,"#, "")
+            .replace(r#""scenes": [{"nodes": [0]}],"#, "")
+            .replace(r#""nodes": [{"mesh": 0}],"#, "");
+        assert!(!no_nodes.contains("nodes"), "{no_nodes}");
+        for (json, instances, visits) in [
+            (Foreign::default().json(), 1, 1),
+            (shared_tree(3), 8, 1 + 2 + 4 + 8),
+            (no_nodes, 1, 0),
+        ] {
+            let root: Root = serde_json::from_str(&json).unwrap();
+            let scene = Scene::walk(&root).unwrap();
+            assert_eq!(
+                scene.totals,
+                Totals {
+                    visits,
+                    instances,
+                    vertices: 5 * instances,
+                    corners: 9 * instances,
+                }
+            );
+            let placed = scene.instances().unwrap();
+            assert_eq!(placed.len() as u64, instances);
+            assert!(
+                placed
+                    .iter()
+                    .all(|i| i.index == 0 && i.world == Mat4::IDENTITY)
+            );
+        }
+    }
+
+    #[test]
+    fn instances_follow_the_walk_with_their_world_transforms() {
+        // Root 0 moves up by 1 and places the mesh; its children 1 and 2
+        // move by 2 and 3 along X, and 2 is also root 3's child.
+        let nodes = [
+            r#"{"mesh": 0, "translation": [0, 1, 0], "children": [1, 2]}"#,
+            r#"{"mesh": 0, "translation": [2, 0, 0]}"#,
+            r#"{"mesh": 0, "translation": [3, 0, 0]}"#,
+            r#"{"children": [2], "translation": [0, 0, 5]}"#,
+        ]
+        .map(str::to_owned);
+        let root: Root = serde_json::from_str(&with_nodes(&nodes, &[0, 3])).unwrap();
+        let moves: Vec<Vec3> = Scene::walk(&root)
+            .unwrap()
+            .instances()
+            .unwrap()
+            .iter()
+            .map(|i| i.world.transform_point3(Vec3::ZERO))
+            .collect();
+        assert_eq!(
+            moves,
+            [
+                Vec3::new(0.0, 1.0, 0.0),
+                Vec3::new(2.0, 1.0, 0.0),
+                Vec3::new(3.0, 1.0, 0.0),
+                Vec3::new(3.0, 0.0, 5.0),
+            ]
+        );
+    }
+
+    #[test]
+    fn depth_is_limited_on_every_path() {
+        let too_deep = ImportReason::Unsupported(format!(
+            "a node hierarchy deeper than {MAX_NODE_DEPTH} levels"
+        ));
+        let load = |nodes: &[String], roots: &[usize]| {
+            load_mesh_bytes("deep.gltf", with_nodes(nodes, roots).as_bytes(), None)
+        };
+        // Levels 0 to 256 are followed, level 257 is not.
+        let m = load(&chain(0, MAX_NODE_DEPTH + 1, None), &[0]).unwrap();
+        assert_eq!(m.face_count(), 3);
+        assert_eq!(
+            reason(load(&chain(0, MAX_NODE_DEPTH + 2, None), &[0])),
+            too_deep
+        );
+        // A chain of 200 nodes (0 to 199) is reached once from root 0 and
+        // once through a second chain of `m` nodes: the shared chain's
+        // levels count again below the second chain, whichever root comes
+        // first.
+        for (m, fits) in [(57, true), (58, false)] {
+            let mut nodes = chain(0, 200, None);
+            nodes.extend(chain(200, m, Some(0)));
+            for roots in [[0, 200], [200, 0]] {
+                let result = load(&nodes, &roots);
+                if fits {
+                    assert_eq!(result.unwrap().face_count(), 6, "{m} {roots:?}");
+                } else {
+                    assert_eq!(reason(result), too_deep, "{m} {roots:?}");
+                }
+            }
+        }
     }
 }
