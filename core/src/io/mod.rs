@@ -64,6 +64,7 @@ impl MeshFormat {
         if bytes.starts_with(b"glTF") {
             return Some(MeshFormat::Glb);
         }
+        // A UTF-8 byte-order mark may come before the text.
         let text = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
         match text.iter().find(|b| !b.is_ascii_whitespace()) {
             Some(b'{') => Some(MeshFormat::Gltf),
@@ -271,6 +272,16 @@ pub enum ImportReason {
     Obj(String),
 }
 
+impl ImportReason {
+    /// [`ImportReason::NotGltf`] for a file that starts with `bytes`.
+    fn not_gltf(bytes: &[u8]) -> ImportReason {
+        let first: Vec<u8> = bytes.iter().take(4).copied().collect();
+        ImportReason::NotGltf {
+            found: String::from_utf8_lossy(&first).into_owned(),
+        }
+    }
+}
+
 /// Reads and imports a mesh file from disk. The format comes from the
 /// extension or, failing that, the content ([`MeshFormat::detect`]).
 /// External glTF buffers are only read from inside the file's own folder.
@@ -320,9 +331,7 @@ fn import(name: &str, bytes: &[u8], base_dir: Option<&Path>) -> Result<Mesh, Imp
         Some(MeshFormat::Glb | MeshFormat::Gltf) if bytes.starts_with(b"glTF") => {
             gltf::import(bytes, true, base_dir)
         }
-        Some(MeshFormat::Glb) => Err(ImportReason::NotGltf {
-            found: String::from_utf8_lossy(bytes.get(..4).unwrap_or(bytes)).into_owned(),
-        }),
+        Some(MeshFormat::Glb) => Err(ImportReason::not_gltf(bytes)),
         Some(MeshFormat::Gltf) => gltf::import(bytes, false, base_dir),
         Some(MeshFormat::Obj) => obj::import(bytes),
         None => Err(ImportReason::UnknownFormat),
@@ -342,6 +351,9 @@ pub(crate) fn read_limited(path: &Path) -> Result<Vec<u8>, ImportReason> {
             limit: MAX_FILE_BYTES,
         });
     }
+    // The length only sizes the first allocation: where it does not fit in
+    // `usize` (it is at most 1 GiB, so only on 16-bit targets), the vector
+    // grows as it is read.
     let mut bytes = Vec::with_capacity(usize::try_from(len).unwrap_or(0));
     // `take` guards against a file that grows while it is read.
     file.take(MAX_FILE_BYTES + 1)

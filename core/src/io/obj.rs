@@ -122,7 +122,10 @@ fn clean(text: &str) -> Result<Cleaned, ImportReason> {
                 has_elements = true;
                 out.push('f');
                 for word in words {
-                    let vertex = word.split('/').next().unwrap_or("");
+                    let vertex = match word.split_once('/') {
+                        Some((vertex, _)) => vertex,
+                        None => word,
+                    };
                     if vertex.is_empty() {
                         return Err(ImportReason::Obj(format!(
                             "line {line_no}: the face corner {word:?} has no vertex number"
@@ -272,10 +275,17 @@ f 1//1 2//1 6//1 5//1
             reason(b"v 0 0 0\nf 1 x 1\n"),
             ImportReason::Obj(_)
         ));
-        assert!(matches!(
+        assert_eq!(
             reason(b"v 0 0 0\nf /1 1 1\n"),
-            ImportReason::Obj(_)
-        ));
+            ImportReason::Obj("line 2: the face corner \"/1\" has no vertex number".into())
+        );
+        // Texture and normal numbers after the vertex number are dropped.
+        let slashes = b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/4/2 2//7 3/\n";
+        let plain = b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+        assert_eq!(
+            load_mesh_bytes("s.obj", slashes, None).unwrap(),
+            load_mesh_bytes("p.obj", plain, None).unwrap()
+        );
         assert!(matches!(reason(b"\xff\xfe binary"), ImportReason::Obj(_)));
         // Garbage must give an error, never a crash.
         for garbage in [

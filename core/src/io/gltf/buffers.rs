@@ -16,31 +16,33 @@ use crate::mesh::MAX_ELEMENTS;
 
 /// The buffers of a file, loaded when first needed.
 pub(super) struct Buffers<'a> {
-    root: &'a Root,
     bin: Option<&'a [u8]>,
     base_dir: Option<&'a Path>,
-    data: Vec<Option<Cow<'a, [u8]>>>,
+    /// Every buffer of the file, with its bytes once they are loaded.
+    all: Vec<(&'a json::Buffer, Option<Cow<'a, [u8]>>)>,
 }
 
 impl<'a> Buffers<'a> {
     pub(super) fn new(root: &'a Root, bin: Option<&'a [u8]>, base_dir: Option<&'a Path>) -> Self {
         Buffers {
-            root,
             bin,
             base_dir,
-            data: vec![None; root.buffers.len()],
+            all: root.buffers.iter().map(|b| (b, None)).collect(),
         }
     }
 
     /// The bytes of buffer `index`, at least as many as it declares.
     fn get(&mut self, index: usize) -> Result<&[u8], ImportReason> {
-        let missing = || ImportReason::Invalid(format!("buffer {index} does not exist"));
-        let buffer = self.root.buffers.get(index).ok_or_else(missing)?;
-        let slot = self.data.get_mut(index).ok_or_else(missing)?;
-        if slot.is_none() {
-            *slot = Some(load_buffer(index, buffer, self.bin, self.base_dir)?);
-        }
-        slot.as_deref().ok_or_else(missing)
+        let (buffer, slot) = self
+            .all
+            .get_mut(index)
+            .ok_or_else(|| ImportReason::Invalid(format!("buffer {index} does not exist")))?;
+        let data = match slot.take() {
+            Some(data) => data,
+            None => load_buffer(index, buffer, self.bin, self.base_dir)?,
+        };
+        let data: &[u8] = slot.insert(data);
+        Ok(data)
     }
 }
 
@@ -71,21 +73,18 @@ fn load_buffer<'a>(
                     .into(),
             });
         }
-        Some(uri)
-            if uri
-                .get(..5)
-                .is_some_and(|s| s.eq_ignore_ascii_case("data:")) =>
-        {
-            Cow::Owned(decode_data_uri(index, uri)?)
-        }
         Some(uri) => {
-            let path = resolve_uri(index, uri, base_dir)?;
-            Cow::Owned(
-                read_limited(&path).map_err(|e| ImportReason::MissingBuffer {
-                    buffer: index,
-                    why: format!("the file {uri:?} cannot be read: {e}"),
-                })?,
-            )
+            if let Some(body) = data_uri_body(uri) {
+                Cow::Owned(decode_data_uri(index, body)?)
+            } else {
+                let path = resolve_uri(index, uri, base_dir)?;
+                Cow::Owned(
+                    read_limited(&path).map_err(|e| ImportReason::MissingBuffer {
+                        buffer: index,
+                        why: format!("the file {uri:?} cannot be read: {e}"),
+                    })?,
+                )
+            }
         }
     };
     if (data.len() as u64) < declared {
@@ -100,17 +99,28 @@ fn load_buffer<'a>(
     Ok(data)
 }
 
-/// Decodes `data:[<media type>][;base64],<data>`.
-fn decode_data_uri(index: usize, uri: &str) -> Result<Vec<u8>, ImportReason> {
-    let rest = uri.get(5..).unwrap_or("");
-    let Some((header, payload)) = rest.split_once(',') else {
+/// What follows `data:` (in any case) in a buffer address; `None` when it
+/// is not a `data:` URI.
+fn data_uri_body(uri: &str) -> Option<&str> {
+    let (scheme, body) = uri.split_at_checked(5)?;
+    scheme.eq_ignore_ascii_case("data:").then_some(body)
+}
+
+/// Decodes the `body` of `data:<body>`: `[<media type>][;base64],<data>`.
+fn decode_data_uri(index: usize, body: &str) -> Result<Vec<u8>, ImportReason> {
+    let Some((header, payload)) = body.split_once(',') else {
         return Err(ImportReason::Invalid(format!(
             "buffer {index} has an embedded data address without a comma"
         )));
     };
-    let mut params = header.split(';');
-    let media = params.next().unwrap_or("").trim().to_ascii_lowercase();
-    let base64 = params.any(|p| p.trim().eq_ignore_ascii_case("base64"));
+    let (media, params) = match header.split_once(';') {
+        Some((media, params)) => (media, params),
+        None => (header, ""),
+    };
+    let media = media.trim().to_ascii_lowercase();
+    let base64 = params
+        .split(';')
+        .any(|p| p.trim().eq_ignore_ascii_case("base64"));
     if !matches!(
         media.as_str(),
         "" | "application/octet-stream" | "application/gltf-buffer"
@@ -238,9 +248,32 @@ struct Elements<'b> {
 }
 
 impl Elements<'_> {
+    /// The `size` bytes of element `k`.
     fn get(&self, k: usize) -> Option<&[u8]> {
         let start = k.checked_mul(self.stride)?;
         self.bytes.get(start..start.checked_add(self.size)?)
+    }
+
+    /// Every element of accessor `accessor`, decoded from its bytes.
+    /// [`accessor_elements`] has checked that each element lies inside
+    /// `bytes`; one that does not, or that `decode` finds too short, is
+    /// reported as reaching past the accessor's data, never read as zeros.
+    fn decode<T>(
+        &self,
+        accessor: usize,
+        decode: impl Fn(&[u8]) -> Option<T>,
+    ) -> Result<Vec<T>, ImportReason> {
+        (0..self.count)
+            .map(|k| {
+                self.get(k)
+                    .and_then(&decode)
+                    .ok_or_else(|| ImportReason::AccessorOutOfBounds {
+                        accessor,
+                        needed: (k * self.stride + self.size) as u64,
+                        available: self.bytes.len() as u64,
+                    })
+            })
+            .collect()
     }
 }
 
@@ -374,24 +407,16 @@ pub(super) fn read_positions(
             component_name(component)
         )));
     }
-    (0..elements.count)
-        .map(|k| {
-            let b = elements.get(k).unwrap_or(&[]);
-            let f = |i: usize| {
-                b.get(i..i + 4)
-                    .and_then(|x| <[u8; 4]>::try_from(x).ok())
-                    .map(f32::from_le_bytes)
-            };
-            match (f(0), f(4), f(8)) {
-                (Some(x), Some(y), Some(z)) => Ok(Vec3::new(x, y, z)),
-                _ => Err(ImportReason::AccessorOutOfBounds {
-                    accessor: index,
-                    needed: (k * elements.stride + elements.size) as u64,
-                    available: elements.bytes.len() as u64,
-                }),
-            }
-        })
-        .collect()
+    elements.decode(index, |b| {
+        let (x, b) = b.split_first_chunk::<4>()?;
+        let (y, b) = b.split_first_chunk::<4>()?;
+        let (z, _) = b.split_first_chunk::<4>()?;
+        Some(Vec3::new(
+            f32::from_le_bytes(*x),
+            f32::from_le_bytes(*y),
+            f32::from_le_bytes(*z),
+        ))
+    })
 }
 
 pub(super) fn read_indices(
@@ -402,16 +427,10 @@ pub(super) fn read_indices(
     let (component, dims, elements) = accessor_elements(root, buffers, index)?;
     let read: fn(&[u8]) -> Option<u32> = match (component, dims) {
         (ComponentType::U8, Type::Scalar) => |b| b.first().copied().map(u32::from),
-        (ComponentType::U16, Type::Scalar) => |b| {
-            b.get(..2)
-                .and_then(|x| <[u8; 2]>::try_from(x).ok())
-                .map(|x| u32::from(u16::from_le_bytes(x)))
-        },
-        (ComponentType::U32, Type::Scalar) => |b| {
-            b.get(..4)
-                .and_then(|x| <[u8; 4]>::try_from(x).ok())
-                .map(u32::from_le_bytes)
-        },
+        (ComponentType::U16, Type::Scalar) => {
+            |b| b.first_chunk().map(|x| u32::from(u16::from_le_bytes(*x)))
+        }
+        (ComponentType::U32, Type::Scalar) => |b| b.first_chunk().map(|x| u32::from_le_bytes(*x)),
         _ => {
             return Err(ImportReason::Invalid(format!(
                 "the indices (accessor {index}) are stored as {} × {}, but must be single \
@@ -421,18 +440,7 @@ pub(super) fn read_indices(
             )));
         }
     };
-    (0..elements.count)
-        .map(|k| {
-            elements
-                .get(k)
-                .and_then(read)
-                .ok_or_else(|| ImportReason::AccessorOutOfBounds {
-                    accessor: index,
-                    needed: (k * elements.stride + elements.size) as u64,
-                    available: elements.bytes.len() as u64,
-                })
-        })
-        .collect()
+    elements.decode(index, read)
 }
 
 #[cfg(test)]
@@ -440,7 +448,8 @@ pub(super) fn read_indices(
 mod tests {
     use std::path::Path;
 
-    use super::super::tests::{Foreign, reason};
+    use super::super::tests::{Foreign, b64, reason};
+    use super::{data_uri_body, decode_data_uri};
     use crate::io::tests::TempDir;
     use crate::io::{ImportReason, load_mesh_bytes, load_mesh_file};
 
@@ -586,5 +595,84 @@ mod tests {
             )),
             ImportReason::MissingBuffer { buffer: 0, .. }
         ));
+    }
+
+    #[test]
+    fn data_uris() {
+        assert_eq!(data_uri_body("DATA:,AAEC"), Some(",AAEC"));
+        assert_eq!(data_uri_body("data:"), Some(""));
+        for uri in ["data", "buf.bin", "dat\u{e9}x", "daté:"] {
+            assert_eq!(data_uri_body(uri), None, "{uri}");
+        }
+        for body in [
+            "application/octet-stream;base64,AAEC",
+            "application/gltf-buffer;base64,AAEC",
+            ";base64,AAEC",
+            "APPLICATION/Octet-Stream; charset=x ;BASE64,AAEC",
+            ";base64, AAE=",
+            ";base64,AAE",
+        ] {
+            let expected: &[u8] = if body.ends_with("AAEC") {
+                &[0, 1, 2]
+            } else {
+                &[0, 1]
+            };
+            assert_eq!(decode_data_uri(0, body).unwrap(), expected, "{body}");
+        }
+        assert_eq!(
+            decode_data_uri(3, "application/octet-stream,AAEC"),
+            Err(ImportReason::Unsupported(
+                "buffer 3 is embedded without base64 encoding".into()
+            ))
+        );
+        assert_eq!(
+            decode_data_uri(3, ","),
+            Err(ImportReason::Unsupported(
+                "buffer 3 is embedded without base64 encoding".into()
+            ))
+        );
+        assert_eq!(
+            decode_data_uri(3, "text/plain;base64,AAEC"),
+            Err(ImportReason::Unsupported(
+                "buffer 3 is embedded as \"text/plain\" instead of binary data".into()
+            ))
+        );
+        assert_eq!(
+            decode_data_uri(3, "application/octet-stream;base64"),
+            Err(ImportReason::Invalid(
+                "buffer 3 has an embedded data address without a comma".into()
+            ))
+        );
+        assert!(matches!(
+            decode_data_uri(3, ";base64,A"),
+            Err(ImportReason::Invalid(m)) if m.starts_with("buffer 3 has broken embedded (base64) data")
+        ));
+        // A whole file with the scheme and media type in capitals.
+        let foreign = Foreign::default();
+        let upper = Foreign {
+            uri: Some(format!(
+                "DATA:APPLICATION/OCTET-STREAM;BASE64,{}",
+                b64(&foreign.buffer())
+            )),
+            ..Foreign::default()
+        };
+        assert_eq!(upper.load().unwrap(), foreign.load().unwrap());
+    }
+
+    #[test]
+    fn overlapping_elements_are_read_where_the_stride_says() {
+        // A stride of 4 bytes with 12-byte positions: element k starts at
+        // byte 4k and overlaps the next two. Legal to read, if odd.
+        let json = Foreign::default().json().replace(
+            r#""byteOffset": 0, "byteLength": 60}"#,
+            r#""byteOffset": 0, "byteLength": 60, "byteStride": 4}"#,
+        );
+        assert!(json.contains(r#""byteStride": 4"#));
+        let m = load_mesh_bytes("stride.gltf", json.as_bytes(), None).unwrap();
+        // Floats 0..15 of the default positions, three at a time from 0, 1, 2, …
+        let floats = Foreign::default().positions;
+        for (k, p) in m.positions().iter().enumerate() {
+            assert_eq!(*p, glam::Vec3::from_slice(&floats[k..k + 3]));
+        }
     }
 }

@@ -13,9 +13,7 @@ pub(super) fn parse_glb(bytes: &[u8]) -> Result<(&[u8], Option<&[u8]>), ImportRe
             .map(u32::from_le_bytes)
     };
     if !bytes.starts_with(b"glTF") {
-        return Err(ImportReason::NotGltf {
-            found: String::from_utf8_lossy(bytes.get(..4).unwrap_or(bytes)).into_owned(),
-        });
+        return Err(ImportReason::not_gltf(bytes));
     }
     let actual = bytes.len() as u64;
     let (Some(version), Some(length)) = (u32_at(bytes, 4), u32_at(bytes, 8)) else {
@@ -29,13 +27,13 @@ pub(super) fn parse_glb(bytes: &[u8]) -> Result<(&[u8], Option<&[u8]>), ImportRe
             "binary glTF version {version} (only version 2 is supported)"
         )));
     }
-    if u64::from(length) > actual {
-        return Err(ImportReason::Truncated {
+    let data = usize::try_from(length)
+        .ok()
+        .and_then(|length| bytes.get(..length))
+        .ok_or(ImportReason::Truncated {
             expected: u64::from(length),
             actual,
-        });
-    }
-    let data = bytes.get(..length as usize).unwrap_or(bytes);
+        })?;
     let mut offset = 12usize;
     let mut json = None;
     let mut bin = None;
@@ -73,19 +71,23 @@ pub(super) fn parse_glb(bytes: &[u8]) -> Result<(&[u8], Option<&[u8]>), ImportRe
     }
 }
 
+/// Parses the JSON text into the `gltf` crate's model, after an optional
+/// UTF-8 byte-order mark and without trailing white space or zero bytes
+/// (some writers pad the JSON chunk with zeros instead of spaces).
 pub(super) fn parse_root(json_bytes: &[u8]) -> Result<Root, ImportReason> {
-    let text = json_bytes
+    let mut text = json_bytes
         .strip_prefix(b"\xEF\xBB\xBF")
         .unwrap_or(json_bytes);
-    // Some writers pad the JSON chunk with zero bytes instead of spaces.
-    let end = text
-        .iter()
-        .rposition(|b| !(b.is_ascii_whitespace() || *b == 0))
-        .map_or(0, |i| i + 1);
-    let text = text.get(..end).unwrap_or(text);
+    while let [rest @ .., last] = text
+        && (last.is_ascii_whitespace() || *last == 0)
+    {
+        text = rest;
+    }
     serde_json::from_slice::<Root>(text).map_err(|e| ImportReason::BadJson(e.to_string()))
 }
 
+/// Refuses glTF versions other than 2 and required extensions that
+/// compress the geometry.
 pub(super) fn check_root(root: &Root) -> Result<(), ImportReason> {
     let version = root.asset.version.as_str();
     if !(version == "2" || version.starts_with("2.")) {
@@ -105,6 +107,7 @@ pub(super) fn check_root(root: &Root) -> Result<(), ImportReason> {
     }
     Ok(())
 }
+
 #[cfg(test)]
 #[allow(clippy::unwrap_used)]
 mod tests {
@@ -227,5 +230,45 @@ mod tests {
         assert_eq!((m.vertex_count(), m.face_count()), (5, 3));
         // Misnamed: a GLB called .gltf still loads.
         assert_eq!(load_mesh_bytes("other.gltf", &glb, None).unwrap(), m);
+    }
+
+    #[test]
+    fn short_files_show_what_they_start_with() {
+        for (bytes, found) in [
+            (&b"gl"[..], "gl"),
+            (b"GLTF\x02\0\0\0", "GLTF"),
+            (b"\xffglTF", "\u{fffd}glT"),
+        ] {
+            let e = load_mesh_bytes("short.glb", bytes, None).unwrap_err();
+            assert_eq!(
+                e.reason,
+                ImportReason::NotGltf {
+                    found: found.into()
+                }
+            );
+        }
+        assert_eq!(
+            super::parse_glb(b"glT").unwrap_err(),
+            ImportReason::NotGltf {
+                found: "glT".into()
+            }
+        );
+    }
+
+    #[test]
+    fn json_may_have_a_byte_order_mark_and_zero_padding() {
+        let json = Foreign::default().json();
+        let m = load_mesh_bytes("plain.gltf", json.as_bytes(), None).unwrap();
+        let mut padded = b"\xEF\xBB\xBF".to_vec();
+        padded.extend_from_slice(json.as_bytes());
+        padded.extend_from_slice(b" \n\0\0\0");
+        assert_eq!(load_mesh_bytes("padded.gltf", &padded, None).unwrap(), m);
+        // Zeros inside the text are not padding.
+        let mut inside = json.into_bytes();
+        inside.insert(1, 0);
+        assert!(matches!(
+            reason(load_mesh_bytes("inside.gltf", &inside, None)),
+            ImportReason::BadJson(_)
+        ));
     }
 }

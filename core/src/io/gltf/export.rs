@@ -1,16 +1,17 @@
 //! GLB and glTF writing.
 
+use base64::Engine as _;
 use serde::Serialize;
 
 use crate::mesh::Mesh;
 
 #[derive(Serialize)]
-struct GlbRoot<'a> {
+struct GlbRoot {
     asset: GlbAsset,
     scene: u32,
     scenes: [GlbScene; 1],
     nodes: [GlbNode; 1],
-    meshes: [GlbMesh<'a>; 1],
+    meshes: [GlbMesh; 1],
     buffers: [GlbBuffer; 1],
     #[serde(rename = "bufferViews")]
     buffer_views: [GlbView; 2],
@@ -34,16 +35,16 @@ struct GlbNode {
 }
 
 #[derive(Serialize)]
-struct GlbMesh<'a> {
-    primitives: [GlbPrimitive<'a>; 1],
+struct GlbMesh {
+    primitives: [GlbPrimitive; 1],
 }
 
 #[derive(Serialize)]
-struct GlbPrimitive<'a> {
+struct GlbPrimitive {
     attributes: GlbAttributes,
     indices: u32,
     mode: u32,
-    extras: GlbExtras<'a>,
+    extras: GlbExtras,
 }
 
 #[derive(Serialize)]
@@ -53,14 +54,17 @@ struct GlbAttributes {
 }
 
 #[derive(Serialize)]
-struct GlbExtras<'a> {
-    gfxlab_face_sizes: &'a [u32],
+struct GlbExtras {
+    gfxlab_face_sizes: Vec<u32>,
 }
 
 #[derive(Serialize)]
 struct GlbBuffer {
     #[serde(rename = "byteLength")]
     byte_length: usize,
+    /// Only in a text glTF: the buffer as a `data:` URI.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    uri: Option<String>,
 }
 
 #[derive(Serialize)]
@@ -88,17 +92,8 @@ struct GlbAccessor {
     max: Option<[f32; 3]>,
 }
 
-/// Writes the mesh as binary glTF (GLB).
-///
-/// One node, one mesh, one TRIANGLES primitive: every n-gon becomes the fan
-/// of `n − 2` triangles of [`Mesh::fan_triangles`], indices are 32-bit, and
-/// the positions accessor carries `min`/`max` as the specification requires.
-/// The primitive's `extras` hold `{"gfxlab_face_sizes": [4, 4, 3, …]}` so
-/// that gfxlab gets the exact polygons back on import; other programs just
-/// see triangles. No normals are written (viewers compute them).
-///
-/// The output is deterministic: the same mesh always gives the same bytes.
-pub fn write_glb(mesh: &Mesh) -> Vec<u8> {
+/// The glTF document of `mesh` (see [`write_glb`]) and its one buffer.
+fn document(mesh: &Mesh) -> (GlbRoot, Vec<u8>) {
     let sizes: Vec<u32> = mesh.face_sizes().collect();
     let mut bin = Vec::new();
     for p in mesh.positions() {
@@ -129,12 +124,13 @@ pub fn write_glb(mesh: &Mesh) -> Vec<u8> {
                 indices: 1,
                 mode: 4,
                 extras: GlbExtras {
-                    gfxlab_face_sizes: &sizes,
+                    gfxlab_face_sizes: sizes,
                 },
             }],
         }],
         buffers: [GlbBuffer {
             byte_length: bin.len(),
+            uri: None,
         }],
         buffer_views: [
             GlbView {
@@ -169,8 +165,27 @@ pub fn write_glb(mesh: &Mesh) -> Vec<u8> {
             },
         ],
     };
-    // Serialising plain structs of numbers and strings cannot fail.
-    let mut json = serde_json::to_vec(&root).unwrap_or_default();
+    (root, bin)
+}
+
+/// Writes the mesh as binary glTF (GLB).
+///
+/// One node, one mesh, one TRIANGLES primitive: every n-gon becomes the fan
+/// of `n − 2` triangles of [`Mesh::fan_triangles`], indices are 32-bit, and
+/// the positions accessor carries `min`/`max` as the specification requires.
+/// The primitive's `extras` hold `{"gfxlab_face_sizes": [4, 4, 3, …]}` so
+/// that gfxlab gets the exact polygons back on import; other programs just
+/// see triangles. No normals are written (viewers compute them).
+///
+/// The output is deterministic: the same mesh always gives the same bytes.
+#[expect(
+    clippy::expect_used,
+    reason = "serialising the document cannot fail, and a mesh's GLB is far below 4 GiB"
+)]
+pub fn write_glb(mesh: &Mesh) -> Vec<u8> {
+    let (root, mut bin) = document(mesh);
+    let mut json = serde_json::to_vec(&root)
+        .expect("structs of numbers, strings and arrays always serialise to JSON");
     while !json.len().is_multiple_of(4) {
         json.push(b' ');
     }
@@ -178,10 +193,14 @@ pub fn write_glb(mesh: &Mesh) -> Vec<u8> {
         bin.push(0);
     }
     let total = 12 + 8 + json.len() + 8 + bin.len();
-    let mut out = Vec::with_capacity(total);
+    // At most MAX_ELEMENTS positions of 12 bytes, fewer than 3 · MAX_ELEMENTS
+    // fan corners of 4 bytes and as many face sizes: well under 4 GiB, so the
+    // total fits in the header's u32, and so do the chunk lengths below it.
+    let total = u32::try_from(total).expect("a mesh's GLB is smaller than 4 GiB");
+    let mut out = Vec::with_capacity(total as usize);
     out.extend_from_slice(b"glTF");
     out.extend_from_slice(&2u32.to_le_bytes());
-    out.extend_from_slice(&(total as u32).to_le_bytes());
+    out.extend_from_slice(&total.to_le_bytes());
     out.extend_from_slice(&(json.len() as u32).to_le_bytes());
     out.extend_from_slice(b"JSON");
     out.extend_from_slice(&json);
@@ -194,34 +213,16 @@ pub fn write_glb(mesh: &Mesh) -> Vec<u8> {
 /// Write a text glTF (`.gltf`) of the mesh: the same document as
 /// [`write_glb`], with the binary buffer embedded as a base64 `data:` URI so
 /// the file stands alone.
+#[expect(clippy::expect_used, reason = "serialising the document cannot fail")]
 pub fn write_gltf(mesh: &Mesh) -> String {
-    use base64::Engine as _;
-    let glb = write_glb(mesh);
-    let chunk = |offset: usize| -> Option<(&[u8], usize)> {
-        let len = u32::from_le_bytes(glb.get(offset..offset + 4)?.try_into().ok()?) as usize;
-        Some((glb.get(offset + 8..offset + 8 + len)?, offset + 8 + len))
-    };
-    let Some((json, next)) = chunk(12) else {
-        return String::new();
-    };
-    let Some((bin, _)) = chunk(next) else {
-        return String::new();
-    };
-    let Ok(mut root) = serde_json::from_slice::<serde_json::Value>(json) else {
-        return String::new();
-    };
-    if let Some(buffer) = root
-        .pointer_mut("/buffers/0")
-        .and_then(|b| b.as_object_mut())
-    {
-        let encoded = base64::engine::general_purpose::STANDARD.encode(bin);
-        buffer.insert(
-            "uri".to_owned(),
-            format!("data:application/octet-stream;base64,{encoded}").into(),
-        );
-    }
-    serde_json::to_string_pretty(&root).unwrap_or_default()
+    let (mut root, bin) = document(mesh);
+    let [buffer] = &mut root.buffers;
+    let encoded = base64::engine::general_purpose::STANDARD.encode(&bin);
+    buffer.uri = Some(format!("data:application/octet-stream;base64,{encoded}"));
+    serde_json::to_string_pretty(&root)
+        .expect("structs of numbers, strings and arrays always serialise to JSON")
 }
+
 #[cfg(test)]
 #[allow(clippy::unwrap_used)]
 mod tests {
@@ -289,5 +290,54 @@ mod tests {
         assert!(text.contains("data:application/octet-stream;base64,"));
         let back = load_mesh_bytes("cube.gltf", text.as_bytes(), None).unwrap();
         assert_eq!(back, cube);
+    }
+
+    #[test]
+    fn text_gltf_is_the_glb_document_with_its_buffer_embedded() {
+        let mesh = shapes::extraordinary_patch(5, 2).unwrap();
+        let glb = write_glb(&mesh);
+        let chunk = |offset: usize| {
+            let len = u32::from_le_bytes(glb[offset..offset + 4].try_into().unwrap()) as usize;
+            (&glb[offset + 8..offset + 8 + len], offset + 8 + len)
+        };
+        let (json, next) = chunk(12);
+        let (bin, end) = chunk(next);
+        assert_eq!(end, glb.len());
+        let mut text: serde_json::Value = serde_json::from_str(&write_gltf(&mesh)).unwrap();
+        let uri = text["buffers"][0]
+            .as_object_mut()
+            .unwrap()
+            .remove("uri")
+            .unwrap();
+        let glb_json: serde_json::Value = serde_json::from_slice(json).unwrap();
+        assert_eq!(text, glb_json);
+        assert!(glb_json["buffers"][0].get("uri").is_none());
+        let encoded = uri
+            .as_str()
+            .unwrap()
+            .strip_prefix("data:application/octet-stream;base64,")
+            .unwrap();
+        let decoded = base64::engine::general_purpose::STANDARD
+            .decode(encoded)
+            .unwrap();
+        assert_eq!(decoded, bin);
+        assert_eq!(write_gltf(&mesh), write_gltf(&mesh), "deterministic");
+    }
+
+    #[test]
+    fn the_empty_mesh_is_written_as_a_file_without_faces() {
+        // Mesh::default is the only mesh without faces; its files are
+        // complete documents that import refuses with a clear reason.
+        let empty = Mesh::default();
+        for (name, bytes) in [
+            ("empty.glb", write_glb(&empty)),
+            ("empty.gltf", write_gltf(&empty).into_bytes()),
+        ] {
+            assert_eq!(
+                load_mesh_bytes(name, &bytes, None).unwrap_err().reason,
+                crate::io::ImportReason::NoFaces,
+                "{name}"
+            );
+        }
     }
 }

@@ -42,12 +42,12 @@ pub(super) fn add_primitive(
             at.mesh, at.primitive
         )));
     };
-    if !matches!(
-        mode,
-        Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan
-    ) {
-        return Ok(()); // Points and lines have no faces.
-    }
+    let kind = match mode {
+        Mode::Triangles => Triangles::List,
+        Mode::TriangleStrip => Triangles::Strip,
+        Mode::TriangleFan => Triangles::Fan,
+        Mode::Points | Mode::Lines | Mode::LineLoop | Mode::LineStrip => return Ok(()),
+    };
     out.triangle_primitives += 1;
     let positions_index = primitive
         .attributes
@@ -78,12 +78,11 @@ pub(super) fn add_primitive(
             vertex_count: local.len(),
         });
     }
-    let triangles = assemble_triangles(mode, &corners, at)?;
-    let (sizes, indices) = match mode {
-        Mode::Triangles => rebuild_polygons(&primitive.extras, &triangles),
-        _ => None,
-    }
-    .unwrap_or_else(|| (vec![3; triangles.len()], triangles.concat()));
+    let triangles = assemble_triangles(kind, &corners, at)?;
+    // A mirroring transform turns counter-clockwise faces clockwise; reverse
+    // them so the front stays the front (as the glTF specification asks).
+    let mirror = world.determinant() < 0.0;
+    let (sizes, indices) = faces(kind, &primitive.extras, &triangles, mirror);
 
     let total_positions = out.positions.len() + local.len();
     let total_corners = out.indices.len() + indices.len();
@@ -115,38 +114,41 @@ pub(super) fn add_primitive(
         }
         out.positions.push(q);
     }
-    // A mirroring transform turns counter-clockwise faces clockwise; reverse
-    // them so the front stays the front (as the glTF specification asks).
-    let mirror = world.determinant() < 0.0;
-    let mut start = 0usize;
-    for &n in &sizes {
-        let face = indices.get(start..start + n as usize).unwrap_or(&[]);
-        start += n as usize;
-        if let Some((&first, rest)) = face.split_first() {
-            out.indices.push(base + first);
-            if mirror {
-                out.indices.extend(rest.iter().rev().map(|&i| base + i));
-            } else {
-                out.indices.extend(rest.iter().map(|&i| base + i));
-            }
-        }
-        out.sizes.push(n);
-    }
+    // In range of u32: base + i < total_positions <= MAX_ELEMENTS.
+    out.indices.extend(indices.into_iter().map(|i| base + i));
+    out.sizes.extend(sizes);
     Ok(())
+}
+
+/// Each corner with the one after it.
+fn pairs(corners: &[u32]) -> impl Iterator<Item = (u32, u32)> + '_ {
+    corners.iter().copied().zip(corners.iter().copied().skip(1))
+}
+
+/// How a primitive's corners make triangles.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Triangles {
+    /// `TRIANGLES`: every three corners.
+    List,
+    /// `TRIANGLE_STRIP`.
+    Strip,
+    /// `TRIANGLE_FAN`.
+    Fan,
 }
 
 /// Triangles of a `TRIANGLES`, `TRIANGLE_STRIP` or `TRIANGLE_FAN` primitive, all
 /// counter-clockwise. Degenerate strip and fan triangles (which join strips)
 /// are dropped.
 fn assemble_triangles(
-    mode: Mode,
+    kind: Triangles,
     corners: &[u32],
     at: Where,
 ) -> Result<Vec<[u32; 3]>, ImportReason> {
     let degenerate = |[a, b, c]: [u32; 3]| a == b || b == c || a == c;
-    Ok(match mode {
-        Mode::Triangles => {
-            if !corners.len().is_multiple_of(3) {
+    Ok(match kind {
+        Triangles::List => {
+            let (triangles, rest) = corners.as_chunks::<3>();
+            if !rest.is_empty() {
                 return Err(ImportReason::Invalid(format!(
                     "mesh {}, primitive {} has {} corner indices, which is not a multiple of 3",
                     at.mesh,
@@ -154,41 +156,68 @@ fn assemble_triangles(
                     corners.len()
                 )));
             }
-            corners
-                .chunks_exact(3)
-                .filter_map(|c| <[u32; 3]>::try_from(c).ok())
-                .collect()
+            triangles.to_vec()
         }
-        Mode::TriangleStrip => corners
-            .windows(3)
+        Triangles::Strip => pairs(corners)
+            .zip(corners.iter().copied().skip(2))
             .enumerate()
-            .filter_map(|(i, w)| match *w {
-                [a, b, c] if i % 2 == 0 => Some([a, b, c]),
-                [a, b, c] => Some([a, c, b]),
-                _ => None,
-            })
+            .map(|(i, ((a, b), c))| if i % 2 == 0 { [a, b, c] } else { [a, c, b] })
             .filter(|t| !degenerate(*t))
             .collect(),
-        Mode::TriangleFan => match corners.split_first() {
-            Some((&first, rest)) => rest
-                .windows(2)
-                .filter_map(|w| match *w {
-                    [b, c] => Some([first, b, c]),
-                    _ => None,
-                })
+        Triangles::Fan => match corners.split_first() {
+            Some((&first, rest)) => pairs(rest)
+                .map(|(b, c)| [first, b, c])
                 .filter(|t| !degenerate(*t))
                 .collect(),
             None => Vec::new(),
         },
-        _ => Vec::new(),
     })
+}
+
+/// The faces of a primitive in its own vertex numbering, as face sizes and
+/// corners: the polygons its face sizes describe where they fit its
+/// triangles ([`rebuild_polygons`]), otherwise the triangles themselves
+/// (a file from another program, or sizes that do not fit). With `reverse`
+/// every face is wound the other way.
+fn faces(
+    kind: Triangles,
+    extras: &json::Extras,
+    triangles: &[[u32; 3]],
+    reverse: bool,
+) -> (Vec<u32>, Vec<u32>) {
+    if kind == Triangles::List
+        && let Some(polygons) = rebuild_polygons(extras, triangles, reverse)
+    {
+        return polygons;
+    }
+    let mut indices = Vec::with_capacity(3 * triangles.len());
+    for &[a, b, c] in triangles {
+        push_face(&mut indices, a, &[b, c], reverse);
+    }
+    (vec![3; triangles.len()], indices)
+}
+
+/// Appends the face `first, rest…`, or with `reverse` the same face wound
+/// the other way: `first`, then `rest` backwards.
+fn push_face(out: &mut Vec<u32>, first: u32, rest: &[u32], reverse: bool) {
+    out.push(first);
+    if reverse {
+        out.extend(rest.iter().rev());
+    } else {
+        out.extend_from_slice(rest);
+    }
 }
 
 /// Rebuilds the polygons a gfxlab file was fanned from, using the face sizes
 /// in the primitive's `extras`. `None` (keep the triangles) unless the sizes
 /// fit the triangles exactly: `Σ (n − 2)` triangles, and each polygon's
-/// triangles form a fan `(v₀, vᵢ, vᵢ₊₁)` around its first vertex.
-fn rebuild_polygons(extras: &json::Extras, triangles: &[[u32; 3]]) -> Option<(Vec<u32>, Vec<u32>)> {
+/// triangles form a fan `(v₀, vᵢ, vᵢ₊₁)` around its first vertex. With
+/// `reverse` every polygon is wound the other way.
+fn rebuild_polygons(
+    extras: &json::Extras,
+    triangles: &[[u32; 3]],
+    reverse: bool,
+) -> Option<(Vec<u32>, Vec<u32>)> {
     let value: serde_json::Value = serde_json::from_str(extras.as_ref()?.get()).ok()?;
     let sizes = value.get(FACE_SIZES_KEY)?.as_array()?;
     let mut fan_count = 0u64;
@@ -203,17 +232,20 @@ fn rebuild_polygons(extras: &json::Extras, triangles: &[[u32; 3]]) -> Option<(Ve
     }
     let mut indices = Vec::with_capacity(triangles.len() + 2 * parsed.len());
     let mut tris = triangles.iter();
+    let mut rest = Vec::new();
     for &n in &parsed {
         let &[first, second, mut last] = tris.next()?;
-        indices.extend([first, second, last]);
+        rest.clear();
+        rest.extend([second, last]);
         for _ in 3..n {
             let &[a, b, c] = tris.next()?;
             if a != first || b != last {
                 return None;
             }
-            indices.push(c);
+            rest.push(c);
             last = c;
         }
+        push_face(&mut indices, first, &rest, reverse);
     }
     Some((parsed, indices))
 }
@@ -247,15 +279,26 @@ mod tests {
                 .unwrap(),
         );
         assert_eq!(
-            rebuild_polygons(&extras, &[[0, 1, 2], [0, 2, 3]]),
+            rebuild_polygons(&extras, &[[0, 1, 2], [0, 2, 3]], false),
             Some((vec![4], vec![0, 1, 2, 3]))
         );
+        // Reversed: the first corner stays first.
+        assert_eq!(
+            rebuild_polygons(&extras, &[[0, 1, 2], [0, 2, 3]], true),
+            Some((vec![4], vec![0, 3, 2, 1]))
+        );
         // Not a fan around vertex 0.
-        assert_eq!(rebuild_polygons(&extras, &[[0, 1, 2], [1, 2, 3]]), None);
+        assert_eq!(
+            rebuild_polygons(&extras, &[[0, 1, 2], [1, 2, 3]], false),
+            None
+        );
         // Fan that skips a vertex.
-        assert_eq!(rebuild_polygons(&extras, &[[0, 1, 2], [0, 3, 4]]), None);
-        assert_eq!(rebuild_polygons(&extras, &[[0, 1, 2]]), None);
-        assert_eq!(rebuild_polygons(&None, &[[0, 1, 2]]), None);
+        assert_eq!(
+            rebuild_polygons(&extras, &[[0, 1, 2], [0, 3, 4]], false),
+            None
+        );
+        assert_eq!(rebuild_polygons(&extras, &[[0, 1, 2]], false), None);
+        assert_eq!(rebuild_polygons(&None, &[[0, 1, 2]], false), None);
     }
 
     #[test]
@@ -409,5 +452,25 @@ mod tests {
                 primitive: 0
             }
         );
+    }
+
+    #[test]
+    fn a_mirrored_gfxlab_file_keeps_its_polygons_facing_out() {
+        // The cube placed by a node that mirrors X: the same six quads,
+        // each wound the other way so that it still faces out.
+        let cube = shapes::cube();
+        let text = crate::io::write_gltf(&cube);
+        let mirrored = text.replacen(r#""mesh": 0"#, r#""mesh": 0, "scale": [-1, 1, 1]"#, 1);
+        assert_ne!(mirrored, text);
+        let m = load_mesh_bytes("mirrored.gltf", mirrored.as_bytes(), None).unwrap();
+        let expected = cube
+            .transformed(glam::Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0)))
+            .flipped();
+        assert_eq!(m, expected);
+        assert_eq!(MeshStats::of(&m).quads, 6);
+        for (face, normal) in m.faces().zip(m.face_normals()) {
+            let centre: Vec3 = face.iter().map(|&i| m.positions()[i as usize]).sum();
+            assert!(normal.dot(centre) > 0.0, "{face:?} faces in");
+        }
     }
 }

@@ -22,7 +22,7 @@ use ::gltf::json::{
     mesh::{Mode, Semantic},
     validation::Checked,
 };
-use glam::{Mat4, Quat, Vec3};
+use glam::{DQuat, Mat4, Quat, Vec3};
 
 use crate::io::ImportReason;
 use crate::mesh::MAX_ELEMENTS;
@@ -156,12 +156,15 @@ fn scene_roots(root: &Root) -> Result<Option<Vec<usize>>, ImportReason> {
         .filter_map(|n| n.children.as_ref())
         .flatten()
     {
+        // A child that does not exist is reported when the walk meets it.
         if let Some(flag) = is_child.get_mut(child.value()) {
             *flag = true;
         }
     }
-    let roots: Vec<usize> = (0..root.nodes.len())
-        .filter(|&i| !is_child.get(i).copied().unwrap_or(true))
+    let roots: Vec<usize> = is_child
+        .iter()
+        .enumerate()
+        .filter_map(|(i, &child)| (!child).then_some(i))
         .collect();
     if roots.is_empty() {
         return Err(ImportReason::Invalid(
@@ -346,26 +349,46 @@ impl<'a> Walk<'a> {
     }
 }
 
+/// The node's own transform: its `matrix`, or else its translation,
+/// rotation and scale, each left out meaning the glTF default (no move, no
+/// turn, scale 1). A rotation is a quaternion that should have length 1; it
+/// is normalised (writers round it), and refused when it has length 0.
 fn local_transform(index: usize, node: &json::Node) -> Result<Mat4, ImportReason> {
+    let not_finite = || {
+        ImportReason::Invalid(format!(
+            "node {index} has a transform with numbers that are not finite"
+        ))
+    };
     let m = if let Some(m) = node.matrix {
         Mat4::from_cols_array(&m)
     } else {
         let t = Vec3::from(node.translation.unwrap_or([0.0; 3]));
         let s = Vec3::from(node.scale.unwrap_or([1.0; 3]));
-        let q = Quat::from_array(node.rotation.as_ref().map_or([0.0, 0.0, 0.0, 1.0], |r| r.0));
-        let q = if q.is_finite() && q.length_squared() > 0.0 {
-            q.normalize()
-        } else {
-            Quat::IDENTITY
+        let q = match &node.rotation {
+            None => Quat::IDENTITY,
+            Some(r) => {
+                // In f64 the length of any finite f32 quaternion is finite,
+                // however large or small its parts.
+                let q = DQuat::from_array(r.0.map(f64::from));
+                let length = q.length();
+                if !length.is_finite() {
+                    return Err(not_finite());
+                }
+                if length == 0.0 {
+                    return Err(ImportReason::Invalid(format!(
+                        "node {index} has the rotation (0, 0, 0, 0), which is no rotation (a \
+                         rotation is a quaternion of length 1)"
+                    )));
+                }
+                (q / length).as_quat()
+            }
         };
         Mat4::from_scale_rotation_translation(s, q, t)
     };
     if m.is_finite() {
         Ok(m)
     } else {
-        Err(ImportReason::Invalid(format!(
-            "node {index} has a transform with numbers that are not finite"
-        )))
+        Err(not_finite())
     }
 }
 
@@ -622,6 +645,43 @@ mod tests {
                     assert_eq!(reason(result), too_deep, "{m} {roots:?}");
                 }
             }
+        }
+    }
+
+    #[test]
+    fn rotations_are_normalised_and_broken_ones_refused() {
+        let load = |node: &'static str| {
+            Foreign {
+                node,
+                ..Foreign::default()
+            }
+            .load()
+        };
+        // Half a turn about Z, written with length 2: vertex 1 (1, 0, 0)
+        // goes to (−1, 0, 0).
+        let m = load(r#"{"mesh": 0, "rotation": [0, 0, 2, 0]}"#).unwrap();
+        assert_vec_close(m.positions()[1], Vec3::NEG_X, 1e-6);
+        // A quarter turn about X whose parts are finite but whose length is
+        // not (in f32): vertex 3 (0, 1, 0) goes to (0, 0, 1), it is not
+        // left where it was.
+        let m = load(r#"{"mesh": 0, "rotation": [3e38, 0, 0, 3e38]}"#).unwrap();
+        assert_vec_close(m.positions()[3], Vec3::Z, 1e-6);
+        let e = load(r#"{"mesh": 0, "rotation": [0, 0, 0, 0]}"#).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "cannot open foreign.gltf: the glTF content is inconsistent: node 0 has the rotation \
+             (0, 0, 0, 0), which is no rotation (a rotation is a quaternion of length 1)"
+        );
+        // Numbers beyond f32 do not even parse, so no transform read from
+        // a file has a part that is not finite.
+        for node in [
+            r#"{"mesh": 0, "rotation": [1e39, 0, 0, 1]}"#,
+            r#"{"mesh": 0, "translation": [0, 1e39, 0]}"#,
+        ] {
+            assert!(
+                matches!(reason(load(node)), ImportReason::BadJson(m) if m.contains("out of range")),
+                "{node}"
+            );
         }
     }
 }
