@@ -125,16 +125,21 @@ struct Candidate {
 /// following the rule in the module documentation. Faces that are not
 /// triangles are kept as they are, and so is every triangle that is not
 /// paired. Never fails: a mesh without any pair comes back unchanged.
+#[expect(
+    clippy::indexing_slicing,
+    clippy::expect_used,
+    reason = "candidates pair faces of this mesh (numbered below face_count), and its faces \
+              with the quads made of their corners form a valid mesh again"
+)]
 pub fn pair_triangles(mesh: &Mesh) -> Paired {
     let triangle_count = mesh.face_sizes().filter(|&n| n == 3).count();
-    let unchanged = || Paired {
-        mesh: mesh.clone(),
-        quads_made: 0,
-        unpaired_triangles: triangle_count,
-    };
     let mut candidates = candidates(mesh);
     if candidates.is_empty() {
-        return unchanged();
+        return Paired {
+            mesh: mesh.clone(),
+            quads_made: 0,
+            unpaired_triangles: triangle_count,
+        };
     }
     // (first, second) is unique per candidate (two triangles sharing two
     // edges have the same far corner and are refused), so the order is total.
@@ -152,18 +157,12 @@ pub fn pair_triangles(mesh: &Mesh) -> Paired {
     for candidate in candidates {
         let first = candidate.first as usize;
         let second = candidate.second as usize;
-        let free = |i: usize| taken.get(i).is_some_and(|&t| !t);
-        if !(free(first) && free(second)) {
+        if taken[first] || taken[second] {
             continue;
         }
-        for i in [first, second] {
-            if let Some(t) = taken.get_mut(i) {
-                *t = true;
-            }
-        }
-        if let Some(slot) = quad_at.get_mut(first) {
-            *slot = Some(candidate.quad);
-        }
+        taken[first] = true;
+        taken[second] = true;
+        quad_at[first] = Some(candidate.quad);
         quads_made += 1;
     }
 
@@ -183,14 +182,12 @@ pub fn pair_triangles(mesh: &Mesh) -> Paired {
             }
         }
     }
-    match Mesh::from_flat(mesh.positions().to_vec(), &sizes, indices) {
-        Ok(paired) => Paired {
-            mesh: paired,
-            quads_made,
-            unpaired_triangles: triangle_count - 2 * quads_made,
-        },
-        // Not reached: the faces are the input's, or quads of its corners.
-        Err(_) => unchanged(),
+    let paired = Mesh::from_flat(mesh.positions().to_vec(), &sizes, indices)
+        .expect("the faces are the input's, or quads of its corners");
+    Paired {
+        mesh: paired,
+        quads_made,
+        unpaired_triangles: triangle_count - 2 * quads_made,
     }
 }
 
@@ -226,21 +223,29 @@ fn candidates(mesh: &Mesh) -> Vec<Candidate> {
 /// The candidate made by the triangles of `first` and `second` (lower face
 /// first) across their shared edge, or `None` if either is not a triangle
 /// or the quad is refused.
+#[expect(
+    clippy::indexing_slicing,
+    clippy::expect_used,
+    reason = "edge uses name faces of this mesh, and a mesh's corners are below its vertex count"
+)]
 fn candidate(mesh: &Mesh, first: EdgeUse, second: EdgeUse) -> Option<Candidate> {
-    let t1: [u32; 3] = mesh.face(first.face as usize)?.try_into().ok()?;
-    let t2: [u32; 3] = mesh.face(second.face as usize)?.try_into().ok()?;
-    let k = first.corner as usize;
+    let triangle = |edge: EdgeUse| -> Option<[u32; 3]> {
+        let face = mesh
+            .face(edge.face as usize)
+            .expect("edge uses are made from the mesh's own faces");
+        face.try_into().ok()
+    };
+    let (t1, t2) = (triangle(first)?, triangle(second)?);
+    let k = first.corner;
     // In t1 the shared edge is s → e and c is the far corner; in t2 it runs
     // e → s and d is the far corner.
-    let s = *t1.get(k)?;
-    let e = *t1.get((k + 1) % 3)?;
-    let c = *t1.get((k + 2) % 3)?;
-    let d = *t2.get((second.corner as usize + 2) % 3)?;
+    let [s, e, c] = from_corner(t1, k);
+    let [_, _, d] = from_corner(t2, second.corner);
     if d == c || d == s || d == e || c == s || c == e {
         return None;
     }
-    let at = |i: u32| mesh.positions().get(i as usize).map(|p| p.as_dvec3());
-    let score = quad_score([at(s)?, at(d)?, at(e)?, at(c)?])?;
+    let at = |i: u32| mesh.positions()[i as usize].as_dvec3();
+    let score = quad_score([at(s), at(d), at(e), at(c)])?;
     // Insert d between s and e, keeping t1's first corner first.
     let quad = match k {
         0 => [s, d, e, c],
@@ -253,6 +258,15 @@ fn candidate(mesh: &Mesh, first: EdgeUse, second: EdgeUse) -> Option<Candidate> 
         second: second.face,
         quad,
     })
+}
+
+/// The triangle's corners starting at corner `k` (0, 1 or 2), in order.
+fn from_corner([a, b, c]: [u32; 3], k: u32) -> [u32; 3] {
+    match k % 3 {
+        0 => [a, b, c],
+        1 => [b, c, a],
+        _ => [c, a, b],
+    }
 }
 
 /// The score of the quad `[s, d, e, c]` made of the triangles `(s, e, c)`
@@ -403,6 +417,13 @@ mod tests {
             let patch = shapes::extraordinary_patch(valence, rings).unwrap();
             round_trip(&patch, &format!("extraordinary_patch({valence}, {rings})"));
         }
+    }
+
+    #[test]
+    fn from_corner_rotates_the_triangle() {
+        assert_eq!(from_corner([7, 8, 9], 0), [7, 8, 9]);
+        assert_eq!(from_corner([7, 8, 9], 1), [8, 9, 7]);
+        assert_eq!(from_corner([7, 8, 9], 2), [9, 7, 8]);
     }
 
     #[test]
