@@ -96,27 +96,27 @@ impl Asset {
 /// The meshes the asset files are generated from, as (file name, mesh), in
 /// the order of [`ASSETS`]. Used by the `gen_assets` example and by the test
 /// that checks the committed files are current.
+#[expect(
+    clippy::expect_used,
+    reason = "the generators' parameters are fixed and valid"
+)]
 pub fn generate_all() -> Vec<(&'static str, Mesh)> {
-    // The parameters are fixed and valid; the tests check that none of
-    // these falls back to the empty mesh.
+    let valid = "fixed parameters within the generator's ranges";
     vec![
         ("cube.glb", shapes::cube()),
-        (
-            "torus.glb",
-            shapes::torus(24, 12, 1.0, 0.4).unwrap_or_default(),
-        ),
-        ("grid.glb", shapes::grid(8, 8).unwrap_or_default()),
+        ("torus.glb", shapes::torus(24, 12, 1.0, 0.4).expect(valid)),
+        ("grid.glb", shapes::grid(8, 8).expect(valid)),
         (
             "patch_v3.glb",
-            shapes::extraordinary_patch(3, 4).unwrap_or_default(),
+            shapes::extraordinary_patch(3, 4).expect(valid),
         ),
         (
             "patch_v5.glb",
-            shapes::extraordinary_patch(5, 4).unwrap_or_default(),
+            shapes::extraordinary_patch(5, 4).expect(valid),
         ),
         (
             "patch_v6.glb",
-            shapes::extraordinary_patch(6, 4).unwrap_or_default(),
+            shapes::extraordinary_patch(6, 4).expect(valid),
         ),
         ("icosa_quads.glb", shapes::icosahedron_quads()),
     ]
@@ -135,7 +135,6 @@ mod tests {
         assert_eq!(generated.len(), ASSETS.len());
         for ((file, mesh), asset) in generated.iter().zip(ASSETS) {
             assert_eq!(*file, asset.file_name());
-            assert!(mesh.face_count() > 0, "{file}: generator failed");
             assert!(
                 write_glb(mesh) == asset.bytes,
                 "assets/{file} is out of date: run `cargo run -p gfxlab-core --example \

@@ -53,12 +53,16 @@ pub enum MeshError {
     #[error("the mesh has no faces")]
     NoFaces,
     /// More positions or face corners than [`MAX_ELEMENTS`].
-    #[error("the mesh is too large: it has {count} {what}, more than the limit of {limit}")]
+    #[error(
+        "the mesh is too large: it has {} {what}, more than the limit of {limit}",
+        crate::units::count(*count)
+    )]
     TooLarge {
         /// What was counted ("positions", "face corners", "faces").
         what: &'static str,
-        /// How many there are.
-        count: usize,
+        /// How many there are or would be (`u64::MAX` when the count
+        /// saturated, see [`crate::units::count`]).
+        count: u64,
         /// The limit.
         limit: usize,
     },
@@ -455,7 +459,7 @@ fn check_size(what: &'static str, count: usize) -> Result<(), MeshError> {
     if count > MAX_ELEMENTS {
         Err(MeshError::TooLarge {
             what,
-            count,
+            count: count as u64,
             limit: MAX_ELEMENTS,
         })
     } else {
@@ -577,7 +581,7 @@ pub(crate) mod tests {
             check_size("positions", MAX_ELEMENTS + 1),
             Err(MeshError::TooLarge {
                 what: "positions",
-                count: MAX_ELEMENTS + 1,
+                count: MAX_ELEMENTS as u64 + 1,
                 limit: MAX_ELEMENTS
             })
         );

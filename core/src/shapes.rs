@@ -35,11 +35,13 @@ fn too_small(parameter: &'static str, value: u32, min: u32) -> Result<(), MeshEr
     }
 }
 
+/// Refuses more than [`MAX_ELEMENTS`] of `what` before anything is built;
+/// `count` comes from saturating arithmetic on the parameters.
 fn check_count(what: &'static str, count: u64) -> Result<(), MeshError> {
     if count > MAX_ELEMENTS as u64 {
         Err(MeshError::TooLarge {
             what,
-            count: usize::try_from(count).unwrap_or(usize::MAX),
+            count,
             limit: MAX_ELEMENTS,
         })
     } else {
@@ -66,6 +68,10 @@ fn dome(x: f64, z: f64) -> f64 {
 /// # Equation
 ///
 /// `V = 8`, `E = 12`, `F = 6`, `χ = V − E + F = 2`.
+#[expect(
+    clippy::expect_used,
+    reason = "fixed data: six quads of the eight corners"
+)]
 pub fn cube() -> Mesh {
     let positions = (0..8u32)
         .map(|i| {
@@ -81,7 +87,7 @@ pub fn cube() -> Mesh {
         [4, 5, 7, 6], // +Z
         [0, 2, 3, 1], // -Z
     ];
-    build(positions, faces).unwrap_or_default()
+    build(positions, faces).expect("the cube's six quads use only its eight finite corners")
 }
 
 /// A torus around the Y axis: `major_segments` around the ring,
@@ -119,10 +125,9 @@ pub fn torus(
             ),
         });
     }
-    check_count(
-        "positions",
-        u64::from(major_segments) * u64::from(minor_segments),
-    )?;
+    let quads = u64::from(major_segments) * u64::from(minor_segments);
+    check_count("positions", quads)?;
+    check_count("face corners", quads.saturating_mul(4))?;
     let (big_m, small_m) = (major_segments, minor_segments);
     let (big_r, small_r) = (f64::from(major_radius), f64::from(minor_radius));
     let mut positions = Vec::with_capacity((big_m * small_m) as usize);
@@ -161,7 +166,14 @@ pub fn torus(
 pub fn grid(n: u32, m: u32) -> Result<Mesh, MeshError> {
     too_small("n", n, 1)?;
     too_small("m", m, 1)?;
-    check_count("positions", (u64::from(n) + 1) * (u64::from(m) + 1))?;
+    check_count(
+        "positions",
+        (u64::from(n) + 1).saturating_mul(u64::from(m) + 1),
+    )?;
+    check_count(
+        "face corners",
+        u64::from(n).saturating_mul(u64::from(m)).saturating_mul(4),
+    )?;
     let mut positions = Vec::with_capacity(((n + 1) * (m + 1)) as usize);
     for i in 0..=n {
         let x = -1.0 + 2.0 * f64::from(i) / f64::from(n);
@@ -207,7 +219,14 @@ pub fn extraordinary_patch(valence: u32, rings: u32) -> Result<Mesh, MeshError> 
     too_small("valence", valence, 3)?;
     too_small("rings", rings, 1)?;
     let (k, r) = (u64::from(valence), u64::from(rings));
-    check_count("positions", 1 + k * r * (r + 1))?;
+    check_count(
+        "positions",
+        k.saturating_mul(r).saturating_mul(r + 1).saturating_add(1),
+    )?;
+    check_count(
+        "face corners",
+        k.saturating_mul(r).saturating_mul(r).saturating_mul(4),
+    )?;
     let (k, r) = (valence, rings);
     let per_sector = r + r * r;
     let dir = |s: u32| {
@@ -253,9 +272,12 @@ pub fn extraordinary_patch(valence: u32, rings: u32) -> Result<Mesh, MeshError> 
     build(positions, faces)
 }
 
+/// A triangle's vertex indices and the positions of its corners.
+type Triangle = ([u32; 3], [DVec3; 3]);
+
 /// The 12 vertices and 20 outward counter-clockwise triangles of a regular
 /// icosahedron (vertices `(0, ±1, ±φ)` and cyclic permutations).
-fn icosahedron() -> (Vec<DVec3>, Vec<[u32; 3]>) {
+fn icosahedron() -> (Vec<DVec3>, Vec<Triangle>) {
     let phi = f64::midpoint(1.0, 5f64.sqrt());
     let mut v = Vec::with_capacity(12);
     for a in [-1.0, 1.0] {
@@ -274,7 +296,11 @@ fn icosahedron() -> (Vec<DVec3>, Vec<[u32; 3]>) {
                 if adjacent(pa, pb) && adjacent(pb, pc) && adjacent(pa, pc) {
                     let outward = (pb - pa).cross(pc - pa).dot(pa + pb + pc) > 0.0;
                     let [a, b, c] = [a, b, c].map(|i| i as u32);
-                    faces.push(if outward { [a, b, c] } else { [a, c, b] });
+                    faces.push(if outward {
+                        ([a, b, c], [pa, pb, pc])
+                    } else {
+                        ([a, c, b], [pa, pc, pb])
+                    });
                 }
             }
         }
@@ -294,32 +320,37 @@ fn icosahedron() -> (Vec<DVec3>, Vec<[u32; 3]>) {
 ///
 /// `V = 12 + 30 + 20 = 62`, `E = 2·30 + 3·20 = 120`, `F = 3·20 = 60`,
 /// `χ = 2`.
+#[expect(
+    clippy::expect_used,
+    reason = "fixed data: quads of the icosahedron's corners, edge midpoints and face centres"
+)]
 pub fn icosahedron_quads() -> Mesh {
+    // No point to project is at the origin: corners, midpoints of adjacent
+    // corners and face centres all lie at distance ≥ 1.
     let (corners, triangles) = icosahedron();
-    let mut positions: Vec<DVec3> = corners.iter().map(|p| p.normalize_or_zero()).collect();
+    let mut positions: Vec<DVec3> = corners.iter().map(|p| p.normalize()).collect();
     let mut midpoints: BTreeMap<(u32, u32), u32> = BTreeMap::new();
     let mut mids = Vec::with_capacity(triangles.len());
-    for &[a, b, c] in &triangles {
-        let mut mid = |p: u32, q: u32| {
+    for &([a, b, c], [pa, pb, pc]) in &triangles {
+        let mut mid = |(p, at_p): (u32, DVec3), (q, at_q): (u32, DVec3)| {
             let key = (p.min(q), p.max(q));
             *midpoints.entry(key).or_insert_with(|| {
-                let at = |i: u32| corners.get(i as usize).copied().unwrap_or(DVec3::ZERO);
-                positions.push((at(p) + at(q)).normalize_or_zero());
+                positions.push((at_p + at_q).normalize());
                 positions.len() as u32 - 1
             })
         };
+        let (a, b, c) = ((a, pa), (b, pb), (c, pc));
         mids.push([mid(a, b), mid(b, c), mid(c, a)]);
     }
     let mut faces = Vec::with_capacity(3 * triangles.len());
-    for (&[a, b, c], [ab, bc, ca]) in triangles.iter().zip(mids) {
-        let at = |i: u32| corners.get(i as usize).copied().unwrap_or(DVec3::ZERO);
-        positions.push((at(a) + at(b) + at(c)).normalize_or_zero());
+    for (&([a, b, c], [pa, pb, pc]), [ab, bc, ca]) in triangles.iter().zip(mids) {
+        positions.push((pa + pb + pc).normalize());
         let centre = positions.len() as u32 - 1;
         faces.push([a, ab, centre, ca]);
         faces.push([b, bc, centre, ab]);
         faces.push([c, ca, centre, bc]);
     }
-    build(positions, faces).unwrap_or_default()
+    build(positions, faces).expect("every quad uses positions made above, all finite")
 }
 
 #[cfg(test)]
@@ -425,10 +456,14 @@ mod tests {
         ] {
             assert!(torus(4, 4, big, small).is_err(), "radii {big} {small}");
         }
-        assert!(matches!(
+        assert_eq!(
             torus(100_000, 100_000, 1.0, 0.4),
-            Err(MeshError::TooLarge { .. })
-        ));
+            Err(MeshError::TooLarge {
+                what: "positions",
+                count: 10_000_000_000,
+                limit: MAX_ELEMENTS
+            })
+        );
         assert_eq!(
             torus(2, 5, 1.0, 0.4).unwrap_err().to_string(),
             "major_segments must be at least 3 (got 2)"
@@ -461,6 +496,75 @@ mod tests {
         }
         assert!(grid(0, 3).is_err());
         assert!(grid(3, 0).is_err());
+    }
+
+    #[test]
+    fn absurd_sizes_are_refused_with_the_count_they_would_need() {
+        // 2^32 · 2^32 positions do not fit in 64 bits: the count saturates
+        // and reads as a floor.
+        let e = grid(u32::MAX, u32::MAX).unwrap_err();
+        assert_eq!(
+            e,
+            MeshError::TooLarge {
+                what: "positions",
+                count: u64::MAX,
+                limit: MAX_ELEMENTS
+            }
+        );
+        assert_eq!(
+            e.to_string(),
+            "the mesh is too large: it has more than 1.8 \u{d7} 10^19 positions, more than the \
+             limit of 50000000"
+        );
+        assert_eq!(
+            grid(10_000, 5_000).unwrap_err().to_string(),
+            "the mesh is too large: it has 50015001 positions, more than the limit of 50000000"
+        );
+        // Few enough positions, but four corners per quad are too many:
+        // refused before the positions are made.
+        assert_eq!(
+            grid(5_000, 2_501),
+            Err(MeshError::TooLarge {
+                what: "face corners",
+                count: 50_020_000,
+                limit: MAX_ELEMENTS
+            })
+        );
+        assert!(matches!(
+            torus(4_000, 3_126, 1.0, 0.4),
+            Err(MeshError::TooLarge {
+                what: "face corners",
+                count: 50_016_000,
+                ..
+            })
+        ));
+        assert!(matches!(
+            extraordinary_patch(3, 2_042),
+            Err(MeshError::TooLarge {
+                what: "face corners",
+                count: 50_037_168,
+                ..
+            })
+        ));
+        for (valence, rings) in [(u32::MAX, u32::MAX), (3, u32::MAX), (u32::MAX, 1)] {
+            assert!(
+                matches!(
+                    extraordinary_patch(valence, rings),
+                    Err(MeshError::TooLarge {
+                        what: "positions",
+                        ..
+                    })
+                ),
+                "{valence} {rings}"
+            );
+        }
+        assert!(matches!(
+            extraordinary_patch(u32::MAX, u32::MAX),
+            Err(MeshError::TooLarge {
+                count: u64::MAX,
+                ..
+            })
+        ));
     }
 
     #[test]
