@@ -159,10 +159,16 @@ pub(crate) fn face_edges(face: &[u32]) -> impl Iterator<Item = (u32, u32)> + '_ 
 ///
 /// `N = Σᵢ (pᵢ − p₀) × (pᵢ₊₁ − p₀)`, indices taken modulo the corner count.
 /// Subtracting `p₀` does not change the sum but keeps the numbers small.
+///
+/// `face` is a face of a [`Mesh`] with these `positions`.
+#[expect(
+    clippy::indexing_slicing,
+    reason = "a mesh's corners are below its vertex count (checked when it is built)"
+)]
 fn newell(positions: &[Vec3], face: &[u32]) -> Vec3 {
-    let at = |i: u32| positions.get(i as usize).copied().unwrap_or(Vec3::ZERO);
+    let at = |i: u32| positions[i as usize];
     let Some(&first) = face.first() else {
-        return Vec3::ZERO;
+        return Vec3::ZERO; // No corners, no area (a mesh's faces have three or more).
     };
     let origin = at(first);
     face_edges(face).fold(Vec3::ZERO, |sum, (a, b)| {
@@ -183,10 +189,8 @@ impl Mesh {
     /// found is reported.
     pub fn new(positions: Vec<Vec3>, faces: Vec<Vec<u32>>) -> Result<Mesh, MeshError> {
         check_size("faces", faces.len())?;
-        let corners = faces
-            .iter()
-            .try_fold(0usize, |sum, f| sum.checked_add(f.len()))
-            .unwrap_or(usize::MAX);
+        // Cannot overflow: the corners are in memory, four bytes each.
+        let corners = faces.iter().map(Vec::len).sum();
         check_size("face corners", corners)?;
         let mut face_starts = Vec::with_capacity(faces.len() + 1);
         let mut face_indices = Vec::with_capacity(corners);
@@ -295,22 +299,27 @@ impl Mesh {
     }
 
     /// All faces in order, each as its vertex indices.
+    #[expect(
+        clippy::expect_used,
+        reason = "face_starts rises from 0 to face_indices.len() (see Mesh::from_parts)"
+    )]
     pub fn faces(&self) -> impl ExactSizeIterator<Item = &[u32]> + '_ {
-        self.face_starts.windows(2).map(move |w| match *w {
-            [start, end] => self
-                .face_indices
+        self.face_ranges().map(move |(start, end)| {
+            self.face_indices
                 .get(start as usize..end as usize)
-                .unwrap_or(&[]),
-            _ => &[],
+                .expect("each face's corners lie in face_indices")
         })
     }
 
     /// The number of corners of every face, in order.
     pub fn face_sizes(&self) -> impl ExactSizeIterator<Item = u32> + '_ {
-        self.face_starts.windows(2).map(|w| match *w {
-            [start, end] => end - start,
-            _ => 0,
-        })
+        self.face_ranges().map(|(start, end)| end - start)
+    }
+
+    /// Where each face starts and ends in `face_indices`.
+    fn face_ranges(&self) -> impl ExactSizeIterator<Item = (u32, u32)> + '_ {
+        let starts = self.face_starts.iter().copied();
+        starts.clone().zip(starts.skip(1))
     }
 
     /// Unit normal of every face by Newell's method; the zero vector for a
@@ -327,14 +336,16 @@ impl Mesh {
     /// Area-weighted unit vertex normals: each face adds its normal times its
     /// area to each of its corners. Zero for vertices no face uses (and for
     /// vertices whose faces cancel out).
+    #[expect(
+        clippy::indexing_slicing,
+        reason = "a mesh's corners are below its vertex count (checked when it is built)"
+    )]
     pub fn vertex_normals(&self) -> Vec<Vec3> {
         let mut sums = vec![Vec3::ZERO; self.positions.len()];
         for face in self.faces() {
             let weighted = newell(&self.positions, face);
             for &v in face {
-                if let Some(sum) = sums.get_mut(v as usize) {
-                    *sum += weighted;
-                }
+                sums[v as usize] += weighted;
             }
         }
         sums.into_iter().map(Vec3::normalize_or_zero).collect()
@@ -343,6 +354,7 @@ impl Mesh {
     /// The bounding box of all positions. For the empty [`Mesh::default`] it
     /// is the single point at the origin.
     pub fn bounding_box(&self) -> Aabb {
+        // Only the empty mesh has no positions: every other has a face.
         Aabb::from_points(&self.positions).unwrap_or(Aabb {
             min: Vec3::ZERO,
             max: Vec3::ZERO,
@@ -370,21 +382,20 @@ impl Mesh {
                 continue;
             };
             let last = rest.len().saturating_sub(1);
-            for (i, pair) in rest.windows(2).enumerate() {
-                if let [a, b] = *pair {
-                    let mut edge_mask = 0b010;
-                    if i == 0 {
-                        edge_mask |= 0b001;
-                    }
-                    if i + 1 == last {
-                        edge_mask |= 0b100;
-                    }
-                    out.push(FanTriangle {
-                        corners: [v0, a, b],
-                        face: face as u32,
-                        edge_mask,
-                    });
+            let pairs = rest.iter().copied().zip(rest.iter().copied().skip(1));
+            for (i, (a, b)) in pairs.enumerate() {
+                let mut edge_mask = 0b010;
+                if i == 0 {
+                    edge_mask |= 0b001;
                 }
+                if i + 1 == last {
+                    edge_mask |= 0b100;
+                }
+                out.push(FanTriangle {
+                    corners: [v0, a, b],
+                    face: face as u32,
+                    edge_mask,
+                });
             }
         }
         out

@@ -48,6 +48,11 @@ impl MeshStats {
     ///
     /// Euler characteristic `χ = V − E + F`; for a closed orientable surface
     /// of genus `g`, `χ = 2 − 2g` (sphere 2, torus 0); a disk has `χ = 1`.
+    #[expect(
+        clippy::indexing_slicing,
+        reason = "a mesh's corners are below its vertex count (checked when it is built), and \
+                  chunk_by never yields an empty run"
+    )]
     pub fn of(mesh: &Mesh) -> MeshStats {
         let mut triangles = 0;
         let mut quads = 0;
@@ -62,9 +67,7 @@ impl MeshStats {
                 _ => {}
             }
             for &v in face {
-                if let Some(u) = used.get_mut(v as usize) {
-                    *u = true;
-                }
+                used[v as usize] = true;
             }
             uses.extend(
                 face_edges(face)
@@ -79,20 +82,15 @@ impl MeshStats {
         let mut non_manifold_edges = 0;
         let mut valence = vec![0usize; mesh.vertex_count()];
         for run in uses.chunk_by(|a, b| a == b) {
-            let Some(&[a, b]) = run.first() else {
-                continue;
-            };
+            let [a, b] = run[0];
             edges += 1;
             match run.len() {
                 1 => boundary_edges += 1,
                 n if n >= 3 => non_manifold_edges += 1,
                 _ => {}
             }
-            for v in [a, b] {
-                if let Some(n) = valence.get_mut(v as usize) {
-                    *n += 1;
-                }
-            }
+            valence[a as usize] += 1;
+            valence[b as usize] += 1;
         }
 
         let mut valence_histogram = BTreeMap::new();
