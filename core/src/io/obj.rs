@@ -41,10 +41,8 @@ pub(super) fn import(bytes: &[u8]) -> Result<Mesh, ImportReason> {
     for model in models {
         let mesh = model.mesh;
         let base = positions.len() as u32;
-        positions.extend(mesh.positions.chunks_exact(3).filter_map(|c| match *c {
-            [x, y, z] => Some(Vec3::new(x, y, z)),
-            _ => None,
-        }));
+        let (xyz, _) = mesh.positions.as_chunks::<3>();
+        positions.extend(xyz.iter().map(|&[x, y, z]| Vec3::new(x, y, z)));
         if mesh.face_arities.is_empty() {
             // tobj leaves the arities empty when every face is a triangle.
             sizes.extend(std::iter::repeat_n(3, mesh.indices.len() / 3));

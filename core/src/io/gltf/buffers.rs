@@ -1,4 +1,10 @@
 //! Buffer data and accessors.
+//!
+//! A buffer comes from the GLB binary chunk, a `data:` URI, or a file inside
+//! the model's own folder (never another place, see [`resolve_uri`]); it is
+//! loaded when an accessor first needs it. Every accessor is checked to lie
+//! inside its buffer view, and the view inside its buffer, before any of its
+//! bytes is read.
 
 use std::borrow::Cow;
 use std::path::{Component, Path, PathBuf};

@@ -1,4 +1,6 @@
-//! The GLB container and the glTF JSON text.
+//! The GLB container and the glTF JSON text: the `glTF` magic, version 2,
+//! chunk lengths that fit the file, then the JSON model, its glTF version
+//! and the extensions it requires.
 
 use ::gltf::json::Root;
 

@@ -1,4 +1,6 @@
-//! GLB and glTF writing.
+//! GLB and glTF writing: one document (one node, one mesh, one primitive),
+//! written with its buffer as the binary chunk of a GLB or embedded as a
+//! `data:` URI in a text glTF.
 
 use base64::Engine as _;
 use serde::Serialize;

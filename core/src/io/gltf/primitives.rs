@@ -1,4 +1,6 @@
-//! Triangle primitives read into the merged mesh.
+//! Triangle primitives read into the merged mesh: triangles, strips and
+//! fans, with the polygons a gfxlab file was fanned from rebuilt from the
+//! face sizes in its `extras`, placed by their instance's world transform.
 
 use ::gltf::json::{
     self, Root,

@@ -200,8 +200,9 @@ impl Totals {
     }
 
     /// One instance of `mesh`: its triangle primitives' vertex counts and
-    /// at most three corners per triangle. A dangling accessor counts 0
-    /// here and is reported when the mesh is read.
+    /// at most three corners per triangle. A dangling accessor, a missing
+    /// `POSITION` attribute or an unknown mode count nothing here; they are
+    /// reported when the mesh is read.
     fn of_mesh(root: &Root, mesh: &json::Mesh) -> Totals {
         let count =
             |i: json::Index<json::Accessor>| root.accessors.get(i.value()).map_or(0, |a| a.count.0);
