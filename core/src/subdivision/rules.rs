@@ -250,6 +250,23 @@ fn weights(v: usize, weight: impl Fn(usize) -> f64) -> Vec<f64> {
     (0..v).map(weight).collect()
 }
 
+/// The rule whose straight stencil gives `q_i` the weight `share(i)` and
+/// whose diagonal stencil gives `r_i` the same, counted from the face.
+fn by_share(v: usize, share: impl Fn(usize) -> f64) -> ValenceRule {
+    ValenceRule {
+        straight: Stencil {
+            centre: 0.0,
+            q: weights(v, &share),
+            r: vec![0.0; v],
+        },
+        diagonal: Stencil {
+            centre: 0.0,
+            q: vec![0.0; v],
+            r: weights(v, &share),
+        },
+    }
+}
+
 /// The exam answer's proposal for the vertex straight on beyond `p`
 /// (opposite `q_0`) and diagonally beyond it (opposite the face
 /// `(p, q_0, r_0, q_1)`), at valence `v ≥ 3`, with the far neighbours'
@@ -281,18 +298,7 @@ pub fn exam_rule(v: usize, t: f64) -> ValenceRule {
             0.0
         }
     };
-    ValenceRule {
-        straight: Stencil {
-            centre: 0.0,
-            q: weights(v, share),
-            r: vec![0.0; v],
-        },
-        diagonal: Stencil {
-            centre: 0.0,
-            q: vec![0.0; v],
-            r: weights(v, share),
-        },
-    }
+    by_share(v, share)
 }
 
 /// The opposite neighbour(s) only, at valence `v ≥ 2`.
@@ -316,18 +322,7 @@ fn opposite(v: usize) -> ValenceRule {
             0.0
         }
     };
-    ValenceRule {
-        straight: Stencil {
-            centre: 0.0,
-            q: weights(v, share),
-            r: vec![0.0; v],
-        },
-        diagonal: Stencil {
-            centre: 0.0,
-            q: vec![0.0; v],
-            r: weights(v, share),
-        },
-    }
+    by_share(v, share)
 }
 
 /// Kobbelt's (1996) virtual point: the vertex straight on beyond `p`

@@ -307,13 +307,7 @@ impl Evaluator {
         u: usize,
         k: usize,
     ) -> Result<(), PatchError> {
-        let ring = self.interior(u)?;
-        if ring.q.len() == 4 {
-            row[ring.q[(k + 2) % 4] as usize] += scale;
-            return Ok(());
-        }
-        add_stencil(row, scale, &self.rule(ring.q.len()).straight, u, ring, k);
-        Ok(())
+        self.add_beyond(row, scale, u, k, false)
     }
 
     /// The point diagonally beyond `u`, opposite its face `k`.
@@ -324,12 +318,32 @@ impl Evaluator {
         u: usize,
         k: usize,
     ) -> Result<(), PatchError> {
+        self.add_beyond(row, scale, u, k, true)
+    }
+
+    /// The real vertex two steps round a regular `u` (`q_{k+2}`, or
+    /// `r_{k+2}` for the diagonal), or the rule's stencil counted from `k`.
+    fn add_beyond(
+        &self,
+        row: &mut [f64],
+        scale: f64,
+        u: usize,
+        k: usize,
+        diagonal: bool,
+    ) -> Result<(), PatchError> {
         let ring = self.interior(u)?;
         if ring.q.len() == 4 {
-            row[ring.r[(k + 2) % 4] as usize] += scale;
+            let far = if diagonal { &ring.r } else { &ring.q };
+            row[far[(k + 2) % 4] as usize] += scale;
             return Ok(());
         }
-        add_stencil(row, scale, &self.rule(ring.q.len()).diagonal, u, ring, k);
+        let rule = self.rule(ring.q.len());
+        let stencil = if diagonal {
+            &rule.diagonal
+        } else {
+            &rule.straight
+        };
+        add_stencil(row, scale, stencil, u, ring, k);
         Ok(())
     }
 }

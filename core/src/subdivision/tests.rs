@@ -902,15 +902,16 @@ fn kobbelt_faces_are_the_tensor_faces_on_a_regular_mesh() {
     let kobbelt = params(Scheme::Interpolating, Preset::Kobbelt { omega: 1.0 });
     let mut tensor = kobbelt.clone();
     tensor.rules.faces = FaceRule::TensorProduct;
-    let a = step(&base, &kobbelt);
-    let b = step(&base, &tensor);
-    assert_eq!(a.vertex_count(), b.vertex_count());
-    let worst = a
-        .positions()
-        .iter()
-        .zip(b.positions())
-        .map(|(x, y)| x.distance(*y))
-        .fold(0.0, f32::max);
+    let apart = |mesh: &PolyMesh| {
+        let (a, b) = (step(mesh, &kobbelt), step(mesh, &tensor));
+        assert_eq!(a.vertex_count(), b.vertex_count());
+        a.positions()
+            .iter()
+            .zip(b.positions())
+            .map(|(x, y)| x.distance(*y))
+            .fold(0.0, f32::max)
+    };
+    let worst = apart(&base);
     assert!(worst < 1e-6, "{worst}");
     // Next to an extraordinary vertex they are not.
     let patch = prepare(
@@ -919,13 +920,6 @@ fn kobbelt_faces_are_the_tensor_faces_on_a_regular_mesh() {
     )
     .unwrap()
     .mesh;
-    let a = step(&patch, &kobbelt);
-    let b = step(&patch, &tensor);
-    let worst = a
-        .positions()
-        .iter()
-        .zip(b.positions())
-        .map(|(x, y)| x.distance(*y))
-        .fold(0.0, f32::max);
+    let worst = apart(&patch);
     assert!(worst > 1e-4, "{worst}");
 }
