@@ -207,3 +207,35 @@ fn bad_arguments_exit_2_with_a_message() {
     let err = String::from_utf8_lossy(&run(&["--valence", "17"]).stderr).into_owned();
     assert!(err.contains("3 to 16"), "{err}");
 }
+
+#[test]
+fn kobbelt_face_points_come_from_the_edge_points_unless_asked_otherwise() {
+    let paper = json(&["--valence", "5", "--rules", "kobbelt"]);
+    let tensor = json(&[
+        "--valence",
+        "5",
+        "--rules",
+        "kobbelt",
+        "--faces",
+        "tensor-product",
+    ]);
+    let same = json(&[
+        "--valence",
+        "5",
+        "--rules",
+        "kobbelt",
+        "--faces",
+        "from-edge-points",
+    ]);
+    assert_eq!(paper["subdominant"], same["subdominant"]);
+    assert_eq!(same["rules"], "kobbelt");
+    assert_eq!(tensor["rules"], "custom");
+    let ((a, _), (b, _)) = (pair(&paper["subdominant"]), pair(&tensor["subdominant"]));
+    assert!((a - b).abs() > 1e-4, "{a} vs {b}");
+    assert_eq!(paper["c1"], true);
+    let output = run(&["--valence", "5", "--faces", "diagonal"]);
+    assert_eq!(output.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&output.stderr);
+    assert!(err.contains("no face rule called"), "{err}");
+    assert!(err.contains("tensor-product or from-edge-points"), "{err}");
+}
