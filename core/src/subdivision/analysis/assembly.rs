@@ -11,7 +11,7 @@
 
 use std::collections::BTreeMap;
 
-use super::AnalysisError;
+use super::error::{AnalysisError, InternalError};
 use super::layout::{Layout, Site, check_valence, minimal_rings, neighbourhood_rings};
 use crate::shapes;
 use crate::subdivision::rules::{Stencil, ValenceRule, four_point};
@@ -132,16 +132,16 @@ pub fn local_matrix_with_rings(
         });
     }
     let layout = Layout { n: valence, rings };
-    let internal = |e: &dyn std::fmt::Display| AnalysisError::Internal(e.to_string());
     let mesh =
-        shapes::extraordinary_patch(valence as u32, rings as u32).map_err(|e| internal(&e))?;
-    let poly = PolyMesh::from_mesh(&mesh).map_err(|e| internal(&e))?;
+        shapes::extraordinary_patch(valence as u32, rings as u32).map_err(InternalError::Patch)?;
+    let poly = PolyMesh::from_mesh(&mesh).map_err(InternalError::Topology)?;
     let size = layout.size();
     if poly.vertex_count() != size {
-        return Err(AnalysisError::Internal(format!(
-            "{} vertices, expected {size}",
-            poly.vertex_count()
-        )));
+        return Err(InternalError::VertexCount {
+            found: poly.vertex_count(),
+            expected: size,
+        }
+        .into());
     }
     let eval = Evaluator::new(&poly, params);
     let mut weights = vec![0.0; size * size];
@@ -192,9 +192,7 @@ impl Evaluator {
     fn interior(&self, u: usize) -> Result<&Ring, AnalysisError> {
         match self.rings.get(u) {
             Some(ring) if !ring.boundary && ring.r.len() == ring.q.len() => Ok(ring),
-            _ => Err(AnalysisError::Internal(format!(
-                "vertex {u} is not an interior vertex of the patch"
-            ))),
+            _ => Err(InternalError::NotInterior { vertex: u }.into()),
         }
     }
 
@@ -204,13 +202,18 @@ impl Evaluator {
             .q
             .iter()
             .position(|&x| x as usize == w)
-            .ok_or_else(|| AnalysisError::Internal(format!("{w} is not a neighbour of {u}")))
+            .ok_or(AnalysisError::Internal(InternalError::NotNeighbour {
+                vertex: u,
+                neighbour: w,
+            }))
     }
 
     fn rule(&self, v: usize) -> Result<&ValenceRule, AnalysisError> {
         self.rules
             .get(&v)
-            .ok_or_else(|| AnalysisError::Internal(format!("no rule for valence {v}")))
+            .ok_or(AnalysisError::Internal(InternalError::NoRule {
+                valence: v,
+            }))
     }
 
     /// Fine vertex `site` (fine coordinates) as weights over the coarse
@@ -299,9 +302,7 @@ impl Evaluator {
             // Face k of u is (u, q_k, r_k, q_{k+1}) = this face from corner c.
             let k = self.position(u, corners[(c + 1) % 4])?;
             if ring.q[(k + 1) % v] as usize != corners[(c + 3) % 4] {
-                return Err(AnalysisError::Internal(format!(
-                    "face {corners:?} does not turn like the ring of {u}"
-                )));
+                return Err(InternalError::FaceTurn { corners, vertex: u }.into());
             }
             row[u] += b * b;
             // Beyond u coming from the next corner and from the previous one,

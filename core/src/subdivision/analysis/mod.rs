@@ -120,10 +120,12 @@ pub use assembly::{LocalMatrix, MAX_RINGS, local_matrix, local_matrix_with_rings
 pub use characteristic_map::{CharacteristicMap, MapCheck};
 pub use conditions::{AFFINE_TOLERANCE, Conditions, Explanations};
 pub use eigen::Subdominant;
-pub use error::AnalysisError;
+pub use error::{AnalysisError, InternalError};
 pub use layout::{MAX_VALENCE, MIN_VALENCE, Site, minimal_rings, neighbourhood_rings};
 pub use spectrum::{CLUSTER, EigenGroup, Eigenvalue, Spectrum, TOLERANCE, spectrum};
-pub use sweep::{MAX_SAMPLES, StencilPart, SweepParameter, SweepSample, WeightSlot, sweep};
+pub use sweep::{
+    MAX_SAMPLES, StencilPart, SweepError, SweepParameter, SweepSample, WeightSlot, sweep,
+};
 
 use serde::Serialize;
 

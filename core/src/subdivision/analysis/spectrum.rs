@@ -136,17 +136,18 @@ pub(super) fn fourier_blocks(m: &LocalMatrix) -> Vec<DMatrix<C64>> {
     out
 }
 
-/// Eigenvalues of a complex matrix from its Schur form.
-fn block_eigenvalues(b: &DMatrix<C64>) -> Result<Vec<C64>, AnalysisError> {
+/// Eigenvalues of a complex matrix (the block of mode `mode`) from its
+/// Schur form.
+fn block_eigenvalues(b: &DMatrix<C64>, mode: usize) -> Result<Vec<C64>, AnalysisError> {
     let dim = b.nrows();
     if b.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
-        return Err(AnalysisError::NoConvergence);
+        return Err(AnalysisError::NotFinite { mode });
     }
     // The strictest stopping test first; a looser one if that stalls.
     let schur = [f64::EPSILON, 1e-14, 1e-12]
         .into_iter()
         .find_map(|eps| Schur::try_new(b.clone(), eps, 20_000))
-        .ok_or(AnalysisError::NoConvergence)?;
+        .ok_or(AnalysisError::NoConvergence { mode, size: dim })?;
     let (_, t) = schur.unpack();
     let mut out = Vec::with_capacity(dim);
     let mut i = 0;
@@ -201,7 +202,7 @@ pub(super) fn spectrum_of_blocks(
 ) -> Result<Spectrum, AnalysisError> {
     let mut eigenvalues = Vec::new();
     for (k, b) in blocks.iter().enumerate() {
-        for z in block_eigenvalues(b)? {
+        for z in block_eigenvalues(b, k)? {
             eigenvalues.push(Eigenvalue::new(z, k));
             if paired(k, n) {
                 eigenvalues.push(Eigenvalue::new(z.conj(), n - k));

@@ -139,10 +139,7 @@ impl SweepParameter {
             SweepParameter::Tension => out.tension = value,
             SweepParameter::ExamFarWeight => {
                 if valence < 5 {
-                    return Err(AnalysisError::Sweep(format!(
-                        "valence {valence} has no far neighbours (q_2 … q_{{v−2}} is empty); \
-                         the exam share is swept at valence 5 or more"
-                    )));
+                    return Err(SweepError::NoFarNeighbours { valence }.into());
                 }
                 let far = value / (valence - 3) as f64;
                 let near = (1.0 - value) / 2.0;
@@ -166,9 +163,7 @@ impl SweepParameter {
                 slot,
             } => {
                 if !(3..=MAX_RULE_VALENCE).contains(&v) || v == 4 {
-                    return Err(AnalysisError::Sweep(format!(
-                        "valence {v} has no editable rule (3 and 5 to {MAX_RULE_VALENCE} do)"
-                    )));
+                    return Err(SweepError::NoEditableRule { valence: v }.into());
                 }
                 let mut rule = out.rules.rule(v);
                 let st = match part {
@@ -181,10 +176,7 @@ impl SweepParameter {
                     WeightSlot::R(i) => st.r.get_mut(i),
                 };
                 let Some(target) = target else {
-                    return Err(AnalysisError::Sweep(format!(
-                        "a valence-{v} stencil has weights 0 to {} on q and r",
-                        v - 1
-                    )));
+                    return Err(SweepError::NoSuchWeight { valence: v, slot }.into());
                 };
                 *target = value;
                 out.rules.entries.insert(v, rule);
@@ -193,6 +185,45 @@ impl SweepParameter {
         out.validate()?;
         Ok(out)
     }
+}
+
+/// A sweep that cannot be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SweepError {
+    /// The exam share swept at a valence below 5.
+    #[error(
+        "valence {valence} has no far neighbours (q_2 … q_{{v−2}} is empty); the exam share is \
+         swept at valence 5 or more"
+    )]
+    NoFarNeighbours {
+        /// The valence asked for.
+        valence: usize,
+    },
+    /// A weight of a valence that has no rule table entry (4, or out of range).
+    #[error("valence {valence} has no editable rule (3 and 5 to {MAX_RULE_VALENCE} do)")]
+    NoEditableRule {
+        /// The rule's valence.
+        valence: usize,
+    },
+    /// A weight index past the stencil's `q_0 … q_{v−1}`, `r_0 … r_{v−1}`.
+    #[error("a valence-{valence} stencil has weights 0 to {last} on q and r", last = .valence - 1)]
+    NoSuchWeight {
+        /// The rule's valence.
+        valence: usize,
+        /// The weight asked for.
+        slot: WeightSlot,
+    },
+    /// An end of the range is infinite or NaN.
+    #[error("the range {lo} … {hi} is not finite")]
+    Range {
+        /// Start.
+        lo: f64,
+        /// End.
+        hi: f64,
+    },
+    /// No samples, or more than [`MAX_SAMPLES`].
+    #[error("a sweep takes 1 to {MAX_SAMPLES} samples, not {0}")]
+    Samples(usize),
 }
 
 /// One sample of a [`sweep`].
@@ -220,14 +251,10 @@ pub fn sweep(
     check_valence(valence)?;
     let (lo, hi) = range.into_inner();
     if !(lo.is_finite() && hi.is_finite()) {
-        return Err(AnalysisError::Sweep(format!(
-            "the range {lo} … {hi} is not finite"
-        )));
+        return Err(SweepError::Range { lo, hi }.into());
     }
     if !(1..=MAX_SAMPLES).contains(&samples) {
-        return Err(AnalysisError::Sweep(format!(
-            "a sweep takes 1 to {MAX_SAMPLES} samples, not {samples}"
-        )));
+        return Err(SweepError::Samples(samples).into());
     }
     (0..samples)
         .map(|i| {
@@ -291,15 +318,63 @@ mod tests {
         assert!((s[0].lambda1[0] - own.lambda(1).re).abs() < 1e-12);
         assert!((s[1].lambda1[0] - own.lambda(1).re).abs() > 1e-6);
         // Refused: no far neighbours at valence 3, out-of-range values, no samples.
-        assert!(matches!(
+        assert_eq!(
             sweep(3, &exam, SweepParameter::ExamFarWeight, 0.0..=1.0, 3),
-            Err(AnalysisError::Sweep(_))
-        ));
+            Err(SweepError::NoFarNeighbours { valence: 3 }.into())
+        );
         assert!(matches!(
             sweep(5, &exam, SweepParameter::Tension, 0.0..=0.5, 3),
             Err(AnalysisError::Params(_))
         ));
-        assert!(sweep(5, &exam, SweepParameter::Tension, 0.0..=0.1, 0).is_err());
-        assert!(sweep(5, &exam, SweepParameter::Tension, 0.0..=f64::NAN, 2).is_err());
+        assert_eq!(
+            sweep(5, &exam, SweepParameter::Tension, 0.0..=0.1, 0),
+            Err(SweepError::Samples(0).into())
+        );
+        assert_eq!(
+            sweep(
+                5,
+                &exam,
+                SweepParameter::Tension,
+                0.0..=0.1,
+                MAX_SAMPLES + 1
+            ),
+            Err(SweepError::Samples(MAX_SAMPLES + 1).into())
+        );
+        assert!(matches!(
+            sweep(5, &exam, SweepParameter::Tension, 0.0..=f64::NAN, 2),
+            Err(AnalysisError::Sweep(SweepError::Range { lo, hi })) if lo == 0.0 && hi.is_nan()
+        ));
+    }
+
+    #[test]
+    fn weights_without_a_rule_entry_are_refused() {
+        let exam = params(Scheme::Interpolating, Preset::Exam);
+        let weight = |valence, slot| SweepParameter::Weight {
+            valence,
+            part: StencilPart::Diagonal,
+            slot,
+        };
+        for v in [2, 4, MAX_RULE_VALENCE + 1] {
+            assert_eq!(
+                weight(v, WeightSlot::Centre).apply(&exam, 5, 0.5),
+                Err(SweepError::NoEditableRule { valence: v }.into())
+            );
+        }
+        let err = weight(5, WeightSlot::R(5))
+            .apply(&exam, 5, 0.5)
+            .unwrap_err();
+        assert_eq!(
+            err,
+            SweepError::NoSuchWeight {
+                valence: 5,
+                slot: WeightSlot::R(5)
+            }
+            .into()
+        );
+        assert_eq!(
+            err.to_string(),
+            "a valence-5 stencil has weights 0 to 4 on q and r"
+        );
+        assert!(weight(5, WeightSlot::R(4)).apply(&exam, 5, 0.5).is_ok());
     }
 }
