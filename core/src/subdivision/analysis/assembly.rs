@@ -52,19 +52,22 @@ impl LocalMatrix {
         self.layout.size()
     }
 
-    /// The weight of coarse vertex `col` in fine vertex `row` (0 outside).
-    pub fn weight(&self, row: usize, col: usize) -> f64 {
+    /// The weight of coarse vertex `col` in fine vertex `row`, if both lie
+    /// in the neighbourhood.
+    pub fn weight(&self, row: usize, col: usize) -> Option<f64> {
         let n = self.size();
-        if row >= n || col >= n {
-            return 0.0;
-        }
-        self.weights[row * n + col]
+        (row < n && col < n).then(|| self.weights[row * n + col])
     }
 
-    /// Row `row`: the weights of fine vertex `row` over the coarse vertices.
-    pub fn row(&self, row: usize) -> &[f64] {
-        let n = self.size();
-        self.weights.get(row * n..(row + 1) * n).unwrap_or(&[])
+    /// Row `row`: the weights of fine vertex `row` over the coarse vertices,
+    /// if it lies in the neighbourhood.
+    pub fn row(&self, row: usize) -> Option<&[f64]> {
+        self.rows().nth(row)
+    }
+
+    /// The rows, in order.
+    fn rows(&self) -> std::slice::ChunksExact<'_, f64> {
+        self.weights.chunks_exact(self.size())
     }
 
     /// Where vertex `index` lies (the same for rows and columns).
@@ -90,16 +93,24 @@ impl LocalMatrix {
 
     /// Largest deviation of a row sum from 1 (0 for an affine scheme).
     pub fn row_sum_error(&self) -> f64 {
-        (0..self.size())
-            .map(|r| (self.row(r).iter().sum::<f64>() - 1.0).abs())
+        self.rows()
+            .map(|row| (row.iter().sum::<f64>() - 1.0).abs())
             .fold(0.0, f64::max)
     }
 
-    /// `S · x` for a vector of coarse values (one per vertex).
-    pub fn apply(&self, x: &[f64]) -> Vec<f64> {
-        (0..self.size())
-            .map(|r| self.row(r).iter().zip(x).map(|(w, v)| w * v).sum())
-            .collect()
+    /// `S · x` for a vector of coarse values (one per vertex, so
+    /// [`size`](Self::size) of them).
+    pub fn apply(&self, x: &[f64]) -> Result<Vec<f64>, AnalysisError> {
+        if x.len() != self.size() {
+            return Err(AnalysisError::VectorLength {
+                expected: self.size(),
+                found: x.len(),
+            });
+        }
+        Ok(self
+            .rows()
+            .map(|row| row.iter().zip(x).map(|(w, v)| w * v).sum())
+            .collect())
     }
 
     pub(super) fn at(&self, row: usize, col: usize) -> f64 {
@@ -372,8 +383,10 @@ fn add_stencil(row: &mut [f64], scale: f64, st: &Stencil, u: usize, ring: &Ring,
     row[u] += scale * st.centre;
     for i in 0..v {
         let j = (k + i) % v;
-        row[ring.q[j] as usize] += scale * st.q.get(i).copied().unwrap_or(0.0);
-        row[ring.r[j] as usize] += scale * st.r.get(i).copied().unwrap_or(0.0);
+        // A stencil of valence v has v weights on q and on r: the presets
+        // make them so and `Params::validate` refuses other rule entries.
+        row[ring.q[j] as usize] += scale * st.q[i];
+        row[ring.r[j] as usize] += scale * st.r[i];
     }
 }
 
@@ -455,7 +468,11 @@ mod tests {
                 let d: Vec3 = fine.positions()[f] - fine0.positions()[f];
                 for axis in 0..3 {
                     let col = first + axis;
-                    let expected = if col < size { m.weight(row, col) } else { 0.0 };
+                    let expected = if col < size {
+                        m.weight(row, col).unwrap()
+                    } else {
+                        0.0
+                    };
                     let got = f64::from(d[axis]);
                     assert!(
                         (got - expected).abs() < 1e-5,
@@ -498,8 +515,10 @@ mod tests {
                     for t in 0..n {
                         for a in 0..ps {
                             for b in 0..ps {
-                                let here = m.weight(l.offset(s, a), l.offset(t, b));
-                                let there = m.weight(l.offset(0, a), l.offset((t + n - s) % n, b));
+                                let here = m.weight(l.offset(s, a), l.offset(t, b)).unwrap();
+                                let there = m
+                                    .weight(l.offset(0, a), l.offset((t + n - s) % n, b))
+                                    .unwrap();
                                 assert!((here - there).abs() < 1e-14);
                             }
                         }
@@ -507,6 +526,25 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn entries_and_vectors_outside_the_neighbourhood_are_refused() {
+        let m = local_matrix(5, &Params::default()).unwrap();
+        let size = m.size();
+        assert_eq!(size, 61);
+        assert_eq!(m.weight(0, 0), Some(1.0));
+        assert_eq!(m.weight(size, 0), None);
+        assert_eq!(m.weight(0, size), None);
+        assert_eq!(m.row(size - 1).map(<[f64]>::len), Some(size));
+        assert_eq!(m.row(size), None);
+        assert_eq!(
+            m.apply(&[1.0; 60]),
+            Err(AnalysisError::VectorLength {
+                expected: 61,
+                found: 60
+            })
+        );
     }
 
     #[test]

@@ -11,6 +11,8 @@ use std::f64::consts::TAU;
 
 use serde::Serialize;
 
+use super::layout::Layout;
+
 /// The result of the check of the characteristic map.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct MapCheck {
@@ -41,7 +43,7 @@ impl MapCheck {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct CharacteristicMap {
     /// One point per vertex of the neighbourhood (indices as in
-    /// [`LocalMatrix`]). `q_0` (the first vertex of sector 0) lies at
+    /// [`LocalMatrix`](super::LocalMatrix)). `q_0` (the first vertex of sector 0) lies at
     /// `(1, 0)` and the quads turn counter-clockwise.
     pub points: Vec<[f64; 2]>,
     /// The quads of the neighbourhood.
@@ -57,6 +59,48 @@ pub struct CharacteristicMap {
 }
 
 impl CharacteristicMap {
+    /// The net of `layout` laid out by `x` and `y` (one value per vertex of
+    /// the layout each), made round ([`normalise`]) when `round`, turned
+    /// counter-clockwise, and checked; `scale` is `|λ1|`.
+    pub(super) fn new(
+        layout: Layout,
+        x: &[f64],
+        y: &[f64],
+        round: bool,
+        scale: f64,
+    ) -> CharacteristicMap {
+        debug_assert!(x.len() == layout.size() && y.len() == layout.size());
+        let mut points: Vec<[f64; 2]> = x.iter().zip(y).map(|(&x, &y)| [x, y]).collect();
+        if round {
+            normalise(&mut points, layout.id(0, 1, 0));
+        }
+        let quads = layout.quads();
+        // Counter-clockwise overall.
+        let area: f64 = quads.iter().map(|q| signed_area(&points, q)).sum();
+        if area < 0.0 {
+            for p in &mut points {
+                p[1] = -p[1];
+            }
+        }
+        let outer_loop = layout.outer_loop();
+        let check = check_map(&points, &quads, &outer_loop);
+        let r = layout.rings;
+        let quad_sites = (0..quads.len())
+            .map(|q| {
+                let local = q % (r * r);
+                (q / (r * r), (local / r).max(local % r) + 1)
+            })
+            .collect();
+        CharacteristicMap {
+            points,
+            quads,
+            quad_sites,
+            outer_loop,
+            scale,
+            check,
+        }
+    }
+
     /// The points `levels` steps finer (scaled by `scale^levels`).
     pub fn level(&self, levels: u32) -> Vec<[f64; 2]> {
         let f = self.scale.powi(levels as i32);
@@ -67,7 +111,7 @@ impl CharacteristicMap {
 /// Makes a pair of real vectors into a round picture: equal spread in
 /// both directions (a linear change of basis keeps the map's regularity),
 /// `q_0` at `(1, 0)`.
-pub(super) fn normalise(points: &mut [[f64; 2]], q0: usize) {
+fn normalise(points: &mut [[f64; 2]], q0: usize) {
     let (mut xx, mut xy, mut yy) = (0.0, 0.0, 0.0);
     for p in points.iter() {
         xx += p[0] * p[0];
@@ -94,9 +138,7 @@ pub(super) fn normalise(points: &mut [[f64; 2]], q0: usize) {
             inv[1][0] * p[0] + inv[1][1] * p[1],
         ];
     }
-    let Some(&[cx, cy]) = points.get(q0) else {
-        return;
-    };
+    let [cx, cy] = points[q0];
     let r2 = cx * cx + cy * cy;
     if r2 < 1e-24 {
         return;
@@ -112,7 +154,7 @@ fn cross(o: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
     (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
 }
 
-pub(super) fn signed_area(points: &[[f64; 2]], quad: &[usize; 4]) -> f64 {
+fn signed_area(points: &[[f64; 2]], quad: &[usize; 4]) -> f64 {
     let p = |i: usize| points[quad[i]];
     0.5 * (cross(p(0), p(1), p(2)) + cross(p(0), p(2), p(3)))
 }
@@ -130,7 +172,11 @@ pub(super) fn check_map(points: &[[f64; 2]], quads: &[[usize; 4]], outer: &[usiz
     let radius = points.iter().map(|p| p[0].hypot(p[1])).fold(0.0, f64::max);
     let eps = 1e-10 * radius * radius;
     let outer_points: Vec<[f64; 2]> = outer.iter().map(|&i| points[i]).collect();
-    let degenerate = !radius.is_finite()
+    // `f64::max` passes over NaN, so a point that is not finite is looked for
+    // on its own.
+    let finite = points.iter().flatten().all(|c| c.is_finite());
+    let degenerate = !finite
+        || !radius.is_finite()
         || radius < 1e-12
         || outer_points
             .iter()
@@ -153,6 +199,8 @@ pub(super) fn check_map(points: &[[f64; 2]], quads: &[[usize; 4]], outer: &[usiz
         let (a, b) = (outer_points[i], outer_points[(i + 1) % m]);
         angle += (a[0] * b[1] - a[1] * b[0]).atan2(a[0] * b[0] + a[1] * b[1]);
     }
+    // The angle is finite for finite points; otherwise the map is already
+    // `degenerate`, which the verdict reports before the winding.
     let winding = if angle.is_finite() {
         (angle / TAU).round() as i64
     } else {

@@ -67,9 +67,14 @@ mod tests {
                 let m = local_matrix(n, &p).unwrap();
                 assert!(m.row_sum_error() < 1e-12, "{p:?} n={n}");
                 let ones = vec![1.0; m.size()];
-                assert!(m.apply(&ones).iter().all(|x| (x - 1.0).abs() < 1e-12));
+                assert!(
+                    m.apply(&ones)
+                        .unwrap()
+                        .iter()
+                        .all(|x| (x - 1.0).abs() < 1e-12)
+                );
                 let a = analyse_matrix(&m, &p).unwrap();
-                let l0 = a.spectrum.lambda(0);
+                let l0 = a.spectrum.lambda(0).unwrap();
                 assert!(
                     (l0.re - 1.0).abs() < 1e-9 && l0.im.abs() < 1e-9,
                     "{p:?} n={n}"

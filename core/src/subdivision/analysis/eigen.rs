@@ -12,17 +12,19 @@ use std::f64::consts::TAU;
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
-use super::LocalMatrix;
-use super::characteristic_map::{CharacteristicMap, check_map, normalise, signed_area};
+use super::characteristic_map::CharacteristicMap;
 use super::layout::Layout;
 use super::spectrum::{C64, Eigenvalue, Spectrum, TOLERANCE, paired};
+use super::{AnalysisError, LocalMatrix};
 
 /// Right singular vectors of `b − z·I` for its `count` smallest singular
-/// values, with those values (ascending).
+/// values, with those values (ascending); fewer when the decomposition has
+/// fewer (`count` above the block's size).
 fn null_vectors(b: &DMatrix<C64>, z: C64, count: usize) -> Vec<(f64, DVector<C64>)> {
     let dim = b.nrows();
     let shifted = b - DMatrix::<C64>::identity(dim, dim) * z;
     let svd = shifted.svd(false, true);
+    // Asked for above; `None` would leave no vectors, which the caller reports.
     let Some(v_t) = svd.v_t else {
         return Vec::new();
     };
@@ -64,20 +66,19 @@ fn block_for(n: usize, k: usize) -> (usize, bool) {
     }
 }
 
-/// Eigenvector(s) of mode `k` for `z`, spread over the neighbourhood.
-fn eigenvectors(
+/// `N` eigenvectors of mode `k` (`0 … n − 1`) for `z`, spread over the
+/// neighbourhood (`Layout::size()` entries each), each with the singular
+/// value of `B − zI` it belongs to. `blocks` are the Fourier blocks of modes
+/// `0 ..= n/2`, so the block of every mode is among them.
+pub(super) fn eigenvectors<const N: usize>(
     layout: Layout,
     blocks: &[DMatrix<C64>],
     k: usize,
     z: C64,
-    count: usize,
-) -> Vec<(f64, Vec<C64>)> {
+) -> Result<[(f64, Vec<C64>); N], AnalysisError> {
     let (base, conj) = block_for(layout.n, k);
-    let Some(b) = blocks.get(base) else {
-        return Vec::new();
-    };
     let zb = if conj { z.conj() } else { z };
-    null_vectors(b, zb, count)
+    let found: Vec<(f64, Vec<C64>)> = null_vectors(&blocks[base], zb, N)
         .into_iter()
         .map(|(sigma, u)| {
             let mut v = lift(layout, base, &u);
@@ -88,7 +89,13 @@ fn eigenvectors(
             }
             (sigma, v)
         })
-        .collect()
+        .collect();
+    <[(f64, Vec<C64>); N]>::try_from(found).map_err(|found| AnalysisError::MissingEigenvector {
+        mode: k,
+        lambda: [z.re, z.im],
+        wanted: N,
+        found: found.len(),
+    })
 }
 
 /// The phase that makes `v` as real as possible, applied.
@@ -117,29 +124,27 @@ pub struct Subdominant {
     pub independent: bool,
 }
 
+/// The subdominant pair `λ1`, `λ2` (and `λ3`) of `spectrum`, two real
+/// vectors spanning its invariant subspace, and the characteristic map they
+/// lay out.
 pub(super) fn subdominant_and_map(
     m: &LocalMatrix,
     blocks: &[DMatrix<C64>],
     spectrum: &Spectrum,
-) -> (Subdominant, CharacteristicMap) {
+) -> Result<(Subdominant, CharacteristicMap), AnalysisError> {
     let layout = m.layout;
     let n = layout.n;
-    let (l1, l2, l3) = (spectrum.lambda(1), spectrum.lambda(2), spectrum.lambda(3));
+    let [_, l1, l2, l3] = spectrum.leading();
     let conjugate_modes = paired(l1.frequency, n)
         && l1.frequency + l2.frequency == n
         && (l2.z() - l1.z().conj()).norm() < TOLERANCE;
     let mut independent = true;
     let (x, y) = if conjugate_modes {
         // One complex eigenvector v of mode k; v̄ belongs to mode n − k.
-        let mut v = eigenvectors(layout, blocks, l1.frequency, l1.z(), 1)
-            .into_iter()
-            .next()
-            .map(|(_, v)| v)
-            .unwrap_or_default();
+        let [(_, mut v)] = eigenvectors::<1>(layout, blocks, l1.frequency, l1.z())?;
         // Turn so that q_0 lies on the positive real axis at 1.
-        if let Some(&c) = v.get(layout.id(0, 1, 0))
-            && c.norm() > 1e-12
-        {
+        let c = v[layout.id(0, 1, 0)];
+        if c.norm() > 1e-12 {
             let f = c.conj() / c.norm_sqr();
             for z in &mut v {
                 *z *= f;
@@ -151,72 +156,29 @@ pub(super) fn subdominant_and_map(
         )
     } else if l1.frequency == l2.frequency && (l1.z() - l2.z()).norm() < TOLERANCE {
         // A double eigenvalue inside one mode: its null space, if 2-D.
-        let pair = eigenvectors(layout, blocks, l1.frequency, l1.z(), 2);
-        let scale = blocks
-            .get(block_for(n, l1.frequency).0)
-            .map_or(1.0, |b| b.norm().max(1.0));
-        independent = pair.get(1).is_some_and(|(sigma, _)| *sigma < 1e-6 * scale);
-        let mut it = pair.into_iter().map(|(_, v)| realify(&v));
-        (it.next().unwrap_or_default(), it.next().unwrap_or_default())
+        let [(_, first), (sigma, second)] =
+            eigenvectors::<2>(layout, blocks, l1.frequency, l1.z())?;
+        let scale = blocks[block_for(n, l1.frequency).0].norm().max(1.0);
+        independent = sigma < 1e-6 * scale;
+        (realify(&first), realify(&second))
     } else {
-        let first = eigenvectors(layout, blocks, l1.frequency, l1.z(), 1);
-        let second = eigenvectors(layout, blocks, l2.frequency, l2.z(), 1);
-        (
-            first.first().map(|(_, v)| realify(v)).unwrap_or_default(),
-            second.first().map(|(_, v)| realify(v)).unwrap_or_default(),
-        )
+        let [(_, first)] = eigenvectors::<1>(layout, blocks, l1.frequency, l1.z())?;
+        let [(_, second)] = eigenvectors::<1>(layout, blocks, l2.frequency, l2.z())?;
+        (realify(&first), realify(&second))
     };
-    let size = layout.size();
-    let mut points: Vec<[f64; 2]> = (0..size)
-        .map(|i| {
-            [
-                x.get(i).copied().unwrap_or(0.0),
-                y.get(i).copied().unwrap_or(0.0),
-            ]
-        })
-        .collect();
-    if !conjugate_modes {
-        normalise(&mut points, layout.id(0, 1, 0));
-    }
-    let quads = layout.quads();
-    // Counter-clockwise overall.
-    let area: f64 = quads.iter().map(|q| signed_area(&points, q)).sum();
-    if area < 0.0 {
-        for p in &mut points {
-            p[1] = -p[1];
-        }
-    }
-    let outer_loop = layout.outer_loop();
-    let check = check_map(&points, &quads, &outer_loop);
-    let r = layout.rings;
-    let quad_sites = (0..quads.len())
-        .map(|q| {
-            let local = q % (r * r);
-            (q / (r * r), (local / r).max(local % r) + 1)
-        })
-        .collect();
+    let map = CharacteristicMap::new(layout, &x, &y, !conjugate_modes, l1.modulus);
     let eigenvectors = [
-        points.iter().map(|p| p[0]).collect(),
-        points.iter().map(|p| p[1]).collect(),
+        map.points.iter().map(|p| p[0]).collect(),
+        map.points.iter().map(|p| p[1]).collect(),
     ];
-    let map = CharacteristicMap {
-        points,
-        quads,
-        quad_sites,
-        outer_loop,
-        scale: l1.modulus,
-        check,
+    let subdominant = Subdominant {
+        lambda1: l1,
+        lambda2: l2,
+        lambda3: l3,
+        eigenvectors,
+        independent,
     };
-    (
-        Subdominant {
-            lambda1: l1,
-            lambda2: l2,
-            lambda3: l3,
-            eigenvectors,
-            independent,
-        },
-        map,
-    )
+    Ok((subdominant, map))
 }
 
 #[cfg(test)]
@@ -225,7 +187,9 @@ mod tests {
 
     use std::f64::consts::TAU;
 
+    use super::*;
     use crate::subdivision::Scheme;
+    use crate::subdivision::analysis::spectrum::fourier_blocks;
     use crate::subdivision::analysis::test_support::params;
     use crate::subdivision::analysis::{Site, analyse, local_matrix};
     use crate::subdivision::rules::Preset;
@@ -256,7 +220,7 @@ mod tests {
         assert!((q1[1].atan2(q1[0]) - TAU / 5.0).abs() < 1e-9);
         // Both coordinates are eigenvectors for λ1.
         for v in &a.subdominant.eigenvectors {
-            let sv = m.apply(v);
+            let sv = m.apply(v).unwrap();
             for (x, y) in sv.iter().zip(v) {
                 assert!((x - a.subdominant.lambda1.re * y).abs() < 1e-9);
             }
@@ -267,5 +231,28 @@ mod tests {
         assert_eq!(map.check.winding, 1);
         let finer = map.level(2);
         assert!((finer[1][0] - map.points[1][0] * map.scale * map.scale).abs() < 1e-12);
+    }
+
+    #[test]
+    fn more_eigenvectors_than_a_block_has_are_an_error_not_zeros() {
+        let p = params(Scheme::CatmullClark, Preset::Exam);
+        let m = local_matrix(3, &p).unwrap();
+        let blocks = fourier_blocks(&m);
+        // Two rings: the block of mode 1 has R(R + 1) = 6 rows.
+        assert_eq!(blocks[1].nrows(), 6);
+        let z = C64::new(0.5, 0.0);
+        assert_eq!(
+            eigenvectors::<7>(m.layout, &blocks, 1, z).unwrap_err(),
+            AnalysisError::MissingEigenvector {
+                mode: 1,
+                lambda: [0.5, 0.0],
+                wanted: 7,
+                found: 6
+            }
+        );
+        // Mode 2 = n − 1 comes from the conjugate of mode 1's block, spread
+        // over the whole neighbourhood.
+        let [(_, v)] = eigenvectors::<1>(m.layout, &blocks, 2, z).unwrap();
+        assert_eq!(v.len(), m.size());
     }
 }

@@ -193,16 +193,12 @@ fn fmt_z(e: Eigenvalue) -> String {
 pub fn analyse_matrix(m: &LocalMatrix, params: &Params) -> Result<StencilAnalysis, AnalysisError> {
     let blocks = fourier_blocks(m);
     let spectrum = spectrum_of_blocks(m.valence, &blocks)?;
-    let (subdominant, map) = subdominant_and_map(m, &blocks, &spectrum);
+    let (subdominant, map) = subdominant_and_map(m, &blocks, &spectrum)?;
     let row_sum_error = m.row_sum_error();
-    let (l0, l1, l2, l3) = (
-        spectrum.lambda(0),
-        spectrum.lambda(1),
-        subdominant.lambda2,
-        subdominant.lambda3,
-    );
+    let [l0, l1, ..] = spectrum.leading();
+    let (l2, l3) = (subdominant.lambda2, subdominant.lambda3);
     let one_simple = (l0.z() - C64::new(1.0, 0.0)).norm() < TOLERANCE
-        && spectrum.groups.first().is_some_and(|g| g.multiplicity == 1)
+        && spectrum.lambda0_multiplicity() == 1
         && l1.modulus < 1.0 - TOLERANCE;
     let affine = row_sum_error < AFFINE_TOLERANCE && one_simple;
     let affine_text = if affine {
@@ -406,7 +402,7 @@ mod tests {
             // The one-ring matrix of the literature has the same λ1.
             let small = local_matrix_with_rings(n, &p, 1).unwrap();
             let s = spectrum(&small).unwrap();
-            assert!((s.lambda(1).re - expected).abs() < 1e-9);
+            assert!((s.lambda(1).unwrap().re - expected).abs() < 1e-9);
             assert_eq!(small.size(), 2 * n + 1);
         }
     }

@@ -93,14 +93,34 @@ pub struct Spectrum {
 }
 
 impl Spectrum {
-    /// `λ_i` (0 the dominant one), or zero past the end.
-    pub fn lambda(&self, i: usize) -> Eigenvalue {
-        self.eigenvalues.get(i).copied().unwrap_or(Eigenvalue {
-            re: 0.0,
-            im: 0.0,
-            modulus: 0.0,
-            frequency: 0,
-        })
+    /// `λ_i` (0 the dominant one), if `S` has that many eigenvalues.
+    pub fn lambda(&self, i: usize) -> Option<Eigenvalue> {
+        self.eigenvalues.get(i).copied()
+    }
+
+    /// `λ0 … λ3` of a spectrum [`spectrum_of_blocks`] made.
+    #[expect(
+        clippy::expect_used,
+        reason = "S of the smallest neighbourhood (valence 3, one ring) has 1 + 3·2 = 7 rows, \
+                  and the spectrum one eigenvalue per row"
+    )]
+    pub(super) fn leading(&self) -> [Eigenvalue; 4] {
+        *self
+            .eigenvalues
+            .first_chunk::<4>()
+            .expect("a local subdivision matrix has at least 7 eigenvalues")
+    }
+
+    /// How often `λ0` occurs: the multiplicity of the first group.
+    #[expect(
+        clippy::expect_used,
+        reason = "the groups hold every eigenvalue, so there is one when there are eigenvalues"
+    )]
+    pub(super) fn lambda0_multiplicity(&self) -> usize {
+        self.groups
+            .first()
+            .expect("a local subdivision matrix has at least 7 eigenvalues")
+            .multiplicity
     }
 }
 
@@ -316,7 +336,8 @@ mod tests {
             for n in [3, 4, 5, 8] {
                 let m = local_matrix(n, &p).unwrap();
                 let size = m.size();
-                let dense = DMatrix::from_fn(size, size, |r, c| C64::new(m.weight(r, c), 0.0));
+                let dense =
+                    DMatrix::from_fn(size, size, |r, c| C64::new(m.weight(r, c).unwrap(), 0.0));
                 let s = spectrum(&m).unwrap();
                 assert_eq!(s.eigenvalues.len(), size);
                 for g in s.groups.iter().filter(|g| g.modulus > 1e-3) {
@@ -407,7 +428,7 @@ mod tests {
                 }
                 // λ1 is the same either way.
                 let s = spectrum(&small).unwrap();
-                assert!((s.lambda(1).z() - big.lambda(1).z()).norm() < 1e-9);
+                assert!((s.lambda(1).unwrap().z() - big.lambda(1).unwrap().z()).norm() < 1e-9);
             }
         }
     }

@@ -265,12 +265,12 @@ pub fn sweep(
             };
             let value = lo + (hi - lo) * t;
             let p = parameter.apply(params, valence, value)?;
-            let s = spectrum(&local_matrix(valence, &p)?)?;
+            let [_, l1, l2, l3] = spectrum(&local_matrix(valence, &p)?)?.leading();
             Ok(SweepSample {
                 value,
-                lambda1: s.lambda(1).pair(),
-                lambda2: s.lambda(2).pair(),
-                lambda3_modulus: s.lambda(3).modulus,
+                lambda1: l1.pair(),
+                lambda2: l2.pair(),
+                lambda3_modulus: l3.modulus,
             })
         })
         .collect()
@@ -297,14 +297,14 @@ mod tests {
         // t = 1 is the exam preset itself.
         let s = sweep(6, &exam, SweepParameter::ExamFarWeight, 0.0..=1.0, 3).unwrap();
         let own = spectrum(&local_matrix(6, &exam).unwrap()).unwrap();
-        assert!((s[2].lambda1[0] - own.lambda(1).re).abs() < 1e-12);
-        assert!((s[2].lambda3_modulus - own.lambda(3).modulus).abs() < 1e-12);
+        assert!((s[2].lambda1[0] - own.lambda(1).unwrap().re).abs() < 1e-12);
+        assert!((s[2].lambda3_modulus - own.lambda(3).unwrap().modulus).abs() < 1e-12);
         assert_eq!(SweepParameter::ExamFarWeight.current(&exam, 6), Some(1.0));
         // ω = 1 is the Kobbelt preset.
         let kobbelt = params(Scheme::Interpolating, Preset::Kobbelt { omega: 1.0 });
         let s = sweep(5, &exam, SweepParameter::KobbeltOmega, 0.5..=1.0, 2).unwrap();
         let own = spectrum(&local_matrix(5, &kobbelt).unwrap()).unwrap();
-        assert!((s[1].lambda1[0] - own.lambda(1).re).abs() < 1e-12);
+        assert!((s[1].lambda1[0] - own.lambda(1).unwrap().re).abs() < 1e-12);
         assert!((s[0].lambda1[0] - s[1].lambda1[0]).abs() > 1e-6);
         // One custom weight: its current value reproduces the preset.
         let slot = SweepParameter::Weight {
@@ -315,8 +315,8 @@ mod tests {
         let now = slot.current(&exam, 5).unwrap();
         let s = sweep(5, &exam, slot, now..=now + 0.1, 2).unwrap();
         let own = spectrum(&local_matrix(5, &exam).unwrap()).unwrap();
-        assert!((s[0].lambda1[0] - own.lambda(1).re).abs() < 1e-12);
-        assert!((s[1].lambda1[0] - own.lambda(1).re).abs() > 1e-6);
+        assert!((s[0].lambda1[0] - own.lambda(1).unwrap().re).abs() < 1e-12);
+        assert!((s[1].lambda1[0] - own.lambda(1).unwrap().re).abs() > 1e-6);
         // Refused: no far neighbours at valence 3, out-of-range values, no samples.
         assert_eq!(
             sweep(3, &exam, SweepParameter::ExamFarWeight, 0.0..=1.0, 3),
