@@ -93,6 +93,82 @@ fn light_theme() {
     harness.snapshot_options("viewer_cube_light", &snapshot_options());
 }
 
+/// Screen pixels (points = pixels here) where the viewer's mesh surely is:
+/// the projected centroids of its faces (each lies just inside the surface,
+/// so some face of the mesh covers it).
+fn surface_pixels(harness: &egui_kittest::Harness<'_, gfxlab::GfxApp>) -> Vec<(u32, u32)> {
+    let rect = harness.get_by_label("3D viewport").rect();
+    let viewer = harness.state().viewer();
+    let clip_from_world = viewer
+        .viewport
+        .camera
+        .clip_from_world(rect.width() / rect.height());
+    let mesh = viewer.mesh();
+    let positions = mesh.positions();
+    mesh.faces()
+        .filter_map(|face| {
+            let sum: glam::Vec3 = face.iter().map(|&i| positions[i as usize]).sum();
+            let clip = clip_from_world * (sum / face.len() as f32).extend(1.0);
+            let ndc = clip.truncate() / clip.w;
+            let x = rect.min.x + (ndc.x * 0.5 + 0.5) * rect.width();
+            let y = rect.min.y + (0.5 - ndc.y * 0.5) * rect.height();
+            (clip.w > 0.0 && rect.shrink(2.0).contains(egui::pos2(x, y)))
+                .then_some((x as u32, y as u32))
+        })
+        .collect()
+}
+
+/// Ctrl+T while the app runs: the whole picture, the mesh's surface
+/// included, becomes the one a fresh start in the light theme draws (the
+/// surface's uniform colour once stayed in its cached vertex buffer).
+#[test]
+fn switching_the_theme_recolours_the_surface() {
+    let mut harness = app_harness(
+        state_for(MeshSource::Asset("torus".to_owned())),
+        WINDOW_SIZE,
+    );
+    harness.run();
+    let dark = harness.render().expect("render in the dark theme");
+    let pixels = surface_pixels(&harness);
+    assert!(pixels.len() > 100, "{} surface pixels", pixels.len());
+
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::T);
+    harness.run();
+    assert_eq!(
+        harness.state().state().theme,
+        gfxlab::ThemeChoice::Light,
+        "Ctrl+T switches to the light theme"
+    );
+    let switched = harness.render().expect("render after the switch");
+    let unchanged: Vec<_> = pixels
+        .iter()
+        .filter(|&&(x, y)| dark.get_pixel(x, y) == switched.get_pixel(x, y))
+        .collect();
+    assert!(
+        unchanged.is_empty(),
+        "{} of {} surface pixels kept their dark-theme colour, e.g. {:?}",
+        unchanged.len(),
+        pixels.len(),
+        unchanged.first()
+    );
+
+    let mut light = state_for(MeshSource::Asset("torus".to_owned()));
+    light.theme = gfxlab::ThemeChoice::Light;
+    let mut fresh = app_harness(light, WINDOW_SIZE);
+    fresh.run();
+    let fresh = fresh.render().expect("render a fresh light start");
+    let differing = fresh
+        .pixels()
+        .zip(switched.pixels())
+        .filter(|(a, b)| a != b)
+        .count();
+    assert_eq!(
+        differing, 0,
+        "after the switch the picture is the light theme's"
+    );
+    harness.snapshot_options("viewer_torus_theme_switched", &snapshot_options());
+}
+
 #[test]
 fn dragging_in_the_viewport_rotates_the_camera() {
     let mut harness = app_harness(state_for(MeshSource::Asset("cube".to_owned())), WINDOW_SIZE);

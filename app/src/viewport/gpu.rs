@@ -427,7 +427,7 @@ pub struct ViewportRenderer {
     texture_id: Option<egui::TextureId>,
     globals: wgpu::Buffer,
     globals_bind_group: wgpu::BindGroup,
-    meshes: HashMap<(u64, Shading), GpuMesh>,
+    meshes: HashMap<MeshKey, GpuMesh>,
     lines: InstanceBuffer,
     points: InstanceBuffer,
     /// Fingerprint of the last frame drawn; an identical frame is not redrawn
@@ -561,7 +561,7 @@ impl ViewportRenderer {
                     if is_blended != blended {
                         continue;
                     }
-                    let Some(gpu) = self.meshes.get(&(scene_mesh.key, scene_mesh.shading)) else {
+                    let Some(gpu) = self.meshes.get(&MeshKey::of(scene_mesh)) else {
                         continue;
                     };
                     pass.set_pipeline(if blended {
@@ -657,11 +657,10 @@ impl ViewportRenderer {
     }
 
     fn sync_meshes(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, scene: &Scene) {
-        let wanted: HashSet<(u64, Shading)> =
-            scene.meshes.iter().map(|m| (m.key, m.shading)).collect();
+        let wanted: HashSet<MeshKey> = scene.meshes.iter().map(MeshKey::of).collect();
         self.meshes.retain(|key, _| wanted.contains(key));
         for scene_mesh in &scene.meshes {
-            let key = (scene_mesh.key, scene_mesh.shading);
+            let key = MeshKey::of(scene_mesh);
             if !self.meshes.contains_key(&key) {
                 let vertices =
                     mesh_vertices(&scene_mesh.mesh, scene_mesh.shading, &scene_mesh.colors);
@@ -798,6 +797,30 @@ fn material_params(material: Material) -> [f32; 4] {
         ],
         Material::Curvature { scale } => [2.0, finite_or(scale, 1.0).clamp(0.0, 1e6), 0.0, 0.0],
         Material::Normals => [3.0, 0.0, 0.0, 0.0],
+    }
+}
+
+/// What a cached vertex buffer was made from: the scene mesh's key, its
+/// shading and, for a uniform colour, the colour itself — a topic keeps its
+/// key when only the theme changes the surface's colour (Ctrl+T), and the
+/// colour is baked into the vertices.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+struct MeshKey {
+    key: u64,
+    shading: Shading,
+    uniform: Option<[u8; 4]>,
+}
+
+impl MeshKey {
+    fn of(mesh: &SceneMesh) -> MeshKey {
+        MeshKey {
+            key: mesh.key,
+            shading: mesh.shading,
+            uniform: match &mesh.colors {
+                MeshColors::Uniform(c) => Some(c.to_array()),
+                MeshColors::PerVertex(_) | MeshColors::PerFace(_) => None,
+            },
+        }
     }
 }
 

@@ -7,7 +7,7 @@
 // layout (`Layout::id` of a site inside the patch's rings).
 #![allow(clippy::indexing_slicing)]
 
-use super::AnalysisError;
+use super::error::{AnalysisError, InternalError};
 use super::layout::{Layout, Site, check_valence};
 use crate::shapes;
 use crate::subdivision::Params;
@@ -54,18 +54,17 @@ pub fn effective_weights(
         n: valence,
         rings: 3,
     };
-    let internal = |e: &dyn std::fmt::Display| AnalysisError::Internal(e.to_string());
     let mesh = shapes::extraordinary_patch(valence as u32, layout.rings as u32)
-        .map_err(|e| internal(&e))?;
-    let poly = PolyMesh::from_mesh(&mesh).map_err(|e| internal(&e))?;
+        .map_err(InternalError::Patch)?;
+    let poly = PolyMesh::from_mesh(&mesh).map_err(InternalError::Topology)?;
     let eval = Evaluator::new(&poly, params);
     let id = |s: usize, i: usize, j: usize| layout.id(s, i, j);
     let mut edge = vec![0.0; layout.size()];
     eval.edge(&mut edge, 1.0, 0, id(0, 1, 0))
-        .map_err(|e| internal(&e))?;
+        .map_err(InternalError::Rules)?;
     let mut face = vec![0.0; layout.size()];
     eval.face(&mut face, 1.0, [0, id(0, 1, 0), id(0, 1, 1), id(0, 0, 1)])
-        .map_err(|e| internal(&e))?;
+        .map_err(InternalError::Rules)?;
     let n = valence;
     // The outer vertices the tensor-product rules read, in the order and
     // with the names of the exam's working.
