@@ -379,8 +379,8 @@ fn faces_from_edge_points(mesh: &PolyMesh, rule: FourPoint, edges: &[Vec3], face
         let h0 = 4 * f as u32;
         let (rows, columns) = (line(h0), line(h0 + 1));
         let mut point = Vec3A::ZERO;
-        for k in 0..4 {
-            point += w[k] * (rows[k] + columns[k]);
+        for ((w, row), column) in w.iter().zip(rows).zip(columns) {
+            point += *w * (row + column);
         }
         *face_point = Vec3::from(point);
     }

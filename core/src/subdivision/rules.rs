@@ -252,17 +252,17 @@ fn weights(v: usize, weight: impl Fn(usize) -> f64) -> Vec<f64> {
 
 /// The rule whose straight stencil gives `q_i` the weight `share(i)` and
 /// whose diagonal stencil gives `r_i` the same, counted from the face.
-fn by_share(v: usize, share: impl Fn(usize) -> f64) -> ValenceRule {
+fn by_share(v: usize, share: impl Fn(usize) -> f64 + Copy) -> ValenceRule {
     ValenceRule {
         straight: Stencil {
             centre: 0.0,
-            q: weights(v, &share),
+            q: weights(v, share),
             r: vec![0.0; v],
         },
         diagonal: Stencil {
             centre: 0.0,
             q: vec![0.0; v],
-            r: weights(v, &share),
+            r: weights(v, share),
         },
     }
 }
@@ -594,12 +594,12 @@ impl RuleSet {
     }
 
     /// The human-readable file (JSON).
+    #[allow(
+        clippy::expect_used,
+        reason = "the file is strings, numbers and maps with string keys, \
+                  which serde_json always writes (non-finite numbers as null)"
+    )]
     pub fn to_json(&self) -> String {
-        #[expect(
-            clippy::expect_used,
-            reason = "the file is strings, numbers and maps with string keys, \
-                      which serde_json always writes (non-finite numbers as null)"
-        )]
         serde_json::to_string_pretty(&RuleFile::from(self.clone()))
             .expect("a rule file always serialises")
     }

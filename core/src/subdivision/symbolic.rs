@@ -124,12 +124,12 @@ impl Evaluator {
 
     /// The rule at valence `v` (every interior valence of the mesh has one:
     /// [`Evaluator::new`] took them all).
+    #[allow(
+        clippy::expect_used,
+        reason = "`new` takes the rule of every interior valence other than 4, \
+                  and only interior rings of those valences ask for one"
+    )]
     fn rule(&self, v: usize) -> &ValenceRule {
-        #[expect(
-            clippy::expect_used,
-            reason = "`new` takes the rule of every interior valence other than 4, \
-                      and only interior rings of those valences ask for one"
-        )]
         self.rules
             .get(&v)
             .expect("a rule for every interior valence of the mesh")
