@@ -3,7 +3,10 @@
 
 use rayon::prelude::*;
 
-use super::*;
+use super::{
+    Case, DVec3, MAX_IMAGE_SIZE, PI, Precision, RayError, RaySphereQuery, Solver, intersect,
+    robust_normalize,
+};
 
 /// One pixel of [`render_eye_view`].
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,7 +1,7 @@
 //! The precision study: where textbook `f32` goes wrong for a far, small
 //! sphere, and where the stable formulas keep the answer.
 
-use super::*;
+use super::{Case, DVec3, Intersection, Precision, RaySphereQuery, Serialize, Solver, intersect};
 
 /// One row of [`precision_sweep`].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]

@@ -111,6 +111,7 @@ impl Stencil {
 
     /// The same stencil counted from neighbour `k` instead of 0: the weight
     /// on `q_{i+k}` is this stencil's weight on `q_i`.
+    #[must_use]
     pub fn rotated(&self, k: usize) -> Stencil {
         let turn = |w: &[f64]| {
             let mut w = w.to_vec();

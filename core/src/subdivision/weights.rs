@@ -192,6 +192,9 @@ pub fn catmull_clark_vertex(n: usize) -> (f64, f64, f64) {
 
 #[cfg(test)]
 mod tests {
+    // The weights are dyadic fractions, exact in f64.
+    #![allow(clippy::float_cmp)]
+
     use super::*;
 
     #[test]
