@@ -256,7 +256,7 @@ fn spectrum_snapshot(asset: &str, valence: usize, preset: Preset) -> egui_kittes
     )
     .expect("analysis");
     // The verdict on screen is the analysis of the rules in use.
-    harness.get_by_label(&expected.verdict);
+    harness.get_by_label(&expected.verdict.to_string());
     harness.snapshot_options(
         format!("subdivision_spectrum_v{valence}_{}", preset.id()),
         &snapshot_options(),

@@ -78,10 +78,10 @@ fn to_json(r: &StencilAnalysis) -> serde_json::Value {
         "lambda2": s.lambda2.pair(),
         "lambda3_modulus": s.lambda3.modulus,
         "row_sum_error": r.row_sum_error,
-        "conditions": r.conditions,
-        "explanations": r.explanations,
-        "c1": r.c1,
-        "verdict": r.verdict,
+        "conditions": r.verdict.conditions(),
+        "explanations": r.verdict.explanations(),
+        "c1": r.c1(),
+        "verdict": r.verdict.to_string(),
     })
 }
 
@@ -164,8 +164,8 @@ fn print_table(r: &StencilAnalysis, params: &Params) {
     }
     println!();
     println!("Conditions (Reif 1995)");
-    let c = &r.conditions;
-    let e = &r.explanations;
+    let c = &r.verdict.conditions();
+    let e = &r.verdict.explanations();
     for (holds, name, text) in [
         (c.affine, "affine", &e.affine),
         (
@@ -186,7 +186,7 @@ fn print_table(r: &StencilAnalysis, params: &Params) {
         }
     }
     println!();
-    for line in wrap(&r.verdict, 78) {
+    for line in wrap(&r.verdict.to_string(), 78) {
         println!("{line}");
     }
 }

@@ -121,9 +121,9 @@ pub fn spectrum_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
     let good = Color32::from_rgb(90, 200, 120);
     let bad = ui.visuals().warn_fg_color;
     ui.label(
-        RichText::new(&analysis.verdict)
+        RichText::new(analysis.verdict.to_string())
             .strong()
-            .color(if analysis.c1 { good } else { bad }),
+            .color(if analysis.c1() { good } else { bad }),
     );
     ui.label(format!(
         "Local subdivision matrix S: {0} \u{d7} {0} ({1} rings around the vertex, {2}).",
@@ -131,8 +131,8 @@ pub fn spectrum_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
         analysis.rings,
         analysis.scheme.title()
     ));
-    let c = analysis.conditions;
-    let e = &analysis.explanations;
+    let c = analysis.verdict.conditions();
+    let e = &analysis.verdict.explanations();
     egui::Grid::new("spectrum conditions")
         .num_columns(2)
         .striped(true)

@@ -102,7 +102,8 @@
 //!   sorting and grouping ([`Spectrum`]);
 //! * `eigen.rs` — null vectors, eigenvectors and the [`Subdominant`] pair;
 //! * `characteristic_map.rs` — the [`CharacteristicMap`] and its [`MapCheck`];
-//! * `conditions.rs` — Reif's conditions;
+//! * `conditions.rs` — Reif's conditions, each a typed verdict with its
+//!   numbers ([`Verdict`]), the sentences their `Display`;
 //! * `sweep.rs` — [`sweep`]: the spectrum against one parameter.
 
 mod assembly;
@@ -118,7 +119,11 @@ mod test_support;
 
 pub use assembly::{LocalMatrix, MAX_RINGS, local_matrix, local_matrix_with_rings};
 pub use characteristic_map::{CharacteristicMap, MapCheck};
-pub use conditions::{AFFINE_TOLERANCE, Conditions, Explanations};
+pub use conditions::{
+    AFFINE_TOLERANCE, Affine, AffineFault, CharacteristicMapRegular, Condition, Conditions,
+    DominantGap, Explanations, FoldedQuad, MapFault, SubdominantFault, SubdominantRealDouble,
+    Verdict,
+};
 pub use eigen::Subdominant;
 pub use error::{AnalysisError, InternalError};
 pub use layout::{MAX_VALENCE, MIN_VALENCE, Site, minimal_rings, neighbourhood_rings};
@@ -131,9 +136,13 @@ use serde::Serialize;
 
 use super::{Params, Scheme};
 use eigen::subdominant_and_map;
-use spectrum::{C64, fourier_blocks, spectrum_of_blocks};
+use spectrum::{fourier_blocks, spectrum_of_blocks};
 
 /// Everything the analysis finds for one vertex.
+///
+/// Serialised (the JSON of `gfxlab stencil --json` is built from it) with
+/// the [`Verdict`] written as `conditions`, `explanations`, `c1`, `verdict`
+/// and `condition_numbers` (see there).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct StencilAnalysis {
     /// Valence of the vertex.
@@ -156,36 +165,23 @@ pub struct StencilAnalysis {
     pub subdominant: Subdominant,
     /// The characteristic map's net.
     pub characteristic_map: CharacteristicMap,
-    /// Reif's conditions.
-    pub conditions: Conditions,
-    /// What each condition found, in words.
-    pub explanations: Explanations,
-    /// All conditions hold.
-    pub c1: bool,
-    /// The verdict in words.
-    pub verdict: String,
+    /// Reif's conditions, each with its numbers; its `Display` is the
+    /// verdict in words.
+    #[serde(flatten)]
+    pub verdict: Verdict,
+}
+
+impl StencilAnalysis {
+    /// All of Reif's conditions hold: the limit surface is C1 at the vertex.
+    pub fn c1(&self) -> bool {
+        self.verdict.holds()
+    }
 }
 
 /// Builds `S` for `valence` under `params` and analyses it.
 pub fn analyse(valence: usize, params: &Params) -> Result<StencilAnalysis, AnalysisError> {
     let m = local_matrix(valence, params)?;
     analyse_matrix(&m, params)
-}
-
-fn capitalised(text: &str) -> String {
-    let mut chars = text.chars();
-    chars
-        .next()
-        .map_or_else(String::new, |c| c.to_uppercase().chain(chars).collect())
-}
-
-fn fmt_z(e: Eigenvalue) -> String {
-    if e.is_real() {
-        format!("{:.6}", e.re)
-    } else {
-        let sign = if e.im < 0.0 { '−' } else { '+' };
-        format!("{:.6} {sign} {:.6}i", e.re, e.im.abs())
-    }
 }
 
 /// Analyses a matrix built by [`local_matrix`] (`params` names the rules
@@ -195,159 +191,7 @@ pub fn analyse_matrix(m: &LocalMatrix, params: &Params) -> Result<StencilAnalysi
     let spectrum = spectrum_of_blocks(m.valence, &blocks)?;
     let (subdominant, map) = subdominant_and_map(m, &blocks, &spectrum)?;
     let row_sum_error = m.row_sum_error();
-    let [l0, l1, ..] = spectrum.leading();
-    let (l2, l3) = (subdominant.lambda2, subdominant.lambda3);
-    let one_simple = (l0.z() - C64::new(1.0, 0.0)).norm() < TOLERANCE
-        && spectrum.lambda0_multiplicity() == 1
-        && l1.modulus < 1.0 - TOLERANCE;
-    let affine = row_sum_error < AFFINE_TOLERANCE && one_simple;
-    let affine_text = if affine {
-        "every row of S sums to 1, so the constant vector is an eigenvector for 1, and 1 is \
-         the single largest eigenvalue: the surface moves with the mesh and the neighbourhood \
-         converges to one point"
-            .to_owned()
-    } else if row_sum_error >= AFFINE_TOLERANCE {
-        format!(
-            "the rows of S do not sum to 1 (off by up to {row_sum_error:.3e}): some stencil's \
-             weights do not add up to 1, so the surface does not move with the mesh; moving \
-             the mesh away from the origin pulls the vertex towards or away from the origin"
-        )
-    } else {
-        format!(
-            "the rows sum to 1, but 1 is not the single dominant eigenvalue (largest |λ| = {:.6}, \
-             next {:.6}): the neighbourhood does not shrink to one point, the surface near the \
-             vertex blows up or does not settle",
-            l0.modulus, l1.modulus
-        )
-    };
-    let real_double = l1.is_real()
-        && l2.is_real()
-        && (l1.z() - l2.z()).norm() < TOLERANCE
-        && l1.re > TOLERANCE
-        && subdominant.independent;
-    let double_text = if real_double {
-        format!(
-            "λ1 = λ2 = {:.6} is real and double: the tangent directions shrink at the same \
-             rate without turning",
-            l1.re
-        )
-    } else if !(l1.is_real() && l2.is_real()) {
-        format!(
-            "λ1 = {}, λ2 = {} are complex: the ring around the vertex turns a little at every \
-             level, so the surface spirals (twists) into the vertex",
-            fmt_z(l1),
-            fmt_z(l2)
-        )
-    } else if (l1.z() - l2.z()).norm() >= TOLERANCE {
-        format!(
-            "λ1 = {} and λ2 = {} differ: one tangent direction shrinks faster than the other, \
-             the rings flatten into ever thinner ellipses and the surface forms a crease or \
-             ridge through the vertex",
-            fmt_z(l1),
-            fmt_z(l2)
-        )
-    } else if l1.re <= TOLERANCE {
-        format!(
-            "λ1 = λ2 = {} is not positive: the ring around the vertex flips (or vanishes) from \
-             level to level, the surface oscillates around the vertex",
-            fmt_z(l1)
-        )
-    } else {
-        format!(
-            "λ1 = λ2 = {} has only one eigenvector (a Jordan block): the tangent plane is not \
-             spanned, the surface is not smooth at the vertex",
-            fmt_z(l1)
-        )
-    };
-    let dominant_gap = l2.modulus - l3.modulus > TOLERANCE;
-    let gap_text = if dominant_gap {
-        format!(
-            "|λ2| = {:.6} > |λ3| = {:.6}: everything but the tangent plane vanishes faster, so \
-             the surface flattens into a plane at the vertex",
-            l2.modulus, l3.modulus
-        )
-    } else {
-        format!(
-            "|λ3| = {:.6} is not smaller than |λ2| = {:.6}: a third direction shrinks as slowly \
-             as the tangent ones, so the neighbourhood does not flatten into a plane; the \
-             surface has a kink or a cone-like point at the vertex",
-            l3.modulus, l2.modulus
-        )
-    };
-    let check = &map.check;
-    let regular = check.holds();
-    let map_text = if regular {
-        format!(
-            "the characteristic map (the neighbourhood laid out by the two subdominant \
-             eigenvectors) is regular and one-to-one: its {} quads keep their orientation and \
-             the outer ring winds once around the centre without crossing itself",
-            map.quads.len()
-        )
-    } else if check.degenerate {
-        "the two subdominant eigenvectors do not span a plane (the characteristic map collapses \
-         onto a line or a point): there is no tangent plane, the surface has a crease or a \
-         point at the vertex"
-            .to_owned()
-    } else if check.winding != 1 {
-        format!(
-            "the characteristic map's outer ring winds {} times around the centre instead of \
-             once: the surface wraps around the vertex more than once (or not at all), it \
-             overlaps itself there",
-            check.winding
-        )
-    } else if let Some(&q) = check.folded_quads.first() {
-        let (sector, ring) = map.quad_sites.get(q).copied().unwrap_or((0, 0));
-        format!(
-            "{} of the characteristic map's {} quads fold over or are not convex (first: ring \
-             {ring}, sector {sector}): the map is not regular, the surface creases or folds \
-             near the vertex",
-            check.folded_quads.len(),
-            map.quads.len()
-        )
-    } else {
-        "the characteristic map's outer ring crosses itself: the map is not one-to-one, the \
-         surface overlaps itself near the vertex"
-            .to_owned()
-    };
-    let conditions = Conditions {
-        affine,
-        subdominant_real_double: real_double,
-        dominant_gap,
-        characteristic_map_regular: regular,
-    };
-    let verdict = if conditions.all() {
-        format!(
-            "C1 conditions hold: by Reif's criterion the limit surface is smooth (C1) at a \
-             vertex of valence {} (λ1 = {:.6}).",
-            m.valence, l1.re
-        )
-    } else {
-        let failed: Vec<(&str, &str)> = [
-            (conditions.affine, "affine invariance", affine_text.as_str()),
-            (
-                conditions.subdominant_real_double,
-                "a real double subdominant eigenvalue",
-                double_text.as_str(),
-            ),
-            (conditions.dominant_gap, "a dominant gap", gap_text.as_str()),
-            (
-                conditions.characteristic_map_regular,
-                "a regular characteristic map",
-                map_text.as_str(),
-            ),
-        ]
-        .into_iter()
-        .filter(|(holds, _, _)| !holds)
-        .map(|(_, name, text)| (name, text))
-        .collect();
-        let names: Vec<&str> = failed.iter().map(|(name, _)| *name).collect();
-        let first = failed.first().map_or("", |(_, text)| *text);
-        format!(
-            "Not C1 by Reif's criterion: it lacks {}. {}.",
-            names.join(", "),
-            capitalised(first)
-        )
-    };
+    let verdict = Verdict::of(m.valence, row_sum_error, &spectrum, &subdominant, &map);
     Ok(StencilAnalysis {
         valence: m.valence,
         scheme: m.scheme,
@@ -359,14 +203,6 @@ pub fn analyse_matrix(m: &LocalMatrix, params: &Params) -> Result<StencilAnalysi
         spectrum,
         subdominant,
         characteristic_map: map,
-        c1: conditions.all(),
-        conditions,
-        explanations: Explanations {
-            affine: affine_text,
-            subdominant_real_double: double_text,
-            dominant_gap: gap_text,
-            characteristic_map_regular: map_text,
-        },
         verdict,
     })
 }
@@ -397,8 +233,9 @@ mod tests {
             assert!(l1.im.abs() < 1e-9 && l2.im.abs() < 1e-9);
             assert_eq!(a.size, 6 * n + 1);
             // Catmull–Clark is C1 at every valence.
-            assert!(a.c1, "n={n}: {}", a.verdict);
-            assert!(a.verdict.starts_with("C1 conditions hold"));
+            assert!(a.c1(), "n={n}: {}", a.verdict);
+            assert_eq!(a.verdict.failed(), [], "n={n}");
+            assert_eq!(a.verdict.subdominant_real_double.lambda1, l1);
             // The one-ring matrix of the literature has the same λ1.
             let small = local_matrix_with_rings(n, &p, 1).unwrap();
             let s = spectrum(&small).unwrap();
@@ -420,7 +257,7 @@ mod tests {
             assert!((l2.re - 0.5).abs() < 1e-9, "{p:?}: {l2:?}");
             assert!(l1.im.abs() < 1e-9 && l2.im.abs() < 1e-9);
             assert!((l3.modulus - 0.25).abs() < 1e-9, "{p:?}: {l3:?}");
-            assert!(a.c1, "{p:?}: {}", a.verdict);
+            assert!(a.c1(), "{p:?}: {}", a.verdict);
             // The regular 4-point tensor product (see the test below).
             if p.scheme == Scheme::Interpolating {
                 let g = &a.spectrum.groups;
@@ -443,5 +280,85 @@ mod tests {
         assert_eq!(json["size"], 37);
         assert!(json["conditions"]["affine"].is_boolean());
         assert!(json["explanations"]["dominant_gap"].is_string());
+    }
+
+    /// Scripts read the report's fields by name: every one of them is there,
+    /// with the meaning it had when the verdict was plain booleans and text.
+    #[test]
+    fn the_report_keeps_its_fields() {
+        for (n, p) in [
+            (5, params(Scheme::CatmullClark, Preset::Exam)),
+            (6, params(Scheme::Interpolating, Preset::Opposite)),
+        ] {
+            let a = analyse(n, &p).unwrap();
+            let json = serde_json::to_value(&a).unwrap();
+            let keys: Vec<&str> = json
+                .as_object()
+                .unwrap()
+                .keys()
+                .map(String::as_str)
+                .collect();
+            for key in [
+                "valence",
+                "scheme",
+                "rules",
+                "tension",
+                "rings",
+                "size",
+                "row_sum_error",
+                "spectrum",
+                "subdominant",
+                "characteristic_map",
+                "conditions",
+                "explanations",
+                "c1",
+                "verdict",
+            ] {
+                assert!(keys.contains(&key), "{key} missing: {keys:?}");
+            }
+            for key in ["eigenvalues", "groups"] {
+                assert!(json["spectrum"][key].is_array(), "{key}");
+            }
+            for key in ["lambda1", "lambda2", "lambda3", "eigenvectors"] {
+                assert!(!json["subdominant"][key].is_null(), "{key}");
+            }
+            assert!(json["subdominant"]["independent"].is_boolean());
+            let map = &json["characteristic_map"];
+            for key in [
+                "points",
+                "quads",
+                "quad_sites",
+                "outer_loop",
+                "folded_quads",
+            ] {
+                let v = if key == "folded_quads" {
+                    &map["check"][key]
+                } else {
+                    &map[key]
+                };
+                assert!(v.is_array(), "{key}");
+            }
+            assert!(map["scale"].is_number() && map["check"]["winding"].is_number());
+            assert!(map["check"]["degenerate"].is_boolean());
+            assert!(map["check"]["outer_ring_simple"].is_boolean());
+            let v = &a.verdict;
+            assert_eq!(json["conditions"].as_object().unwrap().len(), 4);
+            assert_eq!(json["explanations"].as_object().unwrap().len(), 4);
+            for c in Condition::ALL {
+                assert_eq!(json["conditions"][c.id()], v.holds_for(c), "{}", c.id());
+                assert_eq!(json["explanations"][c.id()], v.explanation(c), "{}", c.id());
+            }
+            assert_eq!(json["c1"], a.c1());
+            assert_eq!(json["verdict"], v.to_string());
+            // Added: each condition with its numbers.
+            let numbers = &json["condition_numbers"];
+            assert_eq!(numbers["affine"]["lambda0_multiplicity"], 1);
+            assert_eq!(
+                numbers["dominant_gap"]["lambda3_modulus"],
+                a.subdominant.lambda3.modulus
+            );
+            assert_eq!(numbers["subdominant_real_double"]["eigenvectors"], 2);
+            assert_eq!(numbers["characteristic_map_regular"]["check"], map["check"]);
+        }
     }
 }
