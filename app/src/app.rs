@@ -1,68 +1,43 @@
 //! The shell: topic list on the left, the topic's central view, its controls
-//! on the right; menus, shortcuts, file opening, notices, themes and saved state.
+//! on the right; menus, shortcuts, file opening, notices, themes and saved
+//! state. It knows the topics only through [`crate::topics::registry`] and
+//! the [`Topic`] trait.
 
 use std::path::PathBuf;
 use std::sync::mpsc;
 
-use egui::{Color32, RichText};
+use egui::RichText;
+use gfxlab_core::Mesh;
 
+use crate::files::{Dialog, DialogPoll, FileKind};
+use crate::meshes::{self, MeshSource};
 use crate::notices::Notices;
+use crate::state::AppState;
+use crate::theme::ThemeChoice;
 use crate::topic::{Topic, TopicContext};
-use crate::topics::ray::{RayState, RayTopic};
-use crate::topics::sphere::{SphereState, SphereTopic};
-use crate::topics::subdivision::{SubdivisionState, SubdivisionTopic};
-use crate::topics::viewer::{MeshViewer, ViewerState};
-
-/// Light or dark look, for the UI and the viewport background.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
-pub enum ThemeChoice {
-    #[default]
-    Dark,
-    Light,
-}
-
-impl ThemeChoice {
-    pub fn egui_theme(self) -> egui::Theme {
-        match self {
-            Self::Dark => egui::Theme::Dark,
-            Self::Light => egui::Theme::Light,
-        }
-    }
-
-    pub fn viewport_background(self) -> Color32 {
-        match self {
-            Self::Dark => Color32::from_rgb(30, 32, 38),
-            Self::Light => Color32::from_rgb(236, 237, 240),
-        }
-    }
-}
-
-/// Everything saved between runs (window size is saved by eframe itself).
-#[derive(Clone, Debug, PartialEq, Default, serde::Serialize, serde::Deserialize)]
-#[serde(default)]
-pub struct AppState {
-    pub theme: ThemeChoice,
-    /// Id of the topic that was open.
-    pub topic: String,
-    pub viewer: ViewerState,
-    pub ray: RayState,
-    pub sphere: SphereState,
-    pub subdivision: SubdivisionState,
-}
-
-/// The topic ids in list order.
-pub const TOPIC_IDS: &[&str] = &["viewer", "ray", "sphere", "subdivision"];
 
 /// Files up to this size load on the UI thread (instantly); larger ones on a
 /// worker thread with a progress notice and a Cancel button.
 const SYNC_LOAD_LIMIT: u64 = 16 * 1024 * 1024;
 
-enum Background {
-    Dialog(mpsc::Receiver<Option<PathBuf>>),
-    Load {
-        path: PathBuf,
-        receiver: mpsc::Receiver<Result<gfxlab_core::Mesh, String>>,
-    },
+/// Ctrl+1 … Ctrl+9 pick the topic at that place in the list.
+const TOPIC_KEYS: [egui::Key; 9] = [
+    egui::Key::Num1,
+    egui::Key::Num2,
+    egui::Key::Num3,
+    egui::Key::Num4,
+    egui::Key::Num5,
+    egui::Key::Num6,
+    egui::Key::Num7,
+    egui::Key::Num8,
+    egui::Key::Num9,
+];
+
+/// A mesh file read on a worker thread, for the topic at `topic` in the list.
+struct Loading {
+    path: PathBuf,
+    topic: usize,
+    receiver: mpsc::Receiver<Result<Mesh, String>>,
 }
 
 /// The state saved last time, or the defaults when there is none or it
@@ -76,13 +51,11 @@ pub fn restore_state(storage: Option<&dyn eframe::Storage>) -> AppState {
 pub struct GfxApp {
     theme: ThemeChoice,
     current: usize,
-    viewer: MeshViewer,
-    ray: RayTopic,
-    sphere: SphereTopic,
-    subdivision: SubdivisionTopic,
+    topics: Vec<Box<dyn Topic>>,
     notices: Notices,
     render_state: Option<egui_wgpu::RenderState>,
-    background: Option<Background>,
+    open_dialog: Option<Dialog<PathBuf>>,
+    loading: Option<Loading>,
     show_about: bool,
 }
 
@@ -102,61 +75,67 @@ impl GfxApp {
         render_state: Option<egui_wgpu::RenderState>,
         state: AppState,
     ) -> Self {
-        let (viewer, problem) = MeshViewer::new(state.viewer);
         let mut notices = Notices::default();
-        if let Some(problem) = problem {
-            notices.error(format!(
-                "The mesh from last time could not be reopened. {problem}"
-            ));
-        }
-        let (subdivision, problem) = SubdivisionTopic::new(state.subdivision);
-        if let Some(problem) = problem {
-            notices.error(format!(
-                "The subdivision mesh from last time could not be reopened. {problem}"
-            ));
-        }
+        let (theme, topic) = (state.theme, state.topic.clone());
+        let topics = crate::topics::registry(state, &mut notices);
         if render_state.is_none() {
             notices.error(
                 "No graphics adapter was found, so the 3D view is off. Everything else works.",
             );
         }
-        let current = TOPIC_IDS
-            .iter()
-            .position(|id| *id == state.topic)
-            .unwrap_or(0);
-        ctx.set_theme(state.theme.egui_theme());
+        let current = topics.iter().position(|t| t.id() == topic).unwrap_or(0);
+        ctx.set_theme(theme.egui_theme());
         Self {
-            theme: state.theme,
+            theme,
             current,
-            viewer,
-            ray: RayTopic::new(&state.ray),
-            sphere: SphereTopic::new(state.sphere),
-            subdivision,
+            topics,
             notices,
             render_state,
-            background: None,
+            open_dialog: None,
+            loading: None,
             show_about: false,
         }
     }
 
     pub fn state(&self) -> AppState {
-        AppState {
+        let mut state = AppState {
             theme: self.theme,
             topic: self.topic_id().to_owned(),
-            viewer: self.viewer.state(),
-            ray: self.ray.state(),
-            sphere: self.sphere.state(),
-            subdivision: self.subdivision.state(),
+            ..AppState::default()
+        };
+        for topic in &self.topics {
+            topic.save(&mut state);
         }
+        state
     }
 
+    /// The ids of the registered topics, in list order.
+    pub fn topic_ids(&self) -> Vec<&'static str> {
+        self.topics.iter().map(|topic| topic.id()).collect()
+    }
+
+    /// The id of the topic on screen.
     pub fn topic_id(&self) -> &'static str {
-        TOPIC_IDS.get(self.current).copied().unwrap_or("viewer")
+        self.current_topic().id()
+    }
+
+    fn current_topic(&self) -> &dyn Topic {
+        self.topics
+            .get(self.current)
+            .expect("`current` is only ever set to an index of the topic list")
+            .as_ref()
+    }
+
+    fn current_topic_mut(&mut self) -> &mut dyn Topic {
+        self.topics
+            .get_mut(self.current)
+            .expect("`current` is only ever set to an index of the topic list")
+            .as_mut()
     }
 
     /// Switch topic by id; false when no topic has that id.
     pub fn select_topic(&mut self, id: &str) -> bool {
-        match TOPIC_IDS.iter().position(|t| *t == id) {
+        match self.topics.iter().position(|topic| topic.id() == id) {
             Some(index) => {
                 self.current = index;
                 true
@@ -165,12 +144,26 @@ impl GfxApp {
         }
     }
 
-    pub fn viewer(&self) -> &MeshViewer {
-        &self.viewer
+    /// The registered topic of type `T`, to read it (tests and figures).
+    ///
+    /// # Panics
+    /// When `T` is not a registered topic type: a mistake in the caller.
+    pub fn topic<T: Topic>(&self) -> &T {
+        self.topics
+            .iter()
+            .find_map(|topic| (topic.as_ref() as &dyn std::any::Any).downcast_ref::<T>())
+            .expect("every topic type is registered once in `topics::registry`")
     }
 
-    pub fn viewer_mut(&mut self) -> &mut MeshViewer {
-        &mut self.viewer
+    /// The registered topic of type `T`, to change it (tests and figures).
+    ///
+    /// # Panics
+    /// When `T` is not a registered topic type: a mistake in the caller.
+    pub fn topic_mut<T: Topic>(&mut self) -> &mut T {
+        self.topics
+            .iter_mut()
+            .find_map(|topic| (topic.as_mut() as &mut dyn std::any::Any).downcast_mut::<T>())
+            .expect("every topic type is registered once in `topics::registry`")
     }
 
     pub fn notices(&self) -> &Notices {
@@ -182,127 +175,100 @@ impl GfxApp {
         ctx.set_theme(theme.egui_theme());
     }
 
-    /// The topic at `index` in [`TOPIC_IDS`] order (one arm per topic as they are added).
-    fn topic_mut(&mut self, index: usize) -> &mut dyn Topic {
-        match TOPIC_IDS.get(index).copied() {
-            Some("ray") => &mut self.ray,
-            Some("sphere") => &mut self.sphere,
-            Some("subdivision") => &mut self.subdivision,
-            _ => &mut self.viewer,
-        }
-    }
-
     /// The 3D view of the topic on screen, if it has one.
     pub fn current_viewport_mut(&mut self) -> Option<&mut crate::viewport::Viewport> {
-        let current = self.current;
-        self.topic_mut(current).viewport_mut()
+        self.current_topic_mut().viewport_mut()
     }
 
-    pub fn ray(&self) -> &RayTopic {
-        &self.ray
-    }
-
-    pub fn ray_mut(&mut self) -> &mut RayTopic {
-        &mut self.ray
-    }
-
-    pub fn sphere(&self) -> &SphereTopic {
-        &self.sphere
-    }
-
-    pub fn sphere_mut(&mut self) -> &mut SphereTopic {
-        &mut self.sphere
-    }
-
-    pub fn subdivision(&self) -> &SubdivisionTopic {
-        &self.subdivision
-    }
-
-    pub fn subdivision_mut(&mut self) -> &mut SubdivisionTopic {
-        &mut self.subdivision
-    }
-
-    fn topic_titles(&mut self) -> Vec<(&'static str, &'static str)> {
-        (0..TOPIC_IDS.len())
-            .map(|i| {
-                let topic = self.topic_mut(i);
-                (topic.title(), topic.summary())
-            })
-            .collect()
-    }
-
-    /// Open a file from disk into the viewer (small files at once, large ones
-    /// in the background), or into the subdivision topic when it is on
-    /// screen. A failure leaves the current mesh as it was.
-    pub fn open_path(&mut self, path: PathBuf) {
-        if self.topic_id() == "subdivision" {
-            if let Err(message) = self.subdivision.open_path(&path) {
-                self.notices.error(message);
-            }
-            return;
+    /// Where an opened mesh goes: the topic on screen when it shows meshes,
+    /// otherwise the first topic in the list that does (the mesh viewer),
+    /// which then comes on screen.
+    fn mesh_topic(&mut self) -> usize {
+        if self.current_topic_mut().meshes().is_some() {
+            return self.current;
         }
-        self.select_topic("viewer");
+        let index = self
+            .topics
+            .iter_mut()
+            .position(|topic| topic.meshes().is_some())
+            .expect("the registry holds a topic that shows meshes (the mesh viewer)");
+        self.current = index;
+        index
+    }
+
+    fn show_mesh(&mut self, topic: usize, source: MeshSource, mesh: Mesh) {
+        if let Some(target) = self.topics.get_mut(topic).and_then(|t| t.meshes()) {
+            target.show_mesh(source, mesh);
+        }
+    }
+
+    /// Open a mesh file (small files at once, large ones in the background)
+    /// in the topic on screen when it shows meshes, otherwise in the mesh
+    /// viewer. A failure leaves the current mesh as it was.
+    pub fn open_path(&mut self, path: PathBuf) {
+        let topic = self.mesh_topic();
         let size = std::fs::metadata(&path).map_or(0, |m| m.len());
         if size <= SYNC_LOAD_LIMIT {
-            if let Err(message) = self.viewer.open_path(&path) {
-                self.notices.error(message);
+            let source = MeshSource::File(path);
+            match meshes::load_source(&source) {
+                Ok(mesh) => self.show_mesh(topic, source, mesh),
+                Err(message) => self.notices.error(message),
             }
             return;
         }
         let (sender, receiver) = mpsc::channel();
         let worker_path = path.clone();
         std::thread::spawn(move || {
-            let result = gfxlab_core::load_mesh_file(&worker_path)
-                .map_err(|e| crate::topics::viewer::import_message(&e));
+            let result = meshes::load_source(&MeshSource::File(worker_path));
             // The receiver is gone when the user cancelled; nothing to do then.
             let _ = sender.send(result);
         });
-        self.background = Some(Background::Load { path, receiver });
+        self.loading = Some(Loading {
+            path,
+            topic,
+            receiver,
+        });
     }
 
-    fn open_dialog(&mut self) {
-        if self.background.is_some() {
+    /// Open a built-in mesh, as [`GfxApp::open_path`] opens a file.
+    pub fn open_asset(&mut self, id: &str) {
+        let topic = self.mesh_topic();
+        let source = MeshSource::Asset(id.to_owned());
+        match meshes::load_source(&source) {
+            Ok(mesh) => self.show_mesh(topic, source, mesh),
+            Err(message) => self.notices.error(message),
+        }
+    }
+
+    fn start_open_dialog(&mut self) {
+        if self.open_dialog.is_some() || self.loading.is_some() {
             return;
         }
-        let (sender, receiver) = mpsc::channel();
-        std::thread::spawn(move || {
-            let picked = rfd::FileDialog::new()
-                .set_title("Open a mesh")
-                .add_filter("Meshes (glTF, GLB, OBJ)", &["glb", "gltf", "obj"])
-                .add_filter("All files", &["*"])
-                .pick_file();
-            let _ = sender.send(picked);
-        });
-        self.background = Some(Background::Dialog(receiver));
+        self.open_dialog = Some(Dialog::open("Open a mesh", FileKind::Mesh, |path| path));
     }
 
     fn poll_background(&mut self, ctx: &egui::Context) {
-        let Some(task) = self.background.take() else {
+        if let Some(dialog) = self.open_dialog.take() {
+            match dialog.poll(ctx) {
+                DialogPoll::Done(path) => self.open_path(path),
+                DialogPoll::Closed => {}
+                DialogPoll::Waiting => self.open_dialog = Some(dialog),
+            }
+        }
+        let Some(loading) = self.loading.take() else {
             return;
         };
-        match task {
-            Background::Dialog(receiver) => match receiver.try_recv() {
-                Ok(Some(path)) => self.open_path(path),
-                Ok(None) | Err(mpsc::TryRecvError::Disconnected) => {}
-                Err(mpsc::TryRecvError::Empty) => {
-                    self.background = Some(Background::Dialog(receiver));
-                    ctx.request_repaint_after(std::time::Duration::from_millis(100));
-                }
-            },
-            Background::Load { path, receiver } => match receiver.try_recv() {
-                Ok(Ok(mesh)) => self
-                    .viewer
-                    .set_mesh(crate::topics::viewer::MeshSource::File(path), mesh),
-                Ok(Err(message)) => self.notices.error(message),
-                Err(mpsc::TryRecvError::Disconnected) => self.notices.error(format!(
-                    "Loading {} stopped unexpectedly; the current mesh is unchanged.",
-                    path.display()
-                )),
-                Err(mpsc::TryRecvError::Empty) => {
-                    self.background = Some(Background::Load { path, receiver });
-                    ctx.request_repaint_after(std::time::Duration::from_millis(50));
-                }
-            },
+        match loading.receiver.try_recv() {
+            Ok(Ok(mesh)) => self.show_mesh(loading.topic, MeshSource::File(loading.path), mesh),
+            Ok(Err(message)) => self.notices.error(message),
+            Err(mpsc::TryRecvError::Disconnected) => self.notices.error(format!(
+                "Loading {} stopped unexpectedly; the current mesh is unchanged.",
+                loading.path.display()
+            )),
+            Err(mpsc::TryRecvError::Empty) => {
+                self.loading = Some(loading);
+                ctx.request_repaint_after(std::time::Duration::from_millis(50));
+            }
         }
     }
 
@@ -321,21 +287,12 @@ impl GfxApp {
             || "the dropped file".to_owned(),
             |n| n.to_string_lossy().into_owned(),
         );
-        let into_subdivision = self.topic_id() == "subdivision";
-        if !into_subdivision {
-            self.select_topic("viewer");
-        }
+        let topic = self.mesh_topic();
         match file.bytes() {
-            Ok(bytes) => {
-                let opened = if into_subdivision {
-                    self.subdivision.open_bytes(&name, &bytes)
-                } else {
-                    self.viewer.open_bytes(&name, &bytes)
-                };
-                if let Err(message) = opened {
-                    self.notices.error(message);
-                }
-            }
+            Ok(bytes) => match meshes::load_bytes(&name, &bytes) {
+                Ok(mesh) => self.show_mesh(topic, MeshSource::Dropped(name), mesh),
+                Err(message) => self.notices.error(message),
+            },
             Err(reason) => self.notices.error(format!("cannot open {name}: {reason}")),
         }
     }
@@ -345,27 +302,15 @@ impl GfxApp {
         let quit = egui::KeyboardShortcut::new(egui::Modifiers::COMMAND, egui::Key::Q);
         let theme = egui::KeyboardShortcut::new(egui::Modifiers::COMMAND, egui::Key::T);
         if ctx.input_mut(|i| i.consume_shortcut(&open)) {
-            self.open_dialog();
+            self.start_open_dialog();
         }
         if ctx.input_mut(|i| i.consume_shortcut(&quit)) {
             ctx.send_viewport_cmd(egui::ViewportCommand::Close);
         }
         if ctx.input_mut(|i| i.consume_shortcut(&theme)) {
-            let next = match self.theme {
-                ThemeChoice::Dark => ThemeChoice::Light,
-                ThemeChoice::Light => ThemeChoice::Dark,
-            };
-            self.set_theme(ctx, next);
+            self.set_theme(ctx, self.theme.toggled());
         }
-        // Ctrl+1 … Ctrl+9 pick a topic.
-        let keys = [
-            egui::Key::Num1,
-            egui::Key::Num2,
-            egui::Key::Num3,
-            egui::Key::Num4,
-            egui::Key::Num5,
-        ];
-        for (index, key) in keys.into_iter().enumerate().take(TOPIC_IDS.len()) {
+        for (index, key) in TOPIC_KEYS.into_iter().enumerate().take(self.topics.len()) {
             let shortcut = egui::KeyboardShortcut::new(egui::Modifiers::COMMAND, key);
             if ctx.input_mut(|i| i.consume_shortcut(&shortcut)) {
                 self.current = index;
@@ -380,15 +325,12 @@ impl GfxApp {
                     .add(egui::Button::new("Open\u{2026}").shortcut_text("Ctrl+O"))
                     .clicked()
                 {
-                    self.open_dialog();
+                    self.start_open_dialog();
                 }
                 ui.menu_button("Built-in meshes", |ui| {
                     for asset in gfxlab_core::assets::ASSETS {
                         if ui.button(asset.title).clicked() {
-                            self.select_topic("viewer");
-                            if let Err(message) = self.viewer.open_asset(asset.id) {
-                                self.notices.error(message);
-                            }
+                            self.open_asset(asset.id);
                         }
                     }
                 });
@@ -402,17 +344,13 @@ impl GfxApp {
             });
             ui.menu_button("View", |ui| {
                 let ctx = ui.ctx().clone();
-                if ui
-                    .radio(self.theme == ThemeChoice::Dark, "Dark theme")
-                    .clicked()
-                {
-                    self.set_theme(&ctx, ThemeChoice::Dark);
-                }
-                if ui
-                    .radio(self.theme == ThemeChoice::Light, "Light theme")
-                    .clicked()
-                {
-                    self.set_theme(&ctx, ThemeChoice::Light);
+                for (theme, label) in [
+                    (ThemeChoice::Dark, "Dark theme"),
+                    (ThemeChoice::Light, "Light theme"),
+                ] {
+                    if ui.radio(self.theme == theme, label).clicked() {
+                        self.set_theme(&ctx, theme);
+                    }
                 }
                 ui.label(RichText::new("Ctrl+T switches theme").small().weak());
             });
@@ -430,26 +368,36 @@ impl GfxApp {
         ui.label(RichText::new("Advanced graphics, hands on").small().weak());
         ui.separator();
         ui.label(RichText::new("Topics").strong());
-        for (index, (title, summary)) in self.topic_titles().into_iter().enumerate() {
+        let mut picked = None;
+        for (index, topic) in self.topics.iter().enumerate() {
+            let hover = match index {
+                0..9 => format!("{}\nCtrl+{}", topic.summary(), index + 1),
+                _ => topic.summary().to_owned(),
+            };
             let response = ui
-                .selectable_label(self.current == index, title)
-                .on_hover_text(format!("{summary}\nCtrl+{}", index + 1));
+                .selectable_label(self.current == index, topic.title())
+                .on_hover_text(hover);
             if response.clicked() {
-                self.current = index;
+                picked = Some(index);
             }
         }
-        if let Some(Background::Load { path, .. }) = &self.background {
+        if let Some(index) = picked {
+            self.current = index;
+        }
+        if let Some(loading) = &self.loading {
             ui.separator();
             ui.horizontal(|ui| {
                 ui.spinner();
                 ui.label(format!(
                     "Loading {}",
-                    path.file_name()
+                    loading
+                        .path
+                        .file_name()
                         .map_or_else(String::new, |n| n.to_string_lossy().into_owned())
                 ));
             });
             if ui.button("Cancel").clicked() {
-                self.background = None;
+                self.loading = None;
             }
         }
     }
@@ -470,11 +418,10 @@ impl GfxApp {
 
         let render_state = self.render_state.clone();
         let theme = self.theme;
-        let current = self.current;
         let mut notices = std::mem::take(&mut self.notices);
         let central;
         {
-            let topic = self.topic_mut(current);
+            let topic = self.current_topic_mut();
             let mut cx = TopicContext {
                 render_state: render_state.as_ref(),
                 notices: &mut notices,
@@ -541,7 +488,11 @@ mod tests {
     use std::collections::HashMap;
 
     use super::*;
-    use crate::topics::viewer::{MeshSource, ViewerOptions};
+    use crate::state::ray::RayState;
+    use crate::state::sphere::SphereState;
+    use crate::state::subdivision::{SavedParams, SubdivisionState, View};
+    use crate::state::viewer::{DEFAULT_ASSET, ViewerOptions, ViewerState};
+    use crate::topics::viewer::MeshViewer;
     use crate::viewport::{OrbitCamera, Shading};
 
     #[derive(Default)]
@@ -592,7 +543,6 @@ mod tests {
 
     /// Edited rules, a finer level and other views must all come back.
     fn custom_subdivision() -> SubdivisionState {
-        use crate::topics::subdivision::{SavedParams, View};
         use gfxlab_core::subdivision::{Preset, RuleSet, Scheme};
         let mut rules = RuleSet::preset(Preset::Kobbelt { omega: 0.7 });
         if let Some(rule) = rules.entries.get_mut(&5) {
@@ -623,9 +573,12 @@ mod tests {
         let restored = restore_state(Some(&storage));
         assert_eq!(restored, custom_state());
         let app = GfxApp::from_state(&ctx, None, restored);
-        assert_eq!(app.viewer().source(), &MeshSource::Asset("grid".to_owned()));
         assert_eq!(
-            app.viewer().viewport.camera,
+            app.topic::<MeshViewer>().source(),
+            &MeshSource::Asset("grid".to_owned())
+        );
+        assert_eq!(
+            app.topic::<MeshViewer>().viewport.camera,
             custom_state().viewer.camera.unwrap()
         );
         assert_eq!(ctx.theme(), egui::Theme::Light);
@@ -646,8 +599,8 @@ mod tests {
         state.viewer.source = MeshSource::File("/nonexistent/mesh.glb".into());
         let app = GfxApp::from_state(&ctx, None, state);
         assert_eq!(
-            app.viewer().source(),
-            &MeshSource::Asset(crate::topics::viewer::DEFAULT_ASSET.to_owned())
+            app.topic::<MeshViewer>().source(),
+            &MeshSource::Asset(DEFAULT_ASSET.to_owned())
         );
         let texts: Vec<&str> = app
             .notices()
@@ -657,7 +610,10 @@ mod tests {
             .collect();
         assert!(texts.iter().any(|t| t.contains("mesh.glb")), "{texts:?}");
         // The display options survive even when the file does not.
-        assert_eq!(app.viewer().options, custom_state().viewer.options);
+        assert_eq!(
+            app.topic::<MeshViewer>().options,
+            custom_state().viewer.options
+        );
     }
 
     #[test]
@@ -670,7 +626,7 @@ mod tests {
             ..OrbitCamera::default()
         });
         let app = GfxApp::from_state(&ctx, None, state);
-        let camera = app.viewer().viewport.camera;
+        let camera = app.topic::<MeshViewer>().viewport.camera;
         assert!(camera.distance.is_finite() && camera.pitch < 1.6);
     }
 }

@@ -1,8 +1,148 @@
-//! Writing files safely: every save goes to a temporary file beside the
-//! target and is renamed into place, so a crash mid-write never leaves half a file.
+//! Files in and out, written once for every topic and command: saves go to a
+//! temporary file beside the target and are renamed into place (a crash
+//! mid-write never leaves half a file); meshes are written in the format
+//! their name asks for; native file dialogs run on a worker thread, with the
+//! work on the chosen path, so the window keeps drawing.
 
 use std::io::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::mpsc;
+
+use gfxlab_core::{Mesh, MeshFormat, subdivision::RuleSet};
+
+/// What a file dialog offers to open or save.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FileKind {
+    /// Meshes to open: glTF, GLB or OBJ.
+    Mesh,
+    /// A mesh to write: GLB, glTF or OBJ by the name's ending.
+    MeshExport,
+    /// A gfxlab rule set (.json).
+    Rules,
+}
+
+impl FileKind {
+    fn filters(self) -> &'static [(&'static str, &'static [&'static str])] {
+        match self {
+            Self::Mesh => &[
+                ("Meshes (glTF, GLB, OBJ)", &["glb", "gltf", "obj"]),
+                ("All files", &["*"]),
+            ],
+            Self::MeshExport => &[
+                ("Binary glTF (.glb)", &["glb"]),
+                ("glTF (.gltf)", &["gltf"]),
+                ("Wavefront OBJ (.obj)", &["obj"]),
+            ],
+            Self::Rules => &[("gfxlab rules (.json)", &["json"])],
+        }
+    }
+}
+
+/// What a [`Dialog`] has to say this frame.
+#[derive(Debug, PartialEq)]
+pub enum DialogPoll<T> {
+    /// The dialog is open or the work on the chosen file is running.
+    Waiting,
+    /// The work on the chosen file finished with this.
+    Done(T),
+    /// The user closed the dialog without choosing a file.
+    Closed,
+}
+
+/// A native open or save dialog on a worker thread, followed there by the
+/// work to do with the chosen path (reading, subdividing, writing).
+pub struct Dialog<T> {
+    receiver: mpsc::Receiver<T>,
+}
+
+impl<T: Send + 'static> Dialog<T> {
+    /// Ask for a file to open, then run `work` on it.
+    pub fn open(
+        title: &str,
+        kind: FileKind,
+        work: impl FnOnce(PathBuf) -> T + Send + 'static,
+    ) -> Self {
+        Self::spawn(Self::dialog(title, kind), false, work)
+    }
+
+    /// Ask where to save (suggesting `file_name`), then run `work` on the path.
+    pub fn save(
+        title: &str,
+        file_name: &str,
+        kind: FileKind,
+        work: impl FnOnce(PathBuf) -> T + Send + 'static,
+    ) -> Self {
+        Self::spawn(
+            Self::dialog(title, kind).set_file_name(file_name),
+            true,
+            work,
+        )
+    }
+
+    fn dialog(title: &str, kind: FileKind) -> rfd::FileDialog {
+        kind.filters().iter().fold(
+            rfd::FileDialog::new().set_title(title),
+            |dialog, (name, extensions)| dialog.add_filter(*name, extensions),
+        )
+    }
+
+    fn spawn(
+        dialog: rfd::FileDialog,
+        save: bool,
+        work: impl FnOnce(PathBuf) -> T + Send + 'static,
+    ) -> Self {
+        let (sender, receiver) = mpsc::channel();
+        std::thread::spawn(move || {
+            let picked = if save {
+                dialog.save_file()
+            } else {
+                dialog.pick_file()
+            };
+            if let Some(path) = picked {
+                // The receiver is gone when the topic was dropped; nothing to do then.
+                let _ = sender.send(work(path));
+            }
+        });
+        Self { receiver }
+    }
+
+    /// What happened since the last frame; asks for another frame while waiting.
+    pub fn poll(&self, ctx: &egui::Context) -> DialogPoll<T> {
+        match self.receiver.try_recv() {
+            Ok(result) => DialogPoll::Done(result),
+            Err(mpsc::TryRecvError::Disconnected) => DialogPoll::Closed,
+            Err(mpsc::TryRecvError::Empty) => {
+                ctx.request_repaint_after(std::time::Duration::from_millis(100));
+                DialogPoll::Waiting
+            }
+        }
+    }
+}
+
+/// The mesh format `path`'s name asks for, or why there is none.
+pub fn mesh_format(path: &Path) -> Result<MeshFormat, String> {
+    let name = path.display().to_string();
+    MeshFormat::detect(&name, &[])
+        .ok_or_else(|| format!("{name}: the file name must end in .glb, .gltf or .obj"))
+}
+
+/// Write `mesh` to `path` atomically in `format`.
+pub fn write_mesh(mesh: &Mesh, format: MeshFormat, path: &Path) -> Result<(), String> {
+    let bytes = gfxlab_core::io::encode_mesh(mesh, format);
+    write_atomically(path, &bytes).map_err(|e| format!("could not write {}: {e}", path.display()))
+}
+
+/// Read a rule-set file (at most 1 MiB), refusing anything corrupt.
+pub fn read_rules(path: &Path) -> Result<RuleSet, String> {
+    RuleSet::read_file(path).map_err(|e| format!("cannot open {}: {e}", path.display()))
+}
+
+/// Write `rules` to `path` atomically.
+pub fn save_rules(rules: &RuleSet, path: &Path) -> Result<String, String> {
+    write_atomically(path, rules.to_json().as_bytes())
+        .map_err(|e| format!("could not write {}: {e}", path.display()))?;
+    Ok(format!("Saved the rules to {}.", path.display()))
+}
 
 /// Write to a temporary file beside `path`, then rename it into place, so a
 /// crash mid-write never leaves half a file.

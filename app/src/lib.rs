@@ -6,11 +6,16 @@ pub mod cli;
 pub mod files;
 pub mod headless;
 pub mod history;
+pub mod meshes;
 pub mod notices;
+pub mod state;
+pub mod theme;
 pub mod topic;
 pub mod topics;
 pub mod viewport;
 pub mod widgets;
 pub mod worker;
 
-pub use app::{AppState, GfxApp, ThemeChoice};
+pub use app::GfxApp;
+pub use state::AppState;
+pub use theme::ThemeChoice;

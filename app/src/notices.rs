@@ -98,3 +98,18 @@ impl Notices {
         }
     }
 }
+/// A subdivision error in plain words.
+pub fn plain(error: &gfxlab_core::subdivision::SubdivisionError) -> String {
+    match error {
+        gfxlab_core::subdivision::SubdivisionError::Topology(t) => {
+            format!("This mesh cannot be subdivided: {t}.")
+        }
+        other => {
+            let mut s = other.to_string();
+            if let Some(first) = s.get_mut(0..1) {
+                first.make_ascii_uppercase();
+            }
+            format!("{s}.")
+        }
+    }
+}

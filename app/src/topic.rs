@@ -1,23 +1,31 @@
-//! The small trait every topic implements, and what the shell lends it each frame.
+//! The trait every topic implements, and what the shell lends it each frame.
 
+use gfxlab_core::Mesh;
+
+use crate::meshes::MeshSource;
 use crate::notices::Notices;
+use crate::state::AppState;
+use crate::theme::ThemeChoice;
 
 /// What the shell lends a topic while it draws.
 pub struct TopicContext<'a> {
     /// The GPU, when an adapter exists (`None` shows a message instead of 3D).
     pub render_state: Option<&'a egui_wgpu::RenderState>,
     pub notices: &'a mut Notices,
-    pub theme: crate::app::ThemeChoice,
+    pub theme: ThemeChoice,
 }
 
 /// One teaching topic: a controls/explanation panel and a central view.
-pub trait Topic {
+/// Topics are registered in one list, [`crate::topics::registry`].
+pub trait Topic: std::any::Any {
     /// Stable identifier used on the command line (`--topic`) and in saved state.
     fn id(&self) -> &'static str;
     /// Name shown in the topic list.
     fn title(&self) -> &'static str;
     /// One sentence shown under the title in the topic list.
     fn summary(&self) -> &'static str;
+    /// Write this topic's part of the state that is saved and reproduced.
+    fn save(&self, state: &mut AppState);
     /// The right-hand panel: controls and explanation.
     fn controls_ui(&mut self, ui: &mut egui::Ui, cx: &mut TopicContext<'_>);
     /// The central area (usually the shared viewport).
@@ -26,4 +34,15 @@ pub trait Topic {
     fn viewport_mut(&mut self) -> Option<&mut crate::viewport::Viewport> {
         None
     }
+    /// The topic as a home for meshes the user opens or drops, if it is one.
+    fn meshes(&mut self) -> Option<&mut dyn OpensMeshes> {
+        None
+    }
+}
+
+/// A topic that shows a mesh the user opens (a file, dropped bytes or a
+/// built-in mesh); the shell reads the file and hands over the result.
+pub trait OpensMeshes {
+    /// Show `mesh`, read from `source`, in place of the current one.
+    fn show_mesh(&mut self, source: MeshSource, mesh: Mesh);
 }

@@ -26,7 +26,10 @@ use egui::{
 use egui_kittest::Harness;
 use egui_kittest::kittest::NodeT as _;
 use egui_kittest::kittest::Queryable;
-use gfxlab::app::TOPIC_IDS;
+use gfxlab::topics::ray::RayTopic;
+use gfxlab::topics::sphere::SphereTopic;
+use gfxlab::topics::subdivision::SubdivisionTopic;
+use gfxlab::topics::viewer::MeshViewer;
 use gfxlab::viewport::OrbitCamera;
 use gfxlab::{AppState, GfxApp};
 use gfxlab_tests::app_harness;
@@ -299,9 +302,14 @@ impl Drop for Monkey {
     }
 }
 
+/// The registered topics' ids, in list order.
+fn topic_ids() -> Vec<&'static str> {
+    GfxApp::from_state(&egui::Context::default(), None, AppState::default()).topic_ids()
+}
+
 impl Monkey {
     fn new(topic: &'static str, seed: u64, texts: &'static [&'static str]) -> Self {
-        let topic_index = TOPIC_IDS
+        let topic_index = topic_ids()
             .iter()
             .position(|t| *t == topic)
             .expect("a topic id");
@@ -668,7 +676,7 @@ impl Monkey {
     fn keep_meshes_small(&mut self) {
         let smaller = 4 + self.rng.next() % (MAX_SPHERE_BUDGET - 4);
         let app = self.harness.state_mut();
-        let sphere = app.sphere_mut();
+        let sphere = app.topic_mut::<SphereTopic>();
         let mut note = None;
         if sphere.state.budget > MAX_SPHERE_BUDGET {
             note = Some(format!(
@@ -678,7 +686,7 @@ impl Monkey {
             sphere.state.budget = smaller;
             sphere.replan();
         }
-        let sub = app.subdivision_mut();
+        let sub = app.topic_mut::<SubdivisionTopic>();
         while sub.state.level > 0
             && sub
                 .planned_faces()
@@ -698,7 +706,7 @@ impl Monkey {
     /// The ray topic refuses scenes its f32 views cannot draw (see
     /// [`fits_f32`]): whatever was typed or dragged, the scene still fits.
     fn assert_ray_scene_in_f32(&self) {
-        let q = *self.harness.state().ray().query();
+        let q = *self.harness.state().topic::<RayTopic>().query();
         assert!(
             fits_f32(&q),
             "after {} actions the ray scene does not fit f32: {q:?}",
@@ -860,11 +868,17 @@ impl Monkey {
 /// Every topic's 3D view camera.
 fn cameras(app: &mut GfxApp) -> Vec<(&'static str, OrbitCamera)> {
     let mut out = vec![
-        ("viewer", app.viewer().viewport.camera),
-        ("ray", app.ray().viewport.camera),
-        ("sphere", app.sphere().viewport.camera),
-        ("subdivision", app.subdivision().viewport.camera),
-        ("subdivision B", app.subdivision().viewport_b.camera),
+        ("viewer", app.topic::<MeshViewer>().viewport.camera),
+        ("ray", app.topic::<RayTopic>().viewport.camera),
+        ("sphere", app.topic::<SphereTopic>().viewport.camera),
+        (
+            "subdivision",
+            app.topic::<SubdivisionTopic>().viewport.camera,
+        ),
+        (
+            "subdivision B",
+            app.topic::<SubdivisionTopic>().viewport_b.camera,
+        ),
     ];
     if let Some(viewport) = app.current_viewport_mut() {
         out.push(("current", viewport.camera()));
@@ -900,11 +914,11 @@ fn assert_points_finite<'a>(points: impl IntoIterator<Item = &'a glam::Vec3>, wh
 fn assert_app_finite(app: &GfxApp, sent: usize) {
     let at = format!("after {sent} actions");
     assert_points_finite(
-        app.viewer().mesh().positions(),
+        app.topic::<MeshViewer>().mesh().positions(),
         &format!("viewer mesh {at}"),
     );
 
-    let q = app.ray().query();
+    let q = app.topic::<RayTopic>().query();
     assert!(
         q.eye.is_finite()
             && q.direction.is_finite()
@@ -918,12 +932,12 @@ fn assert_app_finite(app: &GfxApp, sent: usize) {
         fits_f32(q),
         "ray scene {at} does not fit the 3D view's f32: {q:?}"
     );
-    let far = app.ray().state().far_distance_radii;
+    let far = app.topic::<RayTopic>().state().far_distance_radii;
     assert!(far.is_finite() && far > 0.0, "ray far distance {at}: {far}");
-    for p in app.ray().section_handles() {
+    for p in app.topic::<RayTopic>().section_handles() {
         assert!(p.x.is_finite() && p.y.is_finite(), "ray handle {at}: {p:?}");
     }
-    if let Some(hit) = app.ray().intersection() {
+    if let Some(hit) = app.topic::<RayTopic>().intersection() {
         let quad = hit.quadratic;
         assert!(
             quad.a.is_finite() && quad.b.is_finite() && quad.c.is_finite(),
@@ -937,7 +951,7 @@ fn assert_app_finite(app: &GfxApp, sent: usize) {
         }
     }
 
-    let sphere = app.sphere();
+    let sphere = app.topic::<SphereTopic>();
     if let Some(shown) = &sphere.shown
         && let Some(mesh) = &shown.mesh
     {
@@ -945,7 +959,7 @@ fn assert_app_finite(app: &GfxApp, sent: usize) {
         assert_points_finite(&shown.new_vertices, &format!("sphere new vertices {at}"));
     }
 
-    let sub = app.subdivision();
+    let sub = app.topic::<SubdivisionTopic>();
     assert!(
         sub.state.params.tension.is_finite(),
         "subdivision tension {at}: {}",
@@ -957,7 +971,7 @@ fn assert_app_finite(app: &GfxApp, sent: usize) {
         "subdivision zebra stripes {at}: {stripes}"
     );
     assert!(
-        sub.state.level <= gfxlab::topics::subdivision::MAX_LEVEL,
+        sub.state.level <= gfxlab::state::subdivision::MAX_LEVEL,
         "subdivision level {at}: {}",
         sub.state.level
     );
@@ -1020,9 +1034,9 @@ fn monkey_subdivision() {
 
 #[test]
 fn the_monkey_covers_every_topic() {
-    assert_eq!(TOPIC_IDS, ["viewer", "ray", "sphere", "subdivision"]);
+    assert_eq!(topic_ids(), ["viewer", "ray", "sphere", "subdivision"]);
     let ids: Vec<&str> = EVENTS_PER_TOPIC.iter().map(|(t, _)| *t).collect();
-    assert_eq!(ids, TOPIC_IDS);
+    assert_eq!(ids, topic_ids());
     assert!(EVENTS_PER_TOPIC.iter().map(|(_, n)| n).sum::<usize>() >= 10_000);
     // The generator is deterministic: a seed replays the same actions.
     let mut a = Rng::new(DEFAULT_SEED);
@@ -1104,7 +1118,7 @@ fn a_ray_scene_too_large_for_f32_is_refused() {
     ]);
     harness.step();
     harness.step();
-    let q = *harness.state().ray().query();
+    let q = *harness.state().topic::<RayTopic>().query();
     assert!(fits_f32(&q), "the 3D view gets infinite coordinates: {q:?}");
     assert_eq!(
         q,
@@ -1138,7 +1152,11 @@ fn ray_seed_3_does_not_trip_the_plot() {
 
 /// Steps the app until the sphere topic's background build is done.
 fn wait_for_sphere(harness: &mut Harness<'_, GfxApp>) {
-    gfxlab_tests::step_while_busy(harness, |app| app.sphere().is_busy(), "the sphere");
+    gfxlab_tests::step_while_busy(
+        harness,
+        |app| app.topic::<SphereTopic>().is_busy(),
+        "the sphere",
+    );
 }
 
 /// Found by the monkey: the sphere topic built the step-through's split
@@ -1150,18 +1168,18 @@ fn the_split_stage_of_a_huge_sphere_is_built_in_the_background() {
     let mut harness = started_on("sphere", SIZE);
     let before = harness
         .state()
-        .sphere()
+        .topic::<SphereTopic>()
         .shown
         .as_ref()
         .map(|s| s.spec)
         .expect("the default sphere is shown");
     // What the budget slider at its right end and "1. split on the flat faces" do.
-    let sphere = harness.state_mut().sphere_mut();
+    let sphere = harness.state_mut().topic_mut::<SphereTopic>();
     sphere.state.budget = 10_000_000;
-    sphere.state.stage = gfxlab::topics::sphere::Stage::Split;
+    sphere.state.stage = gfxlab::state::sphere::Stage::Split;
     sphere.replan();
     harness.step();
-    let sphere = harness.state().sphere();
+    let sphere = harness.state().topic::<SphereTopic>();
     assert!(sphere.is_busy(), "the split stage is left to the worker");
     assert_eq!(
         sphere.shown.as_ref().map(|s| s.spec),
@@ -1169,7 +1187,12 @@ fn the_split_stage_of_a_huge_sphere_is_built_in_the_background() {
         "the previous mesh stays on screen meanwhile"
     );
     wait_for_sphere(&mut harness);
-    let shown = harness.state().sphere().shown.as_ref().expect("a mesh");
+    let shown = harness
+        .state()
+        .topic::<SphereTopic>()
+        .shown
+        .as_ref()
+        .expect("a mesh");
     assert_eq!(
         shown.spec,
         gfxlab_core::tessellation::SphereSpec::Split {
@@ -1177,7 +1200,7 @@ fn the_split_stage_of_a_huge_sphere_is_built_in_the_background() {
             level: 9
         }
     );
-    assert_eq!(shown.stage, gfxlab::topics::sphere::Stage::Split);
+    assert_eq!(shown.stage, gfxlab::state::sphere::Stage::Split);
     assert_eq!(shown.metrics.faces, 20 * 4_u64.pow(9));
 }
 
@@ -1191,15 +1214,15 @@ fn replaced_sphere_builds_are_skipped_not_piled_up() {
     let mut harness = started_on("sphere", SIZE);
     let bases = [Base::Icosahedron, Base::Octahedron];
     for change in 0..12 {
-        let sphere = harness.state_mut().sphere_mut();
+        let sphere = harness.state_mut().topic_mut::<SphereTopic>();
         sphere.state.method = Method::Split(bases[change % 2]);
         sphere.state.budget = 10_000_000;
-        sphere.state.stage = gfxlab::topics::sphere::Stage::Split;
+        sphere.state.stage = gfxlab::state::sphere::Stage::Split;
         sphere.replan();
         harness.step();
     }
     wait_for_sphere(&mut harness);
-    let sphere = harness.state().sphere();
+    let sphere = harness.state().topic::<SphereTopic>();
     assert!(
         sphere.builds_started() <= 3,
         "{} of 12 requests were built",
@@ -1219,32 +1242,37 @@ fn replaced_sphere_builds_are_skipped_not_piled_up() {
 #[test]
 fn cancelling_a_sphere_build_keeps_the_mesh_on_screen() {
     let mut harness = started_on("sphere", SIZE);
-    let sphere = harness.state_mut().sphere_mut();
+    let sphere = harness.state_mut().topic_mut::<SphereTopic>();
     let before = sphere.shown.as_ref().map(|s| s.spec);
     sphere.state.method =
         gfxlab_core::tessellation::Method::Split(gfxlab_core::tessellation::Base::Octahedron);
     sphere.state.budget = 10_000_000;
     sphere.replan();
     harness.step();
-    assert!(harness.state().sphere().is_busy());
+    assert!(harness.state().topic::<SphereTopic>().is_busy());
     harness.get_by_label("Cancel").click();
     harness.step();
     harness.step();
-    let sphere = harness.state().sphere();
+    let sphere = harness.state().topic::<SphereTopic>();
     assert!(!sphere.is_busy(), "cancelled, and not started again");
     assert_eq!(sphere.shown.as_ref().map(|s| s.spec), before);
     harness.get_by_label_contains("Building was cancelled: the view still shows");
     // A later change builds again.
-    let sphere = harness.state_mut().sphere_mut();
+    let sphere = harness.state_mut().topic_mut::<SphereTopic>();
     sphere.state.budget = 2000;
     sphere.replan();
     harness.step();
     assert!(
-        !harness.state().sphere().is_busy(),
+        !harness.state().topic::<SphereTopic>().is_busy(),
         "small meshes are built at once"
     );
     assert_ne!(
-        harness.state().sphere().shown.as_ref().map(|s| s.spec),
+        harness
+            .state()
+            .topic::<SphereTopic>()
+            .shown
+            .as_ref()
+            .map(|s| s.spec),
         before
     );
 }

@@ -2,7 +2,8 @@
 
 use egui_kittest::kittest::Queryable as _;
 use gfxlab::AppState;
-use gfxlab::topics::ray::RayState;
+use gfxlab::state::ray::RayState;
+use gfxlab::topics::ray::RayTopic;
 use gfxlab_core::ray_sphere::{Case, Preset};
 use gfxlab_tests::{WINDOW_SIZE, app_harness, snapshot_options};
 
@@ -22,7 +23,10 @@ fn preset_snapshot(preset: Preset) {
     harness.run();
     let app = harness.state();
     assert_eq!(app.topic_id(), "ray");
-    let result = app.ray().intersection().expect("a valid preset");
+    let result = app
+        .topic::<RayTopic>()
+        .intersection()
+        .expect("a valid preset");
     assert_eq!(result.case, preset.expected_case(), "{preset:?}");
     harness.snapshot_options(format!("ray_preset_{}", preset.id()), &snapshot_options());
 }
@@ -51,7 +55,14 @@ fn preset_behind() {
 fn preset_tangent() {
     let mut harness = app_harness(ray_state(Preset::Tangent), WINDOW_SIZE);
     harness.run();
-    assert!(harness.state().ray().intersection().expect("valid").tangent);
+    assert!(
+        harness
+            .state()
+            .topic::<RayTopic>()
+            .intersection()
+            .expect("valid")
+            .tangent
+    );
     harness.snapshot_options("ray_preset_tangent", &snapshot_options());
 }
 
@@ -85,10 +96,19 @@ fn dragging_the_eye_into_the_sphere_flips_the_case_to_inside() {
     let mut harness = app_harness(ray_state(Preset::OutsideHit), WINDOW_SIZE);
     harness.run();
     assert_eq!(
-        harness.state().ray().intersection().expect("valid").case,
+        harness
+            .state()
+            .topic::<RayTopic>()
+            .intersection()
+            .expect("valid")
+            .case,
         Case::Outside
     );
-    let handles = harness.state().ray().section_handles().to_vec();
+    let handles = harness
+        .state()
+        .topic::<RayTopic>()
+        .section_handles()
+        .to_vec();
     let (eye, centre) = (handles[0], handles[2]);
     // Grab E and drop it a little off the centre, inside the circle.
     let target = centre + egui::vec2(6.0, 4.0);
@@ -102,20 +122,23 @@ fn dragging_the_eye_into_the_sphere_flips_the_case_to_inside() {
     harness.drop_at(target);
     harness.run();
     let app = harness.state();
-    let result = app.ray().intersection().expect("still valid");
+    let result = app.topic::<RayTopic>().intersection().expect("still valid");
     assert_eq!(
         result.case,
         Case::Inside,
         "eye now at {:?}",
-        app.ray().query().eye
+        app.topic::<RayTopic>().query().eye
     );
     let hit = result.hit.expect("an inside hit");
     // Inward normal: it points back against the ray.
-    assert!(hit.normal.dot(app.ray().query().direction) < 0.0);
+    assert!(hit.normal.dot(app.topic::<RayTopic>().query().direction) < 0.0);
     harness.snapshot_options("ray_eye_dragged_inside", &snapshot_options());
 
     // One undo step takes the whole drag back.
     harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     harness.run();
-    assert_eq!(harness.state().ray().query(), &Preset::OutsideHit.query());
+    assert_eq!(
+        harness.state().topic::<RayTopic>().query(),
+        &Preset::OutsideHit.query()
+    );
 }

@@ -1,7 +1,8 @@
 //! Screenshot and interaction tests of the sphere tessellation topic.
 
 use gfxlab::AppState;
-use gfxlab::topics::sphere::{SphereState, Stage};
+use gfxlab::state::sphere::{SphereState, Stage};
+use gfxlab::topics::sphere::SphereTopic;
 use gfxlab_core::tessellation::{Base, Method, SphereSpec};
 use gfxlab_tests::{WINDOW_SIZE, app_harness, snapshot_options};
 
@@ -20,7 +21,7 @@ fn sphere_state(method: Method, budget: u64) -> AppState {
 fn method_snapshot(method: Method) {
     let mut harness = app_harness(sphere_state(method, 2000), WINDOW_SIZE);
     harness.run();
-    let topic = harness.state().sphere();
+    let topic = harness.state().topic::<SphereTopic>();
     let spec = topic.current_spec().expect("2000 fits every method");
     assert!(spec.triangle_count() <= 2000);
     let shown = topic.shown.as_ref().expect("a mesh is shown");
@@ -65,11 +66,14 @@ fn stepping_back_shows_the_split_before_the_push() {
         WINDOW_SIZE,
     );
     harness.run();
-    assert_eq!(harness.state().sphere().levels(), Some((2, 2)));
+    assert_eq!(
+        harness.state().topic::<SphereTopic>().levels(),
+        Some((2, 2))
+    );
     // Left arrow: level 2 with its midpoints still on the flat faces of level 1.
     harness.key_press(egui::Key::ArrowLeft);
     harness.run();
-    let topic = harness.state().sphere();
+    let topic = harness.state().topic::<SphereTopic>();
     assert_eq!(topic.levels(), Some((2, 2)));
     assert_eq!(topic.state.stage, Stage::Split);
     let shown = topic.shown.as_ref().expect("shown");
@@ -105,7 +109,7 @@ fn stepping_back_shows_the_split_before_the_push() {
     // Twice more: back to level 1, fully pushed.
     harness.key_press(egui::Key::ArrowLeft);
     harness.run();
-    let topic = harness.state().sphere();
+    let topic = harness.state().topic::<SphereTopic>();
     assert_eq!(topic.levels(), Some((1, 2)));
     assert_eq!(topic.state.stage, Stage::Pushed);
     // Right twice returns to the planned level.
@@ -113,8 +117,14 @@ fn stepping_back_shows_the_split_before_the_push() {
     harness.run();
     harness.key_press(egui::Key::ArrowRight);
     harness.run();
-    assert_eq!(harness.state().sphere().levels(), Some((2, 2)));
-    assert_eq!(harness.state().sphere().state.stage, Stage::Pushed);
+    assert_eq!(
+        harness.state().topic::<SphereTopic>().levels(),
+        Some((2, 2))
+    );
+    assert_eq!(
+        harness.state().topic::<SphereTopic>().state.stage,
+        Stage::Pushed
+    );
 }
 
 #[test]
@@ -124,7 +134,7 @@ fn a_budget_too_small_is_explained_and_nothing_is_drawn() {
         WINDOW_SIZE,
     );
     harness.run();
-    let topic = harness.state().sphere();
+    let topic = harness.state().topic::<SphereTopic>();
     let error = topic
         .planned
         .as_ref()
@@ -136,11 +146,16 @@ fn a_budget_too_small_is_explained_and_nothing_is_drawn() {
 #[test]
 fn uv_sphere_coloured_by_triangle_area() {
     let mut state = sphere_state(Method::Uv, 800);
-    state.sphere.coloring = gfxlab::topics::sphere::Coloring::Area;
+    state.sphere.coloring = gfxlab::state::sphere::Coloring::Area;
     state.sphere.reference_sphere = false;
     let mut harness = app_harness(state, WINDOW_SIZE);
     harness.run();
-    let shown = harness.state().sphere().shown.as_ref().expect("shown");
+    let shown = harness
+        .state()
+        .topic::<SphereTopic>()
+        .shown
+        .as_ref()
+        .expect("shown");
     // The thin triangles at the poles are far smaller than those at the
     // equator: a much larger spread than a geodesic sphere of the same size.
     let spec = gfxlab_core::tessellation::plan(

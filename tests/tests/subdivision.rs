@@ -2,8 +2,9 @@
 
 use egui_kittest::kittest::Queryable as _;
 use gfxlab::AppState;
-use gfxlab::topics::subdivision::{Compare, Input, Part, SavedParams, SubdivisionState, View};
-use gfxlab::topics::viewer::MeshSource;
+use gfxlab::meshes::{Input, MeshSource};
+use gfxlab::state::subdivision::{Compare, Part, SavedParams, SubdivisionState, View};
+use gfxlab::topics::subdivision::SubdivisionTopic;
 use gfxlab_core::subdivision::{Preset, RuleSet, Scheme};
 use gfxlab_tests::{WINDOW_SIZE, app_harness, snapshot_options, step_while_busy};
 
@@ -33,7 +34,7 @@ fn cube_levels(preset: Preset) {
         harness.run();
         let built = harness
             .state()
-            .subdivision()
+            .topic::<SubdivisionTopic>()
             .built
             .as_ref()
             .expect("the surface is built");
@@ -117,7 +118,7 @@ fn side_by_side_against_catmull_clark() {
     s.subdivision.compare = Some(Compare::CatmullClark);
     let mut harness = app_harness(s, WINDOW_SIZE);
     harness.run();
-    let topic = harness.state().subdivision();
+    let topic = harness.state().topic::<SubdivisionTopic>();
     let b = topic
         .compare_built
         .as_ref()
@@ -133,8 +134,19 @@ fn side_by_side_against_catmull_clark() {
 fn dragging_a_weight_updates_the_surface_and_undo_restores_it() {
     let mut harness = app_harness(editor_state("patch_v5", 5, Part::Straight), WINDOW_SIZE);
     harness.run();
-    let before_rules = harness.state().subdivision().state.params.rules.clone();
-    let before_key = harness.state().subdivision().built.as_ref().map(|b| b.key);
+    let before_rules = harness
+        .state()
+        .topic::<SubdivisionTopic>()
+        .state
+        .params
+        .rules
+        .clone();
+    let before_key = harness
+        .state()
+        .topic::<SubdivisionTopic>()
+        .built
+        .as_ref()
+        .map(|b| b.key);
     let node = harness.get_by_label("weight q2").rect().center();
     harness.hover_at(node);
     harness.drag_at(node);
@@ -145,7 +157,7 @@ fn dragging_a_weight_updates_the_surface_and_undo_restores_it() {
     }
     harness.drop_at(node - egui::vec2(0.0, 20.0));
     harness.run();
-    let topic = harness.state().subdivision();
+    let topic = harness.state().topic::<SubdivisionTopic>();
     let rule = topic.state.params.rules.rule(5);
     // Mirror-symmetric editing moved q2 and q3 together, upwards.
     assert!(rule.straight.q[2] > 0.5, "{:?}", rule.straight.q);
@@ -165,7 +177,12 @@ fn dragging_a_weight_updates_the_surface_and_undo_restores_it() {
     harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     harness.run();
     assert_eq!(
-        harness.state().subdivision().state.params.rules,
+        harness
+            .state()
+            .topic::<SubdivisionTopic>()
+            .state
+            .params
+            .rules,
         before_rules
     );
     harness.key_press_modifiers(
@@ -174,7 +191,12 @@ fn dragging_a_weight_updates_the_surface_and_undo_restores_it() {
     );
     harness.run();
     assert_ne!(
-        harness.state().subdivision().state.params.rules,
+        harness
+            .state()
+            .topic::<SubdivisionTopic>()
+            .state
+            .params
+            .rules,
         before_rules
     );
     // Normalize brings the sum back to 1.
@@ -182,7 +204,13 @@ fn dragging_a_weight_updates_the_surface_and_undo_restores_it() {
     harness.run();
     harness.get_by_label("Normalize").click();
     harness.run();
-    let rule = harness.state().subdivision().state.params.rules.rule(5);
+    let rule = harness
+        .state()
+        .topic::<SubdivisionTopic>()
+        .state
+        .params
+        .rules
+        .rule(5);
     assert!((rule.straight.sum() - 1.0).abs() < 1e-12);
 }
 
@@ -198,24 +226,40 @@ fn a_corrupt_rule_file_is_refused_and_the_rules_stay() {
         "{\"format\":\"gfxlab-rules\",\"version\":1,\"name\":\"x\"",
     )
     .expect("write");
-    let before = harness.state().subdivision().state.params.clone();
+    let before = harness
+        .state()
+        .topic::<SubdivisionTopic>()
+        .state
+        .params
+        .clone();
     let e = harness
         .state_mut()
-        .subdivision_mut()
+        .topic_mut::<SubdivisionTopic>()
         .load_rules(&bad)
         .expect_err("corrupt");
     assert!(e.contains("bad.json"), "{e}");
-    assert_eq!(harness.state().subdivision().state.params, before);
+    assert_eq!(
+        harness.state().topic::<SubdivisionTopic>().state.params,
+        before
+    );
     // A good one loads, and saving writes it back exactly.
     let good = dir.join("good.json");
     let custom = RuleSet::preset(Preset::Kobbelt { omega: 0.5 });
-    gfxlab::topics::subdivision::save_rules(&custom, &good).expect("save");
+    gfxlab::files::save_rules(&custom, &good).expect("save");
     harness
         .state_mut()
-        .subdivision_mut()
+        .topic_mut::<SubdivisionTopic>()
         .load_rules(&good)
         .expect("loads");
-    assert_eq!(harness.state().subdivision().state.params.rules, custom);
+    assert_eq!(
+        harness
+            .state()
+            .topic::<SubdivisionTopic>()
+            .state
+            .params
+            .rules,
+        custom
+    );
     std::fs::remove_dir_all(&dir).expect("clean up");
 }
 
@@ -223,10 +267,16 @@ fn a_corrupt_rule_file_is_refused_and_the_rules_stay() {
 fn clicking_an_extraordinary_vertex_opens_its_stencil() {
     let mut harness = app_harness(state("patch_v5", 1, Preset::Exam), WINDOW_SIZE);
     harness.run();
-    assert!(!harness.state().subdivision().state.editor_open);
+    assert!(
+        !harness
+            .state()
+            .topic::<SubdivisionTopic>()
+            .state
+            .editor_open
+    );
     let &(at, valence) = harness
         .state()
-        .subdivision()
+        .topic::<SubdivisionTopic>()
         .markers_on_screen
         .first()
         .expect("the valence-5 vertex is marked");
@@ -238,7 +288,7 @@ fn clicking_an_extraordinary_vertex_opens_its_stencil() {
     harness.step();
     harness.drop_at(at);
     harness.run();
-    let topic = harness.state().subdivision();
+    let topic = harness.state().topic::<SubdivisionTopic>();
     assert!(topic.state.editor_open);
     assert_eq!(topic.state.editor_valence, 5);
 }
@@ -246,13 +296,13 @@ fn clicking_an_extraordinary_vertex_opens_its_stencil() {
 fn spectrum_snapshot(asset: &str, valence: usize, preset: Preset) -> egui_kittest::SnapshotResults {
     let mut s = editor_state(asset, valence, Part::Straight);
     s.subdivision.params.rules = RuleSet::preset(preset);
-    s.subdivision.details_tab = gfxlab::topics::subdivision::DetailsTab::Spectrum;
+    s.subdivision.details_tab = gfxlab::state::subdivision::DetailsTab::Spectrum;
     s.subdivision.level = 1;
     let mut harness = app_harness(s, egui::vec2(1400.0, 1100.0));
     harness.run();
     let expected = gfxlab_core::subdivision::analysis::analyse(
         valence,
-        &harness.state().subdivision().params(),
+        &harness.state().topic::<SubdivisionTopic>().params(),
     )
     .expect("analysis");
     // The verdict on screen is the analysis of the rules in use.
@@ -295,27 +345,35 @@ fn spectrum_panel_valence_5_each_preset() {
 fn torus_at_level_4() -> egui_kittest::Harness<'static, gfxlab::GfxApp> {
     let mut harness = app_harness(state("torus", 4, Preset::Exam), SMALL);
     harness.step();
-    let topic = harness.state().subdivision();
+    let topic = harness.state().topic::<SubdivisionTopic>();
     assert!(!topic.is_busy(), "level 4 is built at once");
     assert_eq!(topic.built.as_ref().map(|b| b.faces), Some(73_728));
     harness
 }
 
 fn set_level(harness: &mut egui_kittest::Harness<'_, gfxlab::GfxApp>, level: u32) {
-    harness.state_mut().subdivision_mut().state.level = level;
+    harness
+        .state_mut()
+        .topic_mut::<SubdivisionTopic>()
+        .state
+        .level = level;
     harness.step();
 }
 
 /// Steps the app until the background build is done.
 fn wait_for_surface(harness: &mut egui_kittest::Harness<'_, gfxlab::GfxApp>) {
-    step_while_busy(harness, |app| app.subdivision().is_busy(), "the surface");
+    step_while_busy(
+        harness,
+        |app| app.topic::<SubdivisionTopic>().is_busy(),
+        "the surface",
+    );
 }
 
 #[test]
 fn a_heavy_level_is_built_in_the_background() {
     let mut harness = torus_at_level_4();
     set_level(&mut harness, 5);
-    let topic = harness.state().subdivision();
+    let topic = harness.state().topic::<SubdivisionTopic>();
     assert!(topic.is_busy(), "level 5 is left to the worker");
     assert_eq!(topic.progress().map(|(_, of)| of), Some(5));
     assert_eq!(
@@ -325,7 +383,7 @@ fn a_heavy_level_is_built_in_the_background() {
     );
     harness.get_by_label("Cancel");
     wait_for_surface(&mut harness);
-    let topic = harness.state().subdivision();
+    let topic = harness.state().topic::<SubdivisionTopic>();
     let built = topic.built.as_ref().expect("a surface");
     assert_eq!((built.level, built.faces), (5, 294_912));
     assert_eq!(topic.build_error, None);
@@ -343,12 +401,12 @@ fn replaced_background_builds_are_dropped_and_the_last_is_shown() {
     let mut harness = big_torus_at_level_1();
     for change in 0..12 {
         set_level(&mut harness, if change % 2 == 0 { 4 } else { 3 });
-        let topic = harness.state().subdivision();
+        let topic = harness.state().topic::<SubdivisionTopic>();
         assert!(topic.is_busy(), "change {change} is left to the worker");
         assert!(topic.builds_started() <= change + 1);
     }
     wait_for_surface(&mut harness);
-    let topic = harness.state().subdivision();
+    let topic = harness.state().topic::<SubdivisionTopic>();
     assert_eq!(
         topic.built.as_ref().map(|b| (b.level, b.faces)),
         Some((3, 640_000)),
@@ -364,13 +422,16 @@ fn replaced_background_builds_are_dropped_and_the_last_is_shown() {
 fn big_torus_at_level_1() -> egui_kittest::Harness<'static, gfxlab::GfxApp> {
     let mut harness = app_harness(state("cube", 1, Preset::Exam), SMALL);
     harness.step();
-    harness.state_mut().subdivision_mut().set_input(Input {
-        source: MeshSource::Dropped("torus_10000.obj".to_owned()),
-        mesh: gfxlab_core::shapes::torus(100, 100, 1.0, 0.35).expect("a valid torus"),
-        paired: None,
-    });
+    harness
+        .state_mut()
+        .topic_mut::<SubdivisionTopic>()
+        .set_input(Input {
+            source: MeshSource::Dropped("torus_10000.obj".to_owned()),
+            mesh: gfxlab_core::shapes::torus(100, 100, 1.0, 0.35).expect("a valid torus"),
+            paired: None,
+        });
     harness.step();
-    let topic = harness.state().subdivision();
+    let topic = harness.state().topic::<SubdivisionTopic>();
     assert!(!topic.is_busy());
     assert_eq!(topic.built.as_ref().map(|b| b.faces), Some(40_000));
     harness
@@ -384,11 +445,11 @@ fn cancelling_a_background_build_keeps_the_surface() {
 
     // Level 5 (10,240,000 faces) takes seconds: the click comes long before.
     set_level(&mut harness, 5);
-    assert!(harness.state().subdivision().is_busy());
+    assert!(harness.state().topic::<SubdivisionTopic>().is_busy());
     harness.get_by_label("Cancel").click();
     harness.step();
     harness.step();
-    let topic = harness.state().subdivision();
+    let topic = harness.state().topic::<SubdivisionTopic>();
     assert!(!topic.is_busy(), "cancelled, and not started again");
     assert_eq!(topic.built.as_ref().map(|b| b.level), Some(1));
     assert!(harness.query_by_label("Cancel").is_none());
@@ -396,9 +457,9 @@ fn cancelling_a_background_build_keeps_the_surface() {
 
     // Back to level 1 while level 3 builds: nothing more is built.
     set_level(&mut harness, 3);
-    assert!(harness.state().subdivision().is_busy());
+    assert!(harness.state().topic::<SubdivisionTopic>().is_busy());
     set_level(&mut harness, 1);
-    let topic = harness.state().subdivision();
+    let topic = harness.state().topic::<SubdivisionTopic>();
     assert!(
         !topic.is_busy(),
         "the build of level 3 is not wanted any more"
@@ -411,10 +472,59 @@ fn cancelling_a_background_build_keeps_the_surface() {
     assert_eq!(
         harness
             .state()
-            .subdivision()
+            .topic::<SubdivisionTopic>()
             .built
             .as_ref()
             .map(|b| b.level),
         Some(1)
+    );
+}
+
+#[test]
+fn comparing_presets_that_coincide_says_so() {
+    // Exam against opposite-only: the same stencils at valence 5, the one
+    // extraordinary valence of this patch.
+    let mut s = state("patch_v5", 2, Preset::Exam);
+    s.subdivision.compare = Some(Compare::Preset(Preset::Opposite));
+    let mut harness = app_harness(s, SMALL);
+    harness.run();
+    let note = harness
+        .state()
+        .topic::<SubdivisionTopic>()
+        .comparison_note();
+    assert_eq!(
+        note.as_deref(),
+        Some(
+            "Same stencils as A at every extraordinary vertex here (valence 5), so A and B are the same surface."
+        )
+    );
+    harness
+        .get_by_label("Same stencils as A at every extraordinary vertex here (valence 5), so A and B are the same surface.");
+    // Against Kobbelt's rules the surfaces differ: no note.
+    harness
+        .state_mut()
+        .topic_mut::<SubdivisionTopic>()
+        .state
+        .compare = Some(Compare::Preset(Preset::Kobbelt { omega: 1.0 }));
+    harness.run();
+    assert_eq!(
+        harness
+            .state()
+            .topic::<SubdivisionTopic>()
+            .comparison_note(),
+        None
+    );
+    // A mesh without extraordinary vertices gives every rule set the same surface.
+    let mut s = state("grid", 1, Preset::Exam);
+    s.subdivision.compare = Some(Compare::Preset(Preset::Kobbelt { omega: 1.0 }));
+    let mut harness = app_harness(s, SMALL);
+    harness.run();
+    assert_eq!(
+        harness
+            .state()
+            .topic::<SubdivisionTopic>()
+            .comparison_note()
+            .as_deref(),
+        Some("This mesh has no extraordinary vertices, so every rule set gives the same surface.")
     );
 }

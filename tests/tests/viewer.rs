@@ -2,7 +2,9 @@
 
 use egui_kittest::kittest::Queryable as _;
 use gfxlab::AppState;
-use gfxlab::topics::viewer::{MeshSource, ViewerOptions, ViewerState};
+use gfxlab::meshes::MeshSource;
+use gfxlab::state::viewer::{ViewerOptions, ViewerState};
+use gfxlab::topics::viewer::MeshViewer;
 use gfxlab::viewport::Shading;
 use gfxlab_tests::{WINDOW_SIZE, app_harness, data_path, snapshot_options};
 
@@ -45,7 +47,10 @@ fn asset_snapshot(id: &str) {
         "{id}: {:?}",
         app.notices().list()
     );
-    assert_eq!(app.viewer().source(), &MeshSource::Asset(id.to_owned()));
+    assert_eq!(
+        app.topic::<MeshViewer>().source(),
+        &MeshSource::Asset(id.to_owned())
+    );
     harness.snapshot_options(format!("viewer_{id}"), &snapshot_options());
 }
 
@@ -98,7 +103,7 @@ fn light_theme() {
 /// so some face of the mesh covers it).
 fn surface_pixels(harness: &egui_kittest::Harness<'_, gfxlab::GfxApp>) -> Vec<(u32, u32)> {
     let rect = harness.get_by_label("3D viewport").rect();
-    let viewer = harness.state().viewer();
+    let viewer = harness.state().topic::<MeshViewer>();
     let clip_from_world = viewer
         .viewport
         .camera
@@ -159,7 +164,7 @@ fn switching_the_theme_recolours_the_surface() {
 fn dragging_in_the_viewport_rotates_the_camera() {
     let mut harness = app_harness(state_for(MeshSource::Asset("cube".to_owned())), WINDOW_SIZE);
     harness.run();
-    let before_camera = harness.state().viewer().viewport.camera;
+    let before_camera = harness.state().topic::<MeshViewer>().viewport.camera;
     let before = harness.render().expect("render before drag");
 
     let viewport = harness.get_by_label("3D viewport");
@@ -174,7 +179,7 @@ fn dragging_in_the_viewport_rotates_the_camera() {
     harness.drop_at(centre + egui::vec2(120.0, 40.0));
     harness.run();
 
-    let after_camera = harness.state().viewer().viewport.camera;
+    let after_camera = harness.state().topic::<MeshViewer>().viewport.camera;
     assert!(
         (after_camera.yaw - before_camera.yaw).abs() > 0.5,
         "yaw should change by about 1.2 rad: {} -> {}",
@@ -212,8 +217,8 @@ fn opening_a_file_shows_it_with_its_quads() {
         "{:?}",
         app.notices().list()
     );
-    assert_eq!(app.viewer().source(), &MeshSource::File(path));
-    let stats = app.viewer().stats();
+    assert_eq!(app.topic::<MeshViewer>().source(), &MeshSource::File(path));
+    let stats = app.topic::<MeshViewer>().stats();
     assert_eq!((stats.vertices, stats.edges, stats.faces), (5, 8, 5));
     assert_eq!((stats.triangles, stats.quads), (4, 1));
     assert_eq!(stats.euler_characteristic, 2);
@@ -230,8 +235,11 @@ fn dropping_a_file_on_the_window_opens_it() {
         .dropped_files
         .push(std::sync::Arc::new(TestFile(path.clone())));
     harness.run();
-    assert_eq!(harness.state().viewer().source(), &MeshSource::File(path));
-    assert_eq!(harness.state().viewer().stats().faces, 5);
+    assert_eq!(
+        harness.state().topic::<MeshViewer>().source(),
+        &MeshSource::File(path)
+    );
+    assert_eq!(harness.state().topic::<MeshViewer>().stats().faces, 5);
 }
 
 #[test]
@@ -241,15 +249,15 @@ fn a_malformed_file_is_refused_with_a_notice_and_the_mesh_stays() {
         WINDOW_SIZE,
     );
     harness.run();
-    let faces_before = harness.state().viewer().stats().faces;
+    let faces_before = harness.state().topic::<MeshViewer>().stats().faces;
     harness.state_mut().open_path(data_path("truncated.glb"));
     harness.run();
     let app = harness.state();
     assert_eq!(
-        app.viewer().source(),
+        app.topic::<MeshViewer>().source(),
         &MeshSource::Asset("torus".to_owned())
     );
-    assert_eq!(app.viewer().stats().faces, faces_before);
+    assert_eq!(app.topic::<MeshViewer>().stats().faces, faces_before);
     let notices = app.notices().list();
     assert_eq!(notices.len(), 1, "{notices:?}");
     assert!(
@@ -263,7 +271,10 @@ fn a_malformed_file_is_refused_with_a_notice_and_the_mesh_stays() {
     harness.get_by_label("Dismiss").click();
     harness.run();
     assert!(harness.state().notices().list().is_empty());
-    assert_eq!(harness.state().viewer().stats().faces, faces_before);
+    assert_eq!(
+        harness.state().topic::<MeshViewer>().stats().faces,
+        faces_before
+    );
 }
 
 #[test]
@@ -286,11 +297,11 @@ fn every_bad_file_leaves_the_current_mesh_and_explains_why() {
         harness.run();
         let app = harness.state();
         assert_eq!(
-            app.viewer().source(),
+            app.topic::<MeshViewer>().source(),
             &MeshSource::Asset("cube".to_owned()),
             "{name}"
         );
-        assert_eq!(app.viewer().stats().faces, 6, "{name}");
+        assert_eq!(app.topic::<MeshViewer>().stats().faces, 6, "{name}");
         let last = app.notices().list().last().expect("a notice");
         assert!(
             last.text.starts_with(&format!("cannot open {name}: ")),

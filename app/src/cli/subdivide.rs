@@ -2,35 +2,23 @@
 
 use std::path::{Path, PathBuf};
 
-use clap::ValueEnum;
 use gfxlab_core::subdivision::{self, Counts, FaceRule, Params, Preset, RuleSet, Scheme};
 
-use super::{Failure, ScreenshotArgs, write_atomically};
-use crate::topics::subdivision::{Compare, Part, SavedParams, SubdivisionState, View, plain};
-use crate::topics::viewer::MeshSource;
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum SchemeArg {
-    Interpolating,
-    CatmullClark,
-}
-
-impl SchemeArg {
-    fn scheme(self) -> Scheme {
-        match self {
-            Self::Interpolating => Scheme::Interpolating,
-            Self::CatmullClark => Scheme::CatmullClark,
-        }
-    }
-}
+use super::{Failure, ScreenshotArgs, Toggle, choice};
+use crate::files;
+use crate::meshes::{self, MeshSource};
+use crate::notices::plain;
+use crate::state::subdivision::{
+    Compare, DetailsTab, MAX_LEVEL, Part, SavedParams, SubdivisionState, View,
+};
 
 /// The scheme and its parameters, as `subdivide`, `stencil` and
 /// `screenshot --topic subdivision` take them.
 #[derive(clap::Args, Debug, Default)]
 pub struct SchemeArgs {
     /// Subdivision scheme.
-    #[arg(long, value_enum)]
-    pub scheme: Option<SchemeArg>,
+    #[arg(long, value_parser = choice::<Scheme>())]
+    pub scheme: Option<Scheme>,
     /// Extraordinary-vertex rules: exam, kobbelt, opposite, or a rule-set
     /// file saved by gfxlab (JSON).
     #[arg(long, value_name = "exam|kobbelt|opposite|FILE")]
@@ -59,7 +47,7 @@ impl SchemeArgs {
     pub fn params(&self) -> Result<Params, Failure> {
         let mut params = Params::default();
         if let Some(s) = self.scheme {
-            params.scheme = s.scheme();
+            params.scheme = s;
         }
         if let Some(rules) = &self.rules {
             params.rules = if let Some(preset) = Preset::from_id(rules) {
@@ -72,7 +60,7 @@ impl SchemeArgs {
                          kobbelt or opposite, or give a rule-set file"
                     )));
                 }
-                crate::topics::subdivision::read_rules(path).map_err(Failure::input)?
+                files::read_rules(path).map_err(Failure::input)?
             };
         }
         if let Some(omega) = self.omega {
@@ -120,25 +108,16 @@ pub struct SubdivideArgs {
 pub fn subdivide(args: &SubdivideArgs) -> Result<(), Failure> {
     let params = args.scheme.params()?;
     let name = args.input.display().to_string();
-    let input = crate::topics::subdivision::load_input(&MeshSource::File(args.input.clone()))
-        .map_err(Failure::input)?;
+    let input =
+        meshes::load_input(&MeshSource::File(args.input.clone())).map_err(Failure::input)?;
     let format = match &args.out {
-        Some(out) => Some(
-            gfxlab_core::MeshFormat::detect(&out.to_string_lossy(), &[]).ok_or_else(|| {
-                Failure::input(format!(
-                    "{}: the output must end in .glb, .gltf or .obj",
-                    out.display()
-                ))
-            })?,
-        ),
+        Some(out) => Some(files::mesh_format(out).map_err(Failure::input)?),
         None => None,
     };
     let result = subdivision::subdivide(&input.mesh, &params, args.levels)
         .map_err(|e| Failure::input(format!("{name}: {}", plain(&e))))?;
     if let (Some(out), Some(format)) = (&args.out, format) {
-        let bytes = gfxlab_core::io::encode_mesh(&result.mesh, format);
-        write_atomically(out, &bytes)
-            .map_err(|e| Failure::input(format!("could not write {}: {e}", out.display())))?;
+        files::write_mesh(&result.mesh, format, out).map_err(Failure::input)?;
     }
     let counts = Counts::of(&result.poly);
     let rules = params.rules.id();
@@ -198,28 +177,6 @@ pub fn subdivide(args: &SubdivideArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum ViewArg {
-    Lit,
-    Zebra,
-    Curvature,
-    Normals,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum CompareArg {
-    CatmullClark,
-    Exam,
-    Kobbelt,
-    Opposite,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum PartArg {
-    Straight,
-    Diagonal,
-}
-
 /// Subdivision topic options for screenshots.
 #[derive(clap::Args, Debug, Default)]
 pub struct SubdivisionViewArgs {
@@ -229,20 +186,20 @@ pub struct SubdivisionViewArgs {
     #[command(flatten)]
     pub scheme: SchemeArgs,
     /// Subdivision topic: surface view.
-    #[arg(long, value_enum)]
-    pub view: Option<ViewArg>,
-    /// Subdivision topic: show a second view side by side.
-    #[arg(long, value_enum)]
-    pub compare: Option<CompareArg>,
+    #[arg(long, value_parser = choice::<View>())]
+    pub view: Option<View>,
+    /// Subdivision topic: show a second view side by side (Kobbelt's at ω = 1).
+    #[arg(long, value_parser = choice::<Compare>())]
+    pub compare: Option<Compare>,
     /// Subdivision topic: control net overlay.
     #[arg(long, value_enum)]
-    pub net: Option<super::Toggle>,
+    pub net: Option<Toggle>,
     /// Subdivision topic: open the stencil editor for this valence.
     #[arg(long, value_name = "VALENCE")]
     pub stencil: Option<usize>,
     /// Subdivision topic: which stencil the editor shows.
-    #[arg(long, value_enum)]
-    pub stencil_part: Option<PartArg>,
+    #[arg(long, value_parser = choice::<Part>())]
+    pub stencil_part: Option<Part>,
     /// Subdivision topic: show the spectrum analysis beside the stencil
     /// (with --stencil VALENCE).
     #[arg(long, requires = "stencil")]
@@ -261,8 +218,7 @@ pub fn subdivision_state(args: &ScreenshotArgs) -> Result<SubdivisionState, Fail
     let params = view.scheme.params()?;
     if args.topic == "subdivision" {
         // A mesh that is not a surface is an input error, as for `subdivide`.
-        let input =
-            crate::topics::subdivision::load_input(&state.source).map_err(Failure::input)?;
+        let input = meshes::load_input(&state.source).map_err(Failure::input)?;
         subdivision::prepare(&input.mesh, params.scheme).map_err(|e| {
             Failure::input(format!(
                 "{}: {}",
@@ -277,32 +233,21 @@ pub fn subdivision_state(args: &ScreenshotArgs) -> Result<SubdivisionState, Fail
         rules: params.rules,
     };
     if let Some(levels) = view.levels {
-        if levels > crate::topics::subdivision::MAX_LEVEL {
+        if levels > MAX_LEVEL {
             return Err(Failure::input(format!(
-                "the topic shows levels 0 to {}, not {levels}",
-                crate::topics::subdivision::MAX_LEVEL
+                "the topic shows levels 0 to {MAX_LEVEL}, not {levels}"
             )));
         }
         state.level = levels;
     }
     if let Some(v) = view.view {
-        state.view = match v {
-            ViewArg::Lit => View::Lit,
-            ViewArg::Zebra => View::Zebra,
-            ViewArg::Curvature => View::Curvature,
-            ViewArg::Normals => View::Normals,
-        };
+        state.view = v;
     }
-    state.compare = view.compare.map(|c| match c {
-        CompareArg::CatmullClark => Compare::CatmullClark,
-        CompareArg::Exam => Compare::Preset(Preset::Exam),
-        CompareArg::Kobbelt => Compare::Preset(Preset::Kobbelt { omega: 1.0 }),
-        CompareArg::Opposite => Compare::Preset(Preset::Opposite),
-    });
+    state.compare = view.compare;
     if let Some(net) = view.net {
-        state.control_net = net == super::Toggle::On;
+        state.control_net = net.is_on();
     }
-    state.wireframe = args.wireframe == super::Toggle::On;
+    state.wireframe = args.wireframe.is_on();
     if let Some(v) = view.stencil {
         if !(3..=16).contains(&v) || v == 4 {
             return Err(Failure::input(format!(
@@ -313,13 +258,10 @@ pub fn subdivision_state(args: &ScreenshotArgs) -> Result<SubdivisionState, Fail
         state.editor_open = true;
     }
     if view.spectrum {
-        state.details_tab = crate::topics::subdivision::DetailsTab::Spectrum;
+        state.details_tab = DetailsTab::Spectrum;
     }
     if let Some(part) = view.stencil_part {
-        state.editor_part = match part {
-            PartArg::Straight => Part::Straight,
-            PartArg::Diagonal => Part::Diagonal,
-        };
+        state.editor_part = part;
     }
     Ok(state)
 }

@@ -8,83 +8,15 @@ use egui::{Color32, RichText};
 use gfxlab_core::{Mesh, MeshStats, assets};
 use glam::Vec3;
 
-use crate::app::ThemeChoice;
-use crate::topic::{Topic, TopicContext};
+use crate::meshes::{self, MeshSource};
+use crate::state::AppState;
+use crate::state::viewer::{DEFAULT_ASSET, ViewerOptions, ViewerState};
+use crate::theme::ThemeChoice;
+use crate::topic::{OpensMeshes, Topic, TopicContext};
 use crate::viewport::{
-    LineSet, MeshColors, OrbitCamera, PointSet, Scene, SceneMesh, Shading, Surface, Viewport,
-    Wireframe, scene::next_mesh_key,
+    LineSet, MeshColors, PointSet, Scene, SceneMesh, Shading, Surface, Viewport, Wireframe,
+    scene::next_mesh_key,
 };
-
-/// The asset shown when nothing else was opened.
-pub const DEFAULT_ASSET: &str = "torus";
-
-/// Where the current mesh came from.
-#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub enum MeshSource {
-    Asset(String),
-    File(PathBuf),
-    /// Dropped without a path (bytes only); cannot be reopened on restart.
-    Dropped(String),
-}
-
-impl MeshSource {
-    pub fn display_name(&self) -> String {
-        match self {
-            Self::Asset(id) => assets::asset(id).map_or_else(|| id.clone(), |a| a.title.to_owned()),
-            Self::File(path) => path.file_name().map_or_else(
-                || path.display().to_string(),
-                |n| n.to_string_lossy().into_owned(),
-            ),
-            Self::Dropped(name) => name.clone(),
-        }
-    }
-}
-
-/// Display options; saved between runs.
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(default)]
-#[expect(
-    clippy::struct_excessive_bools,
-    reason = "independent on/off overlays, each behind its own checkbox"
-)]
-pub struct ViewerOptions {
-    pub shading: Shading,
-    pub wireframe: bool,
-    pub vertex_points: bool,
-    pub face_normals: bool,
-    pub ground_grid: bool,
-}
-
-impl Default for ViewerOptions {
-    fn default() -> Self {
-        Self {
-            shading: Shading::Smooth,
-            wireframe: true,
-            vertex_points: false,
-            face_normals: false,
-            ground_grid: true,
-        }
-    }
-}
-
-/// What the viewer saves between runs.
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(default)]
-pub struct ViewerState {
-    pub source: MeshSource,
-    pub options: ViewerOptions,
-    pub camera: Option<OrbitCamera>,
-}
-
-impl Default for ViewerState {
-    fn default() -> Self {
-        Self {
-            source: MeshSource::Asset(DEFAULT_ASSET.to_owned()),
-            options: ViewerOptions::default(),
-            camera: None,
-        }
-    }
-}
 
 struct Loaded {
     source: MeshSource,
@@ -117,29 +49,6 @@ pub struct MeshViewer {
     path_text: String,
 }
 
-/// An import error in the words shown in the app: the file by its name (the
-/// full path is in the Mesh panel's tooltip), then the reason.
-pub fn import_message(error: &gfxlab_core::ImportError) -> String {
-    let name = Path::new(&error.file)
-        .file_name()
-        .map_or_else(|| error.file.clone(), |n| n.to_string_lossy().into_owned());
-    format!("cannot open {name}: {}", error.reason)
-}
-
-pub(crate) fn load_source(source: &MeshSource) -> Result<Mesh, String> {
-    match source {
-        MeshSource::Asset(id) => {
-            let asset = assets::asset(id)
-                .ok_or_else(|| format!("There is no built-in mesh called \u{201c}{id}\u{201d}."))?;
-            asset.load().map_err(|e| import_message(&e))
-        }
-        MeshSource::File(path) => gfxlab_core::load_mesh_file(path).map_err(|e| import_message(&e)),
-        MeshSource::Dropped(name) => Err(format!(
-            "{name} was dropped without a path and cannot be reopened."
-        )),
-    }
-}
-
 fn default_loaded() -> Loaded {
     let mesh = assets::asset(DEFAULT_ASSET)
         .and_then(|a| a.load().ok())
@@ -151,7 +60,7 @@ impl MeshViewer {
     /// Restore a saved state. A source that no longer loads falls back to the
     /// default mesh, and the reason is returned for a notice.
     pub fn new(state: ViewerState) -> (Self, Option<String>) {
-        let (loaded, problem) = match load_source(&state.source) {
+        let (loaded, problem) = match meshes::load_source(&state.source) {
             Ok(mesh) => (Loaded::new(state.source, mesh), None),
             Err(message) => (default_loaded(), Some(message)),
         };
@@ -173,11 +82,7 @@ impl MeshViewer {
 
     pub fn state(&self) -> ViewerState {
         ViewerState {
-            source: match &self.loaded.source {
-                // A dropped file without a path cannot come back; keep the default.
-                MeshSource::Dropped(_) => MeshSource::Asset(DEFAULT_ASSET.to_owned()),
-                other => other.clone(),
-            },
+            source: self.loaded.source.saved_or(DEFAULT_ASSET),
             options: self.options.clone(),
             camera: self.viewport.saved_camera(),
         }
@@ -203,21 +108,20 @@ impl MeshViewer {
 
     pub fn open_asset(&mut self, id: &str) -> Result<(), String> {
         let source = MeshSource::Asset(id.to_owned());
-        let mesh = load_source(&source)?;
+        let mesh = meshes::load_source(&source)?;
         self.set_mesh(source, mesh);
         Ok(())
     }
 
     pub fn open_path(&mut self, path: &Path) -> Result<(), String> {
         let source = MeshSource::File(path.to_path_buf());
-        let mesh = load_source(&source)?;
+        let mesh = meshes::load_source(&source)?;
         self.set_mesh(source, mesh);
         Ok(())
     }
 
     pub fn open_bytes(&mut self, name: &str, bytes: &[u8]) -> Result<(), String> {
-        let mesh =
-            gfxlab_core::load_mesh_bytes(name, bytes, None).map_err(|e| import_message(&e))?;
+        let mesh = meshes::load_bytes(name, bytes)?;
         self.set_mesh(MeshSource::Dropped(name.to_owned()), mesh);
         Ok(())
     }
@@ -455,6 +359,14 @@ impl Topic for MeshViewer {
         "Open glTF and OBJ meshes; shading, wireframe and statistics."
     }
 
+    fn save(&self, state: &mut AppState) {
+        state.viewer = self.state();
+    }
+
+    fn meshes(&mut self) -> Option<&mut dyn OpensMeshes> {
+        Some(self)
+    }
+
     fn controls_ui(&mut self, ui: &mut egui::Ui, cx: &mut TopicContext<'_>) {
         ui.heading("Mesh viewer");
         ui.label("Look at a polygon mesh and count what it is made of. For a closed surface without holes, V \u{2212} E + F = 2.");
@@ -495,5 +407,11 @@ impl Topic for MeshViewer {
         let scene = self.scene(cx.theme);
         self.viewport.background = cx.theme.viewport_background();
         self.viewport.ui(ui, cx.render_state, &scene, &[]);
+    }
+}
+
+impl OpensMeshes for MeshViewer {
+    fn show_mesh(&mut self, source: MeshSource, mesh: Mesh) {
+        self.set_mesh(source, mesh);
     }
 }

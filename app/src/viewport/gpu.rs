@@ -2,6 +2,10 @@
 //! colour + depth textures and resolves into a single-sample texture that egui
 //! shows as an image. The same path runs in the window, in kittest and in the
 //! headless screenshot command (kittest's own pass has no depth attachment).
+//!
+//! About 1,000 lines, kept whole: the pipelines, their bind-group layouts and
+//! the vertex layouts that feed them must agree field for field, and reading
+//! them side by side is how that is checked.
 
 use std::collections::{HashMap, HashSet};
 use std::num::NonZeroU64;

@@ -89,6 +89,18 @@ pub enum Shading {
     Smooth,
 }
 
+impl Shading {
+    pub const ALL: [Shading; 2] = [Shading::Flat, Shading::Smooth];
+
+    /// The id used on the command line (`--shading`).
+    pub fn id(self) -> &'static str {
+        match self {
+            Shading::Flat => "flat",
+            Shading::Smooth => "smooth",
+        }
+    }
+}
+
 /// How the surface itself is drawn (independently of the wireframe overlay).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Surface {

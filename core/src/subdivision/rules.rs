@@ -544,6 +544,14 @@ impl RuleSet {
             .unwrap_or_else(|| self.base.rule(v))
     }
 
+    /// True when `self` and `other` make the same new points around a vertex
+    /// of valence `v`: the same stencils there and the same face rule. (The
+    /// exam's proposal and opposite-only do at valences 3 and 5, so comparing
+    /// them there shows no difference.)
+    pub fn same_stencils_at(&self, other: &RuleSet, v: usize) -> bool {
+        self.faces == other.faces && self.rule(v) == other.rule(v)
+    }
+
     /// True when the table and the face rule are exactly the base preset's.
     pub fn is_preset(&self) -> bool {
         self.faces == self.base.face_rule()

@@ -923,3 +923,16 @@ fn kobbelt_faces_are_the_tensor_faces_on_a_regular_mesh() {
     let worst = apart(&patch);
     assert!(worst > 1e-4, "{worst}");
 }
+
+#[test]
+fn exam_and_opposite_only_coincide_exactly_at_valences_3_and_5() {
+    let exam = RuleSet::preset(Preset::Exam);
+    let opposite = RuleSet::preset(Preset::Opposite);
+    let same: Vec<usize> = (3..=16)
+        .filter(|&v| v != 4 && exam.same_stencils_at(&opposite, v))
+        .collect();
+    assert_eq!(same, [3, 5]);
+    // Kobbelt's virtual point is another rule at every valence.
+    let kobbelt = RuleSet::preset(Preset::Kobbelt { omega: 1.0 });
+    assert!((3..=16).all(|v| v == 4 || !kobbelt.same_stencils_at(&exam, v)));
+}

@@ -20,6 +20,9 @@ pub enum Fit {
 }
 
 impl Fit {
+    /// Both fits.
+    pub const ALL: [Fit; 2] = [Fit::Under, Fit::Nearest];
+
     /// Command-line name: `"under"` or `"nearest"`.
     pub fn id(self) -> &'static str {
         match self {
@@ -30,7 +33,7 @@ impl Fit {
 
     /// The fit with the command-line name `s`, or `None`.
     pub fn from_id(s: &str) -> Option<Fit> {
-        [Fit::Under, Fit::Nearest].into_iter().find(|f| f.id() == s)
+        Fit::ALL.into_iter().find(|f| f.id() == s)
     }
 }
 

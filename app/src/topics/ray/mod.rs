@@ -14,45 +14,13 @@ use gfxlab_core::ray_sphere::{
 use glam::{DVec3, Vec3};
 
 use crate::history::History;
+use crate::state::AppState;
+use crate::state::ray::{Layout, RayState};
 use crate::topic::{Topic, TopicContext};
 use crate::viewport::{
-    Label, LineSet, MeshColors, OrbitCamera, PointSet, Scene, SceneMesh, Shading, Surface,
-    Viewport, Wireframe, scene::next_mesh_key,
+    Label, LineSet, MeshColors, PointSet, Scene, SceneMesh, Shading, Surface, Viewport, Wireframe,
+    scene::next_mesh_key,
 };
-
-/// Which views fill the central area.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub enum Layout {
-    CrossSection,
-    ThreeD,
-    Both,
-}
-
-/// What the topic saves between runs.
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(default)]
-pub struct RayState {
-    pub query: RaySphereQuery,
-    pub solver: Solver,
-    pub precision: Precision,
-    pub layout: Layout,
-    /// Distance of the precision explorer's sphere, in radii.
-    pub far_distance_radii: f64,
-    pub camera: Option<OrbitCamera>,
-}
-
-impl Default for RayState {
-    fn default() -> Self {
-        Self {
-            query: Preset::OutsideHit.query(),
-            solver: Solver::Stable,
-            precision: Precision::F64,
-            layout: Layout::Both,
-            far_distance_radii: 4100.0,
-            camera: None,
-        }
-    }
-}
 
 /// The part of the state that undo/redo steps through.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -452,6 +420,10 @@ impl Topic for RayTopic {
 
     fn summary(&self) -> &'static str {
         "Drag a ray and a sphere; watch the quadratic, its roots and the hit."
+    }
+
+    fn save(&self, state: &mut AppState) {
+        state.ray = self.state();
     }
 
     fn controls_ui(&mut self, ui: &mut egui::Ui, cx: &mut TopicContext<'_>) {

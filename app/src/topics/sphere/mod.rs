@@ -4,20 +4,21 @@
 mod panels;
 
 use std::sync::Arc;
-use std::sync::mpsc;
 
 use egui::Color32;
 use gfxlab_core::tessellation::{
-    Base, Fit, Method, Metrics, SphereSpec, TessError, TriMesh, generate, metrics, plan, platonic,
-    split_step,
+    Base, Metrics, SphereSpec, TessError, TriMesh, generate, metrics, plan, platonic, split_step,
 };
 
 use crate::worker::LatestWorker;
 use glam::Vec3;
 
+use crate::files::{self, Dialog, DialogPoll, FileKind};
+use crate::state::AppState;
+use crate::state::sphere::{Coloring, SphereState, Stage};
 use crate::topic::{Topic, TopicContext};
 use crate::viewport::{
-    MeshColors, OrbitCamera, PointSet, Scene, SceneMesh, Shading, Surface, Viewport, Wireframe,
+    MeshColors, PointSet, Scene, SceneMesh, Shading, Surface, Viewport, Wireframe,
     scene::next_mesh_key,
 };
 
@@ -28,55 +29,6 @@ pub const RADIUS: f32 = 1.0;
 pub const DRAW_LIMIT: u64 = 1_500_000;
 /// Meshes above this many triangles are built on a worker thread.
 const BACKGROUND_ABOVE: u64 = 150_000;
-
-/// How the triangles are coloured.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub enum Coloring {
-    Plain,
-    /// Triangle area relative to the mean (slivers and big faces stand out).
-    Area,
-    /// Largest distance of the triangle from the true sphere.
-    Deviation,
-}
-
-/// The two halves of a 1-to-4 split step.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub enum Stage {
-    /// New midpoints still on the flat faces.
-    Split,
-    /// Midpoints pushed onto the sphere.
-    Pushed,
-}
-
-/// What the topic saves between runs.
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(default)]
-pub struct SphereState {
-    pub method: Method,
-    pub budget: u64,
-    pub fit: Fit,
-    /// Level shown by the step-through (split methods); `None` = the planned level.
-    pub shown_level: Option<u32>,
-    pub stage: Stage,
-    pub coloring: Coloring,
-    pub reference_sphere: bool,
-    pub camera: Option<OrbitCamera>,
-}
-
-impl Default for SphereState {
-    fn default() -> Self {
-        Self {
-            method: Method::Split(Base::Icosahedron),
-            budget: 2000,
-            fit: Fit::Under,
-            shown_level: None,
-            stage: Stage::Pushed,
-            coloring: Coloring::Plain,
-            reference_sphere: true,
-            camera: None,
-        }
-    }
-}
 
 /// The mesh on screen, what it is, and its measures.
 pub struct Shown {
@@ -113,7 +65,7 @@ pub struct SphereTopic {
     pub(crate) comparison: panels::ComparisonCache,
     pub(crate) budget_text: String,
     /// An export in progress: its dialog, then the write, on a worker thread.
-    export: Option<mpsc::Receiver<Result<String, String>>>,
+    export: Option<Dialog<Result<String, String>>>,
 }
 
 impl SphereTopic {
@@ -211,37 +163,24 @@ impl SphereTopic {
         if self.export.is_some() {
             return;
         }
-        let (sender, receiver) = mpsc::channel();
         let default_name = format!("sphere-{}-{}.glb", spec.method().id(), spec.parameter());
-        std::thread::spawn(move || {
-            let Some(path) = rfd::FileDialog::new()
-                .set_title("Export the sphere mesh")
-                .set_file_name(&default_name)
-                .add_filter("Binary glTF (.glb)", &["glb"])
-                .add_filter("glTF (.gltf)", &["gltf"])
-                .add_filter("Wavefront OBJ (.obj)", &["obj"])
-                .save_file()
-            else {
-                return;
-            };
-            let _ = sender.send(export_to(&spec, &path));
-        });
-        self.export = Some(receiver);
+        self.export = Some(Dialog::save(
+            "Export the sphere mesh",
+            &default_name,
+            FileKind::MeshExport,
+            move |path| export_to(&spec, &path),
+        ));
     }
 
-    fn poll_export(&mut self, notices: &mut crate::notices::Notices) {
-        let Some(receiver) = &self.export else { return };
-        match receiver.try_recv() {
-            Ok(Ok(message)) => {
-                notices.info(message);
-                self.export = None;
-            }
-            Ok(Err(message)) => {
-                notices.error(message);
-                self.export = None;
-            }
-            Err(mpsc::TryRecvError::Disconnected) => self.export = None,
-            Err(mpsc::TryRecvError::Empty) => {}
+    fn poll_export(&mut self, ctx: &egui::Context, notices: &mut crate::notices::Notices) {
+        let Some(dialog) = self.export.take() else {
+            return;
+        };
+        match dialog.poll(ctx) {
+            DialogPoll::Waiting => self.export = Some(dialog),
+            DialogPoll::Closed => {}
+            DialogPoll::Done(Ok(message)) => notices.info(message),
+            DialogPoll::Done(Err(message)) => notices.error(message),
         }
     }
 
@@ -354,7 +293,7 @@ impl SphereTopic {
 
     fn scene(&self, cx: &TopicContext<'_>) -> Scene {
         let mut scene = Scene::default();
-        let dark = cx.theme == crate::app::ThemeChoice::Dark;
+        let dark = cx.theme.is_dark();
         if let Some(shown) = &self.shown {
             if let Some(mesh) = &shown.mesh {
                 scene.meshes.push(SceneMesh {
@@ -399,16 +338,13 @@ impl SphereTopic {
 
 /// Build `spec` and write it to `path` in the format its name asks for.
 pub fn export_to(spec: &SphereSpec, path: &std::path::Path) -> Result<String, String> {
-    let name = path.display().to_string();
-    let format = gfxlab_core::MeshFormat::detect(&name, &[])
-        .ok_or_else(|| format!("{name}: choose a name ending in .glb, .gltf or .obj"))?;
+    let format = files::mesh_format(path)?;
     let mesh = generate(spec, RADIUS)
         .map_err(|e| e.to_string())?
         .to_mesh()
         .map_err(|e| e.to_string())?;
-    let bytes = gfxlab_core::io::encode_mesh(&mesh, format);
-    crate::files::write_atomically(path, &bytes)
-        .map_err(|e| format!("could not write {name}: {e}"))?;
+    files::write_mesh(&mesh, format, path)?;
+    let name = path.display();
     Ok(format!(
         "Saved {} ({} triangles) to {name}.",
         spec.label(),
@@ -621,6 +557,10 @@ impl Topic for SphereTopic {
         "Tessellate a sphere to a triangle budget; step through the levels and compare errors."
     }
 
+    fn save(&self, state: &mut AppState) {
+        state.sphere = self.state();
+    }
+
     fn controls_ui(&mut self, ui: &mut egui::Ui, cx: &mut TopicContext<'_>) {
         panels::controls_ui(self, ui, cx);
     }
@@ -639,11 +579,7 @@ impl Topic for SphereTopic {
             }
         }
         self.update_shown(ui.ctx(), cx.notices);
-        self.poll_export(cx.notices);
-        if self.is_exporting() {
-            ui.ctx()
-                .request_repaint_after(std::time::Duration::from_millis(100));
-        }
+        self.poll_export(ui.ctx(), cx.notices);
         egui::Panel::top("sphere view bar").show(ui, |ui| panels::view_bar_ui(self, ui));
         egui::Panel::bottom("sphere comparison")
             .resizable(true)

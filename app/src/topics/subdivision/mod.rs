@@ -6,41 +6,31 @@ mod spectrum;
 mod stencil;
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::sync::atomic::{AtomicU32, Ordering};
-use std::sync::{Arc, mpsc};
 
 use egui::Color32;
 use gfxlab_core::Mesh;
-use gfxlab_core::subdivision::{
-    self, Params, Preset, Refiner, RuleSet, Scheme, SubdivisionError, faces_after, prepare,
-};
+use gfxlab_core::subdivision::{self, Params, Refiner, RuleSet, Scheme, faces_after, prepare};
 use glam::Vec3;
 
+use crate::files::{self, Dialog, DialogPoll, FileKind};
 use crate::history::History;
-use crate::topic::{Topic, TopicContext};
-use crate::topics::viewer::MeshSource;
+use crate::meshes::{self, Input, MeshSource};
+use crate::notices::plain;
+use crate::state::AppState;
+use crate::state::subdivision::{
+    Compare, DEFAULT_ASSET, DetailsTab, MAX_LEVEL, SavedParams, SubdivisionState, View,
+};
+use crate::topic::{OpensMeshes, Topic, TopicContext};
 use crate::viewport::{
-    Label, LineSet, Material, MeshColors, OrbitCamera, PointSet, Scene, SceneMesh, Shading,
-    Surface, Viewport, Wireframe, scene::next_mesh_key,
+    Label, LineSet, Material, MeshColors, PointSet, Scene, SceneMesh, Shading, Surface, Viewport,
+    Wireframe, scene::next_mesh_key,
 };
 use crate::worker::LatestWorker;
 
-pub use spectrum::SweepChoice;
-pub use stencil::{Part, mirror_index};
+pub use stencil::mirror_index;
 
-/// What the stencil editor's right-hand column shows.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub enum DetailsTab {
-    /// Sum, buttons, weights and effective weights.
-    Weights,
-    /// The local subdivision matrix's spectrum and Reif's conditions.
-    Spectrum,
-}
-
-/// The mesh shown when nothing else was chosen.
-pub const DEFAULT_ASSET: &str = "cube";
-/// Highest level the slider offers.
-pub const MAX_LEVEL: u32 = 6;
 /// Results up to this many faces are computed on the UI thread at once
 /// (a few milliseconds), so edits update the surface while dragging.
 const SYNC_FACES: u64 = 120_000;
@@ -48,179 +38,14 @@ const SYNC_FACES: u64 = 120_000;
 /// (the viewport expands each triangle corner to its own vertex).
 pub const DRAW_LIMIT: u64 = 700_000;
 
-/// How the surface is shaded.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub enum View {
-    /// Plain lighting.
-    Lit,
-    /// Reflection lines: kinks show tangent breaks, width jumps curvature breaks.
-    Zebra,
-    /// Curvature estimate as colour.
-    Curvature,
-    /// Normals as colour.
-    Normals,
-}
-
-impl View {
-    pub const ALL: [View; 4] = [View::Lit, View::Zebra, View::Curvature, View::Normals];
-
-    pub fn id(self) -> &'static str {
-        match self {
-            View::Lit => "lit",
-            View::Zebra => "zebra",
-            View::Curvature => "curvature",
-            View::Normals => "normals",
-        }
+/// How the view's shading draws on the GPU.
+fn material(view: View, stripes: f32) -> Material {
+    match view {
+        View::Lit => Material::Lit,
+        View::Zebra => Material::Zebra { stripes },
+        View::Curvature => Material::Curvature { scale: 0.6 },
+        View::Normals => Material::Normals,
     }
-
-    pub fn title(self) -> &'static str {
-        match self {
-            View::Lit => "Shaded",
-            View::Zebra => "Zebra (reflection lines)",
-            View::Curvature => "Curvature",
-            View::Normals => "Normals",
-        }
-    }
-
-    pub fn short_title(self) -> &'static str {
-        match self {
-            View::Lit => "Shaded",
-            View::Zebra => "Zebra",
-            View::Curvature => "Curvature",
-            View::Normals => "Normals",
-        }
-    }
-
-    fn material(self, stripes: f32) -> Material {
-        match self {
-            View::Lit => Material::Lit,
-            View::Zebra => Material::Zebra { stripes },
-            View::Curvature => Material::Curvature { scale: 0.6 },
-            View::Normals => Material::Normals,
-        }
-    }
-}
-
-/// What the right-hand view of an A/B comparison shows.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub enum Compare {
-    /// Catmull–Clark on the same mesh and level.
-    CatmullClark,
-    /// The interpolating scheme under another preset.
-    Preset(Preset),
-}
-
-impl Compare {
-    pub fn title(self) -> String {
-        match self {
-            Compare::CatmullClark => "Catmull–Clark".to_owned(),
-            Compare::Preset(p) => format!("Interpolating, {}", p.title()),
-        }
-    }
-
-    fn params(self, current: &Params) -> Params {
-        match self {
-            Compare::CatmullClark => Params {
-                scheme: Scheme::CatmullClark,
-                ..current.clone()
-            },
-            Compare::Preset(p) => Params {
-                scheme: Scheme::Interpolating,
-                tension: current.tension,
-                rules: RuleSet::preset(p),
-            },
-        }
-    }
-}
-
-/// What the topic saves between runs.
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(default)]
-#[allow(clippy::struct_excessive_bools)] // independent view toggles, saved as they are
-pub struct SubdivisionState {
-    pub source: MeshSource,
-    pub level: u32,
-    pub params: SavedParams,
-    pub view: View,
-    /// Zebra stripes across the half circle.
-    pub stripes: f32,
-    pub wireframe: bool,
-    pub control_net: bool,
-    pub mark_extraordinary: bool,
-    pub compare: Option<Compare>,
-    /// The stencil editor is open.
-    pub editor_open: bool,
-    /// The valence whose stencil the editor shows.
-    pub editor_valence: usize,
-    pub editor_part: Part,
-    pub details_tab: DetailsTab,
-    /// What the spectrum panel's sweep varies.
-    pub sweep: SweepChoice,
-    /// Edits apply to mirror-image weights too.
-    pub mirror: bool,
-    pub camera: Option<OrbitCamera>,
-}
-
-/// The scheme parameters in saved form.
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(default)]
-pub struct SavedParams {
-    pub scheme: Scheme,
-    pub tension: f64,
-    pub rules: RuleSet,
-}
-
-impl Default for SavedParams {
-    fn default() -> Self {
-        let p = Params::default();
-        Self {
-            scheme: p.scheme,
-            tension: p.tension,
-            rules: p.rules,
-        }
-    }
-}
-
-impl SavedParams {
-    pub fn to_params(&self) -> Params {
-        Params {
-            scheme: self.scheme,
-            tension: self.tension,
-            rules: self.rules.clone(),
-        }
-    }
-}
-
-impl Default for SubdivisionState {
-    fn default() -> Self {
-        Self {
-            source: MeshSource::Asset(DEFAULT_ASSET.to_owned()),
-            level: 3,
-            params: SavedParams::default(),
-            view: View::Lit,
-            stripes: 20.0,
-            wireframe: true,
-            control_net: true,
-            mark_extraordinary: true,
-            compare: None,
-            editor_open: false,
-            editor_valence: 3,
-            editor_part: Part::Straight,
-            details_tab: DetailsTab::Weights,
-            sweep: SweepChoice::Tension,
-            mirror: true,
-            camera: None,
-        }
-    }
-}
-
-/// The loaded input mesh and what was done to it on the way in.
-pub struct Input {
-    pub source: MeshSource,
-    pub mesh: Mesh,
-    /// Triangles paired back into quads (glTF from other tools): quads made
-    /// and triangles left over.
-    pub paired: Option<(usize, usize)>,
 }
 
 /// One computed surface, ready to draw.
@@ -284,44 +109,19 @@ pub struct SubdivisionTopic {
     /// Where the extraordinary-vertex markers of the main view were drawn
     /// last frame, with their valence.
     pub markers_on_screen: Vec<(egui::Pos2, usize)>,
-    dialogs: Option<mpsc::Receiver<DialogResult>>,
+    /// A file dialog and the work on its file (export, save or load rules).
+    dialogs: Option<Dialog<FileResult>>,
     /// Buffers of the builds on the UI thread, kept between edits so that
     /// rebuilding while a weight is dragged allocates nothing (not saved).
     refiner: Refiner,
 }
 
-enum DialogResult {
-    Export(Result<String, String>),
-    SaveRules(Result<String, String>),
-    LoadRules(PathBuf),
-}
-
-/// Load a mesh for subdivision: OBJ keeps its polygons; glTF triangles (from
-/// other tools; gfxlab's own files keep their quads) are paired into quads.
-pub fn load_input(source: &MeshSource) -> Result<Input, String> {
-    let mesh = crate::topics::viewer::load_source(source)?;
-    Ok(quad_input(source.clone(), mesh))
-}
-
-fn quad_input(source: MeshSource, mesh: Mesh) -> Input {
-    let is_obj = match &source {
-        MeshSource::File(p) => p.extension().is_some_and(|e| e.eq_ignore_ascii_case("obj")),
-        MeshSource::Dropped(name) => name.to_ascii_lowercase().ends_with(".obj"),
-        MeshSource::Asset(_) => true,
-    };
-    if is_obj || mesh.faces().all(|f| f.len() != 3) {
-        return Input {
-            source,
-            mesh,
-            paired: None,
-        };
-    }
-    let paired = gfxlab_core::io::pair_triangles(&mesh);
-    Input {
-        source,
-        mesh: paired.mesh,
-        paired: Some((paired.quads_made, paired.unpaired_triangles)),
-    }
+/// What the work after a file dialog gives back.
+enum FileResult {
+    /// A file was written (or not): the message for a notice.
+    Written(Result<String, String>),
+    /// A rule set was read (or not) from the path.
+    Rules(PathBuf, Result<RuleSet, String>),
 }
 
 fn next_input_id() -> u64 {
@@ -388,20 +188,6 @@ fn build_with(
     })
 }
 
-/// A subdivision error in plain words.
-pub fn plain(error: &SubdivisionError) -> String {
-    match error {
-        SubdivisionError::Topology(t) => format!("This mesh cannot be subdivided: {t}."),
-        other => {
-            let mut s = other.to_string();
-            if let Some(first) = s.get_mut(0..1) {
-                first.make_ascii_uppercase();
-            }
-            format!("{s}.")
-        }
-    }
-}
-
 impl SubdivisionTopic {
     /// Restore a saved state; a source that no longer loads falls back to the
     /// default mesh and the reason is returned for a notice.
@@ -412,13 +198,13 @@ impl SubdivisionTopic {
             state.params = SavedParams::default();
         }
         state.level = state.level.min(MAX_LEVEL);
-        let input = match load_input(&state.source) {
+        let input = match meshes::load_input(&state.source) {
             Ok(input) => input,
             Err(message) => {
                 problem = Some(message);
                 state.source = MeshSource::Asset(DEFAULT_ASSET.to_owned());
                 state.camera = None;
-                load_input(&state.source).unwrap_or_else(|_| Input {
+                meshes::load_input(&state.source).unwrap_or_else(|_| Input {
                     source: state.source.clone(),
                     mesh: gfxlab_core::shapes::cube(),
                     paired: None,
@@ -476,10 +262,7 @@ impl SubdivisionTopic {
 
     pub fn state(&self) -> SubdivisionState {
         SubdivisionState {
-            source: match &self.input.source {
-                MeshSource::Dropped(_) => MeshSource::Asset(DEFAULT_ASSET.to_owned()),
-                other => other.clone(),
-            },
+            source: self.input.source.saved_or(DEFAULT_ASSET),
             camera: self.viewport.saved_camera(),
             ..self.state.clone()
         }
@@ -505,7 +288,7 @@ impl SubdivisionTopic {
     }
 
     pub fn open_source(&mut self, source: &MeshSource) -> Result<(), String> {
-        let input = load_input(source)?;
+        let input = meshes::load_input(source)?;
         self.state.source = source.clone();
         self.set_input(input);
         Ok(())
@@ -516,11 +299,8 @@ impl SubdivisionTopic {
     }
 
     pub fn open_bytes(&mut self, name: &str, bytes: &[u8]) -> Result<(), String> {
-        let mesh = gfxlab_core::load_mesh_bytes(name, bytes, None)
-            .map_err(|e| crate::topics::viewer::import_message(&e))?;
-        let source = MeshSource::Dropped(name.to_owned());
-        self.set_input(quad_input(source.clone(), mesh));
-        self.state.source = source;
+        let mesh = meshes::load_bytes(name, bytes)?;
+        self.show_mesh(MeshSource::Dropped(name.to_owned()), mesh);
         Ok(())
     }
 
@@ -715,23 +495,12 @@ impl SubdivisionTopic {
                 .to_lowercase(),
             params.scheme.id()
         );
-        let (sender, receiver) = mpsc::channel();
-        std::thread::spawn(move || {
-            let Some(path) = rfd::FileDialog::new()
-                .set_title("Export the subdivided mesh")
-                .set_file_name(&name)
-                .add_filter("Binary glTF (.glb)", &["glb"])
-                .add_filter("glTF (.gltf)", &["gltf"])
-                .add_filter("Wavefront OBJ (.obj)", &["obj"])
-                .save_file()
-            else {
-                return;
-            };
-            let _ = sender.send(DialogResult::Export(export_to(
-                &mesh, &params, level, &path,
-            )));
-        });
-        self.dialogs = Some(receiver);
+        self.dialogs = Some(Dialog::save(
+            "Export the subdivided mesh",
+            &name,
+            FileKind::MeshExport,
+            move |path| FileResult::Written(export_to(&mesh, &params, level, &path)),
+        ));
     }
 
     /// Ask where to save the rule set, then write it.
@@ -740,69 +509,103 @@ impl SubdivisionTopic {
             return;
         }
         let rules = self.state.params.rules.clone();
-        let (sender, receiver) = mpsc::channel();
-        std::thread::spawn(move || {
-            let Some(path) = rfd::FileDialog::new()
-                .set_title("Save the extraordinary-vertex rules")
-                .set_file_name(format!("{}-rules.json", rules.id()))
-                .add_filter("gfxlab rules (.json)", &["json"])
-                .save_file()
-            else {
-                return;
-            };
-            let _ = sender.send(DialogResult::SaveRules(save_rules(&rules, &path)));
-        });
-        self.dialogs = Some(receiver);
+        self.dialogs = Some(Dialog::save(
+            "Save the extraordinary-vertex rules",
+            &format!("{}-rules.json", rules.id()),
+            FileKind::Rules,
+            move |path| FileResult::Written(files::save_rules(&rules, &path)),
+        ));
     }
 
-    /// Ask for a rule-set file to load.
+    /// Ask for a rule-set file, read it, and use it.
     pub fn start_load_rules(&mut self) {
         if self.dialogs.is_some() {
             return;
         }
-        let (sender, receiver) = mpsc::channel();
-        std::thread::spawn(move || {
-            if let Some(path) = rfd::FileDialog::new()
-                .set_title("Load extraordinary-vertex rules")
-                .add_filter("gfxlab rules (.json)", &["json"])
-                .pick_file()
-            {
-                let _ = sender.send(DialogResult::LoadRules(path));
-            }
-        });
-        self.dialogs = Some(receiver);
+        self.dialogs = Some(Dialog::open(
+            "Load extraordinary-vertex rules",
+            FileKind::Rules,
+            |path| {
+                let rules = files::read_rules(&path);
+                FileResult::Rules(path, rules)
+            },
+        ));
     }
 
     /// Load a rule set from `path`; a bad file changes nothing.
     pub fn load_rules(&mut self, path: &Path) -> Result<String, String> {
-        let rules = read_rules(path)?;
+        let rules = files::read_rules(path)?;
+        Ok(self.use_rules(path, rules))
+    }
+
+    fn use_rules(&mut self, path: &Path, rules: RuleSet) -> String {
         self.edit(|p| p.rules = rules);
-        Ok(format!("Loaded the rules from {}.", path.display()))
+        format!("Loaded the rules from {}.", path.display())
     }
 
     fn poll_dialogs(&mut self, ctx: &egui::Context, notices: &mut crate::notices::Notices) {
-        let Some(receiver) = &self.dialogs else {
+        let Some(dialog) = self.dialogs.take() else {
             return;
         };
-        match receiver.try_recv() {
-            Ok(DialogResult::Export(r) | DialogResult::SaveRules(r)) => {
-                self.dialogs = None;
-                match r {
-                    Ok(m) => notices.info(m),
-                    Err(m) => notices.error(m),
-                }
+        let message = match dialog.poll(ctx) {
+            DialogPoll::Waiting => {
+                self.dialogs = Some(dialog);
+                return;
             }
-            Ok(DialogResult::LoadRules(path)) => {
-                self.dialogs = None;
-                match self.load_rules(&path) {
-                    Ok(m) => notices.info(m),
-                    Err(m) => notices.error(m),
-                }
+            DialogPoll::Closed => return,
+            DialogPoll::Done(FileResult::Written(message)) => message,
+            DialogPoll::Done(FileResult::Rules(path, rules)) => {
+                rules.map(|rules| self.use_rules(&path, rules))
             }
-            Err(mpsc::TryRecvError::Disconnected) => self.dialogs = None,
-            Err(mpsc::TryRecvError::Empty) => {
-                ctx.request_repaint_after(std::time::Duration::from_millis(100));
-            }
+        };
+        match message {
+            Ok(m) => notices.info(m),
+            Err(m) => notices.error(m),
+        }
+    }
+
+    /// Why the A/B views look alike when they must: B's preset makes the
+    /// same stencils as A's rules at the mesh's extraordinary valences (the
+    /// exam's proposal and opposite-only do at 3 and 5), or there are none.
+    pub fn comparison_note(&self) -> Option<String> {
+        let Some(Compare::Preset(preset)) = self.state.compare else {
+            return None;
+        };
+        let a = self.params();
+        if a.scheme != Scheme::Interpolating {
+            return None;
+        }
+        let b = RuleSet::preset(preset);
+        let mut valences: Vec<usize> = self
+            .built
+            .as_ref()?
+            .extraordinary
+            .iter()
+            .map(|&(_, n)| n)
+            .collect();
+        valences.sort_unstable();
+        valences.dedup();
+        if valences.is_empty() {
+            return Some(
+                "This mesh has no extraordinary vertices, so every rule set gives the same surface."
+                    .to_owned(),
+            );
+        }
+        let same: Vec<String> = valences
+            .iter()
+            .filter(|&&v| a.rules.same_stencils_at(&b, v))
+            .map(ToString::to_string)
+            .collect();
+        match same.len() {
+            0 => None,
+            n if n == valences.len() => Some(format!(
+                "Same stencils as A at every extraordinary vertex here (valence {}), so A and B are the same surface.",
+                same.join(", ")
+            )),
+            _ => Some(format!(
+                "Same stencils as A at valence {}: no difference there.",
+                same.join(", ")
+            )),
         }
     }
 
@@ -836,7 +639,7 @@ impl SubdivisionTopic {
                         color: wire,
                         width_px: 1.0,
                     }),
-                material: self.state.view.material(self.state.stripes),
+                material: material(self.state.view, self.state.stripes),
             });
         }
         if self.state.control_net {
@@ -870,7 +673,7 @@ impl SubdivisionTopic {
     }
 
     fn viewport_ui(&mut self, ui: &mut egui::Ui, cx: &TopicContext<'_>, which_b: bool) -> bool {
-        let dark = cx.theme == crate::app::ThemeChoice::Dark;
+        let dark = cx.theme.is_dark();
         let built = if which_b {
             self.compare_built.as_ref()
         } else {
@@ -929,30 +732,15 @@ pub fn valence_color(n: usize) -> Color32 {
     }
 }
 
-/// Read a rule-set file (at most 1 MiB), refusing anything corrupt.
-pub fn read_rules(path: &Path) -> Result<RuleSet, String> {
-    RuleSet::read_file(path).map_err(|e| format!("cannot open {}: {e}", path.display()))
-}
-
-/// Write `rules` to `path` atomically.
-pub fn save_rules(rules: &RuleSet, path: &Path) -> Result<String, String> {
-    crate::files::write_atomically(path, rules.to_json().as_bytes())
-        .map_err(|e| format!("could not write {}: {e}", path.display()))?;
-    Ok(format!("Saved the rules to {}.", path.display()))
-}
-
 /// Subdivide and write the result to `path` in the format its name asks for.
 pub fn export_to(mesh: &Mesh, params: &Params, level: u32, path: &Path) -> Result<String, String> {
-    let name = path.display().to_string();
-    let format = gfxlab_core::MeshFormat::detect(&name, &[])
-        .ok_or_else(|| format!("{name}: choose a name ending in .glb, .gltf or .obj"))?;
+    let format = files::mesh_format(path)?;
     let result = subdivision::subdivide(mesh, params, level).map_err(|e| plain(&e))?;
-    let bytes = gfxlab_core::io::encode_mesh(&result.mesh, format);
-    crate::files::write_atomically(path, &bytes)
-        .map_err(|e| format!("could not write {name}: {e}"))?;
+    files::write_mesh(&result.mesh, format, path)?;
     Ok(format!(
-        "Saved level {level} ({} quads) to {name}.",
-        result.mesh.face_count()
+        "Saved level {level} ({} quads) to {}.",
+        result.mesh.face_count(),
+        path.display()
     ))
 }
 
@@ -967,6 +755,14 @@ impl Topic for SubdivisionTopic {
 
     fn summary(&self) -> &'static str {
         "The 4-point scheme on quad meshes; edit the weights at extraordinary vertices live."
+    }
+
+    fn save(&self, state: &mut AppState) {
+        state.subdivision = self.state();
+    }
+
+    fn meshes(&mut self) -> Option<&mut dyn OpensMeshes> {
+        Some(self)
     }
 
     fn controls_ui(&mut self, ui: &mut egui::Ui, cx: &mut TopicContext<'_>) {
@@ -1045,6 +841,9 @@ impl Topic for SubdivisionTopic {
             let moved_b = ui
                 .scope_builder(egui::UiBuilder::new().max_rect(right), |ui| {
                     ui.label(egui::RichText::new(title_b).strong());
+                    if let Some(note) = self.comparison_note() {
+                        ui.label(note);
+                    }
                     if self.compare_built.is_none() {
                         ui.label("The comparison is drawn up to 120,000 faces; lower the level.");
                     }
@@ -1062,5 +861,12 @@ impl Topic for SubdivisionTopic {
                 self.viewport_b.set_camera(self.viewport.camera());
             }
         });
+    }
+}
+
+impl OpensMeshes for SubdivisionTopic {
+    fn show_mesh(&mut self, source: MeshSource, mesh: Mesh) {
+        self.set_input(meshes::quad_input(source.clone(), mesh));
+        self.state.source = source;
     }
 }

@@ -5,9 +5,10 @@ use gfxlab_core::subdivision::{
     Params, Preset, RuleSet, Scheme, TENSION_RANGE, rules::OMEGA_RANGE,
 };
 
-use super::{Compare, DRAW_LIMIT, MAX_LEVEL, SubdivisionTopic, View, stencil};
+use super::{DRAW_LIMIT, SubdivisionTopic, stencil};
+use crate::meshes::MeshSource;
+use crate::state::subdivision::{Compare, MAX_LEVEL, View};
 use crate::topic::TopicContext;
-use crate::topics::viewer::MeshSource;
 use crate::widgets::value_grid;
 
 /// A short description of a parameter set, for titles.
@@ -359,17 +360,8 @@ fn view_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
         .selected_text(title)
         .show_ui(ui, |ui| {
             ui.selectable_value(&mut compare, None, "Off");
-            ui.selectable_value(&mut compare, Some(Compare::CatmullClark), "Catmull–Clark");
-            for p in [
-                Preset::Exam,
-                Preset::Kobbelt { omega: 1.0 },
-                Preset::Opposite,
-            ] {
-                ui.selectable_value(
-                    &mut compare,
-                    Some(Compare::Preset(p)),
-                    Compare::Preset(p).title(),
-                );
+            for choice in Compare::ALL {
+                ui.selectable_value(&mut compare, Some(choice), choice.title());
             }
         })
         .response

@@ -10,38 +10,8 @@ use gfxlab_core::subdivision::analysis::{
 use gfxlab_core::subdivision::{Params, Preset};
 
 use super::SubdivisionTopic;
-use super::stencil::{Part, Slot};
-
-/// What the sweep varies.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub enum SweepChoice {
-    /// Kobbelt's ω.
-    Omega,
-    /// The exam preset's share on the far neighbours.
-    ExamFar,
-    /// The 4-point tension.
-    Tension,
-    /// The weight last selected in the ring diagram.
-    Selected,
-}
-
-impl SweepChoice {
-    const ALL: [SweepChoice; 4] = [
-        SweepChoice::Omega,
-        SweepChoice::ExamFar,
-        SweepChoice::Tension,
-        SweepChoice::Selected,
-    ];
-
-    fn title(self) -> &'static str {
-        match self {
-            SweepChoice::Omega => "Kobbelt's \u{3c9}",
-            SweepChoice::ExamFar => "exam far share t",
-            SweepChoice::Tension => "tension w",
-            SweepChoice::Selected => "selected weight",
-        }
-    }
-}
+use super::stencil::Slot;
+use crate::state::subdivision::{Part, SweepChoice};
 
 /// Samples in a sweep (each one is a full spectrum).
 const SWEEP_SAMPLES: usize = 33;

@@ -4,19 +4,11 @@
 
 use egui::{Color32, Pos2, Rect, Sense, Stroke, Vec2};
 use gfxlab_core::subdivision::{
-    FaceRule, Params, RingWeights, Stencil, ValenceRule, effective_weights,
+    FaceRule, Params, Preset, RingWeights, RuleSet, Stencil, ValenceRule, effective_weights,
 };
 
 use super::SubdivisionTopic;
-
-/// Which of a valence's two stencils is edited.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub enum Part {
-    /// The vertex straight on beyond p (edge points, and the −9/256 terms).
-    Straight,
-    /// The vertex diagonally beyond p (the 1/256 term of face points).
-    Diagonal,
-}
+use crate::state::subdivision::Part;
 
 /// One weight of a stencil.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -208,6 +200,17 @@ fn details_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
              edge points, so this diagonal stencil is not used: editing it changes nothing \
              on the surface. (A rule file with \"faces\": \"tensor-product\" uses it.)",
         );
+    }
+    let (exam, opposite) = (
+        RuleSet::preset(Preset::Exam),
+        RuleSet::preset(Preset::Opposite),
+    );
+    let rules = &topic.state.params.rules;
+    if exam.same_stencils_at(&opposite, v) && rules.same_stencils_at(&exam, v) {
+        ui.label(format!(
+            "At valence {v} the exam's proposal and opposite-only are the same stencils, \
+             so they give the same surface and spectrum here; they differ from valence 6 on."
+        ));
     }
     let rule = topic.state.params.rules.rule(v);
     let stencil = stencil_of(&rule, part);

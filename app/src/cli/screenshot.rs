@@ -1,0 +1,183 @@
+//! `gfxlab screenshot`: one full frame of the app, any topic, to a PNG.
+
+use std::path::PathBuf;
+
+use super::{Failure, RaySceneArgs, SphereSpecArgs, SubdivisionViewArgs, Toggle, choice};
+use super::{ray_state, sphere_state};
+use crate::app::GfxApp;
+use crate::files;
+use crate::meshes::MeshSource;
+use crate::state::AppState;
+use crate::state::viewer::{self, ViewerOptions, ViewerState};
+use crate::theme::ThemeChoice;
+use crate::viewport::{OrbitCamera, Shading};
+
+#[derive(clap::Args, Debug)]
+pub struct ScreenshotArgs {
+    /// Topic to show.
+    #[arg(long, default_value = "viewer")]
+    pub topic: String,
+    /// Image size in pixels, `WIDTHxHEIGHT`.
+    #[arg(long, default_value = "1280x800", value_parser = parse_size)]
+    pub size: [u32; 2],
+    /// Light or dark look.
+    #[arg(long, value_parser = choice::<ThemeChoice>(), default_value = "dark")]
+    pub theme: ThemeChoice,
+    /// Mesh file to open (glTF, GLB or OBJ) in the viewer or subdivision topic.
+    #[arg(long, value_name = "FILE", conflicts_with = "asset")]
+    pub open: Option<PathBuf>,
+    /// Built-in mesh to show (e.g. cube, torus, grid).
+    #[arg(long, value_name = "ID")]
+    pub asset: Option<String>,
+    /// Viewer: surface shading.
+    #[arg(long, value_parser = choice::<Shading>(), default_value = "smooth")]
+    pub shading: Shading,
+    /// Viewer: wireframe overlay.
+    #[arg(long, value_enum, default_value = "on")]
+    pub wireframe: Toggle,
+    /// Viewer: draw the vertices as points.
+    #[arg(long)]
+    pub points: bool,
+    /// Viewer: draw face normals.
+    #[arg(long)]
+    pub normals: bool,
+    /// Viewer: ground grid.
+    #[arg(long, value_enum, default_value = "on")]
+    pub grid: Toggle,
+    /// Camera rotation about the vertical axis, degrees.
+    #[arg(long, allow_negative_numbers = true)]
+    pub yaw: Option<f32>,
+    /// Camera elevation, degrees (−89 … 89).
+    #[arg(long, allow_negative_numbers = true)]
+    pub pitch: Option<f32>,
+    /// Ray topic: the scene (same options as `gfxlab ray`).
+    #[command(flatten)]
+    pub ray: RaySceneArgs,
+    /// Sphere topic: the tessellation (same options as `gfxlab sphere`).
+    #[command(flatten)]
+    pub sphere: SphereSpecArgs,
+    /// Subdivision topic: mesh from --asset or --open, and these options.
+    #[command(flatten)]
+    pub subdivision: SubdivisionViewArgs,
+    /// Where to write the PNG.
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+}
+
+fn parse_size(text: &str) -> Result<[u32; 2], String> {
+    let (w, h) = text.split_once(['x', 'X']).ok_or_else(|| {
+        format!("expected WIDTHxHEIGHT, such as 1280x800, not \u{201c}{text}\u{201d}")
+    })?;
+    let w: u32 = w
+        .trim()
+        .parse()
+        .map_err(|_| format!("\u{201c}{w}\u{201d} is not a whole number of pixels"))?;
+    let h: u32 = h
+        .trim()
+        .parse()
+        .map_err(|_| format!("\u{201c}{h}\u{201d} is not a whole number of pixels"))?;
+    if !(16..=8192).contains(&w) || !(16..=8192).contains(&h) {
+        return Err(format!(
+            "each side must be between 16 and 8192 pixels, not {w}x{h}"
+        ));
+    }
+    Ok([w, h])
+}
+
+/// The app state a screenshot starts from.
+pub fn screenshot_state(args: &ScreenshotArgs) -> Result<AppState, Failure> {
+    let topics =
+        GfxApp::from_state(&egui::Context::default(), None, AppState::default()).topic_ids();
+    if !topics.contains(&args.topic.as_str()) {
+        return Err(Failure::input(format!(
+            "there is no topic called \u{201c}{}\u{201d}; choose one of: {}",
+            args.topic,
+            topics.join(", ")
+        )));
+    }
+    let source = if let Some(path) = &args.open {
+        // Check the file now so a bad one is an input error with exit code 2.
+        gfxlab_core::load_mesh_file(path).map_err(|e| Failure::input(e.to_string()))?;
+        MeshSource::File(path.clone())
+    } else if let Some(id) = &args.asset {
+        if gfxlab_core::assets::asset(id).is_none() {
+            let ids: Vec<&str> = gfxlab_core::assets::ASSETS.iter().map(|a| a.id).collect();
+            return Err(Failure::input(format!(
+                "there is no built-in mesh called \u{201c}{id}\u{201d}; choose one of: {}",
+                ids.join(", ")
+            )));
+        }
+        MeshSource::Asset(id.clone())
+    } else {
+        MeshSource::Asset(viewer::DEFAULT_ASSET.to_owned())
+    };
+    let ray = ray_state(&args.ray, false)?;
+    let sphere = sphere_state(&args.sphere)?;
+    let subdivision = super::subdivide::subdivision_state(args)?;
+    Ok(AppState {
+        ray,
+        sphere,
+        subdivision,
+        theme: args.theme,
+        topic: args.topic.clone(),
+        viewer: ViewerState {
+            source,
+            options: ViewerOptions {
+                shading: args.shading,
+                wireframe: args.wireframe.is_on(),
+                vertex_points: args.points,
+                face_normals: args.normals,
+                ground_grid: args.grid.is_on(),
+            },
+            camera: None,
+        },
+    })
+}
+
+pub fn screenshot(args: &ScreenshotArgs) -> Result<(), Failure> {
+    let state = screenshot_state(args)?;
+    let (yaw, pitch) = (args.yaw, args.pitch);
+    let image = crate::headless::render_app_once(
+        |ctx, render_state| {
+            let mut app = GfxApp::from_state(ctx, Some(render_state), state);
+            if (yaw.is_some() || pitch.is_some())
+                && let Some(viewport) = app.current_viewport_mut()
+            {
+                // The chosen angles, with the scene framed in view.
+                let mut camera = OrbitCamera::default();
+                if let Some(yaw) = yaw {
+                    camera.yaw = yaw.to_radians();
+                }
+                if let Some(pitch) = pitch {
+                    camera.pitch = pitch.to_radians();
+                }
+                viewport.camera = camera.sanitized();
+                viewport.request_frame();
+            }
+            app
+        },
+        args.size,
+    )
+    .map_err(|e| Failure::other(e.to_string()))?;
+    let mut png = Vec::new();
+    image
+        .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .map_err(|e| Failure::other(format!("could not encode the PNG: {e}")))?;
+    files::write_atomically(&args.out, &png)
+        .map_err(|e| Failure::input(format!("could not write {}: {e}", args.out.display())))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_parse_and_refuse_nonsense() {
+        assert_eq!(parse_size("1280x800"), Ok([1280, 800]));
+        assert_eq!(parse_size("64X48"), Ok([64, 48]));
+        assert!(parse_size("0x10").is_err());
+        assert!(parse_size("100000x10").is_err());
+        assert!(parse_size("big").is_err());
+        assert!(parse_size("-5x10").is_err());
+    }
+}
