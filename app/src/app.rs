@@ -13,6 +13,7 @@ use crate::files::{Dialog, DialogPoll, FileKind};
 use crate::meshes::{self, MeshSource};
 use crate::notices::Notices;
 use crate::state::AppState;
+use crate::state::link::Link;
 use crate::theme::ThemeChoice;
 use crate::topic::{Topic, TopicContext};
 
@@ -60,13 +61,91 @@ pub struct GfxApp {
 }
 
 impl GfxApp {
-    /// Called by eframe: restore the saved state if there is one.
-    pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
-        Self::from_state(
-            &cc.egui_ctx,
-            cc.wgpu_render_state.clone(),
-            restore_state(cc.storage),
-        )
+    /// Called by eframe: restore the saved state if there is one, then open
+    /// `link` (the text of `--state`) over it. A link that cannot be read
+    /// changes nothing and says why in a notice.
+    pub fn new(cc: &eframe::CreationContext<'_>, link: Option<&str>) -> Self {
+        let saved = restore_state(cc.storage);
+        let render_state = cc.wgpu_render_state.clone();
+        let Some(text) = link else {
+            return Self::from_state(&cc.egui_ctx, render_state, saved);
+        };
+        let parsed = crate::files::read_link_text(text)
+            .and_then(|text| Link::parse(&text).map_err(|e| e.to_string()));
+        match parsed {
+            Ok(link) => Self::from_link(&cc.egui_ctx, render_state, &saved, &link),
+            Err(problem) => {
+                let mut app = Self::from_state(&cc.egui_ctx, render_state, saved);
+                app.notices.error(format!(
+                    "This link could not be opened: {problem}. The scene from last time is shown instead."
+                ));
+                app
+            }
+        }
+    }
+
+    /// Open `link` over `base` (the saved state, or the defaults): its topic,
+    /// with its scene, on screen; the other topics as in `base`.
+    pub fn from_link(
+        ctx: &egui::Context,
+        render_state: Option<egui_wgpu::RenderState>,
+        base: &AppState,
+        link: &Link,
+    ) -> Self {
+        let mut app = Self::from_state(ctx, render_state, link.apply_to(base));
+        if link.frame
+            && let Some(viewport) = app.current_viewport_mut()
+        {
+            // The link's camera angles, with the scene framed in view.
+            viewport.request_frame();
+        }
+        app
+    }
+
+    /// The link to the scene on screen.
+    pub fn link(&self) -> Link {
+        Link::of(self.state())
+    }
+
+    /// Open a link in the running app: its topic comes on screen with the
+    /// link's scene; the other topics, and their undo history, stay as they
+    /// are. A link that cannot be read changes nothing and says why.
+    pub fn open_link(&mut self, ctx: &egui::Context, text: &str) {
+        let link = match Link::parse(text) {
+            Ok(link) => link,
+            Err(problem) => {
+                self.notices.error(format!(
+                    "This link could not be opened: {problem}. Nothing was changed."
+                ));
+                return;
+            }
+        };
+        let mut fresh = crate::topics::registry(link.apply_to(&self.state()), &mut self.notices);
+        let Some(index) = fresh.iter().position(|t| t.id() == link.state.topic) else {
+            return;
+        };
+        let topic = fresh.swap_remove(index);
+        let slot = self
+            .topics
+            .get_mut(index)
+            .expect("the registry lists the same topics in the same order every time");
+        *slot = topic;
+        self.current = index;
+        self.set_theme(ctx, link.state.theme);
+        if link.frame
+            && let Some(viewport) = self.current_viewport_mut()
+        {
+            viewport.request_frame();
+        }
+    }
+
+    /// Put the link to the scene on screen on the clipboard.
+    fn copy_link(&mut self, ctx: &egui::Context) {
+        let fragment = self.link().fragment();
+        ctx.copy_text(format!("#{fragment}"));
+        self.notices.info(
+            "Copied the link to this scene. Put it after the web page's address, or open it with gfxlab --state.",
+        );
     }
 
     /// Build the app from a given state (used by the headless renderer and tests too).
@@ -301,6 +380,13 @@ impl GfxApp {
         let open = egui::KeyboardShortcut::new(egui::Modifiers::COMMAND, egui::Key::O);
         let quit = egui::KeyboardShortcut::new(egui::Modifiers::COMMAND, egui::Key::Q);
         let theme = egui::KeyboardShortcut::new(egui::Modifiers::COMMAND, egui::Key::T);
+        let copy_link = egui::KeyboardShortcut::new(
+            egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
+            egui::Key::C,
+        );
+        if ctx.input_mut(|i| i.consume_shortcut(&copy_link)) {
+            self.copy_link(ctx);
+        }
         if ctx.input_mut(|i| i.consume_shortcut(&open)) {
             self.start_open_dialog();
         }
@@ -326,6 +412,13 @@ impl GfxApp {
                     .clicked()
                 {
                     self.start_open_dialog();
+                }
+                if ui
+                    .add(egui::Button::new("Copy link").shortcut_text("Ctrl+Shift+C"))
+                    .on_hover_text("A link that opens this scene: topic, settings and camera")
+                    .clicked()
+                {
+                    self.copy_link(ui.ctx());
                 }
                 ui.menu_button("Built-in meshes", |ui| {
                     for asset in gfxlab_core::assets::ASSETS {
@@ -582,6 +675,48 @@ mod tests {
             custom_state().viewer.camera.unwrap()
         );
         assert_eq!(ctx.theme(), egui::Theme::Light);
+    }
+
+    #[test]
+    fn every_registered_topic_has_its_state_and_its_links() {
+        let app = GfxApp::from_state(&egui::Context::default(), None, AppState::default());
+        let mut ids = app.topic_ids();
+        ids.sort_unstable();
+        assert_eq!(ids, crate::state::link::topic_ids());
+    }
+
+    #[test]
+    fn a_link_opened_in_the_running_app_changes_only_its_topic() {
+        let ctx = egui::Context::default();
+        let mut app = GfxApp::from_state(&ctx, None, custom_state());
+        let before = app.state();
+        let mut ray = AppState {
+            topic: "ray".to_owned(),
+            theme: ThemeChoice::Dark,
+            ..AppState::default()
+        };
+        ray.ray.query = gfxlab_core::ray_sphere::Preset::Behind.query();
+        app.open_link(&ctx, &format!("#{}", Link::of(ray).fragment()));
+        let after = app.state();
+        assert_eq!(app.topic_id(), "ray");
+        assert_eq!(
+            after.ray.query,
+            gfxlab_core::ray_sphere::Preset::Behind.query()
+        );
+        assert_eq!(after.theme, ThemeChoice::Dark);
+        assert_eq!(after.viewer, before.viewer);
+        assert_eq!(after.subdivision, before.subdivision);
+        // A bad link changes nothing and says why.
+        app.open_link(&ctx, "v9/ray/xyz");
+        assert_eq!(app.state(), after);
+        assert!(
+            app.notices()
+                .list()
+                .iter()
+                .any(|n| n.text.contains("newer gfxlab")),
+            "{:?}",
+            app.notices().list()
+        );
     }
 
     #[test]

@@ -10,6 +10,8 @@ use std::sync::mpsc;
 
 use gfxlab_core::{Mesh, MeshFormat, subdivision::RuleSet};
 
+use crate::state::link::MAX_LINK_BYTES;
+
 /// What a file dialog offers to open or save.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FileKind {
@@ -168,6 +170,23 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
         let _ = std::fs::remove_file(&temp);
     }
     result
+}
+
+/// The text of a link given on the command line: the contents of the file
+/// it names if there is one (at most [`MAX_LINK_BYTES`]), otherwise itself.
+pub fn read_link_text(arg: &str) -> Result<String, String> {
+    let path = Path::new(arg.trim());
+    if !path.is_file() {
+        return Ok(arg.to_owned());
+    }
+    let size = std::fs::metadata(path).map_or(0, |m| m.len());
+    if size > MAX_LINK_BYTES as u64 {
+        return Err(format!(
+            "{} is {size} bytes; a file holding a link is at most {MAX_LINK_BYTES}",
+            path.display()
+        ));
+    }
+    std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))
 }
 
 #[cfg(test)]

@@ -24,7 +24,7 @@ fn main() -> ExitCode {
     match eframe::run_native(
         "gfxlab",
         options,
-        Box::new(|cc| Ok(Box::new(gfxlab::GfxApp::new(cc)))),
+        Box::new(move |cc| Ok(Box::new(gfxlab::GfxApp::new(cc, cli.state.as_deref())))),
     ) {
         Ok(()) => ExitCode::SUCCESS,
         Err(error) => {

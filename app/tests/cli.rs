@@ -681,3 +681,132 @@ fn screenshot_of_the_subdivision_topic() {
     assert_eq!(output.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&output.stderr).contains("levels 0 to 6"));
 }
+
+/// `gfxlab state …` for these scene options: the fragment it prints.
+fn state_fragment(args: &[&str]) -> String {
+    let output = gfxlab()
+        .arg("state")
+        .args(args)
+        .output()
+        .expect("run gfxlab");
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let text = String::from_utf8(output.stdout).expect("UTF-8");
+    assert_eq!(text.lines().count(), 1, "{text}");
+    text.trim().to_owned()
+}
+
+/// A screenshot's pixels.
+fn screenshot_pixels(args: &[&str], name: &str) -> image::RgbaImage {
+    let out = temp_path(name);
+    let output = gfxlab()
+        .args(["screenshot", "--size", "800x500"])
+        .args(args)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .expect("run gfxlab");
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    image::open(&out).expect("a PNG").to_rgba8()
+}
+
+#[test]
+fn a_link_and_a_figure_are_one_thing() {
+    for (name, scene) in [
+        (
+            "ray",
+            vec![
+                "--topic", "ray", "--preset", "inside", "--float", "f32", "--theme", "light",
+            ],
+        ),
+        (
+            "subdivision",
+            vec![
+                "--topic",
+                "subdivision",
+                "--asset",
+                "patch_v5",
+                "--rules",
+                "kobbelt",
+                "--levels",
+                "2",
+                "--yaw",
+                "40",
+                "--pitch",
+                "25",
+            ],
+        ),
+    ] {
+        let fragment = state_fragment(&scene);
+        assert!(fragment.starts_with(&format!("v1/{name}/")), "{fragment}");
+        let direct = screenshot_pixels(&scene, &format!("{name}-direct.png"));
+        let linked = screenshot_pixels(&["--state", &fragment], &format!("{name}-link.png"));
+        assert!(
+            direct == linked,
+            "{name}: the link's figure differs from the options' figure"
+        );
+        // A whole link in a file opens the same scene.
+        let file = temp_path(&format!("{name}.link"));
+        std::fs::write(&file, format!("https://example.org/gfxlab/#{fragment}\n")).expect("write");
+        let from_file = screenshot_pixels(
+            &["--state", file.to_str().expect("UTF-8 path")],
+            &format!("{name}-file.png"),
+        );
+        assert!(
+            direct == from_file,
+            "{name}: the link file's figure differs"
+        );
+    }
+}
+
+#[test]
+fn bad_links_exit_2_with_the_reason_and_write_nothing() {
+    for (link, reason) in [
+        ("v2/ray/e30", "newer gfxlab"),
+        ("v1/teapot/e30", "no topic called"),
+        ("v1/ray/eyJyYXki", "cut short or damaged"),
+        ("hello", "not a gfxlab link"),
+    ] {
+        let out = temp_path("bad-link.png");
+        let _ = std::fs::remove_file(&out);
+        let output = gfxlab()
+            .args(["screenshot", "--state", link, "--out"])
+            .arg(&out)
+            .output()
+            .expect("run gfxlab");
+        assert_eq!(output.status.code(), Some(2), "{link}");
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert!(stderr.contains(reason), "{link}: {stderr}");
+        assert!(!out.exists(), "{link}");
+    }
+    // A link's scene and scene options together: which one is meant?
+    let output = gfxlab()
+        .args([
+            "screenshot",
+            "--state",
+            "v1/ray/e30",
+            "--topic",
+            "ray",
+            "--out",
+            "x.png",
+        ])
+        .output()
+        .expect("run gfxlab");
+    assert_eq!(output.status.code(), Some(2));
+    // Options refused when typed are refused by `state` too.
+    let output = gfxlab()
+        .args([
+            "state", "--topic", "ray", "--radius", "-1", "--preset", "outside",
+        ])
+        .output()
+        .expect("run gfxlab");
+    assert_eq!(output.status.code(), Some(2));
+    assert!(output.stdout.is_empty());
+}

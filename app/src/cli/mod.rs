@@ -18,7 +18,9 @@ mod subdivide;
 pub use choice::{Choice, choice};
 pub use info::{InfoArgs, info_table};
 pub use ray::{RayArgs, RaySceneArgs, ray_explanation, ray_json, ray_state};
-pub use screenshot::{ScreenshotArgs, screenshot_state};
+pub use screenshot::{
+    SceneArgs, ScreenshotArgs, StateArgs, read_link, scene_link, screenshot_state,
+};
 pub use sphere::{SphereArgs, SphereRequest, SphereSpecArgs, sphere_request, sphere_state};
 pub use stencil::StencilArgs;
 pub use subdivide::{SchemeArgs, SubdivideArgs, SubdivisionViewArgs};
@@ -30,6 +32,10 @@ pub use subdivide::{SchemeArgs, SubdivideArgs, SubdivisionViewArgs};
     about = "Explore advanced computer-graphics exam material interactively."
 )]
 pub struct Cli {
+    /// Open the window on the scene of a link (`v1/…`, a whole link, or a
+    /// file holding either); the other topics keep their saved settings.
+    #[arg(long, value_name = "TEXT_OR_FILE")]
+    pub state: Option<String>,
     #[command(subcommand)]
     pub command: Option<Command>,
 }
@@ -38,6 +44,9 @@ pub struct Cli {
 pub enum Command {
     /// Render one full frame of the app (viewport included) to a PNG, with no window or display.
     Screenshot(Box<ScreenshotArgs>),
+    /// Print the link (the text after `#`) to the scene the options describe,
+    /// without opening a window: the same options as `screenshot`.
+    State(Box<StateArgs>),
     /// Print the statistics of a glTF, GLB or OBJ mesh.
     Info(InfoArgs),
     /// Intersect a ray with a sphere and explain the result (exam part a).
@@ -91,6 +100,7 @@ impl Failure {
 pub fn run(command: Command) -> ExitCode {
     let result = match command {
         Command::Screenshot(args) => screenshot::screenshot(&args),
+        Command::State(args) => screenshot::state(&args),
         Command::Info(args) => info::info(&args),
         Command::Ray(args) => ray::ray(&args),
         Command::Sphere(args) => sphere::sphere(&args),

@@ -7,6 +7,7 @@ use crate::state::ray::RayState;
 
 /// A ray and a sphere, as the `ray` command and `screenshot --topic ray` take them.
 #[derive(clap::Args, Debug, Default)]
+#[group(id = "RaySceneArgs", multiple = true)]
 pub struct RaySceneArgs {
     /// Eye point E, as X,Y,Z.
     #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true, value_parser = parse_vec3)]

@@ -1,4 +1,6 @@
-//! `gfxlab screenshot`: one full frame of the app, any topic, to a PNG.
+//! `gfxlab screenshot`: one full frame of the app, any topic, to a PNG; and
+//! `gfxlab state`: the link to the same scene. Both read a scene from the
+//! same options ([`SceneArgs`]), so a link and a figure are one thing.
 
 use std::path::PathBuf;
 
@@ -8,18 +10,17 @@ use crate::app::GfxApp;
 use crate::files;
 use crate::meshes::MeshSource;
 use crate::state::AppState;
+use crate::state::link::{self, Link};
 use crate::state::viewer::{self, ViewerOptions, ViewerState};
 use crate::theme::ThemeChoice;
 use crate::viewport::{OrbitCamera, Shading};
 
+/// A scene: the topic and its options, as `screenshot` and `state` take them.
 #[derive(clap::Args, Debug)]
-pub struct ScreenshotArgs {
-    /// Topic to show.
+pub struct SceneArgs {
+    /// Topic to show: viewer, ray, sphere or subdivision.
     #[arg(long, default_value = "viewer")]
     pub topic: String,
-    /// Image size in pixels, `WIDTHxHEIGHT`.
-    #[arg(long, default_value = "1280x800", value_parser = parse_size)]
-    pub size: [u32; 2],
     /// Light or dark look.
     #[arg(long, value_parser = choice::<ThemeChoice>(), default_value = "dark")]
     pub theme: ThemeChoice,
@@ -59,9 +60,39 @@ pub struct ScreenshotArgs {
     /// Subdivision topic: mesh from --asset or --open, and these options.
     #[command(flatten)]
     pub subdivision: SubdivisionViewArgs,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct ScreenshotArgs {
+    /// Render the scene of a link (`v1/…`, a whole link, or a file holding
+    /// either) instead of the scene options.
+    #[arg(
+        long,
+        value_name = "TEXT_OR_FILE",
+        // The groups of the flattened option sets; the two sets that flatten
+        // others into themselves by their own options.
+        conflicts_with_all = [
+            "RaySceneArgs", "SphereSpecArgs", "SchemeArgs",
+            "topic", "theme", "open", "asset", "shading", "wireframe", "points", "normals",
+            "grid", "yaw", "pitch",
+            "levels", "view", "compare", "net", "stencil", "stencil_part", "spectrum",
+        ]
+    )]
+    pub state: Option<String>,
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Image size in pixels, `WIDTHxHEIGHT`.
+    #[arg(long, default_value = "1280x800", value_parser = parse_size)]
+    pub size: [u32; 2],
     /// Where to write the PNG.
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct StateArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
 }
 
 fn parse_size(text: &str) -> Result<[u32; 2], String> {
@@ -84,11 +115,10 @@ fn parse_size(text: &str) -> Result<[u32; 2], String> {
     Ok([w, h])
 }
 
-/// The app state a screenshot starts from.
-pub fn screenshot_state(args: &ScreenshotArgs) -> Result<AppState, Failure> {
-    let topics =
-        GfxApp::from_state(&egui::Context::default(), None, AppState::default()).topic_ids();
-    if !topics.contains(&args.topic.as_str()) {
+/// The app state the scene options describe (the camera as the topic frames it).
+pub fn screenshot_state(args: &SceneArgs) -> Result<AppState, Failure> {
+    let topics = link::topic_ids();
+    if !topics.contains(&args.topic) {
         return Err(Failure::input(format!(
             "there is no topic called \u{201c}{}\u{201d}; choose one of: {}",
             args.topic,
@@ -134,28 +164,37 @@ pub fn screenshot_state(args: &ScreenshotArgs) -> Result<AppState, Failure> {
     })
 }
 
+/// The link to the scene the options describe: `--yaw` and `--pitch` set
+/// the camera's angles, and the scene is framed in view when it opens.
+pub fn scene_link(args: &SceneArgs) -> Result<Link, Failure> {
+    let mut state = screenshot_state(args)?;
+    let frame = args.yaw.is_some() || args.pitch.is_some();
+    if frame && let Some(camera) = state.camera_mut(&args.topic) {
+        let mut angles = OrbitCamera::default();
+        if let Some(yaw) = args.yaw {
+            angles.yaw = yaw.to_radians();
+        }
+        if let Some(pitch) = args.pitch {
+            angles.pitch = pitch.to_radians();
+        }
+        *camera = Some(angles.sanitized());
+    }
+    Ok(Link { state, frame })
+}
+
+/// The link in `text`: a fragment, a whole link, or a file holding either.
+pub fn read_link(text: &str) -> Result<Link, Failure> {
+    let text = files::read_link_text(text).map_err(Failure::input)?;
+    Link::parse(&text).map_err(|e| Failure::input(format!("cannot open the link: {e}")))
+}
+
 pub fn screenshot(args: &ScreenshotArgs) -> Result<(), Failure> {
-    let state = screenshot_state(args)?;
-    let (yaw, pitch) = (args.yaw, args.pitch);
+    let link = match &args.state {
+        Some(text) => read_link(text)?,
+        None => scene_link(&args.scene)?,
+    };
     let image = crate::headless::render_app_once(
-        |ctx, render_state| {
-            let mut app = GfxApp::from_state(ctx, Some(render_state), state);
-            if (yaw.is_some() || pitch.is_some())
-                && let Some(viewport) = app.current_viewport_mut()
-            {
-                // The chosen angles, with the scene framed in view.
-                let mut camera = OrbitCamera::default();
-                if let Some(yaw) = yaw {
-                    camera.yaw = yaw.to_radians();
-                }
-                if let Some(pitch) = pitch {
-                    camera.pitch = pitch.to_radians();
-                }
-                viewport.camera = camera.sanitized();
-                viewport.request_frame();
-            }
-            app
-        },
+        |ctx, render_state| GfxApp::from_link(ctx, Some(render_state), &AppState::default(), &link),
         args.size,
     )
     .map_err(|e| Failure::other(e.to_string()))?;
@@ -167,9 +206,48 @@ pub fn screenshot(args: &ScreenshotArgs) -> Result<(), Failure> {
         .map_err(|e| Failure::input(format!("could not write {}: {e}", args.out.display())))
 }
 
+/// `gfxlab state`: print the fragment of the link to the scene the options describe.
+pub fn state(args: &StateArgs) -> Result<(), Failure> {
+    println!("{}", scene_link(&args.scene)?.fragment());
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_scene_option_conflicts_with_a_link() {
+        use clap::CommandFactory as _;
+        let mut cli = crate::cli::Cli::command();
+        cli.build();
+        let scene: Vec<String> = cli
+            .find_subcommand("state")
+            .expect("the state command")
+            .get_arguments()
+            .filter(|a| a.get_id() != "help")
+            .map(|a| a.get_id().to_string())
+            .collect();
+        assert!(scene.len() > 30, "{scene:?}");
+        let screenshot = cli
+            .find_subcommand("screenshot")
+            .expect("the screenshot command");
+        let state = screenshot
+            .get_arguments()
+            .find(|a| a.get_id() == "state")
+            .expect("screenshot --state");
+        let conflicts: Vec<String> = screenshot
+            .get_arg_conflicts_with(state)
+            .iter()
+            .map(|a| a.get_id().to_string())
+            .collect();
+        for id in &scene {
+            assert!(
+                conflicts.contains(id),
+                "--{id} does not conflict with --state"
+            );
+        }
+    }
 
     #[test]
     fn sizes_parse_and_refuse_nonsense() {

@@ -10,6 +10,7 @@ use crate::state::sphere::SphereState;
 
 /// A sphere tessellation, as `sphere` and `screenshot --topic sphere` take it.
 #[derive(clap::Args, Debug, Default)]
+#[group(id = "SphereSpecArgs", multiple = true)]
 pub struct SphereSpecArgs {
     /// tetrahedron, octahedron, icosahedron, uv, geodesic-tetrahedron,
     /// geodesic-octahedron, geodesic-icosahedron, normalized-cube or spherified-cube.

@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use gfxlab_core::subdivision::{self, Counts, FaceRule, Params, Preset, RuleSet, Scheme};
 
-use super::{Failure, ScreenshotArgs, Toggle, choice};
+use super::{Failure, SceneArgs, Toggle, choice};
 use crate::files;
 use crate::meshes::{self, MeshSource};
 use crate::notices::plain;
@@ -15,6 +15,7 @@ use crate::state::subdivision::{
 /// The scheme and its parameters, as `subdivide`, `stencil` and
 /// `screenshot --topic subdivision` take them.
 #[derive(clap::Args, Debug, Default)]
+#[group(id = "SchemeArgs", multiple = true)]
 pub struct SchemeArgs {
     /// Subdivision scheme.
     #[arg(long, value_parser = choice::<Scheme>())]
@@ -207,7 +208,7 @@ pub struct SubdivisionViewArgs {
 }
 
 /// The subdivision topic's state for a screenshot.
-pub fn subdivision_state(args: &ScreenshotArgs) -> Result<SubdivisionState, Failure> {
+pub fn subdivision_state(args: &SceneArgs) -> Result<SubdivisionState, Failure> {
     let view = &args.subdivision;
     let mut state = SubdivisionState::default();
     if let Some(path) = &args.open {

@@ -2,16 +2,19 @@
 //! what a screenshot renders and what a link reproduces. The topics, the
 //! shell and the command line all build on it; nothing here draws.
 
+pub mod link;
 pub mod ray;
 pub mod sphere;
 pub mod subdivision;
 pub mod viewer;
 
+use crate::meshes::MeshSource;
 use crate::theme::ThemeChoice;
+use crate::viewport::OrbitCamera;
 
 /// Everything saved between runs (window size is saved by eframe itself).
 #[derive(Clone, Debug, PartialEq, Default, serde::Serialize, serde::Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct AppState {
     pub theme: ThemeChoice,
     /// Id of the topic that was open.
@@ -20,4 +23,57 @@ pub struct AppState {
     pub ray: ray::RayState,
     pub sphere: sphere::SphereState,
     pub subdivision: subdivision::SubdivisionState,
+}
+
+impl AppState {
+    /// Refuse what typing would refuse, in every topic's state: the check a
+    /// link passes before it opens. The defaults pass.
+    pub fn validate(&self) -> Result<(), String> {
+        self.viewer.validate()?;
+        self.ray.validate()?;
+        self.sphere.validate()?;
+        self.subdivision.validate()
+    }
+
+    /// The saved camera of `topic`'s view, to set (figures from the command line).
+    pub fn camera_mut(&mut self, topic: &str) -> Option<&mut Option<OrbitCamera>> {
+        match topic {
+            "viewer" => Some(&mut self.viewer.camera),
+            "ray" => Some(&mut self.ray.camera),
+            "sphere" => Some(&mut self.sphere.camera),
+            "subdivision" => Some(&mut self.subdivision.camera),
+            _ => None,
+        }
+    }
+}
+
+/// A saved camera that is a number everywhere, or why not.
+pub(crate) fn check_camera(camera: Option<&OrbitCamera>) -> Result<(), String> {
+    match camera {
+        Some(c)
+            if !(c.target.is_finite()
+                && c.yaw.is_finite()
+                && c.pitch.is_finite()
+                && c.distance.is_finite()
+                && c.distance > 0.0
+                && c.fov_y.is_finite()
+                && c.fov_y > 0.0) =>
+        {
+            Err("the camera has a value that is not a positive, finite number".to_owned())
+        }
+        _ => Ok(()),
+    }
+}
+
+/// A mesh source that a link or a saved state can name, or why not.
+pub(crate) fn check_source(source: &MeshSource) -> Result<(), String> {
+    match source {
+        MeshSource::Asset(id) if gfxlab_core::assets::asset(id).is_none() => Err(format!(
+            "there is no built-in mesh called \u{201c}{id}\u{201d}"
+        )),
+        MeshSource::Dropped(name) => Err(format!(
+            "{name} was dropped without a path and cannot be reopened"
+        )),
+        _ => Ok(()),
+    }
 }

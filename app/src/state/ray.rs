@@ -14,7 +14,7 @@ pub enum Layout {
 
 /// What the topic saves between runs.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct RayState {
     pub query: RaySphereQuery,
     pub solver: Solver,
@@ -35,5 +35,21 @@ impl Default for RayState {
             far_distance_radii: 4100.0,
             camera: None,
         }
+    }
+}
+
+impl RayState {
+    /// Refuse what the topic's fields refuse: the ray and sphere as
+    /// [`RaySphereQuery::validate`] checks them, the precision explorer's
+    /// distance outside 1 … 10⁶ radii, a camera that is not a number.
+    pub fn validate(&self) -> Result<(), String> {
+        self.query.validate().map_err(|e| e.to_string())?;
+        if !(1.0..=1e6).contains(&self.far_distance_radii) {
+            return Err(format!(
+                "the precision explorer's sphere is 1 to 1,000,000 radii away, not {}",
+                self.far_distance_radii
+            ));
+        }
+        super::check_camera(self.camera.as_ref())
     }
 }

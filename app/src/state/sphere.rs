@@ -1,6 +1,6 @@
 //! What the sphere-tessellation topic saves, a link holds and a figure renders.
 
-use gfxlab_core::tessellation::{Base, Fit, Method};
+use gfxlab_core::tessellation::{Base, Fit, Method, SphereSpec, plan};
 
 use crate::viewport::OrbitCamera;
 
@@ -25,7 +25,7 @@ pub enum Stage {
 
 /// What the topic saves between runs.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct SphereState {
     pub method: Method,
     pub budget: u64,
@@ -50,5 +50,21 @@ impl Default for SphereState {
             reference_sphere: true,
             camera: None,
         }
+    }
+}
+
+impl SphereState {
+    /// Refuse a budget the planner refuses (too small, above the cap), a
+    /// step-through level beyond the planned one, a camera that is not a number.
+    pub fn validate(&self) -> Result<(), String> {
+        let planned = plan(self.method, self.budget, self.fit).map_err(|e| e.to_string())?;
+        if let (Some(shown), SphereSpec::Split { level, .. }) = (self.shown_level, planned)
+            && shown > level
+        {
+            return Err(format!(
+                "the step-through shows levels 0 to {level} for this budget, not {shown}"
+            ));
+        }
+        super::check_camera(self.camera.as_ref())
     }
 }

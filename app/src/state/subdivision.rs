@@ -165,7 +165,7 @@ impl Compare {
 
 /// What the topic saves between runs.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 #[allow(clippy::struct_excessive_bools)] // independent view toggles, saved as they are
 pub struct SubdivisionState {
     pub source: MeshSource,
@@ -193,7 +193,7 @@ pub struct SubdivisionState {
 
 /// The scheme parameters in saved form.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct SavedParams {
     pub scheme: Scheme,
     pub tension: f64,
@@ -241,5 +241,38 @@ impl Default for SubdivisionState {
             mirror: true,
             camera: None,
         }
+    }
+}
+
+impl SubdivisionState {
+    /// Refuse what the topic's controls refuse: parameters
+    /// [`Params::validate`] refuses, a level above [`MAX_LEVEL`], an editor
+    /// valence outside 3 and 5 … 16, stripes outside 4 … 40, a source that
+    /// cannot open, a camera that is not a number.
+    pub fn validate(&self) -> Result<(), String> {
+        super::check_source(&self.source)?;
+        self.params
+            .to_params()
+            .validate()
+            .map_err(|e| e.to_string())?;
+        if self.level > MAX_LEVEL {
+            return Err(format!(
+                "the topic shows levels 0 to {MAX_LEVEL}, not {}",
+                self.level
+            ));
+        }
+        if !(3..=16).contains(&self.editor_valence) || self.editor_valence == 4 {
+            return Err(format!(
+                "the stencil editor shows valences 3 and 5 to 16, not {}",
+                self.editor_valence
+            ));
+        }
+        if !(4.0..=40.0).contains(&self.stripes) {
+            return Err(format!(
+                "the zebra view has 4 to 40 stripes, not {}",
+                self.stripes
+            ));
+        }
+        super::check_camera(self.camera.as_ref())
     }
 }

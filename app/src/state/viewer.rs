@@ -8,7 +8,7 @@ pub const DEFAULT_ASSET: &str = "torus";
 
 /// Display options; saved between runs.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 #[expect(
     clippy::struct_excessive_bools,
     reason = "independent on/off overlays, each behind its own checkbox"
@@ -35,7 +35,7 @@ impl Default for ViewerOptions {
 
 /// What the viewer saves between runs.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct ViewerState {
     pub source: MeshSource,
     pub options: ViewerOptions,
@@ -49,5 +49,13 @@ impl Default for ViewerState {
             options: ViewerOptions::default(),
             camera: None,
         }
+    }
+}
+
+impl ViewerState {
+    /// Refuse a source that cannot open and a camera that is not a number.
+    pub fn validate(&self) -> Result<(), String> {
+        super::check_source(&self.source)?;
+        super::check_camera(self.camera.as_ref())
     }
 }

@@ -35,6 +35,7 @@ impl WorldRay {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct OrbitCamera {
     pub target: Vec3,
     /// Rotation about +Y (radians); 0 looks along −Z.

@@ -94,6 +94,7 @@ pub enum RayError {
 /// A ray `P(t) = E + tD` and a sphere `|P − C| = r`, as the user entered
 /// them.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RaySphereQuery {
     /// The eye point `E`, where the ray starts.
     pub eye: DVec3,

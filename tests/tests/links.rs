@@ -1,0 +1,130 @@
+//! Links to a scene from the running app: Copy link (menu and Ctrl+Shift+C)
+//! puts a link on the clipboard that opens the same scene.
+
+use egui_kittest::kittest::Queryable as _;
+use gfxlab::AppState;
+use gfxlab::state::link::Link;
+use gfxlab::topics::ray::RayTopic;
+use gfxlab_core::ray_sphere::Preset;
+use gfxlab_tests::{WINDOW_SIZE, app_harness, snapshot_options};
+
+/// The text the last frames put on the clipboard.
+fn copied(harness: &egui_kittest::Harness<'_, gfxlab::GfxApp>) -> Option<String> {
+    harness
+        .output()
+        .platform_output
+        .commands
+        .iter()
+        .find_map(|command| match command {
+            egui::OutputCommand::CopyText(text) => Some(text.clone()),
+            _ => None,
+        })
+}
+
+fn ray_scene() -> AppState {
+    let mut state = AppState {
+        topic: "ray".to_owned(),
+        ..AppState::default()
+    };
+    state.ray.query = Preset::Tangent.query();
+    state
+}
+
+#[test]
+fn ctrl_shift_c_copies_a_link_that_opens_the_same_scene() {
+    let mut harness = app_harness(ray_scene(), WINDOW_SIZE);
+    harness.run();
+    // One frame for the key press, so its output is the last one.
+    harness.event(egui::Event::Key {
+        key: egui::Key::C,
+        physical_key: None,
+        pressed: true,
+        repeat: false,
+        modifiers: egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
+    });
+    harness.step();
+    let text = copied(&harness).expect("Ctrl+Shift+C copies the link");
+    assert!(text.starts_with("#v1/ray/"), "{text}");
+    let shown = harness.state().state();
+    let link = Link::parse(&text).expect("the copied link reads back");
+    assert_eq!(link.apply_to(&shown), shown);
+    assert_eq!(link.state.ray, shown.ray);
+
+    // Opening it elsewhere shows the same ray scene.
+    let mut other = app_harness(link.apply_to(&AppState::default()), WINDOW_SIZE);
+    other.run();
+    assert_eq!(other.state().topic_id(), "ray");
+    assert_eq!(
+        other.state().topic::<RayTopic>().state().query,
+        Preset::Tangent.query()
+    );
+}
+
+#[test]
+fn file_copy_link_copies_it_too() {
+    let mut harness = app_harness(ray_scene(), WINDOW_SIZE);
+    harness.run();
+    harness.get_by_label("File").click();
+    harness.run();
+    harness.get_by_label_contains("Copy link").click();
+    harness.step();
+    let text = copied(&harness).expect("File → Copy link copies the link");
+    assert_eq!(
+        Link::parse(&text).expect("reads").state.ray,
+        harness.state().state().ray
+    );
+    harness.run();
+    harness.get_by_label_contains("Copied the link to this scene");
+}
+
+/// The app as `gfxlab --state TEXT` starts it (no saved settings here).
+fn started_with(text: &str) -> egui_kittest::Harness<'static, gfxlab::GfxApp> {
+    let text = text.to_owned();
+    egui_kittest::Harness::builder()
+        .with_size(WINDOW_SIZE)
+        .with_pixels_per_point(1.0)
+        .wgpu()
+        .build_eframe(move |cc| gfxlab::GfxApp::new(cc, Some(&text)))
+}
+
+#[test]
+fn starting_with_a_link_opens_its_scene() {
+    let fragment = Link::of(ray_scene()).fragment();
+    let mut harness = started_with(&format!("https://example.org/gfxlab/#{fragment}"));
+    harness.run();
+    assert_eq!(harness.state().topic_id(), "ray");
+    assert_eq!(
+        harness.state().topic::<RayTopic>().state().query,
+        Preset::Tangent.query()
+    );
+}
+
+#[test]
+fn starting_with_a_bad_link_opens_the_usual_scene_and_says_why() {
+    for (text, reason) in [
+        ("v7/ray/e30", "made by a newer gfxlab"),
+        ("v1/ray/eyJyYXk", "cut short or damaged"),
+        (
+            "v1/sphere/eyJzcGhlcmUiOnsiYnVkZ2V0IjozfX0",
+            "value gfxlab refuses",
+        ),
+    ] {
+        let mut harness = started_with(text);
+        harness.run();
+        // The usual start (no saved settings here): the defaults, framed.
+        let shown = harness.state().state();
+        let defaults = AppState::default();
+        assert_eq!(shown.topic, "viewer");
+        assert_eq!(shown.viewer.source, defaults.viewer.source);
+        assert_eq!(shown.viewer.options, defaults.viewer.options);
+        assert_eq!(
+            (shown.ray, shown.sphere, shown.subdivision),
+            (defaults.ray, defaults.sphere, defaults.subdivision)
+        );
+        harness.get_by_label_contains(reason);
+        harness.get_by_label_contains("This link could not be opened");
+        if text.starts_with("v7") {
+            harness.snapshot_options("links_future_version_notice", &snapshot_options());
+        }
+    }
+}
