@@ -57,8 +57,21 @@ pub struct GfxApp {
     render_state: Option<egui_wgpu::RenderState>,
     open_dialog: Option<Dialog<PathBuf>>,
     loading: Option<Loading>,
+    /// A file dropped on the page, being read by the browser.
+    #[cfg(target_arch = "wasm32")]
+    dropped: Option<DroppedBytes>,
+    /// The page's address without its `#…` (in the browser), for whole links.
+    page_url: Option<String>,
+    /// The page's `#…` as last seen, to open a link pasted into the address bar.
+    #[cfg(target_arch = "wasm32")]
+    seen_hash: Option<String>,
     show_about: bool,
 }
+
+/// A dropped file's bytes as the browser delivers them: for the topic at
+/// this place in the list, with the file's name.
+#[cfg(target_arch = "wasm32")]
+type DroppedBytes = mpsc::Receiver<(usize, String, Result<Vec<u8>, String>)>;
 
 impl GfxApp {
     /// Called by eframe: restore the saved state if there is one, then open
@@ -142,10 +155,15 @@ impl GfxApp {
     /// Put the link to the scene on screen on the clipboard.
     fn copy_link(&mut self, ctx: &egui::Context) {
         let fragment = self.link().fragment();
-        ctx.copy_text(format!("#{fragment}"));
-        self.notices.info(
-            "Copied the link to this scene. Put it after the web page's address, or open it with gfxlab --state.",
-        );
+        if let Some(url) = &self.page_url {
+            ctx.copy_text(format!("{url}#{fragment}"));
+            self.notices.info("Copied the link to this scene.");
+        } else {
+            ctx.copy_text(format!("#{fragment}"));
+            self.notices.info(
+                "Copied the link to this scene. Put it after the web page's address, or open it with gfxlab --state.",
+            );
+        }
     }
 
     /// Build the app from a given state (used by the headless renderer and tests too).
@@ -172,6 +190,11 @@ impl GfxApp {
             render_state,
             open_dialog: None,
             loading: None,
+            #[cfg(target_arch = "wasm32")]
+            dropped: None,
+            page_url: None,
+            #[cfg(target_arch = "wasm32")]
+            seen_hash: None,
             show_about: false,
         }
     }
@@ -327,10 +350,19 @@ impl GfxApp {
     }
 
     fn poll_background(&mut self, ctx: &egui::Context) {
+        #[cfg(target_arch = "wasm32")]
+        if let Some(receiver) = self.dropped.take() {
+            match receiver.try_recv() {
+                Ok((topic, name, bytes)) => self.open_dropped(topic, name, bytes),
+                Err(mpsc::TryRecvError::Empty) => self.dropped = Some(receiver),
+                Err(mpsc::TryRecvError::Disconnected) => {}
+            }
+        }
         if let Some(dialog) = self.open_dialog.take() {
             match dialog.poll(ctx) {
                 DialogPoll::Done(path) => self.open_path(path),
                 DialogPoll::Closed => {}
+                DialogPoll::Unsupported(why) => self.notices.error(why),
                 DialogPoll::Waiting => self.open_dialog = Some(dialog),
             }
         }
@@ -367,7 +399,27 @@ impl GfxApp {
             |n| n.to_string_lossy().into_owned(),
         );
         let topic = self.mesh_topic();
-        match file.bytes() {
+        #[cfg(not(target_arch = "wasm32"))]
+        self.open_dropped(topic, name, file.bytes());
+        #[cfg(target_arch = "wasm32")]
+        {
+            // The browser reads a dropped file asynchronously; its bytes
+            // arrive in a later frame (`poll_background`).
+            let (sender, receiver) = mpsc::channel();
+            let ctx = ctx.clone();
+            wasm_bindgen_futures::spawn_local(async move {
+                let bytes = file.bytes_async().await;
+                // The receiver is gone when another file was dropped since.
+                let _ = sender.send((topic, name, bytes));
+                ctx.request_repaint();
+            });
+            self.dropped = Some(receiver);
+        }
+    }
+
+    /// Show a dropped file's bytes (or why they could not be read).
+    fn open_dropped(&mut self, topic: usize, name: String, bytes: Result<Vec<u8>, String>) {
+        match bytes {
             Ok(bytes) => match meshes::load_bytes(&name, &bytes) {
                 Ok(mesh) => self.show_mesh(topic, MeshSource::Dropped(name), mesh),
                 Err(message) => self.notices.error(message),
@@ -561,8 +613,31 @@ impl GfxApp {
     }
 }
 
+impl GfxApp {
+    /// In the browser: remember the page's address, and open a link that was
+    /// put into the address bar since the last frame.
+    #[cfg(target_arch = "wasm32")]
+    fn follow_address(&mut self, ctx: &egui::Context, location: &eframe::Location) {
+        self.page_url = Some(location.url.clone());
+        if self.seen_hash.as_deref() == Some(location.hash.as_str()) {
+            return;
+        }
+        // The page's first link was opened when the app started.
+        let first = self.seen_hash.is_none();
+        self.seen_hash = Some(location.hash.clone());
+        let link = location.hash.trim_start_matches('#');
+        if !first && !link.is_empty() {
+            self.open_link(ctx, link);
+        }
+    }
+}
+
 impl eframe::App for GfxApp {
-    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        #[cfg(target_arch = "wasm32")]
+        self.follow_address(ui.ctx(), &frame.info().web_info.location);
+        #[cfg(not(target_arch = "wasm32"))]
+        let _ = frame;
         self.frame_ui(ui);
     }
 

@@ -6,6 +6,7 @@
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
+#[cfg(not(target_arch = "wasm32"))]
 use std::sync::mpsc;
 
 use gfxlab_core::{Mesh, MeshFormat, subdivision::RuleSet};
@@ -49,14 +50,20 @@ pub enum DialogPoll<T> {
     Done(T),
     /// The user closed the dialog without choosing a file.
     Closed,
+    /// This platform opens no file dialog (the browser build, for now): why.
+    Unsupported(&'static str),
 }
 
 /// A native open or save dialog on a worker thread, followed there by the
 /// work to do with the chosen path (reading, subdividing, writing).
 pub struct Dialog<T> {
+    #[cfg(not(target_arch = "wasm32"))]
     receiver: mpsc::Receiver<T>,
+    #[cfg(target_arch = "wasm32")]
+    result: std::marker::PhantomData<T>,
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 impl<T: Send + 'static> Dialog<T> {
     /// Ask for a file to open, then run `work` on it.
     pub fn open(
@@ -118,6 +125,33 @@ impl<T: Send + 'static> Dialog<T> {
                 DialogPoll::Waiting
             }
         }
+    }
+}
+
+/// The browser build: no dialog yet; polling says so once.
+#[cfg(target_arch = "wasm32")]
+impl<T: Send + 'static> Dialog<T> {
+    pub fn open(_title: &str, kind: FileKind, _work: impl FnOnce(PathBuf) -> T) -> Self {
+        let _ = kind.filters();
+        Self {
+            result: std::marker::PhantomData,
+        }
+    }
+
+    pub fn save(
+        title: &str,
+        _file_name: &str,
+        kind: FileKind,
+        work: impl FnOnce(PathBuf) -> T,
+    ) -> Self {
+        Self::open(title, kind, work)
+    }
+
+    pub fn poll(&self, _ctx: &egui::Context) -> DialogPoll<T> {
+        DialogPoll::Unsupported(
+            "Opening and saving files is not in the browser version yet; use the \
+             desktop app or the command line for files.",
+        )
     }
 }
 

@@ -2,8 +2,10 @@
 //! `gfxlab_core`; this crate owns presentation only.
 
 pub mod app;
+#[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
 pub mod files;
+#[cfg(not(target_arch = "wasm32"))]
 pub mod headless;
 pub mod history;
 pub mod meshes;
@@ -13,6 +15,8 @@ pub mod theme;
 pub mod topic;
 pub mod topics;
 pub mod viewport;
+#[cfg(target_arch = "wasm32")]
+pub mod web;
 pub mod widgets;
 pub mod worker;
 

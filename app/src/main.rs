@@ -1,10 +1,20 @@
-//! `gfxlab`: opens the window, or runs a subcommand (see `gfxlab --help`).
+//! `gfxlab`: opens the window, or runs a subcommand (see `gfxlab --help`);
+//! in the browser, starts the app on the page.
 
+#[cfg(not(target_arch = "wasm32"))]
 use std::process::ExitCode;
 
+#[cfg(not(target_arch = "wasm32"))]
 use clap::Parser as _;
+#[cfg(not(target_arch = "wasm32"))]
 use gfxlab::cli::{Cli, run};
 
+#[cfg(target_arch = "wasm32")]
+fn main() {
+    gfxlab::web::start();
+}
+
+#[cfg(not(target_arch = "wasm32"))]
 fn main() -> ExitCode {
     let cli = Cli::parse();
     if let Some(command) = cli.command {

@@ -172,8 +172,11 @@ struct LineIn {
 struct LineOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) color: vec4<f32>,
-    @location(1) @interpolate(linear) along_px: f32,
-    @location(2) @interpolate(flat) dash: vec2<f32>,
+    // Pixels along the line, times the clip w, and the clip w: their
+    // perspective-correct quotient is the screen-linear distance along the
+    // line (WebGL2's GLSL has no noperspective qualifier).
+    @location(1) along_w: vec2<f32>,
+    @location(2) @interpolate(flat, either) dash: vec2<f32>,
 };
 
 fn quad_corner(index: u32) -> vec2<f32> {
@@ -201,7 +204,7 @@ fn vs_line(@builtin(vertex_index) vertex: u32, in: LineIn) -> LineOut {
     if c0.z < 0.0 && c1.z < 0.0 {
         // Wholly behind the near plane.
         out.clip = vec4<f32>(2.0, 2.0, 2.0, 1.0);
-        out.along_px = 0.0;
+        out.along_w = vec2<f32>(0.0, 1.0);
         return out;
     }
     if c0.z < 0.0 {
@@ -225,7 +228,8 @@ fn vs_line(@builtin(vertex_index) vertex: u32, in: LineIn) -> LineOut {
     let offset_px = normal * corner.y * half_width + dir * (corner.x * 2.0 - 1.0) * half_width;
     c = vec4<f32>(c.xy + offset_px / half_size * c.w, c.z - DEPTH_PULL * c.w, c.w);
     out.clip = c;
-    out.along_px = corner.x * length_px + (corner.x * 2.0 - 1.0) * half_width;
+    let along_px = corner.x * length_px + (corner.x * 2.0 - 1.0) * half_width;
+    out.along_w = vec2<f32>(along_px * c.w, c.w);
     return out;
 }
 
@@ -233,7 +237,8 @@ fn vs_line(@builtin(vertex_index) vertex: u32, in: LineIn) -> LineOut {
 fn fs_line(in: LineOut) -> @location(0) vec4<f32> {
     let period = in.dash.x + in.dash.y;
     if in.dash.x > 0.0 && period > 0.0 {
-        let phase = in.along_px - floor(in.along_px / period) * period;
+        let along_px = in.along_w.x / in.along_w.y;
+        let phase = along_px - floor(along_px / period) * period;
         if phase > in.dash.x {
             discard;
         }
@@ -254,7 +259,7 @@ struct PointOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) color: vec4<f32>,
     @location(1) offset_px: vec2<f32>,
-    @location(2) @interpolate(flat) radius_px: f32,
+    @location(2) @interpolate(flat, either) radius_px: f32,
 };
 
 @vertex

@@ -179,6 +179,7 @@ impl SphereTopic {
         match dialog.poll(ctx) {
             DialogPoll::Waiting => self.export = Some(dialog),
             DialogPoll::Closed => {}
+            DialogPoll::Unsupported(why) => notices.error(why),
             DialogPoll::Done(Ok(message)) => notices.info(message),
             DialogPoll::Done(Err(message)) => notices.error(message),
         }

@@ -553,6 +553,7 @@ impl SubdivisionTopic {
                 return;
             }
             DialogPoll::Closed => return,
+            DialogPoll::Unsupported(why) => Err(why.to_owned()),
             DialogPoll::Done(FileResult::Written(message)) => message,
             DialogPoll::Done(FileResult::Rules(path, rules)) => {
                 rules.map(|rules| self.use_rules(&path, rules))

@@ -1,0 +1,66 @@
+//! The browser build's entry point: eframe's web runner on the page's
+//! canvas, opening the link in the page's address (`index.html#v1/…`).
+//! Settings persist in the browser's local storage through eframe, as the
+//! desktop app persists them in its settings file.
+
+use wasm_bindgen::JsCast as _;
+
+/// The id of the canvas in `index.html`.
+const CANVAS_ID: &str = "gfxlab_canvas";
+/// The id of the element that says the page is loading (or why it failed).
+const STATUS_ID: &str = "gfxlab_status";
+
+/// Start the app on the page (called once by `main` in the browser).
+pub fn start() {
+    wasm_bindgen_futures::spawn_local(async {
+        let document = web_sys::window()
+            .and_then(|window| window.document())
+            .expect("the page runs in a browser window with a document");
+        let status = document.get_element_by_id(STATUS_ID);
+        let Some(canvas) = document
+            .get_element_by_id(CANVAS_ID)
+            .and_then(|element| element.dyn_into::<web_sys::HtmlCanvasElement>().ok())
+        else {
+            if let Some(status) = &status {
+                status.set_text_content(Some("This page has no canvas for gfxlab."));
+            }
+            return;
+        };
+        let options = eframe::WebOptions {
+            // The same pixels as the desktop app and its screenshots.
+            dithering: false,
+            ..eframe::WebOptions::default()
+        };
+        let started = eframe::WebRunner::new()
+            .start(
+                canvas,
+                options,
+                Box::new(|cc| {
+                    // Which of wgpu's backends the browser gave (WebGPU or
+                    // WebGL2), on the page for the browser test to read.
+                    if let (Some(render_state), Some(body)) = (
+                        &cc.wgpu_render_state,
+                        web_sys::window()
+                            .and_then(|w| w.document())
+                            .and_then(|d| d.body()),
+                    ) {
+                        let backend = format!("{:?}", render_state.adapter.get_info().backend);
+                        let _ = body.dataset().set("backend", &backend.to_lowercase());
+                    }
+                    let hash = cc.integration_info.web_info.location.hash.clone();
+                    let link = hash.strip_prefix('#').unwrap_or(&hash).to_owned();
+                    let link = (!link.is_empty()).then_some(link);
+                    Ok(Box::new(crate::GfxApp::new(cc, link.as_deref())))
+                }),
+            )
+            .await;
+        if let Some(status) = status {
+            match started {
+                Ok(()) => status.remove(),
+                Err(error) => status.set_text_content(Some(&format!(
+                    "gfxlab could not start in this browser: {error:?}"
+                ))),
+            }
+        }
+    });
+}
