@@ -618,7 +618,9 @@ impl GfxApp {
     /// put into the address bar since the last frame.
     #[cfg(target_arch = "wasm32")]
     fn follow_address(&mut self, ctx: &egui::Context, location: &eframe::Location) {
-        self.page_url = Some(location.url.clone());
+        if self.page_url.as_deref() != Some(location.url.as_str()) {
+            self.page_url = Some(location.url.clone());
+        }
         if self.seen_hash.as_deref() == Some(location.hash.as_str()) {
             return;
         }

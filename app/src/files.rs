@@ -25,6 +25,11 @@ pub enum FileKind {
 }
 
 impl FileKind {
+    /// The dialog's filters (the browser build has no dialog yet).
+    #[cfg_attr(
+        target_arch = "wasm32",
+        expect(dead_code, reason = "no file dialog in the browser yet")
+    )]
     fn filters(self) -> &'static [(&'static str, &'static [&'static str])] {
         match self {
             Self::Mesh => &[
@@ -131,8 +136,7 @@ impl<T: Send + 'static> Dialog<T> {
 /// The browser build: no dialog yet; polling says so once.
 #[cfg(target_arch = "wasm32")]
 impl<T: Send + 'static> Dialog<T> {
-    pub fn open(_title: &str, kind: FileKind, _work: impl FnOnce(PathBuf) -> T) -> Self {
-        let _ = kind.filters();
+    pub fn open(_title: &str, _kind: FileKind, _work: impl FnOnce(PathBuf) -> T) -> Self {
         Self {
             result: std::marker::PhantomData,
         }
