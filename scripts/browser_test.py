@@ -7,8 +7,9 @@ For each backend it opens every topic through a link made by `gfxlab state`,
 waits for the page's first frames, takes a screenshot and compares it with
 `gfxlab screenshot --state` of the same link (the native renderer on Mesa's
 lavapipe); clicks a ray preset and checks the picture changes to that
-preset's; and opens a malformed link and checks the notice is on the page
-(against the native snapshot of the same notice).
+preset's; opens a malformed link and checks the notice is on the page
+(against the native snapshot of the same notice); and compares what the
+maths answers in the browser with the desktop's (`gfxlab self-check`).
 
 Why a tolerance and which: the two frames come from different rasterisers
 (SwiftShader in Chromium, lavapipe natively), which differ in anti-aliased
@@ -143,6 +144,46 @@ def difference(a, b):
     return different / (wa * ha)
 
 
+# ------------------------------------------------------------ the maths' report
+
+# Real numbers of `gfxlab self-check` agree to this relative difference: the
+# browser's transcendental functions are Rust's libm, the desktop's the C
+# library's, which may differ in the last bit (2.2e-16 relative); the rest
+# of the arithmetic is IEEE 754 on both, so bit-identical.
+RELATIVE_TOLERANCE = 1e-9
+
+
+def compare_reports(desktop, browser):
+    """(problems, largest relative difference of the real numbers) of two
+    `gfxlab self-check` reports."""
+    problems, worst = [], [0.0]
+
+    def walk(a, b, where):
+        if isinstance(a, dict) and isinstance(b, dict):
+            if a.keys() != b.keys():
+                problems.append(f"{where}: keys {sorted(a)} and {sorted(b)}")
+                return
+            for key in a:
+                walk(a[key], b[key], f"{where}.{key}")
+        elif isinstance(a, list) and isinstance(b, list):
+            if len(a) != len(b):
+                problems.append(f"{where}: {len(a)} and {len(b)} items")
+                return
+            for i, (x, y) in enumerate(zip(a, b)):
+                walk(x, y, f"{where}[{i}]")
+        elif isinstance(a, float) and isinstance(b, float):
+            scale = max(abs(a), abs(b))
+            relative = abs(a - b) / scale if scale > 0 else 0.0
+            worst[0] = max(worst[0], relative)
+            if relative > RELATIVE_TOLERANCE:
+                problems.append(f"{where}: {a!r} and {b!r}")
+        elif a != b or type(a) is not type(b):
+            problems.append(f"{where}: {a!r} and {b!r}")
+
+    walk(desktop, browser, "report")
+    return problems, worst[0]
+
+
 # ------------------------------------------------------------------ WebDriver
 
 
@@ -150,6 +191,8 @@ class Browser:
     def __init__(self, driver_port, flags):
         self.base = f"http://127.0.0.1:{driver_port}"
         self.profile = tempfile.mkdtemp(prefix="gfxlab-chromium-")
+        self.downloads = os.path.join(self.profile, "downloads")
+        os.makedirs(self.downloads)
         args = [
             "--headless=new",
             "--no-sandbox",
@@ -167,7 +210,14 @@ class Browser:
             "capabilities": {
                 "alwaysMatch": {
                     "browserName": "chrome",
-                    "goog:chromeOptions": {"binary": "/usr/bin/chromium", "args": args},
+                    "goog:chromeOptions": {
+                        "binary": "/usr/bin/chromium",
+                        "args": args,
+                        "prefs": {
+                            "download.default_directory": self.downloads,
+                            "download.prompt_for_download": False,
+                        },
+                    },
                 }
             }
         }
@@ -229,6 +279,40 @@ class Browser:
         }
         self.call("POST", f"/session/{self.session}/actions", actions)
 
+    def press(self, *keys):
+        """Press `keys` together (WebDriver key codes: "\ue009" is Control)."""
+        down = [{"type": "keyDown", "value": k} for k in keys]
+        up = [{"type": "keyUp", "value": k} for k in reversed(keys)]
+        actions = {"actions": [{"type": "key", "id": "keyboard", "actions": down + up}]}
+        self.call("POST", f"/session/{self.session}/actions", actions)
+
+    def elements(self, css):
+        """The elements `css` selects now."""
+        found = self.call(
+            "POST",
+            f"/session/{self.session}/elements",
+            {"using": "css selector", "value": css},
+        )
+        return [next(iter(f.values())) for f in found]
+
+    def element(self, css, seconds=20):
+        """The first element `css` selects, once there is one on the page."""
+        deadline = time.time() + seconds
+        while True:
+            found = self.elements(css)
+            if found:
+                return found[0]
+            if time.time() > deadline:
+                raise RuntimeError(f"nothing on the page matches {css}")
+            time.sleep(0.25)
+
+    def click_element(self, element):
+        self.call("POST", f"/session/{self.session}/element/{element}/click", {})
+
+    def upload(self, element, path):
+        """Choose the file at `path` in a file input, as WebDriver does."""
+        self.call("POST", f"/session/{self.session}/element/{element}/value", {"text": path})
+
     def close(self):
         try:
             self.call("DELETE", f"/session/{self.session}")
@@ -252,9 +336,29 @@ def wait_for_app(browser, seconds=90):
         time.sleep(0.5)
     else:
         raise RuntimeError("the app did not start within the time allowed")
-    # Meshes and the first frames (SwiftShader is slow); then one more settle.
-    time.sleep(6)
+    settle(browser)
     return browser.script("return document.body.dataset.backend || '';")
+
+
+def frames(browser):
+    """How many frames the app has drawn (0 before the first)."""
+    return int(browser.script("return document.body.dataset.frames || '0';"))
+
+
+def settle(browser, quiet=1.5, seconds=60):
+    """Until the app has drawn a frame and then no new one for `quiet`
+    seconds: egui draws only when something changes, so its last frame is
+    the scene with every mesh built. Then a moment for the compositor."""
+    deadline = time.time() + seconds
+    last, since = frames(browser), time.time()
+    while time.time() < deadline:
+        time.sleep(0.25)
+        now = frames(browser)
+        if now != last:
+            last, since = now, time.time()
+        elif now > 0 and time.time() - since >= quiet:
+            break
+    time.sleep(0.5)
 
 
 # ----------------------------------------------------------------------- main
@@ -314,6 +418,15 @@ def main():
         miss_path = os.path.join(args.out, "native-ray-miss.png")
         gfxlab("screenshot", "--state", miss, "--size", f"{SIZE[0]}x{SIZE[1]}", "--out", miss_path)
         native_miss = read_png(open(miss_path, "rb").read())
+        opened_path = os.path.join(args.out, "native-opened.png")
+        gfxlab(
+            "screenshot", "--topic", "viewer", "--open", OPENED_MESH,
+            "--size", f"{SIZE[0]}x{SIZE[1]}", "--out", opened_path,
+        )
+        native_opened = read_png(open(opened_path, "rb").read())
+        open_from = gfxlab("state", "--topic", "viewer", "--asset", "grid")
+        desktop_report = json.loads(gfxlab("self-check"))
+        self_checked = False
         notice = read_png(
             open(os.path.join(ROOT, "tests/snapshots/links_future_version_notice.png"), "rb").read()
         )
@@ -328,12 +441,24 @@ def main():
                     used = wait_for_app(browser)
                     shot = browser.screenshot()
                     open(os.path.join(args.out, f"{backend}-{topic}.png"), "wb").write(shot)
+                    if topic == "ray" and not self_checked:
+                        self_checked = True
+                        in_browser = json.loads(browser.script("return window.gfxlab_self_check();"))
+                        problems, worst = compare_reports(desktop_report, in_browser)
+                        check(
+                            not problems,
+                            "the maths gives the same answers in the browser as on the desktop "
+                            f"(gfxlab self-check; largest relative difference {worst:.1e})"
+                            + "".join(f"\n      {p}" for p in problems[:10]),
+                        )
                     d = difference(read_png(shot), native[topic])
                     check(
                         d <= MAX_DIFFERENT,
                         f"{backend} ({used}): {topic} link matches the native frame "
                         f"({d:.2%} of pixels differ)",
                     )
+                    if topic == "sphere":
+                        check_download(browser, check, backend)
                     if topic == "ray":
                         check(
                             used == ("gl" if backend == "webgl2" else "browserwebgpu"),
@@ -356,6 +481,16 @@ def main():
                         )
                 finally:
                     browser.close()
+            # File > Open from the viewer on a mesh whose panel is as wide as
+            # the opened one's (egui's side panel widens to its content and
+            # keeps that width, so the page's history shows in the frame).
+            browser = Browser(driver_port, flags)
+            try:
+                browser.open(f"http://127.0.0.1:{page_port}/index.html#{open_from}")
+                wait_for_app(browser)
+                check_open_dialog(browser, check, backend, args.out, native_opened)
+            finally:
+                browser.close()
             browser = Browser(driver_port, flags)
             try:
                 browser.open(f"http://127.0.0.1:{page_port}/index.html#v7/ray/e30")
@@ -375,6 +510,61 @@ def main():
     print(f"browser test: {len(failures)} failed; frames in {args.out}")
     return 1 if failures else 0
 
+
+def check_open_dialog(browser, check, backend, out, native_opened):
+    """File → Open (Ctrl+O) shows the page's file card; the file chosen in
+    it opens in the viewer; Cancel closes the card and a new one opens."""
+    before = read_png(browser.screenshot())
+    browser.press("\ue009", "o")
+    browser.upload(browser.element("#rfd-input"), OPENED_MESH)
+    browser.click_element(browser.element("#rfd-card .rfd-button"))
+    settle(browser)
+    shot = browser.screenshot()
+    open(os.path.join(out, f"{backend}-opened.png"), "wb").write(shot)
+    shot = read_png(shot)
+    d = difference(shot, native_opened)
+    check(
+        difference(shot, before) > 0.01 and d <= MAX_DIFFERENT,
+        f"{backend}: a mesh chosen with File > Open opens ({d:.2%} differ from the native frame)",
+    )
+    browser.press("\ue009", "o")
+    browser.element("#rfd-card .rfd-button")
+    ok, cancel = browser.elements("#rfd-card .rfd-button")
+    browser.click_element(cancel)
+    settle(browser)
+    browser.press("\ue009", "o")
+    try:
+        browser.element("#rfd-input", seconds=10)
+        reopened = True
+    except RuntimeError:
+        reopened = False
+    check(reopened, f"{backend}: after Cancel, File > Open opens its card again")
+
+
+def check_download(browser, check, backend):
+    """Export mesh… saves the sphere as a download: a whole GLB file."""
+    browser.click(*EXPORT_BUTTON)
+    browser.click_element(browser.element("#rfd-output"))
+    path = os.path.join(browser.downloads, EXPORTED_NAME)
+    deadline = time.time() + 30
+    while not os.path.isfile(path) and time.time() < deadline:
+        time.sleep(0.25)
+    data = open(path, "rb").read() if os.path.isfile(path) else b""
+    whole = (
+        len(data) >= 12
+        and data[:4] == b"glTF"
+        and int.from_bytes(data[8:12], "little") == len(data)
+    )
+    check(whole, f"{backend}: Export mesh downloads {EXPORTED_NAME} ({len(data)} bytes, a whole GLB)")
+
+
+# What File > Open opens in the browser test, and the file the sphere
+# topic's export downloads for its scene.
+OPENED_MESH = os.path.join(ROOT, "tests/data/quad_pyramid.obj")
+EXPORTED_NAME = "sphere-icosahedron-3.glb"
+
+# The sphere topic's "Export mesh…" button in a 1100×700 frame.
+EXPORT_BUTTON = (836, 266)
 
 # Where the ray topic's "Miss" preset button is in a 1100×700 frame (the
 # panels are laid out by egui the same way on both renderers).

@@ -9,7 +9,7 @@ use std::sync::mpsc;
 use egui::RichText;
 use gfxlab_core::Mesh;
 
-use crate::files::{Dialog, DialogPoll, FileKind};
+use crate::files::{Chosen, Dialog, DialogPoll, FileKind};
 use crate::meshes::{self, MeshSource};
 use crate::notices::Notices;
 use crate::state::AppState;
@@ -55,7 +55,7 @@ pub struct GfxApp {
     topics: Vec<Box<dyn Topic>>,
     notices: Notices,
     render_state: Option<egui_wgpu::RenderState>,
-    open_dialog: Option<Dialog<PathBuf>>,
+    open_dialog: Option<Dialog<Chosen>>,
     loading: Option<Loading>,
     /// A file dropped on the page, being read by the browser.
     #[cfg(target_arch = "wasm32")]
@@ -346,7 +346,7 @@ impl GfxApp {
         if self.open_dialog.is_some() || self.loading.is_some() {
             return;
         }
-        self.open_dialog = Some(Dialog::open("Open a mesh", FileKind::Mesh, |path| path));
+        self.open_dialog = Some(Dialog::open("Open a mesh", FileKind::Mesh, |chosen| chosen));
     }
 
     fn poll_background(&mut self, ctx: &egui::Context) {
@@ -360,9 +360,14 @@ impl GfxApp {
         }
         if let Some(dialog) = self.open_dialog.take() {
             match dialog.poll(ctx) {
-                DialogPoll::Done(path) => self.open_path(path),
+                #[cfg(not(target_arch = "wasm32"))]
+                DialogPoll::Done(Chosen::Path(path)) => self.open_path(path),
+                #[cfg(target_arch = "wasm32")]
+                DialogPoll::Done(Chosen::Bytes { name, bytes }) => {
+                    let topic = self.mesh_topic();
+                    self.open_dropped(topic, name, Ok(bytes));
+                }
                 DialogPoll::Closed => {}
-                DialogPoll::Unsupported(why) => self.notices.error(why),
                 DialogPoll::Waiting => self.open_dialog = Some(dialog),
             }
         }
@@ -641,6 +646,8 @@ impl eframe::App for GfxApp {
         #[cfg(not(target_arch = "wasm32"))]
         let _ = frame;
         self.frame_ui(ui);
+        #[cfg(target_arch = "wasm32")]
+        crate::web::frame_done();
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {

@@ -1,12 +1,12 @@
 //! Files in and out, written once for every topic and command: saves go to a
 //! temporary file beside the target and are renamed into place (a crash
 //! mid-write never leaves half a file); meshes are written in the format
-//! their name asks for; native file dialogs run on a worker thread, with the
-//! work on the chosen path, so the window keeps drawing.
+//! their name asks for; file dialogs (native ones on a worker thread, the
+//! browser's as a task of the page) are followed by the work on the chosen
+//! file, so the window keeps drawing.
 
 use std::io::Write as _;
-use std::path::{Path, PathBuf};
-#[cfg(not(target_arch = "wasm32"))]
+use std::path::Path;
 use std::sync::mpsc;
 
 use gfxlab_core::{Mesh, MeshFormat, subdivision::RuleSet};
@@ -25,11 +25,7 @@ pub enum FileKind {
 }
 
 impl FileKind {
-    /// The dialog's filters (the browser build has no dialog yet).
-    #[cfg_attr(
-        target_arch = "wasm32",
-        expect(dead_code, reason = "no file dialog in the browser yet")
-    )]
+    /// The dialog's filters.
     fn filters(self) -> &'static [(&'static str, &'static [&'static str])] {
         match self {
             Self::Mesh => &[
@@ -46,6 +42,48 @@ impl FileKind {
     }
 }
 
+/// A file the user chose to open: on the desktop its path (the work reads
+/// it, so large files and glTF's side files are read where they are), in
+/// the browser its name and the bytes the page was given.
+#[derive(Debug)]
+pub enum Chosen {
+    #[cfg(not(target_arch = "wasm32"))]
+    Path(std::path::PathBuf),
+    #[cfg(target_arch = "wasm32")]
+    Bytes { name: String, bytes: Vec<u8> },
+}
+
+impl Chosen {
+    /// The name to show in messages.
+    pub fn name(&self) -> String {
+        match self {
+            #[cfg(not(target_arch = "wasm32"))]
+            Self::Path(path) => path.display().to_string(),
+            #[cfg(target_arch = "wasm32")]
+            Self::Bytes { name, .. } => name.clone(),
+        }
+    }
+
+    /// Read it as a rule set (at most 1 MiB), refusing anything corrupt.
+    pub fn read_rules(&self) -> Result<RuleSet, String> {
+        match self {
+            #[cfg(not(target_arch = "wasm32"))]
+            Self::Path(path) => read_rules(path),
+            #[cfg(target_arch = "wasm32")]
+            Self::Bytes { name, bytes } => {
+                RuleSet::from_bytes(bytes).map_err(|e| format!("cannot open {name}: {e}"))
+            }
+        }
+    }
+}
+
+/// A file's contents made for saving, and what they are, for the notice
+/// ("level 2 (96 quads)").
+pub struct Encoded {
+    pub bytes: Vec<u8>,
+    pub what: String,
+}
+
 /// What a [`Dialog`] has to say this frame.
 #[derive(Debug, PartialEq)]
 pub enum DialogPoll<T> {
@@ -55,76 +93,37 @@ pub enum DialogPoll<T> {
     Done(T),
     /// The user closed the dialog without choosing a file.
     Closed,
-    /// This platform opens no file dialog (the browser build, for now): why.
-    Unsupported(&'static str),
 }
 
-/// A native open or save dialog on a worker thread, followed there by the
-/// work to do with the chosen path (reading, subdividing, writing).
+/// An open or save dialog, then the work on the chosen file, away from the
+/// frame: on the desktop the native dialog and the work run on a worker
+/// thread; in the browser rfd's dialog (the page's file picker; a saved file
+/// is a download) runs as a task of the page, so the app keeps drawing.
 pub struct Dialog<T> {
-    #[cfg(not(target_arch = "wasm32"))]
     receiver: mpsc::Receiver<T>,
     #[cfg(target_arch = "wasm32")]
-    result: std::marker::PhantomData<T>,
+    card: page::Card,
 }
 
-#[cfg(not(target_arch = "wasm32"))]
-impl<T: Send + 'static> Dialog<T> {
-    /// Ask for a file to open, then run `work` on it.
-    pub fn open(
-        title: &str,
-        kind: FileKind,
-        work: impl FnOnce(PathBuf) -> T + Send + 'static,
-    ) -> Self {
-        Self::spawn(Self::dialog(title, kind), false, work)
-    }
-
-    /// Ask where to save (suggesting `file_name`), then run `work` on the path.
-    pub fn save(
-        title: &str,
-        file_name: &str,
-        kind: FileKind,
-        work: impl FnOnce(PathBuf) -> T + Send + 'static,
-    ) -> Self {
-        Self::spawn(
-            Self::dialog(title, kind).set_file_name(file_name),
-            true,
-            work,
-        )
-    }
-
-    fn dialog(title: &str, kind: FileKind) -> rfd::FileDialog {
-        kind.filters().iter().fold(
-            rfd::FileDialog::new().set_title(title),
-            |dialog, (name, extensions)| dialog.add_filter(*name, extensions),
-        )
-    }
-
-    fn spawn(
-        dialog: rfd::FileDialog,
-        save: bool,
-        work: impl FnOnce(PathBuf) -> T + Send + 'static,
-    ) -> Self {
-        let (sender, receiver) = mpsc::channel();
-        std::thread::spawn(move || {
-            let picked = if save {
-                dialog.save_file()
-            } else {
-                dialog.pick_file()
-            };
-            if let Some(path) = picked {
-                // The receiver is gone when the topic was dropped; nothing to do then.
-                let _ = sender.send(work(path));
-            }
-        });
-        Self { receiver }
-    }
-
+impl<T: 'static> Dialog<T> {
     /// What happened since the last frame; asks for another frame while waiting.
     pub fn poll(&self, ctx: &egui::Context) -> DialogPoll<T> {
         match self.receiver.try_recv() {
-            Ok(result) => DialogPoll::Done(result),
-            Err(mpsc::TryRecvError::Disconnected) => DialogPoll::Closed,
+            Ok(result) => {
+                #[cfg(target_arch = "wasm32")]
+                page::focus_the_app();
+                DialogPoll::Done(result)
+            }
+            Err(mpsc::TryRecvError::Disconnected) => {
+                #[cfg(target_arch = "wasm32")]
+                page::focus_the_app();
+                DialogPoll::Closed
+            }
+            #[cfg(target_arch = "wasm32")]
+            Err(mpsc::TryRecvError::Empty) if self.card.cancelled() => {
+                page::focus_the_app();
+                DialogPoll::Closed
+            }
             Err(mpsc::TryRecvError::Empty) => {
                 ctx.request_repaint_after(std::time::Duration::from_millis(100));
                 DialogPoll::Waiting
@@ -133,36 +132,196 @@ impl<T: Send + 'static> Dialog<T> {
     }
 }
 
-/// The browser build: no dialog yet; polling says so once.
+impl<T: From<Result<String, String>> + Send + 'static> Dialog<T> {
+    /// Ask where to save (suggesting `file_name`), make the file's bytes
+    /// with `encode` (given the chosen name, whose ending picks a mesh
+    /// format), and write them: atomically to the chosen path on the
+    /// desktop, as a download in the browser. Done with the notice's text
+    /// (or why it failed).
+    pub fn save(
+        title: &str,
+        file_name: &str,
+        kind: FileKind,
+        encode: impl FnOnce(&str) -> Result<Encoded, String> + Send + 'static,
+    ) -> Self {
+        let dialog = dialog(title, kind).set_file_name(file_name);
+        #[cfg(not(target_arch = "wasm32"))]
+        return Self::spawn(save_job(dialog, file_name.to_owned(), encode, T::from));
+        #[cfg(target_arch = "wasm32")]
+        Self::spawn(|answered| save_job(dialog, file_name.to_owned(), encode, T::from, answered))
+    }
+}
+
+/// The desktop's save: the dialog, then the bytes written to the path.
+#[cfg(not(target_arch = "wasm32"))]
+fn save_job<T>(
+    dialog: rfd::FileDialog,
+    _file_name: String,
+    encode: impl FnOnce(&str) -> Result<Encoded, String> + Send + 'static,
+    done: impl FnOnce(Result<String, String>) -> T + Send + 'static,
+) -> impl FnOnce() -> Option<T> + Send + 'static {
+    move || {
+        let path = dialog.save_file()?;
+        let write = || {
+            let Encoded { bytes, what } = encode(&path.display().to_string())?;
+            write_atomically(&path, &bytes)
+                .map_err(|e| format!("could not write {}: {e}", path.display()))?;
+            Ok(format!("Saved {what} to {}.", path.display()))
+        };
+        Some(done(write()))
+    }
+}
+
+/// The browser's save: the bytes made first, then rfd's download card.
 #[cfg(target_arch = "wasm32")]
+async fn save_job<T>(
+    dialog: rfd::AsyncFileDialog,
+    name: String,
+    encode: impl FnOnce(&str) -> Result<Encoded, String> + 'static,
+    done: impl FnOnce(Result<String, String>) -> T + 'static,
+    answered: std::rc::Rc<std::cell::Cell<bool>>,
+) -> Option<T> {
+    let handle = dialog.save_file().await?;
+    let write = async {
+        let Encoded { bytes, what } = encode(&name)?;
+        // The card with the download link is on the page until this returns.
+        let written = handle.write(&bytes).await;
+        answered.set(true);
+        written.map_err(|e| format!("could not save {name}: {e}"))?;
+        Ok(format!("Saved {what} as {name} (a download)."))
+    };
+    Some(done(write.await))
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+fn dialog(title: &str, kind: FileKind) -> rfd::FileDialog {
+    kind.filters().iter().fold(
+        rfd::FileDialog::new().set_title(title),
+        |dialog, (name, extensions)| dialog.add_filter(*name, extensions),
+    )
+}
+
+#[cfg(target_arch = "wasm32")]
+fn dialog(title: &str, kind: FileKind) -> rfd::AsyncFileDialog {
+    kind.filters().iter().fold(
+        rfd::AsyncFileDialog::new().set_title(title),
+        |dialog, (name, extensions)| dialog.add_filter(*name, extensions),
+    )
+}
+
+#[cfg(not(target_arch = "wasm32"))]
 impl<T: Send + 'static> Dialog<T> {
-    pub fn open(_title: &str, _kind: FileKind, _work: impl FnOnce(PathBuf) -> T) -> Self {
-        Self {
-            result: std::marker::PhantomData,
+    /// Ask for a file to open, then run `work` on it.
+    pub fn open(
+        title: &str,
+        kind: FileKind,
+        work: impl FnOnce(Chosen) -> T + Send + 'static,
+    ) -> Self {
+        let dialog = dialog(title, kind);
+        Self::spawn(move || dialog.pick_file().map(|path| work(Chosen::Path(path))))
+    }
+
+    /// Run `job` on a worker thread; `None` is a dialog closed unanswered.
+    fn spawn(job: impl FnOnce() -> Option<T> + Send + 'static) -> Self {
+        let (sender, receiver) = mpsc::channel();
+        std::thread::spawn(move || {
+            if let Some(result) = job() {
+                // The receiver is gone when the topic was dropped; nothing to do then.
+                let _ = sender.send(result);
+            }
+        });
+        Self { receiver }
+    }
+}
+
+#[cfg(target_arch = "wasm32")]
+impl<T: 'static> Dialog<T> {
+    /// Ask for a file to open (the page's file picker), read it, then run
+    /// `work` on it.
+    pub fn open(title: &str, kind: FileKind, work: impl FnOnce(Chosen) -> T + 'static) -> Self {
+        let dialog = dialog(title, kind);
+        Self::spawn(|answered| async move {
+            let handle = dialog.pick_file().await;
+            answered.set(true);
+            let handle = handle?;
+            let name = handle.file_name();
+            let bytes = handle.read().await;
+            Some(work(Chosen::Bytes { name, bytes }))
+        })
+    }
+
+    /// Run the job as a task of the page; `None` is a dialog closed
+    /// unanswered. The job sets its flag once the dialog's card answered.
+    fn spawn<F: std::future::Future<Output = Option<T>> + 'static>(
+        job: impl FnOnce(std::rc::Rc<std::cell::Cell<bool>>) -> F,
+    ) -> Self {
+        let (sender, receiver) = mpsc::channel();
+        let card = page::Card::default();
+        let job = job(std::rc::Rc::clone(&card.answered));
+        wasm_bindgen_futures::spawn_local(async move {
+            if let Some(result) = job.await {
+                let _ = sender.send(result);
+            }
+        });
+        Self { receiver, card }
+    }
+}
+
+/// The card rfd (0.15) puts on the page for a dialog. Its Cancel button only
+/// takes the card off the page: the dialog's future never answers. So a
+/// dialog whose card was seen and is gone before it answered was cancelled.
+#[cfg(target_arch = "wasm32")]
+mod page {
+    use std::cell::Cell;
+    use std::rc::Rc;
+
+    /// The id rfd gives the card's overlay.
+    const OVERLAY_ID: &str = "rfd-overlay";
+
+    #[derive(Default)]
+    pub struct Card {
+        /// Set by the dialog's task once the card answered (OK, a file, a
+        /// download).
+        pub answered: Rc<Cell<bool>>,
+        /// The card has been on the page.
+        seen: Cell<bool>,
+    }
+
+    /// The card took the keyboard: give it back to the app's canvas, so
+    /// that its shortcuts work again without a click.
+    pub fn focus_the_app() {
+        use wasm_bindgen::JsCast as _;
+        if let Some(canvas) = web_sys::window()
+            .and_then(|w| w.document())
+            .and_then(|d| d.get_element_by_id(crate::web::CANVAS_ID))
+            .and_then(|e| e.dyn_into::<web_sys::HtmlElement>().ok())
+        {
+            let _ = canvas.focus();
         }
     }
 
-    pub fn save(
-        title: &str,
-        _file_name: &str,
-        kind: FileKind,
-        work: impl FnOnce(PathBuf) -> T,
-    ) -> Self {
-        Self::open(title, kind, work)
-    }
-
-    pub fn poll(&self, _ctx: &egui::Context) -> DialogPoll<T> {
-        DialogPoll::Unsupported(
-            "Opening and saving files is not in the browser version yet; use the \
-             desktop app or the command line for files.",
-        )
+    impl Card {
+        pub fn cancelled(&self) -> bool {
+            let on_page = web_sys::window()
+                .and_then(|w| w.document())
+                .and_then(|d| d.get_element_by_id(OVERLAY_ID))
+                .is_some();
+            if on_page {
+                self.seen.set(true);
+            }
+            self.seen.get() && !on_page && !self.answered.get()
+        }
     }
 }
 
 /// The mesh format `path`'s name asks for, or why there is none.
 pub fn mesh_format(path: &Path) -> Result<MeshFormat, String> {
-    let name = path.display().to_string();
-    MeshFormat::detect(&name, &[])
+    format_for_name(&path.display().to_string())
+}
+
+/// The mesh format a file name asks for, or why there is none.
+pub fn format_for_name(name: &str) -> Result<MeshFormat, String> {
+    MeshFormat::detect(name, &[])
         .ok_or_else(|| format!("{name}: the file name must end in .glb, .gltf or .obj"))
 }
 
@@ -177,11 +336,12 @@ pub fn read_rules(path: &Path) -> Result<RuleSet, String> {
     RuleSet::read_file(path).map_err(|e| format!("cannot open {}: {e}", path.display()))
 }
 
-/// Write `rules` to `path` atomically.
-pub fn save_rules(rules: &RuleSet, path: &Path) -> Result<String, String> {
-    write_atomically(path, rules.to_json().as_bytes())
-        .map_err(|e| format!("could not write {}: {e}", path.display()))?;
-    Ok(format!("Saved the rules to {}.", path.display()))
+/// A rule set as the file [`read_rules`] reads.
+pub fn encode_rules(rules: &RuleSet) -> Encoded {
+    Encoded {
+        bytes: rules.to_json().into_bytes(),
+        what: "the rules".to_owned(),
+    }
 }
 
 /// Write to a temporary file beside `path`, then rename it into place, so a

@@ -14,6 +14,14 @@ fn main() {
     gfxlab::web::start();
 }
 
+/// What the maths answers for a fixed set of scenes (`gfxlab self-check`
+/// on the desktop), exported for the browser test to compare.
+#[cfg(target_arch = "wasm32")]
+#[wasm_bindgen::prelude::wasm_bindgen]
+pub fn self_check() -> String {
+    gfxlab::self_check::report_text()
+}
+
 #[cfg(not(target_arch = "wasm32"))]
 fn main() -> ExitCode {
     let cli = Cli::parse();

@@ -3,10 +3,12 @@
 //! Settings persist in the browser's local storage through eframe, as the
 //! desktop app persists them in its settings file.
 
+use std::cell::Cell;
+
 use wasm_bindgen::JsCast as _;
 
 /// The id of the canvas in `index.html`.
-const CANVAS_ID: &str = "gfxlab_canvas";
+pub(crate) const CANVAS_ID: &str = "gfxlab_canvas";
 /// The id of the element that says the page is loading (or why it failed).
 const STATUS_ID: &str = "gfxlab_status";
 
@@ -63,4 +65,33 @@ pub fn start() {
             }
         }
     });
+}
+
+thread_local! {
+    /// Frames drawn since the page started.
+    static FRAMES: Cell<u64> = const { Cell::new(0) };
+}
+
+/// After each frame's UI pass (its painting follows in the same task): the
+/// page's `data-frames` counts the frames, and `data-first-frame-ms` says
+/// when the first one was made, in milliseconds since the page began to
+/// load, for the browser test and its load benchmark.
+pub fn frame_done() {
+    let frames = FRAMES.with(|f| {
+        f.set(f.get() + 1);
+        f.get()
+    });
+    let Some(window) = web_sys::window() else {
+        return;
+    };
+    let Some(body) = window.document().and_then(|d| d.body()) else {
+        return;
+    };
+    let dataset = body.dataset();
+    if frames == 1
+        && let Some(performance) = window.performance()
+    {
+        let _ = dataset.set("firstFrameMs", &format!("{:.1}", performance.now()));
+    }
+    let _ = dataset.set("frames", &frames.to_string());
 }

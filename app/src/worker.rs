@@ -1,24 +1,29 @@
-//! A background thread that computes only the newest request.
+//! A background build that computes only the newest request.
 //!
 //! A topic whose meshes take a while to build hands each request to a
-//! [`LatestWorker`]: one long-lived thread per worker, so a user dragging a
-//! slider through twelve budgets starts one build, not twelve. Requests that
-//! a newer one replaced before the thread reached them are skipped, a build
-//! that a newer request (or [`LatestWorker::cancel`]) overtakes is told so
-//! through its `cancelled` callback and should stop at its next check, and
-//! its result, if any, is thrown away.
+//! [`LatestWorker`]. A build is an `async` block that calls
+//! [`Checkpoint::pause`] between its stages (a level, the measures) and
+//! returns early when that says it was overtaken: a user dragging a slider
+//! through twelve budgets starts one build, not twelve, and its result, if
+//! any, is thrown away.
 //!
-//! In the browser there are no threads: the same interface builds the newest
-//! request on the UI thread when it is polled (one frame), so the topics run
-//! unchanged there.
+//! On the desktop each worker is one long-lived thread that runs a build to
+//! its end; `pause` only asks whether a newer request (or
+//! [`LatestWorker::cancel`]) came. In the browser there are no threads: the
+//! build runs on the page's thread, a slice of each frame, and `pause` is
+//! where it gives the frame back, so the page keeps drawing (progress and
+//! Cancel included) while a big level is built. Cancelling there drops the
+//! build at its pause.
+
+#[cfg(not(target_arch = "wasm32"))]
+pub use threaded::{Checkpoint, LatestWorker};
 
 #[cfg(target_arch = "wasm32")]
-pub use single_thread::LatestWorker;
-#[cfg(not(target_arch = "wasm32"))]
-pub use threaded::LatestWorker;
+pub use single_thread::{Checkpoint, LatestWorker};
 
 #[cfg(not(target_arch = "wasm32"))]
 mod threaded {
+    use std::future::Future;
     use std::sync::Arc;
     use std::sync::atomic::{AtomicU64, Ordering};
     use std::sync::mpsc;
@@ -28,6 +33,21 @@ mod threaded {
         id: u64,
         what: Req,
         repaint: Option<egui::Context>,
+    }
+
+    /// See the module documentation: a build's view of whether it is still
+    /// wanted.
+    pub struct Checkpoint {
+        latest: Arc<AtomicU64>,
+        id: u64,
+    }
+
+    impl Checkpoint {
+        /// True when a newer request or a cancel overtook this build; it
+        /// should stop and return (whatever it returns then is dropped).
+        pub fn pause(&self) -> impl Future<Output = bool> + use<> {
+            std::future::ready(self.latest.load(Ordering::Acquire) != self.id)
+        }
     }
 
     /// See the module documentation.
@@ -44,12 +64,11 @@ mod threaded {
     }
 
     impl<Req: Send + 'static, Res: Send + 'static> LatestWorker<Req, Res> {
-        /// Starts the thread. `work` builds a request; it should call
-        /// `cancelled()` between its stages and return early when it says true
-        /// (whatever it returns then is dropped).
-        pub fn new(
+        /// Starts the thread. `work` makes the build of a request (see the
+        /// module documentation); the thread runs it to its end.
+        pub fn new<F: Future<Output = Res> + 'static>(
             name: &str,
-            work: impl Fn(Req, &dyn Fn() -> bool) -> Res + Send + 'static,
+            work: impl Fn(Req, Checkpoint) -> F + Send + 'static,
         ) -> Self {
             let (requests, inbox) = mpsc::channel::<Request<Req>>();
             let (outbox, results) = mpsc::channel();
@@ -73,7 +92,11 @@ mod threaded {
                             continue;
                         }
                         thread_started.fetch_add(1, Ordering::Relaxed);
-                        let result = work(next.what, &cancelled);
+                        let checkpoint = Checkpoint {
+                            latest: Arc::clone(&thread_latest),
+                            id,
+                        };
+                        let result = pollster::block_on(work(next.what, checkpoint));
                         if cancelled() {
                             continue;
                         }
@@ -170,49 +193,126 @@ mod threaded {
     }
 }
 
-#[cfg(target_arch = "wasm32")]
+/// The browser's worker (also built for the tests on the desktop, where it
+/// runs the same way on the calling thread).
+#[cfg(any(target_arch = "wasm32", test))]
 mod single_thread {
-    /// What builds a request, told (never, here) when to stop.
-    type Work<Req, Res> = dyn Fn(Req, &dyn Fn() -> bool) -> Res;
+    use std::future::Future;
+    use std::pin::Pin;
+    use std::task::{Context, Poll, Waker};
 
-    /// See the module documentation: the browser's single-threaded worker.
+    use web_time::{Duration, Instant};
+
+    /// How much of a frame a build may take before it gives the frame back
+    /// (at its next pause): about half a frame at 60 per second.
+    pub const SLICE: Duration = Duration::from_millis(8);
+
+    type Build<Res> = Pin<Box<dyn Future<Output = Res>>>;
+    type Work<Req, Res> = dyn Fn(Req, Checkpoint) -> Build<Res>;
+
+    /// See the module documentation: where a build gives the frame back.
+    pub struct Checkpoint(());
+
+    impl Checkpoint {
+        /// Gives the rest of the frame back; the build goes on at the next
+        /// frame. Always false here: a cancelled build is dropped at its
+        /// pause instead of being told.
+        #[cfg_attr(
+            not(target_arch = "wasm32"),
+            expect(clippy::unused_self, reason = "the threaded checkpoint's signature")
+        )]
+        pub fn pause(&self) -> impl Future<Output = bool> + use<> {
+            YieldOnce(false)
+        }
+    }
+
+    /// Pending once (the build's slice may end there), then ready.
+    struct YieldOnce(bool);
+
+    impl Future for YieldOnce {
+        type Output = bool;
+
+        fn poll(mut self: Pin<&mut Self>, _: &mut Context<'_>) -> Poll<bool> {
+            if self.0 {
+                Poll::Ready(false)
+            } else {
+                self.0 = true;
+                Poll::Pending
+            }
+        }
+    }
+
+    /// See the module documentation: the single-threaded worker.
     pub struct LatestWorker<Req, Res> {
         work: Box<Work<Req, Res>>,
-        /// The newest request, built at the next poll.
-        pending: Option<Req>,
+        /// The newest request's build, resumed at each poll.
+        pending: Option<Build<Res>>,
+        /// The pending build has had a slice already.
+        begun: bool,
+        /// Woken to go on with the build in the next frame.
+        repaint: Option<egui::Context>,
         started: u64,
     }
 
     impl<Req: 'static, Res: 'static> LatestWorker<Req, Res> {
-        pub fn new(_name: &str, work: impl Fn(Req, &dyn Fn() -> bool) -> Res + 'static) -> Self {
+        pub fn new<F: Future<Output = Res> + 'static>(
+            _name: &str,
+            work: impl Fn(Req, Checkpoint) -> F + 'static,
+        ) -> Self {
             Self {
-                work: Box::new(work),
+                work: Box::new(move |request, checkpoint| Box::pin(work(request, checkpoint))),
                 pending: None,
+                begun: false,
+                repaint: None,
                 started: 0,
             }
         }
 
-        /// Keeps `request` for the next poll, replacing any not yet built.
+        /// Starts building `request` at the next poll, dropping any build
+        /// not finished.
         ///
         /// # Errors
-        /// Never in the browser; the signature is the threaded worker's.
+        /// Never here; the signature is the threaded worker's.
+        #[cfg_attr(
+            not(target_arch = "wasm32"),
+            expect(clippy::unnecessary_wraps, reason = "the threaded worker's signature")
+        )]
         pub fn submit(
             &mut self,
             request: Req,
             repaint: Option<&egui::Context>,
         ) -> Result<(), String> {
-            self.pending = Some(request);
+            self.pending = Some((self.work)(request, Checkpoint(())));
+            self.begun = false;
+            self.repaint = repaint.cloned();
             if let Some(ctx) = repaint {
                 ctx.request_repaint();
             }
             Ok(())
         }
 
-        /// Builds the newest request now and returns its result.
+        /// Goes on with the build for a slice of this frame; its result
+        /// once it is finished.
         pub fn poll(&mut self) -> Option<Result<Res, String>> {
-            let request = self.pending.take()?;
-            self.started += 1;
-            Some(Ok((self.work)(request, &|| false)))
+            let build = self.pending.as_mut()?;
+            if !self.begun {
+                self.begun = true;
+                self.started += 1;
+            }
+            let until = Instant::now() + SLICE;
+            let mut context = Context::from_waker(Waker::noop());
+            loop {
+                if let Poll::Ready(result) = build.as_mut().poll(&mut context) {
+                    self.pending = None;
+                    return Some(Ok(result));
+                }
+                if Instant::now() >= until {
+                    if let Some(ctx) = &self.repaint {
+                        ctx.request_repaint();
+                    }
+                    return None;
+                }
+            }
         }
 
         pub fn cancel(&mut self) {
@@ -254,11 +354,14 @@ mod tests {
         // The first build waits until released, so the next ten queue up.
         let release = Arc::new(AtomicBool::new(false));
         let gate = Arc::clone(&release);
-        let mut worker = LatestWorker::new("test", move |n: u32, cancelled| {
-            while n == 0 && !gate.load(Ordering::Acquire) && !cancelled() {
-                std::thread::sleep(Duration::from_millis(1));
+        let mut worker = LatestWorker::new("test", move |n: u32, checkpoint| {
+            let gate = Arc::clone(&gate);
+            async move {
+                while n == 0 && !gate.load(Ordering::Acquire) && !checkpoint.pause().await {
+                    std::thread::sleep(Duration::from_millis(1));
+                }
+                n * 10
             }
-            n * 10
         });
         worker.submit(0, None).expect("running");
         while worker.builds_started() == 0 {
@@ -281,15 +384,18 @@ mod tests {
             Arc::new(AtomicBool::new(false)),
         );
         let (t, s) = (Arc::clone(&told), Arc::clone(&saw));
-        let mut worker = LatestWorker::new("test", move |n: u32, cancelled| {
-            if n == 1 {
-                s.store(true, Ordering::Release);
-                while !cancelled() {
-                    std::thread::sleep(Duration::from_millis(1));
+        let mut worker = LatestWorker::new("test", move |n: u32, checkpoint| {
+            let (s, t) = (Arc::clone(&s), Arc::clone(&t));
+            async move {
+                if n == 1 {
+                    s.store(true, Ordering::Release);
+                    while !checkpoint.pause().await {
+                        std::thread::sleep(Duration::from_millis(1));
+                    }
+                    t.store(true, Ordering::Release);
                 }
-                t.store(true, Ordering::Release);
+                n
             }
-            n
         });
         worker.submit(1, None).expect("running");
         while !saw.load(Ordering::Acquire) {
@@ -305,5 +411,82 @@ mod tests {
         // The worker still serves new requests.
         worker.submit(2, None).expect("running");
         assert_eq!(wait(&mut worker), 2);
+    }
+
+    /// The browser's worker, run here on the test's thread.
+    mod single_thread {
+        use std::cell::Cell;
+        use std::rc::Rc;
+        use std::time::Duration;
+
+        use super::super::single_thread::{LatestWorker, SLICE};
+
+        /// A build of `stages` stages, each longer than a slice, counting
+        /// the stages it finished.
+        fn staged(done: &Rc<Cell<u32>>) -> LatestWorker<u32, u32> {
+            let done = Rc::clone(done);
+            LatestWorker::new("test", move |stages: u32, checkpoint| {
+                let done = Rc::clone(&done);
+                async move {
+                    for _ in 0..stages {
+                        std::thread::sleep(SLICE + Duration::from_millis(2));
+                        done.set(done.get() + 1);
+                        if checkpoint.pause().await {
+                            return 0;
+                        }
+                    }
+                    stages * 10
+                }
+            })
+        }
+
+        #[test]
+        fn a_build_goes_on_one_slice_per_poll_and_then_answers() {
+            let done = Rc::new(Cell::new(0));
+            let mut worker = staged(&done);
+            worker.submit(3, None).expect("always");
+            assert_eq!(done.get(), 0, "nothing runs before the first poll");
+            for stage in 1..=3 {
+                assert!(
+                    worker.poll().is_none(),
+                    "stage {stage} gives the frame back"
+                );
+                assert_eq!(done.get(), stage);
+                assert!(worker.is_busy());
+            }
+            assert_eq!(worker.poll().map(|r| r.expect("answers")), Some(30));
+            assert!(!worker.is_busy());
+            assert!(worker.poll().is_none());
+            assert_eq!(worker.builds_started(), 1);
+        }
+
+        #[test]
+        fn a_newer_request_or_a_cancel_drops_the_build_at_its_pause() {
+            let done = Rc::new(Cell::new(0));
+            let mut worker = staged(&done);
+            worker.submit(5, None).expect("always");
+            assert!(worker.poll().is_none());
+            assert_eq!(done.get(), 1);
+            // Replaced: the first build never runs again, the second starts
+            // from its beginning.
+            worker.submit(1, None).expect("always");
+            assert!(worker.poll().is_none());
+            assert_eq!(done.get(), 2);
+            assert_eq!(worker.poll().map(|r| r.expect("answers")), Some(10));
+            assert_eq!(done.get(), 2);
+            // Cancelled: nothing more runs and nothing is pending.
+            worker.submit(4, None).expect("always");
+            assert!(worker.poll().is_none());
+            worker.cancel();
+            assert!(!worker.is_busy());
+            assert!(worker.poll().is_none());
+            assert_eq!(done.get(), 3);
+            // Requests replaced before their first slice are not counted.
+            worker.submit(2, None).expect("always");
+            worker.submit(1, None).expect("always");
+            assert_eq!(worker.poll().map(|r| r.expect("answers")), None);
+            assert_eq!(worker.poll().map(|r| r.expect("answers")), Some(10));
+            assert_eq!(worker.builds_started(), 4);
+        }
     }
 }

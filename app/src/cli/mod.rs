@@ -59,6 +59,9 @@ pub enum Command {
     /// Analyse an extraordinary vertex: the local subdivision matrix, its
     /// eigenvalues and Reif's C1 conditions (exam part c).
     Stencil(StencilArgs),
+    /// Print, as JSON, what the maths answers for a fixed set of scenes of
+    /// every topic; two builds (the desktop and the browser) must agree.
+    SelfCheck,
 }
 
 /// An on/off option (`--wireframe on`).
@@ -106,6 +109,12 @@ pub fn run(command: Command) -> ExitCode {
         Command::Sphere(args) => sphere::sphere(&args),
         Command::Subdivide(args) => subdivide::subdivide(&args),
         Command::Stencil(args) => stencil::stencil(&args),
+        Command::SelfCheck => {
+            use std::io::Write as _;
+            // A reader that stops early (`| head`) is not an error.
+            let _ = writeln!(std::io::stdout(), "{}", crate::self_check::report_text());
+            Ok(())
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

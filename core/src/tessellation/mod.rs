@@ -41,7 +41,9 @@ use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
 pub use metrics::{Metrics, edge_deviation, metrics, metrics_f64};
-pub use planner::{Comparison, Criterion, Fit, budget_share, compare, plan};
+pub use planner::{
+    Comparison, Criterion, Fit, budget_share, compare, comparison_of, comparison_row, plan,
+};
 pub use platonic::platonic;
 pub use split::{SplitStep, split_step};
 

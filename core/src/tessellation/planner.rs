@@ -216,19 +216,38 @@ pub fn compare(
     criterion: Criterion,
     radius: f32,
 ) -> Result<Comparison, TessError> {
-    check_radius(radius)?;
     let mut rows = Vec::new();
     for method in Method::ALL {
-        let spec = match plan(method, budget, fit) {
-            Ok(spec) => spec,
-            Err(TessError::BudgetTooSmall { .. }) => continue,
-            Err(e) => return Err(e),
-        };
-        let mesh = generate(&spec, radius)?;
-        rows.push((spec, metrics(&mesh, radius)));
+        rows.extend(comparison_row(method, budget, fit, radius)?);
     }
+    Ok(comparison_of(rows, criterion))
+}
+
+/// One row of [`compare`]: `method` planned for `budget`, built and
+/// measured; `None` when its smallest mesh is over the budget. (A caller
+/// that must not do all of [`compare`] at once, such as the browser's
+/// single thread, builds the rows one by one, then calls [`comparison_of`].)
+pub fn comparison_row(
+    method: Method,
+    budget: u64,
+    fit: Fit,
+    radius: f32,
+) -> Result<Option<(SphereSpec, Metrics)>, TessError> {
+    check_radius(radius)?;
+    let spec = match plan(method, budget, fit) {
+        Ok(spec) => spec,
+        Err(TessError::BudgetTooSmall { .. }) => return Ok(None),
+        Err(e) => return Err(e),
+    };
+    let mesh = generate(&spec, radius)?;
+    Ok(Some((spec, metrics(&mesh, radius))))
+}
+
+/// The [`Comparison`] of `rows` (made by [`comparison_row`] in the order of
+/// [`Method::ALL`]), with the best by `criterion`.
+pub fn comparison_of(rows: Vec<(SphereSpec, Metrics)>, criterion: Criterion) -> Comparison {
     let best = best_row(&rows, criterion);
-    Ok(Comparison { rows, best })
+    Comparison { rows, best }
 }
 
 /// The index of the best row (see [`compare`]).

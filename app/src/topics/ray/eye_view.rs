@@ -107,16 +107,17 @@ impl EyeView {
             return;
         }
         if let Some(texture) = &self.texture {
-            let width = ui.available_width().min(WIDTH as f32);
+            // The frame's stroke lies outside the image: leave room for it,
+            // or the panel widens by its width on every frame.
+            let stroke = egui::Stroke::new(1.0, Color32::from_gray(90));
+            let width = (ui.available_width() - 2.0 * stroke.width).min(WIDTH as f32);
             let size = egui::vec2(width, width * HEIGHT as f32 / WIDTH as f32);
-            egui::Frame::new()
-                .stroke(egui::Stroke::new(1.0, Color32::from_gray(90)))
-                .show(ui, |ui| {
-                    ui.add(
-                        egui::Image::new((texture.id(), size))
-                            .alt_text("Eye view: the sphere as seen from E along D"),
-                    );
-                });
+            egui::Frame::new().stroke(stroke).show(ui, |ui| {
+                ui.add(
+                    egui::Image::new((texture.id(), size))
+                        .alt_text("Eye view: the sphere as seen from E along D"),
+                );
+            });
         }
         let total = (WIDTH * HEIGHT) as f32;
         if self.counts.get(3).copied() == Some((WIDTH * HEIGHT) as usize) {

@@ -10,7 +10,7 @@ use gfxlab_core::tessellation::{
     Base, Metrics, SphereSpec, TessError, TriMesh, generate, metrics, plan, platonic, split_step,
 };
 
-use crate::worker::LatestWorker;
+use crate::worker::{Checkpoint, LatestWorker};
 use glam::Vec3;
 
 use crate::files::{self, Dialog, DialogPoll, FileKind};
@@ -84,8 +84,8 @@ impl SphereTopic {
             state,
             shown: None,
             viewport,
-            worker: LatestWorker::new("sphere builder", |(spec, stage, coloring), cancelled| {
-                build(spec, stage, coloring, cancelled)
+            worker: LatestWorker::new("sphere builder", |(spec, stage, coloring), checkpoint| {
+                build(spec, stage, coloring, Some(checkpoint))
             }),
             building: None,
             built_for: None,
@@ -168,7 +168,7 @@ impl SphereTopic {
             "Export the sphere mesh",
             &default_name,
             FileKind::MeshExport,
-            move |path| export_to(&spec, &path),
+            move |name| encode_sphere(&spec, name),
         ));
     }
 
@@ -179,7 +179,6 @@ impl SphereTopic {
         match dialog.poll(ctx) {
             DialogPoll::Waiting => self.export = Some(dialog),
             DialogPoll::Closed => {}
-            DialogPoll::Unsupported(why) => notices.error(why),
             DialogPoll::Done(Ok(message)) => notices.info(message),
             DialogPoll::Done(Err(message)) => notices.error(message),
         }
@@ -281,7 +280,8 @@ impl SphereTopic {
         }
         self.worker.cancel();
         self.building = None;
-        match build(spec, stage, self.state.coloring, &|| false) {
+        // No pause in it without a checkpoint: it runs to its end here.
+        match pollster::block_on(build(spec, stage, self.state.coloring, None)) {
             Some(Ok(shown)) => {
                 self.shown = Some(shown);
                 self.cancelled = None;
@@ -338,19 +338,17 @@ impl SphereTopic {
 }
 
 /// Build `spec` and write it to `path` in the format its name asks for.
-pub fn export_to(spec: &SphereSpec, path: &std::path::Path) -> Result<String, String> {
-    let format = files::mesh_format(path)?;
+/// The mesh of `spec` in the format `name` asks for.
+pub fn encode_sphere(spec: &SphereSpec, name: &str) -> Result<files::Encoded, String> {
+    let format = files::format_for_name(name)?;
     let mesh = generate(spec, RADIUS)
         .map_err(|e| e.to_string())?
         .to_mesh()
         .map_err(|e| e.to_string())?;
-    files::write_mesh(&mesh, format, path)?;
-    let name = path.display();
-    Ok(format!(
-        "Saved {} ({} triangles) to {name}.",
-        spec.label(),
-        spec.triangle_count()
-    ))
+    Ok(files::Encoded {
+        bytes: gfxlab_core::io::encode_mesh(&mesh, format),
+        what: format!("{} ({} triangles)", spec.label(), spec.triangle_count()),
+    })
 }
 
 /// A finely tessellated unit sphere, the "true" sphere for reference.
@@ -379,12 +377,19 @@ fn reference_key() -> u64 {
 /// new vertices are highlighted); the pushed stage of a mesh too large for
 /// the highlight comes straight from [`generate`]. `cancelled` is asked
 /// between levels and stages: `None` when it said stop.
-fn build(
+/// Build what the view shows for `spec`. With a `checkpoint` (in the
+/// background) it pauses after each level and before the measures, and
+/// stops when a newer request overtook it (`None`).
+async fn build(
     spec: SphereSpec,
     stage: Stage,
     coloring: Coloring,
-    cancelled: &dyn Fn() -> bool,
+    checkpoint: Option<Checkpoint>,
 ) -> BuildResult {
+    let overtaken = async || match &checkpoint {
+        Some(checkpoint) => checkpoint.pause().await,
+        None => false,
+    };
     let highlighted = spec.triangle_count() <= BACKGROUND_ABOVE;
     let (mesh, new_vertices) = match spec {
         SphereSpec::Split { base, level }
@@ -396,7 +401,7 @@ fn build(
                     Ok(step) => step.pushed,
                     Err(error) => return Some(Err(error)),
                 };
-                if cancelled() {
+                if overtaken().await {
                     return None;
                 }
             }
@@ -421,11 +426,11 @@ fn build(
             Err(error) => return Some(Err(error)),
         },
     };
-    if cancelled() {
+    if overtaken().await {
         return None;
     }
     let measured = metrics(&mesh, RADIUS);
-    if cancelled() {
+    if overtaken().await {
         return None;
     }
     Some(Ok(build_shown(
@@ -609,12 +614,15 @@ mod tests {
         };
         for name in ["s.glb", "s.gltf", "s.obj"] {
             let path = dir.join(name);
-            let message = export_to(&spec, &path).expect("export");
-            assert!(message.contains("32 triangles"), "{message}");
+            let encoded = encode_sphere(&spec, name).expect("export");
+            assert!(encoded.what.contains("32 triangles"), "{}", encoded.what);
+            files::write_atomically(&path, &encoded.bytes).expect("write");
             let back = gfxlab_core::load_mesh_file(&path).expect("reads back");
             assert_eq!(back.face_count(), 32, "{name}");
         }
-        let refused = export_to(&spec, &dir.join("s.png")).expect_err("not a mesh format");
+        let refused = encode_sphere(&spec, "s.png")
+            .err()
+            .expect("not a mesh format");
         assert!(refused.contains(".glb"), "{refused}");
         std::fs::remove_dir_all(&dir).expect("clean up");
     }

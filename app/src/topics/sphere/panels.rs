@@ -5,7 +5,7 @@ use egui::{Color32, RichText};
 use egui_plot::{Line, Plot, Points};
 use gfxlab_core::tessellation::{
     Base, Comparison, Criterion, Fit, MAX_TRIANGLES, Method, Metrics, SphereSpec, budget_share,
-    compare, generate, metrics, plan,
+    compare, comparison_of, comparison_row, generate, metrics, plan,
 };
 
 use super::{Coloring, DRAW_LIMIT, RADIUS, SphereTopic, Stage, ramp};
@@ -45,9 +45,24 @@ impl Default for ComparisonCache {
             criterion: Criterion::MaxDeviation,
             key: None,
             table: None,
-            worker: LatestWorker::new("sphere comparison", |(budget, fit, criterion), _| {
-                compare(budget, fit, criterion, RADIUS).map_err(|e| e.to_string())
-            }),
+            // One method at a time, pausing between them (in the browser,
+            // each gets its own slice of a frame).
+            worker: LatestWorker::new(
+                "sphere comparison",
+                |(budget, fit, criterion), checkpoint| async move {
+                    let mut rows = Vec::new();
+                    for method in Method::ALL {
+                        rows.extend(
+                            comparison_row(method, budget, fit, RADIUS)
+                                .map_err(|e| e.to_string())?,
+                        );
+                        if checkpoint.pause().await {
+                            return Err("overtaken by a newer comparison".to_owned());
+                        }
+                    }
+                    Ok(comparison_of(rows, criterion))
+                },
+            ),
             curves: None,
         }
     }

@@ -5,7 +5,7 @@ mod panels;
 mod spectrum;
 mod stencil;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU32, Ordering};
 
@@ -27,7 +27,7 @@ use crate::viewport::{
     Label, LineSet, Material, MeshColors, PointSet, Scene, SceneMesh, Shading, Surface, Viewport,
     Wireframe, scene::next_mesh_key,
 };
-use crate::worker::LatestWorker;
+use crate::worker::{Checkpoint, LatestWorker};
 
 pub use stencil::mirror_index;
 
@@ -120,8 +120,14 @@ pub struct SubdivisionTopic {
 enum FileResult {
     /// A file was written (or not): the message for a notice.
     Written(Result<String, String>),
-    /// A rule set was read (or not) from the path.
-    Rules(PathBuf, Result<RuleSet, String>),
+    /// A rule set was read (or not) from the named file.
+    Rules(String, Result<RuleSet, String>),
+}
+
+impl From<Result<String, String>> for FileResult {
+    fn from(written: Result<String, String>) -> Self {
+        Self::Written(written)
+    }
 }
 
 fn next_input_id() -> u64 {
@@ -131,28 +137,63 @@ fn next_input_id() -> u64 {
 }
 
 /// Subdivide `mesh` in `refiner`'s buffers (kept by the caller between
-/// builds) and prepare what the view draws. `cancelled` is asked between
-/// levels and stops the build when it says true; `progress` counts finished
-/// levels.
+/// builds, on the UI thread) and prepare what the view draws.
 fn build_with(
     refiner: &mut Refiner,
     mesh: &Mesh,
     params: &Params,
     level: u32,
-    cancelled: &dyn Fn() -> bool,
-    progress: &AtomicU32,
 ) -> Result<Built, String> {
     let prepared = prepare(mesh, params.scheme).map_err(|e| plain(&e.into()))?;
     let base = &prepared.mesh;
     let last = refiner
-        .subdivide_with(base, params, level, &mut |done| {
-            if cancelled() {
-                return false;
-            }
-            progress.store(done, Ordering::Relaxed);
-            true
-        })
+        .subdivide(base, params, level)
         .map_err(|e| plain(&e))?;
+    finish_built(base, last, prepared.split, params, level)
+}
+
+/// The background build: the same levels as [`build_with`] (bit for bit:
+/// one [`subdivision::step`] each, in fresh buffers, so that the largest
+/// surface's memory is not kept after it is shown), pausing after each
+/// level (`progress` counts them) and stopping when a newer request
+/// overtook it.
+async fn build_in_background(
+    mesh: &Mesh,
+    params: &Params,
+    level: u32,
+    checkpoint: &Checkpoint,
+    progress: &AtomicU32,
+) -> Result<Built, String> {
+    let prepared = prepare(mesh, params.scheme).map_err(|e| plain(&e.into()))?;
+    let base = &prepared.mesh;
+    params.validate().map_err(|e| plain(&e))?;
+    subdivision::check_size(base, level).map_err(|e| plain(&e))?;
+    let mut last = None;
+    for done in 1..=level {
+        let next = subdivision::step(last.as_ref().unwrap_or(base), params);
+        last = Some(next);
+        progress.store(done, Ordering::Relaxed);
+        if checkpoint.pause().await {
+            return Err(plain(&subdivision::SubdivisionError::Cancelled));
+        }
+    }
+    finish_built(
+        base,
+        last.as_ref().unwrap_or(base),
+        prepared.split,
+        params,
+        level,
+    )
+}
+
+/// What the view draws of `last`, level `level` of `base`.
+fn finish_built(
+    base: &subdivision::PolyMesh,
+    last: &subdivision::PolyMesh,
+    split: bool,
+    params: &Params,
+    level: u32,
+) -> Result<Built, String> {
     let net = base
         .edge_segments()
         .into_iter()
@@ -184,7 +225,7 @@ fn build_with(
         key: next_mesh_key(),
         extraordinary,
         net,
-        split: prepared.split,
+        split,
     })
 }
 
@@ -228,18 +269,12 @@ impl SubdivisionTopic {
                 compare_for: None,
                 worker: LatestWorker::new("subdivision builder", {
                     let progress = Arc::clone(&progress);
-                    move |(mesh, params, level): Request, cancelled| {
-                        progress.store(0, Ordering::Relaxed);
-                        // Fresh buffers: a kept refiner would hold on to
-                        // the largest surface's memory after it is shown.
-                        build_with(
-                            &mut Refiner::new(),
-                            &mesh,
-                            &params,
-                            level,
-                            cancelled,
-                            &progress,
-                        )
+                    move |(mesh, params, level): Request, checkpoint| {
+                        let progress = Arc::clone(&progress);
+                        async move {
+                            progress.store(0, Ordering::Relaxed);
+                            build_in_background(&mesh, &params, level, &checkpoint, &progress).await
+                        }
                     }
                 }),
                 progress,
@@ -399,15 +434,7 @@ impl SubdivisionTopic {
         if self.compare_for.as_ref() != Some(&key) {
             // The comparison is drawn only where it is quick.
             self.compare_built = if planned(&self.input.mesh, &key) <= SYNC_FACES {
-                build_with(
-                    &mut self.refiner,
-                    &self.input.mesh,
-                    &key.params,
-                    key.level,
-                    &|| false,
-                    &AtomicU32::new(0),
-                )
-                .ok()
+                build_with(&mut self.refiner, &self.input.mesh, &key.params, key.level).ok()
             } else {
                 None
             };
@@ -425,14 +452,7 @@ impl SubdivisionTopic {
         if planned(&self.input.mesh, &key) <= SYNC_FACES {
             self.worker.cancel();
             self.building = None;
-            let result = build_with(
-                &mut self.refiner,
-                &self.input.mesh,
-                &key.params,
-                key.level,
-                &|| false,
-                &AtomicU32::new(0),
-            );
+            let result = build_with(&mut self.refiner, &self.input.mesh, &key.params, key.level);
             self.finish(result);
             self.built_for = Some(key);
             return;
@@ -499,7 +519,7 @@ impl SubdivisionTopic {
             "Export the subdivided mesh",
             &name,
             FileKind::MeshExport,
-            move |path| FileResult::Written(export_to(&mesh, &params, level, &path)),
+            move |name| encode_level(&mesh, &params, level, name),
         ));
     }
 
@@ -513,7 +533,7 @@ impl SubdivisionTopic {
             "Save the extraordinary-vertex rules",
             &format!("{}-rules.json", rules.id()),
             FileKind::Rules,
-            move |path| FileResult::Written(files::save_rules(&rules, &path)),
+            move |_| Ok(files::encode_rules(&rules)),
         ));
     }
 
@@ -525,22 +545,19 @@ impl SubdivisionTopic {
         self.dialogs = Some(Dialog::open(
             "Load extraordinary-vertex rules",
             FileKind::Rules,
-            |path| {
-                let rules = files::read_rules(&path);
-                FileResult::Rules(path, rules)
-            },
+            |chosen| FileResult::Rules(chosen.name(), chosen.read_rules()),
         ));
     }
 
     /// Load a rule set from `path`; a bad file changes nothing.
     pub fn load_rules(&mut self, path: &Path) -> Result<String, String> {
         let rules = files::read_rules(path)?;
-        Ok(self.use_rules(path, rules))
+        Ok(self.use_rules(&path.display().to_string(), rules))
     }
 
-    fn use_rules(&mut self, path: &Path, rules: RuleSet) -> String {
+    fn use_rules(&mut self, name: &str, rules: RuleSet) -> String {
         self.edit(|p| p.rules = rules);
-        format!("Loaded the rules from {}.", path.display())
+        format!("Loaded the rules from {name}.")
     }
 
     fn poll_dialogs(&mut self, ctx: &egui::Context, notices: &mut crate::notices::Notices) {
@@ -553,10 +570,9 @@ impl SubdivisionTopic {
                 return;
             }
             DialogPoll::Closed => return,
-            DialogPoll::Unsupported(why) => Err(why.to_owned()),
             DialogPoll::Done(FileResult::Written(message)) => message,
-            DialogPoll::Done(FileResult::Rules(path, rules)) => {
-                rules.map(|rules| self.use_rules(&path, rules))
+            DialogPoll::Done(FileResult::Rules(name, rules)) => {
+                rules.map(|rules| self.use_rules(&name, rules))
             }
         };
         match message {
@@ -734,15 +750,19 @@ pub fn valence_color(n: usize) -> Color32 {
 }
 
 /// Subdivide and write the result to `path` in the format its name asks for.
-pub fn export_to(mesh: &Mesh, params: &Params, level: u32, path: &Path) -> Result<String, String> {
-    let format = files::mesh_format(path)?;
+/// Level `level` of `mesh` under `params`, in the format `name` asks for.
+pub fn encode_level(
+    mesh: &Mesh,
+    params: &Params,
+    level: u32,
+    name: &str,
+) -> Result<files::Encoded, String> {
+    let format = files::format_for_name(name)?;
     let result = subdivision::subdivide(mesh, params, level).map_err(|e| plain(&e))?;
-    files::write_mesh(&result.mesh, format, path)?;
-    Ok(format!(
-        "Saved level {level} ({} quads) to {}.",
-        result.mesh.face_count(),
-        path.display()
-    ))
+    Ok(files::Encoded {
+        bytes: gfxlab_core::io::encode_mesh(&result.mesh, format),
+        what: format!("level {level} ({} quads)", result.mesh.face_count()),
+    })
 }
 
 impl Topic for SubdivisionTopic {
