@@ -115,6 +115,21 @@ impl GfxApp {
         app
     }
 
+    /// What is still computed or read in the background for the scene on
+    /// screen, in words; `None` when the view shows everything (figures
+    /// wait for that).
+    pub fn busy(&self) -> Option<String> {
+        let reading = self
+            .loading
+            .as_ref()
+            .map(|loading| format!("reading {}", loading.path.display()));
+        let topic = self.current_topic().busy();
+        match (reading, topic) {
+            (Some(a), Some(b)) => Some(format!("{a}; {b}")),
+            (a, b) => a.or(b),
+        }
+    }
+
     /// The link to the scene on screen.
     pub fn link(&self) -> Link {
         Link::of(self.state())

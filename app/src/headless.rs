@@ -9,8 +9,11 @@ use crate::app::GfxApp;
 /// Give up waiting for the GPU after this long (a software rasteriser on a
 /// busy machine can be slow, but never this slow).
 const WAIT_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(20);
-/// egui settles its layout within a few frames; never run more than this.
+/// egui settles its layout within a few frames; once nothing is computed in
+/// the background, never run more than this.
 const MAX_FRAMES: usize = 8;
+/// How often a figure looks again at background work it waits for.
+const BUSY_POLL: std::time::Duration = std::time::Duration::from_millis(10);
 
 #[derive(Debug, thiserror::Error)]
 pub enum HeadlessError {
@@ -20,6 +23,10 @@ pub enum HeadlessError {
     BadSize(u32, u32),
     #[error("rendering failed: {0}")]
     Render(String),
+    #[error(
+        "the scene was not ready after {seconds} s: still {what} (give it longer with --timeout)"
+    )]
+    StillRunning { what: String, seconds: u64 },
 }
 
 /// Create a wgpu render state without any window or display connection.
@@ -44,12 +51,15 @@ pub fn create_render_state() -> Result<egui_wgpu::RenderState, HeadlessError> {
     .map_err(|e| HeadlessError::NoAdapter(e.to_string()))
 }
 
-/// Run the app for a few frames at `size` (pixels) and return the last frame.
+/// Run the app at `size` (pixels) until its background builds and
+/// measurements are done (at most `wait`), then for a few frames more, and
+/// return the last frame.
 pub fn render_frames(
     app: &mut GfxApp,
     ctx: &egui::Context,
     render_state: &egui_wgpu::RenderState,
     size: [u32; 2],
+    wait: std::time::Duration,
 ) -> Result<RgbaImage, HeadlessError> {
     if !(16..=8192).contains(&size[0]) || !(16..=8192).contains(&size[1]) {
         return Err(HeadlessError::BadSize(size[0], size[1]));
@@ -60,7 +70,10 @@ pub fn render_frames(
         egui::vec2(size[0] as f32, size[1] as f32) / pixels_per_point,
     );
     let mut output = None;
-    for frame in 0..MAX_FRAMES {
+    let started = std::time::Instant::now();
+    // Frames since the background work (if any) was done.
+    let mut idle_frames = 0;
+    for frame in 0usize.. {
         let input = egui::RawInput {
             screen_rect: Some(screen),
             time: Some(frame as f64 / 60.0),
@@ -69,14 +82,26 @@ pub fn render_frames(
         let mut full = ctx.run_ui(input, |ui| app.frame_ui(ui));
         apply_textures(render_state, &mut full.textures_delta);
         // Settled once nothing asks for an immediate repaint (a delayed one,
-        // such as a worker's poll, does not hold up a figure).
+        // such as a worker's poll, does not hold up a figure) and nothing is
+        // computed for the scene any more.
         let immediate = full
             .viewport_output
             .get(&egui::ViewportId::ROOT)
             .is_some_and(|v| v.repaint_delay.is_zero());
-        let settled = frame >= 1 && !immediate;
         output = Some(full);
-        if settled {
+        if let Some(what) = app.busy() {
+            if started.elapsed() >= wait {
+                return Err(HeadlessError::StillRunning {
+                    what,
+                    seconds: wait.as_secs(),
+                });
+            }
+            idle_frames = 0;
+            std::thread::sleep(BUSY_POLL);
+            continue;
+        }
+        idle_frames += 1;
+        if (idle_frames >= 2 && !immediate) || idle_frames >= MAX_FRAMES {
             break;
         }
     }
@@ -230,13 +255,15 @@ pub fn read_texture(
         .ok_or_else(|| HeadlessError::Render("read-back size mismatch".to_owned()))
 }
 
-/// Convenience for one-off figures: a fresh context and render state.
+/// Convenience for one-off figures: a fresh context and render state; the
+/// figure waits at most `wait` for the scene's background work.
 pub fn render_app_once(
     build: impl FnOnce(&egui::Context, egui_wgpu::RenderState) -> GfxApp,
     size: [u32; 2],
+    wait: std::time::Duration,
 ) -> Result<RgbaImage, HeadlessError> {
     let render_state = create_render_state()?;
     let ctx = egui::Context::default();
     let mut app = build(&ctx, render_state.clone());
-    render_frames(&mut app, &ctx, &render_state, size)
+    render_frames(&mut app, &ctx, &render_state, size, wait)
 }

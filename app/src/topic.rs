@@ -38,6 +38,12 @@ pub trait Topic: std::any::Any {
     fn meshes(&mut self) -> Option<&mut dyn OpensMeshes> {
         None
     }
+    /// What the topic is still computing in the background for the scene
+    /// on screen, in words ("building icosahedron, level 9"); `None` when
+    /// its view shows everything. Figures wait until it is `None`.
+    fn busy(&self) -> Option<String> {
+        None
+    }
 }
 
 /// A topic that shows a mesh the user opens (a file, dropped bytes or a

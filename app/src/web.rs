@@ -73,9 +73,10 @@ thread_local! {
 }
 
 /// After each frame's UI pass (its painting follows in the same task): the
-/// page's `data-frames` counts the frames, and `data-first-frame-ms` says
-/// when the first one was made, in milliseconds since the page began to
-/// load, for the browser test and its load benchmark.
+/// page's `data-frames` counts the frames, and `data-first-frame-ms` and
+/// `data-last-frame-ms` say when the first and the latest were made, in
+/// milliseconds since the page began to load, for the browser test and
+/// its benchmark.
 pub fn frame_done() {
     let frames = FRAMES.with(|f| {
         f.set(f.get() + 1);
@@ -88,10 +89,12 @@ pub fn frame_done() {
         return;
     };
     let dataset = body.dataset();
-    if frames == 1
-        && let Some(performance) = window.performance()
-    {
-        let _ = dataset.set("firstFrameMs", &format!("{:.1}", performance.now()));
+    if let Some(performance) = window.performance() {
+        let now = format!("{:.1}", performance.now());
+        if frames == 1 {
+            let _ = dataset.set("firstFrameMs", &now);
+        }
+        let _ = dataset.set("lastFrameMs", &now);
     }
     let _ = dataset.set("frames", &frames.to_string());
 }

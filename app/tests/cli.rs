@@ -810,3 +810,109 @@ fn bad_links_exit_2_with_the_reason_and_write_nothing() {
     assert_eq!(output.status.code(), Some(2));
     assert!(output.stdout.is_empty());
 }
+
+/// The colour at the centre of the 3D view of an 800×500 figure (the view
+/// lies between the topic list and the controls, below the view bar).
+fn view_centre(image: &image::RgbaImage) -> [u8; 4] {
+    image.get_pixel(300, 240).0
+}
+
+fn close(a: [u8; 4], b: [u8; 4], within: u8) -> bool {
+    a.iter().zip(b).all(|(x, y)| x.abs_diff(y) <= within)
+}
+
+#[test]
+fn a_figure_waits_for_the_meshes_built_in_the_background() {
+    // Level 8 (1,310,720 triangles) and the comparison at its budget are
+    // built in the background; level 6 on the UI thread. Both are a lit
+    // sphere at the view's centre once built (a spinner and the faint
+    // reference sphere before).
+    let heavy = [
+        "--topic",
+        "sphere",
+        "--method",
+        "icosahedron",
+        "--level",
+        "8",
+    ];
+    let light = [
+        "--topic",
+        "sphere",
+        "--method",
+        "icosahedron",
+        "--level",
+        "6",
+    ];
+    let built = screenshot_pixels(&heavy, "sphere-level8.png");
+    let reference = screenshot_pixels(&light, "sphere-level6.png");
+    let (a, b) = (view_centre(&built), view_centre(&reference));
+    assert!(close(a, b, 12), "level 8 {a:?}, level 6 {b:?}");
+    // A background-built subdivision level (the torus's 295 k quads of
+    // level 5; level 3 is built on the UI thread): the same smooth torus,
+    // framed the same way, where a figure that did not wait shows an empty
+    // view. (Measured: 1.3 % of the view's pixels differ between the two.)
+    let scene = |level| {
+        [
+            "--topic",
+            "subdivision",
+            "--asset",
+            "torus",
+            "--net",
+            "off",
+            "--wireframe",
+            "off",
+            "--levels",
+            level,
+        ]
+    };
+    let built = screenshot_pixels(&scene("5"), "torus-level5.png");
+    let reference = screenshot_pixels(&scene("3"), "torus-level3.png");
+    let mut differ = 0;
+    let mut pixels = 0;
+    for y in 76..498 {
+        for x in 172..474 {
+            pixels += 1;
+            if !close(built.get_pixel(x, y).0, reference.get_pixel(x, y).0, 24) {
+                differ += 1;
+            }
+        }
+    }
+    assert!(
+        differ * 100 <= pixels * 3,
+        "{differ} of {pixels} pixels of the view differ between levels 5 and 3"
+    );
+}
+
+#[test]
+fn a_figure_that_cannot_wait_long_enough_exits_2_saying_what_was_running() {
+    let out = temp_path("sphere-not-ready.png");
+    let output = gfxlab()
+        .args(["screenshot", "--size", "800x500", "--timeout", "0"])
+        .args([
+            "--topic",
+            "sphere",
+            "--method",
+            "icosahedron",
+            "--level",
+            "8",
+        ])
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .expect("run gfxlab");
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        stderr.contains("still building icosahedron, level 8") && stderr.contains("--timeout"),
+        "{stderr}"
+    );
+    assert!(!out.exists(), "no figure of an unfinished scene");
+    for bad in ["-1", "soon", "1e9"] {
+        let output = gfxlab()
+            .args(["screenshot", "--timeout", bad, "--out"])
+            .arg(&out)
+            .output()
+            .expect("run gfxlab");
+        assert_eq!(output.status.code(), Some(2), "--timeout {bad}");
+    }
+}

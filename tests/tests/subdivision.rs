@@ -245,7 +245,8 @@ fn a_corrupt_rule_file_is_refused_and_the_rules_stay() {
     // A good one loads, and saving writes it back exactly.
     let good = dir.join("good.json");
     let custom = RuleSet::preset(Preset::Kobbelt { omega: 0.5 });
-    gfxlab::files::save_rules(&custom, &good).expect("save");
+    gfxlab::files::write_atomically(&good, &gfxlab::files::encode_rules(&custom).bytes)
+        .expect("save");
     harness
         .state_mut()
         .topic_mut::<SubdivisionTopic>()

@@ -135,6 +135,7 @@ fn headless_frames_match_kittest_pixel_for_pixel() {
     let headless = gfxlab::headless::render_app_once(
         |ctx, render_state| gfxlab::GfxApp::from_state(ctx, Some(render_state), state),
         [900, 560],
+        std::time::Duration::from_mins(2),
     )
     .expect("headless render");
     assert_eq!(kittest.dimensions(), headless.dimensions());

@@ -87,6 +87,24 @@ pub struct ScreenshotArgs {
     /// Where to write the PNG.
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
+    /// Wait at most this long for the scene's background builds and
+    /// measurements before rendering; past it, fail (exit code 2) saying
+    /// what was still running.
+    #[arg(long, value_name = "SECONDS", default_value_t = 120.0, value_parser = parse_timeout)]
+    pub timeout: f64,
+}
+
+fn parse_timeout(text: &str) -> Result<f64, String> {
+    let seconds: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("\u{201c}{text}\u{201d} is not a number of seconds"))?;
+    if !(seconds.is_finite() && (0.0..=86_400.0).contains(&seconds)) {
+        return Err(format!(
+            "the timeout must be 0 to 86400 seconds, not {seconds}"
+        ));
+    }
+    Ok(seconds)
 }
 
 #[derive(clap::Args, Debug)]
@@ -196,8 +214,12 @@ pub fn screenshot(args: &ScreenshotArgs) -> Result<(), Failure> {
     let image = crate::headless::render_app_once(
         |ctx, render_state| GfxApp::from_link(ctx, Some(render_state), &AppState::default(), &link),
         args.size,
+        std::time::Duration::from_secs_f64(args.timeout),
     )
-    .map_err(|e| Failure::other(e.to_string()))?;
+    .map_err(|e| match e {
+        crate::headless::HeadlessError::StillRunning { .. } => Failure::input(e.to_string()),
+        e => Failure::other(e.to_string()),
+    })?;
     let mut png = Vec::new();
     image
         .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)

@@ -181,11 +181,13 @@ impl Viewport {
         response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Canvas, true, "3D viewport"));
         let aspect = rect.width() / rect.height().max(1.0);
 
-        if self.frame_pending {
+        // Framed once there is something to frame: a mesh built in the
+        // background is framed when it arrives, as one built at once is.
+        if self.frame_pending
+            && let Some((centre, radius)) = scene.bounding_sphere()
+        {
             self.frame_pending = false;
-            if let Some((centre, radius)) = scene.bounding_sphere() {
-                self.camera.frame_sphere(centre, radius, aspect);
-            }
+            self.camera.frame_sphere(centre, radius, aspect);
         }
 
         // Camera gestures.

@@ -563,6 +563,21 @@ impl Topic for SphereTopic {
         "Tessellate a sphere to a triangle budget; step through the levels and compare errors."
     }
 
+    fn busy(&self) -> Option<String> {
+        let building = self
+            .building
+            .as_ref()
+            .map(|(spec, _, _)| format!("building {}", spec.label()));
+        let comparing = self
+            .comparison
+            .is_busy()
+            .then(|| "measuring every method at this budget".to_owned());
+        match (building, comparing) {
+            (Some(a), Some(b)) => Some(format!("{a}; {b}")),
+            (a, b) => a.or(b),
+        }
+    }
+
     fn save(&self, state: &mut AppState) {
         state.sphere = self.state();
     }

@@ -91,6 +91,11 @@ impl ComparisonCache {
         }
     }
 
+    /// True while the comparison is measured in the background.
+    pub fn is_busy(&self) -> bool {
+        self.worker.is_busy()
+    }
+
     /// Largest deviation against triangle count for each method.
     fn curves(&mut self) -> &[(Method, Vec<[f64; 2]>)] {
         self.curves.get_or_insert_with(|| error_curves().clone())

@@ -778,6 +778,11 @@ impl Topic for SubdivisionTopic {
         "The 4-point scheme on quad meshes; edit the weights at extraordinary vertices live."
     }
 
+    fn busy(&self) -> Option<String> {
+        self.progress()
+            .map(|(done, level)| format!("subdividing to level {level} ({done} done)"))
+    }
+
     fn save(&self, state: &mut AppState) {
         state.subdivision = self.state();
     }

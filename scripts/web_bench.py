@@ -1,0 +1,196 @@
+#!/usr/bin/env python3
+"""The browser build's benchmark (`scripts/web bench`): the page that
+`scripts/web build` made, in headless Chromium on WebGL2 (SwiftShader, a CPU
+rasteriser), driven as the browser test drives it (scripts/browser_test.py).
+
+Prints one table (measure, ours, baseline, ratio, target, pass/fail):
+
+- the .wasm gzipped, against the 4 MB target;
+- page load to the first frame (the app marks it on the page:
+  `data-first-frame-ms`, milliseconds since navigation began), the median
+  of fresh browsers; baseline: the same pages' DOMContentLoaded (the HTML
+  and the JS glue, before the .wasm is compiled);
+- frames per second while the ray's eye E is dragged back and forth in the
+  cross-section, so that the quadratic, both views and the ray-traced eye
+  view (320×240) change every frame; baseline: the same drag on the mesh
+  viewer's orbit (no ray tracing), in the same run;
+- the longest frame while a level-8 icosphere (1,310,720 triangles) and the
+  comparison of every method at that budget are built and first drawn, and
+  how many frames the page drew meanwhile; baseline: the time from the link
+  to the last of those frames.
+
+Usage: scripts/web_bench.py [--gfxlab PATH] [--loads N]
+Exit code 1 when a target is missed.
+"""
+
+import argparse
+import functools
+import gzip
+import http.server
+import os
+import statistics
+import subprocess
+import sys
+import threading
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import browser_test as bt  # noqa: E402
+
+TARGET_GZIP_BYTES = 4_000_000
+TARGET_LOAD_MS = 3000
+TARGET_FPS = 30
+# Where the ray topic's eye E is in the cross-section of its default scene
+# (1100×700), and how far the drag moves it.
+EYE = (443, 280)
+DRAG = 40
+
+
+def drag(browser, start, dx, seconds, step_ms=16):
+    """Press at `start`, move back and forth by `dx` pixels for `seconds`
+    (a move every `step_ms`), release; the page's frames and time meanwhile."""
+    moves = []
+    steps = int(seconds * 1000 / step_ms)
+    for i in range(steps):
+        phase = (i % 40) / 20
+        offset = dx * (phase if phase <= 1 else 2 - phase)
+        moves.append(
+            {"type": "pointerMove", "x": int(start[0] + offset), "y": start[1], "duration": step_ms}
+        )
+    actions = {
+        "actions": [
+            {
+                "type": "pointer",
+                "id": "mouse",
+                "parameters": {"pointerType": "mouse"},
+                "actions": [
+                    {"type": "pointerMove", "x": start[0], "y": start[1], "duration": 0},
+                    {"type": "pointerDown", "button": 0},
+                    *moves,
+                    {"type": "pointerUp", "button": 0},
+                ],
+            }
+        ]
+    }
+    f0, t0 = bt.frames(browser), browser.script("return performance.now();")
+    browser.call("POST", f"/session/{browser.session}/actions", actions)
+    f1, t1 = bt.frames(browser), browser.script("return performance.now();")
+    return f1 - f0, (t1 - t0) / 1000
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--gfxlab", default=os.path.join(bt.ROOT, "target/debug/gfxlab"))
+    parser.add_argument("--loads", type=int, default=5)
+    args = parser.parse_args()
+    web = os.path.join(bt.ROOT, "target/web")
+    wasm = os.path.join(web, "gfxlab_bg.wasm")
+    if not os.path.isfile(wasm):
+        sys.exit("web bench: no page built; run scripts/web build first")
+
+    def gfxlab(*command):
+        return subprocess.run(
+            [args.gfxlab, *command], check=True, capture_output=True, text=True
+        ).stdout.strip()
+
+    port = bt.free_port()
+    handler = functools.partial(bt.QuietHandler, directory=web)
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", port), handler)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    driver_port = bt.free_port()
+    driver = subprocess.Popen(
+        ["/usr/bin/chromedriver", f"--port={driver_port}"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    flags = bt.BACKENDS["webgl2"]
+    rows = []
+    try:
+        time.sleep(1)
+        page = f"http://127.0.0.1:{port}/index.html"
+        raw = open(wasm, "rb").read()
+        gz = len(gzip.compress(raw, 9))
+        rows.append(
+            ("wasm gzipped", f"{gz / 1e6:.2f} MB", f"{len(raw) / 1e6:.2f} MB raw",
+             f"{len(raw) / gz:.1f}× smaller", "≤ 4 MB", gz <= TARGET_GZIP_BYTES)
+        )
+
+        ray = gfxlab("state", "--topic", "ray", "--preset", "outside")
+        loads, dom = [], []
+        for _ in range(args.loads):
+            browser = bt.Browser(driver_port, flags)
+            try:
+                browser.open(f"{page}#{ray}")
+                bt.wait_for_app(browser)
+                loads.append(float(browser.script("return document.body.dataset.firstFrameMs;")))
+                dom.append(browser.script(
+                    "const n = performance.getEntriesByType('navigation')[0];"
+                    "return n.domContentLoadedEventEnd;"
+                ))
+            finally:
+                browser.close()
+        load, base = statistics.median(loads), statistics.median(dom)
+        rows.append(
+            (f"page load to first frame (median of {len(loads)})", f"{load:.0f} ms",
+             f"DOMContentLoaded {base:.0f} ms", f"{load / base:.1f}×",
+             f"≤ {TARGET_LOAD_MS} ms", load <= TARGET_LOAD_MS)
+        )
+
+        browser = bt.Browser(driver_port, flags)
+        try:
+            browser.open(f"{page}#{ray}")
+            bt.wait_for_app(browser)
+            drag(browser, EYE, DRAG, 1.0)  # warm-up
+            bt.settle(browser)
+            n, seconds = drag(browser, EYE, DRAG, 4.0)
+            fps = n / seconds
+            bt.settle(browser)
+            browser.open(f"{page}#" + gfxlab("state", "--topic", "viewer", "--asset", "torus"))
+            bt.settle(browser)
+            n, seconds = drag(browser, (440, 360), DRAG * 2, 4.0)
+            orbit = n / seconds
+        finally:
+            browser.close()
+        rows.append(
+            ("ray drag with the eye view (320×240)", f"{fps:.1f} frames/s",
+             f"viewer orbit {orbit:.1f} frames/s", f"{fps / orbit:.2f}×",
+             f"≥ {TARGET_FPS} frames/s", fps >= TARGET_FPS)
+        )
+
+        browser = bt.Browser(driver_port, flags)
+        try:
+            browser.open(f"{page}#" + gfxlab("state", "--topic", "sphere", "--level", "2"))
+            bt.wait_for_app(browser)
+            browser.script(
+                "window.gaps = []; let last = performance.now();"
+                "function tick(t) { window.gaps.push(t - last); last = t; requestAnimationFrame(tick); }"
+                "requestAnimationFrame(tick); return 0;"
+            )
+            heavy = gfxlab("state", "--topic", "sphere", "--method", "icosahedron", "--level", "8")
+            f0 = bt.frames(browser)
+            t0 = browser.script(f"const t = performance.now(); location.hash = '#{heavy}'; return t;")
+            bt.settle(browser, quiet=3, seconds=300)
+            took = (float(browser.script("return document.body.dataset.lastFrameMs;")) - t0) / 1000
+            drawn = bt.frames(browser) - f0
+            longest = max(browser.script("return window.gaps;")) / 1000
+        finally:
+            browser.close()
+        rows.append(
+            ("longest frame building a 1.3 M-triangle sphere", f"{longest:.2f} s",
+             f"whole build {took:.1f} s", f"{longest / took:.0%} of it",
+             f"{drawn} frames drawn meanwhile", None)
+        )
+    finally:
+        driver.terminate()
+        server.shutdown()
+
+    print("| measure | ours | baseline | ratio | target | |")
+    print("|---|---|---|---|---|---|")
+    for measure, ours, baseline, ratio, target, ok in rows:
+        verdict = "" if ok is None else ("pass" if ok else "FAIL")
+        print(f"| {measure} | {ours} | {baseline} | {ratio} | {target} | {verdict} |")
+    return 0 if all(ok in (None, True) for *_, ok in rows) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
