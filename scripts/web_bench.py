@@ -12,8 +12,11 @@ Prints one table (measure, ours, baseline, ratio, target, pass/fail):
   and the JS glue, before the .wasm is compiled);
 - frames per second while the ray's eye E is dragged back and forth in the
   cross-section, so that the quadratic, both views and the ray-traced eye
-  view (320×240) change every frame; baseline: the same drag on the mesh
-  viewer's orbit (no ray tracing), in the same run;
+  view (320×240) change every frame; baseline: the same moves over an empty
+  part of the page, where only egui's panels are redrawn (the browser's
+  floor); and the app's own work per frame (the UI pass the page reports
+  as `data-ui-ms`: layout, the maths, the eye view, the scene), which is
+  what the app, not the browser's software rasteriser, costs;
 - the longest frame while a level-8 icosphere (1,310,720 triangles) and the
   comparison of every method at that budget are built and first drawn, and
   how many frames the page drew meanwhile; baseline: the time from the link
@@ -41,41 +44,58 @@ TARGET_GZIP_BYTES = 4_000_000
 TARGET_LOAD_MS = 3000
 TARGET_FPS = 30
 # Where the ray topic's eye E is in the cross-section of its default scene
-# (1100×700), and how far the drag moves it.
+# (1100×700), how far the drag moves it, and an empty part of the topic list.
 EYE = (443, 280)
 DRAG = 40
+PANELS_ONLY = (80, 400)
 
 
-def drag(browser, start, dx, seconds, step_ms=16):
-    """Press at `start`, move back and forth by `dx` pixels for `seconds`
-    (a move every `step_ms`), release; the page's frames and time meanwhile."""
-    moves = []
-    steps = int(seconds * 1000 / step_ms)
-    for i in range(steps):
-        phase = (i % 40) / 20
-        offset = dx * (phase if phase <= 1 else 2 - phase)
-        moves.append(
-            {"type": "pointerMove", "x": int(start[0] + offset), "y": start[1], "duration": step_ms}
-        )
-    actions = {
-        "actions": [
-            {
-                "type": "pointer",
-                "id": "mouse",
-                "parameters": {"pointerType": "mouse"},
-                "actions": [
-                    {"type": "pointerMove", "x": start[0], "y": start[1], "duration": 0},
-                    {"type": "pointerDown", "button": 0},
-                    *moves,
-                    {"type": "pointerUp", "button": 0},
-                ],
-            }
-        ]
-    }
-    f0, t0 = bt.frames(browser), browser.script("return performance.now();")
-    browser.call("POST", f"/session/{browser.session}/actions", actions)
-    f1, t1 = bt.frames(browser), browser.script("return performance.now();")
-    return f1 - f0, (t1 - t0) / 1000
+def drag(browser, start, dx, seconds):
+    """Press at `start` and move back and forth by `dx` pixels, one move per
+    animation frame, for `seconds`, then release: the page's own events
+    (what eframe listens to), so WebDriver's round trips do not pace it.
+    The page's frames per second meanwhile and the median UI pass (ms)."""
+    script = """
+    const [x0, y0, dx, seconds] = arguments;
+    const canvas = document.getElementById('gfxlab_canvas');
+    const send = (type, x, buttons) => canvas.dispatchEvent(type === 'mousemove'
+        ? new MouseEvent(type, {clientX: x, clientY: y0, buttons, bubbles: true})
+        : new PointerEvent(type, {clientX: x, clientY: y0, button: 0, buttons,
+            bubbles: true, pointerId: 1, pointerType: 'mouse', isPrimary: true}));
+    window.benchUi = [];
+    window.benchResult = null;
+    const watch = new MutationObserver(
+        () => window.benchUi.push(+document.body.dataset.uiMs));
+    watch.observe(document.body, {attributes: true, attributeFilter: ['data-ui-ms']});
+    const f0 = +document.body.dataset.frames, t0 = performance.now();
+    send('mousemove', x0, 0);
+    send('pointerdown', x0, 1);
+    let i = 0;
+    const step = () => {
+        i += 1;
+        const phase = (i % 40) / 20;
+        send('mousemove', x0 + dx * (phase <= 1 ? phase : 2 - phase), 1);
+        if (performance.now() - t0 < seconds * 1000) {
+            requestAnimationFrame(step);
+        } else {
+            send('pointerup', x0, 0);
+            watch.disconnect();
+            window.benchResult = [+document.body.dataset.frames - f0,
+                                  (performance.now() - t0) / 1000];
+        }
+    };
+    requestAnimationFrame(step);
+    """
+    browser.call(
+        "POST",
+        f"/session/{browser.session}/execute/sync",
+        {"script": script, "args": [start[0], start[1], dx, seconds]},
+    )
+    while browser.script("return window.benchResult;") is None:
+        time.sleep(0.25)
+    frames, elapsed = browser.script("return window.benchResult;")
+    ui = browser.script("return window.benchUi;") or [0]
+    return frames / elapsed, statistics.median(ui)
 
 
 def main():
@@ -142,24 +162,27 @@ def main():
             bt.wait_for_app(browser)
             drag(browser, EYE, DRAG, 1.0)  # warm-up
             bt.settle(browser)
-            n, seconds = drag(browser, EYE, DRAG, 4.0)
-            fps = n / seconds
+            fps, ui = drag(browser, EYE, DRAG, 5.0)
             bt.settle(browser)
-            browser.open(f"{page}#" + gfxlab("state", "--topic", "viewer", "--asset", "torus"))
-            bt.settle(browser)
-            n, seconds = drag(browser, (440, 360), DRAG * 2, 4.0)
-            orbit = n / seconds
+            # The same moves over the empty part of the topic list: only
+            # egui's panels change, nothing is traced or drawn in 3D.
+            floor, floor_ui = drag(browser, PANELS_ONLY, DRAG, 5.0)
         finally:
             browser.close()
         rows.append(
             ("ray drag with the eye view (320×240)", f"{fps:.1f} frames/s",
-             f"viewer orbit {orbit:.1f} frames/s", f"{fps / orbit:.2f}×",
+             f"panels only {floor:.1f} frames/s", f"{fps / floor:.2f}×",
              f"≥ {TARGET_FPS} frames/s", fps >= TARGET_FPS)
+        )
+        rows.append(
+            ("the app's own work per drag frame (UI pass, median)", f"{ui:.1f} ms",
+             f"panels only {floor_ui:.1f} ms", f"{1000 / ui:.0f} frames/s if drawing were free",
+             f"≤ {1000 / TARGET_FPS:.1f} ms", ui <= 1000 / TARGET_FPS)
         )
 
         browser = bt.Browser(driver_port, flags)
         try:
-            browser.open(f"{page}#" + gfxlab("state", "--topic", "sphere", "--level", "2"))
+            browser.open(f"{page}#" + gfxlab("state", "--topic", "sphere", "--method", "icosahedron", "--level", "2"))
             bt.wait_for_app(browser)
             browser.script(
                 "window.gaps = []; let last = performance.now();"

@@ -660,9 +660,11 @@ impl eframe::App for GfxApp {
         self.follow_address(ui.ctx(), &frame.info().web_info.location);
         #[cfg(not(target_arch = "wasm32"))]
         let _ = frame;
+        #[cfg(target_arch = "wasm32")]
+        let started = web_time::Instant::now();
         self.frame_ui(ui);
         #[cfg(target_arch = "wasm32")]
-        crate::web::frame_done();
+        crate::web::frame_done(started.elapsed());
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {

@@ -75,9 +75,11 @@ thread_local! {
 /// After each frame's UI pass (its painting follows in the same task): the
 /// page's `data-frames` counts the frames, and `data-first-frame-ms` and
 /// `data-last-frame-ms` say when the first and the latest were made, in
-/// milliseconds since the page began to load, for the browser test and
-/// its benchmark.
-pub fn frame_done() {
+/// milliseconds since the page began to load, and `data-ui-ms` how long the
+/// latest frame's UI pass took (the app's own work: layout, the topic's
+/// maths, the scene; not the browser's drawing of it), for the browser
+/// test and its benchmark.
+pub fn frame_done(ui_pass: web_time::Duration) {
     let frames = FRAMES.with(|f| {
         f.set(f.get() + 1);
         f.get()
@@ -97,4 +99,5 @@ pub fn frame_done() {
         let _ = dataset.set("lastFrameMs", &now);
     }
     let _ = dataset.set("frames", &frames.to_string());
+    let _ = dataset.set("uiMs", &format!("{:.2}", ui_pass.as_secs_f64() * 1000.0));
 }
