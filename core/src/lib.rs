@@ -17,6 +17,8 @@
 //! * [`tessellation`] — exam part (b): spheres to a triangle budget, and their error measures.
 //! * [`subdivision`] — exam part (c): interpolating 4-point quad subdivision with
 //!   extraordinary-vertex rules as data, and Catmull–Clark.
+//! * [`practice`] — exam-style questions drawn from the three parts, their
+//!   worked answers step by step, and grading of a student's numbers.
 //! * [`units`] — counts and byte sizes as messages write them.
 //!
 //! Conventions: right-handed coordinates, Y up, counter-clockwise front faces.
@@ -30,6 +32,7 @@
 pub mod assets;
 pub mod io;
 pub mod mesh;
+pub mod practice;
 pub mod ray_sphere;
 pub mod shapes;
 pub mod stats;

@@ -9,6 +9,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 
 mod choice;
 mod info;
+mod practice;
 mod ray;
 mod screenshot;
 mod sphere;
@@ -17,6 +18,7 @@ mod subdivide;
 
 pub use choice::{Choice, choice};
 pub use info::{InfoArgs, info_table};
+pub use practice::PracticeArgs;
 pub use ray::{RayArgs, RaySceneArgs, ray_explanation, ray_json, ray_state};
 pub use screenshot::{
     SceneArgs, ScreenshotArgs, StateArgs, read_link, scene_link, screenshot_state,
@@ -59,6 +61,9 @@ pub enum Command {
     /// Analyse an extraordinary vertex: the local subdivision matrix, its
     /// eigenvalues and Reif's C1 conditions (exam part c).
     Stencil(StencilArgs),
+    /// Exam-style questions from a seed, as a worksheet or JSON; `practice
+    /// grade` checks a student's answers step by step.
+    Practice(Box<PracticeArgs>),
     /// Print, as JSON, what the maths answers for a fixed set of scenes of
     /// every topic; two builds (the desktop and the browser) must agree.
     SelfCheck,
@@ -109,6 +114,7 @@ pub fn run(command: Command) -> ExitCode {
         Command::Sphere(args) => sphere::sphere(&args),
         Command::Subdivide(args) => subdivide::subdivide(&args),
         Command::Stencil(args) => stencil::stencil(&args),
+        Command::Practice(args) => practice::practice(&args),
         Command::SelfCheck => {
             use std::io::Write as _;
             // A reader that stops early (`| head`) is not an error.

@@ -390,15 +390,21 @@ fn make_hit(query: &RaySphereQuery, t: f64, outside: bool) -> Result<Hit, RayErr
             precision: Precision::F64,
         });
     }
-    let radial = if outside {
-        point - query.centre
-    } else {
-        query.centre - point
-    };
-    let normal = robust_normalize(radial)
+    let normal = robust_normalize(exam_normal(query, point, outside))
         .or_else(|| robust_normalize(-query.direction))
         .unwrap_or(DVec3::NEG_Z);
     Ok(Hit { t, point, normal })
+}
+
+/// The exam's normal at a hit point `P`, not normalized: `N = P − C`
+/// (outward) when the eye is outside, `N = C − P` (inward, facing the eye)
+/// when it is inside.
+pub fn exam_normal(query: &RaySphereQuery, point: DVec3, outside: bool) -> DVec3 {
+    if outside {
+        point - query.centre
+    } else {
+        query.centre - point
+    }
 }
 
 /// `v` scaled to unit length, or `None` when it is zero or not finite.
@@ -819,6 +825,7 @@ fn perpendicular_axis(u: DVec3) -> DVec3 {
 }
 
 mod eye_view;
+pub mod practice;
 mod precision;
 mod presets;
 

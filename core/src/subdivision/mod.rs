@@ -25,6 +25,7 @@
 pub mod analysis;
 mod catmull_clark;
 mod interpolating;
+pub mod practice;
 pub mod rules;
 mod symbolic;
 mod topology;

@@ -29,6 +29,7 @@ mod geodesic;
 mod metrics;
 mod planner;
 mod platonic;
+pub mod practice;
 mod split;
 mod uv;
 

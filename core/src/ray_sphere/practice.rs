@@ -1,0 +1,379 @@
+//! Practice questions of part (a): `ray.solve`, a ray against a sphere.
+//!
+//! The working is the exam's: `a`, `b`, `c`, the discriminant, the sorted
+//! roots, the case, the hit point and the normal, each computed by
+//! [`intersect`] (the stable solver in `f64`, which agrees with the
+//! textbook formula in exact arithmetic) and [`exam_normal`].
+
+use glam::DVec3;
+
+use super::{Case, Precision, RayError, RaySphereQuery, Solver, exam_normal, intersect};
+use crate::practice::value::{format_number, format_vector};
+use crate::practice::{Difficulty, Draw, Field, PracticeError, Shape, Solution, Step, Value};
+use crate::practice::{draw_number, draw_vector};
+
+/// The case names a student may give.
+pub const CASE_NAMES: &[&str] = &["miss", "behind", "outside", "inside"];
+
+/// The fields of `ray.solve`, in the order the question asks them.
+pub const FIELDS: &[Field] = &[
+    Field {
+        name: "a",
+        shape: Shape::Number,
+        label: "a = D·D",
+    },
+    Field {
+        name: "b",
+        shape: Shape::Number,
+        label: "b = 2(E − C)·D",
+    },
+    Field {
+        name: "c",
+        shape: Shape::Number,
+        label: "c = |E − C|² − r²",
+    },
+    Field {
+        name: "discriminant",
+        shape: Shape::Number,
+        label: "discriminant b² − 4ac",
+    },
+    Field {
+        name: "t1",
+        shape: Shape::Number,
+        label: "t1, the smaller root",
+    },
+    Field {
+        name: "t2",
+        shape: Shape::Number,
+        label: "t2, the larger root",
+    },
+    Field {
+        name: "case",
+        shape: Shape::Name(CASE_NAMES),
+        label: "case",
+    },
+    Field {
+        name: "point",
+        shape: Shape::Point,
+        label: "hit point P",
+    },
+    Field {
+        name: "normal",
+        shape: Shape::Direction,
+        label: "normal N (any positive multiple)",
+    },
+];
+
+/// Refuses what the ray topic refuses when typed, naming the field of
+/// `given`.
+pub fn validate(query: &RaySphereQuery) -> Result<(), PracticeError> {
+    query.validate().map_err(|e| {
+        let at = match e {
+            RayError::NonFinite { what: "eye point" } => "given.eye",
+            RayError::NonFinite { what: "centre" } => "given.center",
+            RayError::NonFinite { what: "radius" } | RayError::NonPositiveRadius { .. } => {
+                "given.radius"
+            }
+            _ => "given.dir",
+        };
+        PracticeError::new(at, e.to_string())
+    })
+}
+
+/// The question in words.
+pub fn prompt(q: &RaySphereQuery) -> String {
+    format!(
+        "A ray starts at the eye E = {} with direction D = {}. A sphere has centre C = {} and \
+         radius r = {}. Find a, b and c of a t² + b t + c = 0, the discriminant b² − 4ac, the \
+         roots t1 ≤ t2, the case (miss, behind, outside or inside), the hit point P and the \
+         normal N the exam's algorithm gives (\"no value\" where there is none).",
+        vec3(q.eye),
+        vec3(q.direction),
+        vec3(q.centre),
+        format_number(q.radius)
+    )
+}
+
+/// `(x, y, z)`.
+fn vec3(v: DVec3) -> String {
+    format_vector(v.to_array())
+}
+
+/// A number, in brackets when negative, for substituting into a formula.
+fn sub(x: f64) -> String {
+    let text = format_number(x);
+    if x < 0.0 { format!("({text})") } else { text }
+}
+
+/// The worked answer.
+pub fn solve(q: &RaySphereQuery) -> Result<Solution, PracticeError> {
+    let found = intersect(q, Solver::Stable, Precision::F64)
+        .map_err(|e| PracticeError::new("given", e.to_string()))?;
+    let quad = found.quadratic;
+    let (a, b, c, disc) = (quad.a, quad.b, quad.c, quad.discriminant);
+    let f = q.eye - q.centre;
+    let mut steps = vec![
+        Step::new(
+            "a = D·D",
+            format!(
+                "a = D·D = {}·{} = {}",
+                vec3(q.direction),
+                vec3(q.direction),
+                format_number(a)
+            ),
+            Value::Number(a),
+            &["a"],
+        ),
+        Step::new(
+            "b = 2(E − C)·D",
+            format!(
+                "b = 2(E − C)·D = 2 {}·{} = {}",
+                vec3(f),
+                vec3(q.direction),
+                format_number(b)
+            ),
+            Value::Number(b),
+            &["b"],
+        ),
+        Step::new(
+            "c = |E − C|² − r²",
+            format!(
+                "c = |E − C|² − r² = |{}|² − {}² = {}",
+                vec3(f),
+                format_number(q.radius),
+                format_number(c)
+            ),
+            Value::Number(c),
+            &["c"],
+        ),
+        Step::new(
+            "b² − 4ac",
+            format!(
+                "b² − 4ac = {}² − 4·{}·{} = {}{}",
+                sub(b),
+                format_number(a),
+                sub(c),
+                format_number(disc),
+                if disc < 0.0 {
+                    ": negative, so there are no real roots"
+                } else if disc == 0.0 {
+                    ": zero, a double root (the ray grazes the sphere)"
+                } else {
+                    ""
+                }
+            ),
+            Value::Number(disc),
+            &["discriminant"],
+        ),
+    ];
+    let (t1, t2) = if let Some((t1, t2)) = found.roots {
+        {
+            let root = |name: &'static str, sign: &str, t: f64| {
+                Step::new(
+                    format!("{name} = (−b {sign} √(b² − 4ac))/2a"),
+                    format!(
+                        "{name} = (−b {sign} √(b² − 4ac))/2a = ({} {sign} √{})/(2·{}) = {}",
+                        format_number(-b),
+                        format_number(disc),
+                        format_number(a),
+                        format_number(t)
+                    ),
+                    Value::Number(t),
+                    &[name],
+                )
+            };
+            steps.push(root("t1", "−", t1));
+            steps.push(root("t2", "+", t2));
+            (Value::Number(t1), Value::Number(t2))
+        }
+    } else {
+        {
+            for name in ["t1", "t2"] {
+                steps.push(Step::new(
+                    format!("{name} = (−b ± √(b² − 4ac))/2a"),
+                    format!("b² − 4ac < 0: no real roots, so {name} has no value"),
+                    Value::Nothing,
+                    &[name],
+                ));
+            }
+            (Value::Nothing, Value::Nothing)
+        }
+    };
+    let case = found.case;
+    let why = match (case, found.roots) {
+        (Case::Miss, _) | (_, None) => "no real roots".to_owned(),
+        (Case::Behind, Some((t1, t2))) => format!(
+            "t1 = {} ≤ t2 = {} < 0",
+            format_number(t1),
+            format_number(t2)
+        ),
+        (Case::Outside, Some((t1, t2))) => format!(
+            "0 ≤ t1 = {} ≤ t2 = {}",
+            format_number(t1),
+            format_number(t2)
+        ),
+        (Case::Inside, Some((t1, t2))) => format!(
+            "t1 = {} < 0 ≤ t2 = {}",
+            format_number(t1),
+            format_number(t2)
+        ),
+    };
+    steps.push(Step::new(
+        "the case from the signs of t1 and t2",
+        format!("{why}: {}. {}", case.id(), case.describe()),
+        Value::Name(case.id().to_owned()),
+        &["case"],
+    ));
+    let (point, normal) = if let Some(hit) = found.hit {
+        {
+            let outside = case == Case::Outside;
+            let root = if outside { "t1" } else { "t2" };
+            let normal = exam_normal(q, hit.point, outside);
+            steps.push(Step::new(
+                format!("P = E + {root}·D"),
+                format!(
+                    "P = E + {root}·D = {} + {}·{} = {}",
+                    vec3(q.eye),
+                    sub(hit.t),
+                    vec3(q.direction),
+                    vec3(hit.point)
+                ),
+                Value::Vector(hit.point.to_array()),
+                &["point"],
+            ));
+            let (formula, a, b, facing) = if outside {
+                ("N = P − C", hit.point, q.centre, "outward")
+            } else {
+                ("N = C − P", q.centre, hit.point, "inward, facing the eye")
+            };
+            steps.push(Step::new(
+                formula,
+                format!(
+                    "{formula} = {} − {} = {} ({facing}; any positive multiple points the same way)",
+                    vec3(a),
+                    vec3(b),
+                    vec3(normal)
+                ),
+                Value::Vector(normal.to_array()),
+                &["normal"],
+            ));
+            (
+                Value::Vector(hit.point.to_array()),
+                Value::Vector(normal.to_array()),
+            )
+        }
+    } else {
+        {
+            steps.push(Step::new(
+                "P = E + t·D",
+                format!("{}: the ray hits nothing, so there is no point", case.id()),
+                Value::Nothing,
+                &["point"],
+            ));
+            steps.push(Step::new(
+                "N = P − C outside, C − P inside",
+                "no hit, so there is no normal",
+                Value::Nothing,
+                &["normal"],
+            ));
+            (Value::Nothing, Value::Nothing)
+        }
+    };
+    // In the order of FIELDS: a, b, c, discriminant, t1, t2, case, point, normal.
+    let values = [
+        Value::Number(a),
+        Value::Number(b),
+        Value::Number(c),
+        Value::Number(disc),
+        t1,
+        t2,
+        Value::Name(case.id().to_owned()),
+        point,
+        normal,
+    ];
+    let answer = FIELDS.iter().copied().zip(values).collect();
+    Ok(Solution { answer, steps })
+}
+
+/// Tries of the draw before it gives a fixed scene of the case (never
+/// reached in practice: about one exam draw in 300 is an inside hit).
+const MAX_TRIES: usize = 200_000;
+
+/// A ray and a sphere drawn at `difficulty`, each of the four cases equally
+/// likely. For the exam: whole numbers (eye within ±6, direction within ±2,
+/// centre within ±3, radius 1–5) with a perfect-square discriminant and
+/// roots that are whole or halves. Harder: two decimals (eye and centre
+/// within ±10, direction within ±3, radius 0.5–5).
+pub fn draw(difficulty: Difficulty, draw: &mut Draw) -> RaySphereQuery {
+    use rand::Rng;
+    let case = *CASES
+        .get(draw.random_range(0..CASES.len()))
+        .unwrap_or(&Case::Outside);
+    for _ in 0..MAX_TRIES {
+        let query = match difficulty {
+            Difficulty::Exam => RaySphereQuery {
+                eye: draw_vector(difficulty, draw, -6, 6),
+                direction: draw_vector(difficulty, draw, -2, 2),
+                centre: draw_vector(difficulty, draw, -3, 3),
+                radius: draw_number(difficulty, draw, 1, 5),
+            },
+            Difficulty::Harder => RaySphereQuery {
+                eye: draw_vector(difficulty, draw, -10, 10),
+                direction: draw_vector(difficulty, draw, -3, 3),
+                centre: draw_vector(difficulty, draw, -10, 10),
+                radius: draw_number(difficulty, draw, 1, 10) / 2.0,
+            },
+        };
+        if query.validate().is_err() {
+            continue;
+        }
+        let Ok(found) = intersect(&query, Solver::Stable, Precision::F64) else {
+            continue;
+        };
+        // An eye on the sphere itself (c = 0) is left out: a root of 0 is
+        // a corner case, not an exam question.
+        let on_sphere = found.quadratic.c == 0.0;
+        if found.case == case && !on_sphere && (difficulty == Difficulty::Harder || by_hand(&query))
+        {
+            return query;
+        }
+    }
+    fallback(case)
+}
+
+/// The four cases, in the exam's order.
+const CASES: [Case; 4] = Case::ALL;
+
+/// Whole-number inputs whose discriminant is a perfect square and whose
+/// roots are whole numbers or halves (`−b ± √disc` divisible by `a`), or a
+/// miss.
+fn by_hand(q: &RaySphereQuery) -> bool {
+    let to_int = |x: f64| x as i64;
+    let d = q.direction.to_array().map(to_int);
+    let f = (q.eye - q.centre).to_array().map(to_int);
+    let r = to_int(q.radius);
+    let dot = |u: [i64; 3], v: [i64; 3]| u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+    let (a, b, c) = (dot(d, d), 2 * dot(f, d), dot(f, f) - r * r);
+    let disc = b * b - 4 * a * c;
+    if disc < 0 {
+        return true;
+    }
+    let s = disc.isqrt();
+    s * s == disc && (-b - s) % a == 0 && (-b + s) % a == 0
+}
+
+/// A fixed scene of `case`, along the z axis.
+fn fallback(case: Case) -> RaySphereQuery {
+    let (eye, dz) = match case {
+        Case::Miss => (DVec3::new(4.0, 0.0, -5.0), 1.0),
+        Case::Behind => (DVec3::new(0.0, 0.0, -5.0), -1.0),
+        Case::Outside => (DVec3::new(0.0, 0.0, -5.0), 1.0),
+        Case::Inside => (DVec3::new(0.0, 0.0, 1.0), 1.0),
+    };
+    RaySphereQuery {
+        eye,
+        direction: DVec3::new(0.0, 0.0, dz),
+        centre: DVec3::ZERO,
+        radius: 3.0,
+    }
+}
