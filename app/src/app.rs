@@ -12,6 +12,7 @@ use gfxlab_core::Mesh;
 use crate::files::{Chosen, Dialog, DialogPoll, FileKind};
 use crate::meshes::{self, MeshSource};
 use crate::notices::Notices;
+use crate::practice::PracticePanel;
 use crate::state::AppState;
 use crate::state::link::Link;
 use crate::theme::ThemeChoice;
@@ -66,6 +67,10 @@ pub struct GfxApp {
     #[cfg(target_arch = "wasm32")]
     seen_hash: Option<String>,
     show_about: bool,
+    /// One practice panel for each exam topic.
+    practice: Vec<PracticePanel>,
+    /// The practice panel is shown (Ctrl+P).
+    practice_open: bool,
 }
 
 /// A dropped file's bytes as the browser delivers them: for the topic at
@@ -189,6 +194,11 @@ impl GfxApp {
     ) -> Self {
         let mut notices = Notices::default();
         let (theme, topic) = (state.theme, state.topic.clone());
+        let practice = gfxlab_core::practice::Topic::ALL
+            .into_iter()
+            .map(|t| PracticePanel::new(t, state.practice.of(t)))
+            .collect();
+        let practice_open = state.practice.open;
         let topics = crate::topics::registry(state, &mut notices);
         if render_state.is_none() {
             notices.error(
@@ -211,6 +221,8 @@ impl GfxApp {
             #[cfg(target_arch = "wasm32")]
             seen_hash: None,
             show_about: false,
+            practice,
+            practice_open,
         }
     }
 
@@ -223,7 +235,59 @@ impl GfxApp {
         for topic in &self.topics {
             topic.save(&mut state);
         }
+        state.practice.open = self.practice_open;
+        for panel in &self.practice {
+            *state.practice.of_mut(panel.topic()) = panel.state();
+        }
         state
+    }
+
+    /// Runs `act` on the practice panel of the topic on screen and the
+    /// topic (tests drive the panel through this).
+    pub fn with_practice<T>(
+        &mut self,
+        act: impl FnOnce(&mut PracticePanel, &mut dyn crate::practice::Practises) -> T,
+    ) -> Option<T> {
+        let topic = self.topics.get_mut(self.current)?;
+        let view = topic.practises()?;
+        let which = view.practice_topic();
+        let panel = self.practice.iter_mut().find(|p| p.topic() == which)?;
+        Some(act(panel, view))
+    }
+
+    /// Shows or hides the practice panel (Ctrl+P). Closing it shows every
+    /// answer in the views again and clears the marks of the student's.
+    pub fn toggle_practice(&mut self) {
+        self.practice_open = !self.practice_open;
+        if !self.practice_open {
+            for topic in &mut self.topics {
+                if let Some(view) = topic.practises() {
+                    view.leave();
+                }
+            }
+        }
+        self.sync_practice();
+    }
+
+    /// Whether the practice panel is shown.
+    pub fn practice_open(&self) -> bool {
+        self.practice_open
+    }
+
+    /// Each topic that takes questions hides its answer exactly while the
+    /// panel is open on an unanswered question of it.
+    fn sync_practice(&mut self) {
+        for topic in &mut self.topics {
+            if let Some(view) = topic.practises() {
+                let which = view.practice_topic();
+                let hidden = self.practice_open
+                    && self
+                        .practice
+                        .iter()
+                        .any(|p| p.topic() == which && p.hides_answer());
+                view.hide_answer(hidden);
+            }
+        }
     }
 
     /// The ids of the registered topics, in list order.
@@ -468,6 +532,10 @@ impl GfxApp {
         if ctx.input_mut(|i| i.consume_shortcut(&theme)) {
             self.set_theme(ctx, self.theme.toggled());
         }
+        let practice = egui::KeyboardShortcut::new(egui::Modifiers::COMMAND, egui::Key::P);
+        if ctx.input_mut(|i| i.consume_shortcut(&practice)) {
+            self.toggle_practice();
+        }
         for (index, key) in TOPIC_KEYS.into_iter().enumerate().take(self.topics.len()) {
             let shortcut = egui::KeyboardShortcut::new(egui::Modifiers::COMMAND, key);
             if ctx.input_mut(|i| i.consume_shortcut(&shortcut)) {
@@ -518,6 +586,15 @@ impl GfxApp {
                     }
                 }
                 ui.label(RichText::new("Ctrl+T switches theme").small().weak());
+                ui.separator();
+                let mut open = self.practice_open;
+                if ui
+                    .checkbox(&mut open, "Practice panel")
+                    .on_hover_text("Exam-style questions for the topic on screen (Ctrl+P)")
+                    .changed()
+                {
+                    self.toggle_practice();
+                }
             });
             ui.menu_button("Help", |ui| {
                 if ui.button("About gfxlab").clicked() {
@@ -584,9 +661,16 @@ impl GfxApp {
         let render_state = self.render_state.clone();
         let theme = self.theme;
         let mut notices = std::mem::take(&mut self.notices);
+        self.sync_practice();
         let central;
         {
-            let topic = self.current_topic_mut();
+            let practice_open = self.practice_open;
+            let practice = &mut self.practice;
+            let topic = self
+                .topics
+                .get_mut(self.current)
+                .expect("`current` is only ever set to an index of the topic list")
+                .as_mut();
             let mut cx = TopicContext {
                 render_state: render_state.as_ref(),
                 notices: &mut notices,
@@ -599,6 +683,20 @@ impl GfxApp {
                 .show(ui, |ui| {
                     egui::ScrollArea::vertical().show(ui, |ui| topic.controls_ui(ui, &mut cx));
                 });
+            if practice_open && let Some(view) = topic.practises() {
+                let which = view.practice_topic();
+                if let Some(panel) = practice.iter_mut().find(|p| p.topic() == which) {
+                    egui::Panel::right("practice")
+                        .resizable(true)
+                        .default_size(300.0)
+                        .min_size(240.0)
+                        .show(ui, |ui| {
+                            egui::ScrollArea::vertical()
+                                .id_salt("practice scroll")
+                                .show(ui, |ui| panel.ui(ui, view));
+                        });
+                }
+            }
             central = egui::CentralPanel::no_frame()
                 .show(ui, |ui| {
                     topic.central_ui(ui, &mut cx);
@@ -682,6 +780,7 @@ mod tests {
     use std::collections::HashMap;
 
     use super::*;
+    use crate::state::practice::{PracticeState, SavedQuestion, Score};
     use crate::state::ray::RayState;
     use crate::state::sphere::SphereState;
     use crate::state::subdivision::{SavedParams, SubdivisionState, View};
@@ -732,7 +831,32 @@ mod tests {
             ray: RayState::default(),
             sphere: SphereState::default(),
             subdivision: custom_subdivision(),
+            practice: custom_practice(),
         }
+    }
+
+    /// A score, a chosen kind and difficulty, and a question on screen,
+    /// drawn again from its seed.
+    fn custom_practice() -> PracticeState {
+        let mut practice = PracticeState {
+            open: true,
+            ..PracticeState::default()
+        };
+        practice.ray.score = Score {
+            answered: 4,
+            right: 3,
+            clean: 2,
+            streak: 1,
+            best_streak: 2,
+        };
+        practice.sphere.difficulty = "harder".to_owned();
+        practice.sphere.kind = Some("sphere.uv".to_owned());
+        practice.subdivision.question = Some(SavedQuestion {
+            kind: "subdivision.face_point".to_owned(),
+            difficulty: "harder".to_owned(),
+            seed: 77,
+        });
+        practice
     }
 
     /// Edited rules, a finer level and other views must all come back.

@@ -10,6 +10,7 @@ pub mod headless;
 pub mod history;
 pub mod meshes;
 pub mod notices;
+pub mod practice;
 pub mod self_check;
 pub mod state;
 pub mod theme;

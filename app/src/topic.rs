@@ -44,6 +44,10 @@ pub trait Topic: std::any::Any {
     fn busy(&self) -> Option<String> {
         None
     }
+    /// The topic as a place for practice questions, if it takes them.
+    fn practises(&mut self) -> Option<&mut dyn crate::practice::Practises> {
+        None
+    }
 }
 
 /// A topic that shows a mesh the user opens (a file, dropped bytes or a

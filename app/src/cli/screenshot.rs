@@ -179,6 +179,7 @@ pub fn screenshot_state(args: &SceneArgs) -> Result<AppState, Failure> {
             },
             camera: None,
         },
+        practice: crate::state::practice::PracticeState::default(),
     })
 }
 

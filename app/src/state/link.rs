@@ -179,12 +179,13 @@ impl Link {
 }
 
 /// The topics a link can name, in alphabetical order: the keys of
-/// [`AppState`] that hold a topic's state (all but the shell's `theme` and `topic`).
+/// [`AppState`] that hold a topic's state (all but the shell's `theme` and
+/// `topic`, and practice mode's scores).
 pub fn topic_ids() -> Vec<String> {
     state_map(&AppState::default())
         .into_iter()
         .map(|(key, _)| key)
-        .filter(|key| key != "theme" && key != "topic")
+        .filter(|key| !["theme", "topic", "practice"].contains(&key.as_str()))
         .collect()
 }
 

@@ -3,6 +3,7 @@
 //! shell and the command line all build on it; nothing here draws.
 
 pub mod link;
+pub mod practice;
 pub mod ray;
 pub mod sphere;
 pub mod subdivision;
@@ -23,6 +24,8 @@ pub struct AppState {
     pub ray: ray::RayState,
     pub sphere: sphere::SphereState,
     pub subdivision: subdivision::SubdivisionState,
+    /// Practice mode's scores and questions (never part of a link).
+    pub practice: practice::PracticeState,
 }
 
 impl AppState {
@@ -32,7 +35,8 @@ impl AppState {
         self.viewer.validate()?;
         self.ray.validate()?;
         self.sphere.validate()?;
-        self.subdivision.validate()
+        self.subdivision.validate()?;
+        self.practice.validate()
     }
 
     /// The saved camera of `topic`'s view, to set (figures from the command line).

@@ -41,6 +41,8 @@ pub(crate) mod palette {
     pub const ROOT: Color32 = Color32::from_rgb(255, 220, 90);
     pub const NORMAL: Color32 = Color32::from_rgb(120, 230, 120);
     pub const PERPENDICULAR: Color32 = Color32::from_rgb(200, 140, 255);
+    /// A student's own answer, beside the right one.
+    pub const STUDENT: Color32 = Color32::from_rgb(255, 90, 220);
 }
 
 /// Sphere mesh for the 3D view: a unit quad sphere, scaled and moved per frame.
@@ -62,6 +64,8 @@ pub struct RayTopic {
     sphere_unit: Arc<gfxlab_core::Mesh>,
     sphere_mesh: Option<(RaySphereQuery, Arc<gfxlab_core::Mesh>, u64)>,
     dragging_3d: bool,
+    /// What practice mode hides and marks in the views.
+    pub(crate) practice: section::PracticeMarks,
 }
 
 impl RayTopic {
@@ -98,6 +102,7 @@ impl RayTopic {
             sphere_unit: Arc::new(unit_sphere()),
             sphere_mesh: None,
             dragging_3d: false,
+            practice: section::PracticeMarks::default(),
         };
         topic.recompute();
         topic
@@ -125,6 +130,16 @@ impl RayTopic {
 
     pub fn intersection(&self) -> Option<&Intersection> {
         self.result.as_ref().ok()
+    }
+
+    /// The intersection as the views may show it: none while a practice
+    /// question hides its answer.
+    pub(crate) fn shown(&self) -> Option<&Intersection> {
+        if self.practice.hidden {
+            None
+        } else {
+            self.intersection()
+        }
     }
 
     pub(crate) fn recompute(&mut self) {
@@ -241,7 +256,7 @@ impl RayTopic {
             material: crate::viewport::Material::Lit,
         });
         let e = query.eye.as_vec3();
-        let reach = ray_reach(&query, self.intersection());
+        let reach = ray_reach(&query, self.shown());
         let d = query.direction.normalize_or_zero().as_vec3();
         scene.lines.push(LineSet::new(
             vec![[e, e + d * reach as f32]],
@@ -262,6 +277,7 @@ impl RayTopic {
         );
         if let Ok((_, foot, distance)) = closest_approach(&query)
             && distance > query.radius * 1e-6
+            && !self.practice.hidden
         {
             scene.lines.push(
                 LineSet::new(
@@ -278,7 +294,17 @@ impl RayTopic {
                 color: palette::PERPENDICULAR,
             });
         }
-        if let Some(result) = self.intersection() {
+        for (name, position) in self.practice.positions(&query) {
+            scene
+                .points
+                .push(PointSet::new(vec![position.as_vec3()], palette::STUDENT, 5.0).on_top());
+            scene.labels.push(Label {
+                position: position.as_vec3(),
+                text: format!("your {name}"),
+                color: palette::STUDENT,
+            });
+        }
+        if let Some(result) = self.shown() {
             if let Some((t1, t2)) = result.roots {
                 let roots: Vec<Vec3> = [t1, t2]
                     .iter()
@@ -409,6 +435,48 @@ pub(crate) fn ray_reach(query: &RaySphereQuery, result: Option<&Intersection>) -
     reach.max(1e-6)
 }
 
+impl crate::practice::Practises for RayTopic {
+    fn practice_topic(&self) -> gfxlab_core::practice::Topic {
+        gfxlab_core::practice::Topic::Ray
+    }
+
+    fn pose(&mut self, given: &gfxlab_core::practice::Given) {
+        if let gfxlab_core::practice::Given::RaySolve(query) = given {
+            // One undo step back to the scene before; the stable solver in
+            // f64, as the working uses.
+            if self.propose(*query, true) {
+                let edit = Edit {
+                    solver: Solver::Stable,
+                    precision: Precision::F64,
+                    ..self.edit
+                };
+                self.set_edit(edit, false);
+                self.viewport.request_frame();
+            }
+        }
+    }
+
+    fn hide_answer(&mut self, hidden: bool) {
+        self.practice.hidden = hidden;
+    }
+
+    fn show_attempt(&mut self, answers: Option<&[(&'static str, gfxlab_core::practice::Value)]>) {
+        use gfxlab_core::practice::Value;
+        let answers = answers.unwrap_or_default();
+        self.practice.roots = answers
+            .iter()
+            .filter_map(|(name, value)| match (name, value) {
+                (&("t1" | "t2"), Value::Number(t)) => Some((*name, *t)),
+                _ => None,
+            })
+            .collect();
+        self.practice.point = answers.iter().find_map(|(name, value)| match value {
+            Value::Vector(p) if *name == "point" => Some(DVec3::from_array(*p)),
+            _ => None,
+        });
+    }
+}
+
 impl Topic for RayTopic {
     fn id(&self) -> &'static str {
         "ray"
@@ -432,6 +500,10 @@ impl Topic for RayTopic {
 
     fn viewport_mut(&mut self) -> Option<&mut Viewport> {
         Some(&mut self.viewport)
+    }
+
+    fn practises(&mut self) -> Option<&mut dyn crate::practice::Practises> {
+        Some(self)
     }
 
     fn central_ui(&mut self, ui: &mut egui::Ui, cx: &mut TopicContext<'_>) {
@@ -466,8 +538,8 @@ impl Topic for RayTopic {
 impl RayTopic {
     fn section_ui(&mut self, ui: &mut egui::Ui) {
         let query = self.edit.query;
-        let result = self.result.clone().ok();
-        if let Some(change) = self.section.ui(ui, &query, result.as_ref()) {
+        let result = self.shown().copied();
+        if let Some(change) = self.section.ui(ui, &query, result.as_ref(), &self.practice) {
             self.propose(change.query, change.starts_drag);
         }
     }

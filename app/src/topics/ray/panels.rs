@@ -46,6 +46,11 @@ pub fn view_bar_ui(topic: &mut RayTopic, ui: &mut egui::Ui) {
         ui.selectable_value(&mut topic.layout, Layout::Both, "Both");
         ui.separator();
         match &topic.result {
+            Ok(_) if topic.practice.hidden => {
+                ui.label(
+                    RichText::new("Practice: the answer is hidden until you check it").strong(),
+                );
+            }
             Ok(result) => {
                 let (text, color) = case_badge(result);
                 ui.label(RichText::new(text).strong().color(color));
@@ -144,6 +149,10 @@ pub fn controls_ui(topic: &mut RayTopic, ui: &mut egui::Ui, _cx: &mut TopicConte
         .show(ui, |ui| formula_ui(topic, ui));
     egui::CollapsingHeader::new("Eye view").default_open(true).show(ui, |ui| {
         ui.label(RichText::new("Ray-traced from E looking along D with the same intersection code; shaded by N\u{b7}L.").small());
+        if topic.practice.hidden {
+            ui.label(HIDDEN);
+            return;
+        }
         let Edit { query, solver, precision } = topic.edit;
         topic.eye_view.ui(ui, &query, solver, precision);
     });
@@ -230,7 +239,14 @@ fn branch_line(ui: &mut egui::Ui, taken: bool, text: &str) {
     }
 }
 
+/// What a panel says in place of what would give a practice answer away.
+const HIDDEN: &str = "Hidden while you answer the practice question: check your answer or show the working to see it.";
+
 fn formula_ui(topic: &RayTopic, ui: &mut egui::Ui) {
+    if topic.practice.hidden {
+        ui.label(HIDDEN);
+        return;
+    }
     let q = topic.edit.query;
     let Ok(result) = &topic.result else {
         ui.label("No valid scene.");
@@ -300,6 +316,11 @@ fn formula_ui(topic: &RayTopic, ui: &mut egui::Ui) {
 
 /// The f(t) = a t² + b t + c plot with the roots, t = 0 and the vertex.
 pub fn plot_ui(topic: &RayTopic, ui: &mut egui::Ui) {
+    if topic.practice.hidden {
+        ui.label(RichText::new("f(t) = a t\u{b2} + b t + c").strong());
+        ui.label(HIDDEN);
+        return;
+    }
     let Ok(result) = &topic.result else {
         ui.label("No valid scene.");
         return;

@@ -9,6 +9,34 @@ use glam::DVec3;
 
 use super::{RayTopic, palette, panels::num, ray_reach};
 
+/// What practice mode asks of the views: the answer hidden, and the
+/// student's own roots and hit point marked beside the right ones.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(crate) struct PracticeMarks {
+    /// Roots, case, hit, normal and the distance l are not drawn.
+    pub hidden: bool,
+    /// The student's roots, by name (`t1`, `t2`).
+    pub roots: Vec<(&'static str, f64)>,
+    /// The student's hit point.
+    pub point: Option<DVec3>,
+}
+
+impl PracticeMarks {
+    /// Where the student's answers lie, by name ("t1", "t2", "P").
+    pub fn positions(&self, query: &RaySphereQuery) -> Vec<(&'static str, DVec3)> {
+        let mut marks: Vec<(&'static str, DVec3)> = self
+            .roots
+            .iter()
+            .map(|(name, t)| (*name, query.eye + query.direction * *t))
+            .filter(|(_, p)| p.is_finite())
+            .collect();
+        if let Some(p) = self.point.filter(|p| p.is_finite()) {
+            marks.push(("P", p));
+        }
+        marks
+    }
+}
+
 /// In-plane axes of the cross-section (world space), and the plane normal.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct PlaneFrame {
@@ -144,6 +172,7 @@ impl SectionView {
         ui: &mut egui::Ui,
         query: &RaySphereQuery,
         result: Option<&Intersection>,
+        practice: &PracticeMarks,
     ) -> Option<SectionChange> {
         let size = ui.available_size().max(vec2(16.0, 16.0));
         let (rect, response) = ui.allocate_exact_size(size, Sense::click_and_drag());
@@ -207,6 +236,7 @@ impl SectionView {
             &view,
             query,
             result,
+            practice,
             &screen,
             highlighted,
             dark,
@@ -225,6 +255,7 @@ impl SectionView {
         view: &View,
         query: &RaySphereQuery,
         result: Option<&Intersection>,
+        practice: &PracticeMarks,
         handles: &[Pos2],
         highlighted: Option<usize>,
         dark: bool,
@@ -264,6 +295,7 @@ impl SectionView {
         // What the discriminant measures: the distance from C to the ray's line.
         if let Ok((_, foot, distance)) = closest_approach(query)
             && distance > query.radius * 1e-6
+            && !practice.hidden
         {
             let f = view.screen_of(foot);
             painter.extend(egui::Shape::dashed_line(
@@ -324,6 +356,20 @@ impl SectionView {
                 );
                 painter.circle(p, 6.0, palette::HIT, Stroke::new(1.5, Color32::BLACK));
             }
+        }
+        for (name, position) in practice.positions(query) {
+            let p = view.screen_of(position);
+            if !rect.expand(40.0).contains(p) {
+                continue;
+            }
+            painter.circle_stroke(p, 7.0, Stroke::new(2.5, palette::STUDENT));
+            painter.text(
+                p + vec2(10.0, 10.0),
+                egui::Align2::LEFT_TOP,
+                format!("your {name}"),
+                font.clone(),
+                palette::STUDENT,
+            );
         }
         // Handles on top.
         let colors = [palette::EYE, palette::RAY, palette::CENTRE, palette::SPHERE];

@@ -7,7 +7,8 @@ use std::sync::Arc;
 
 use egui::Color32;
 use gfxlab_core::tessellation::{
-    Base, Metrics, SphereSpec, TessError, TriMesh, generate, metrics, plan, platonic, split_step,
+    Base, Fit, MAX_TRIANGLES, Method, Metrics, SphereSpec, TessError, TriMesh, generate, metrics,
+    plan, platonic, split_step,
 };
 
 use crate::worker::{Checkpoint, LatestWorker};
@@ -66,6 +67,9 @@ pub struct SphereTopic {
     pub(crate) budget_text: String,
     /// An export in progress: its dialog, then the write, on a worker thread.
     export: Option<Dialog<Result<String, String>>>,
+    /// A practice question is open: the planned spec and the counts are
+    /// not shown until it is answered.
+    pub(crate) answer_hidden: bool,
 }
 
 impl SphereTopic {
@@ -93,6 +97,7 @@ impl SphereTopic {
             comparison: panels::ComparisonCache::default(),
             budget_text,
             export: None,
+            answer_hidden: false,
         };
         topic.replan();
         topic
@@ -550,6 +555,42 @@ fn normalise(v: f32, lo: f32, hi: f32) -> f32 {
     }
 }
 
+impl crate::practice::Practises for SphereTopic {
+    fn practice_topic(&self) -> gfxlab_core::practice::Topic {
+        gfxlab_core::practice::Topic::Sphere
+    }
+
+    /// The question's method and budget, with the starting solid on screen
+    /// (a split sphere) so that the view does not show the level asked for.
+    fn pose(&mut self, given: &gfxlab_core::practice::Given) {
+        use gfxlab_core::practice::Given;
+        let (method, budget) = match *given {
+            // A budget below the solid's faces cannot be planned: the solid
+            // itself is shown, with the question's budget in the panel.
+            Given::SphereLevel { base, budget } => (Method::Split(base), budget.max(base.faces())),
+            Given::SphereCounts { base, level } => {
+                (Method::Split(base), base.faces() << (2 * level))
+            }
+            Given::SphereUv { budget } => (Method::Uv, budget),
+            _ => return,
+        };
+        self.state.method = method;
+        self.state.budget = budget.min(MAX_TRIANGLES);
+        self.state.fit = Fit::Under;
+        self.budget_text = self.state.budget.to_string();
+        self.replan();
+        self.state.shown_level = matches!(method, Method::Split(_)).then_some(0);
+        self.state.stage = Stage::Pushed;
+        self.viewport.request_frame();
+    }
+
+    fn hide_answer(&mut self, hidden: bool) {
+        self.answer_hidden = hidden;
+    }
+
+    fn show_attempt(&mut self, _answers: Option<&[(&'static str, gfxlab_core::practice::Value)]>) {}
+}
+
 impl Topic for SphereTopic {
     fn id(&self) -> &'static str {
         "sphere"
@@ -588,6 +629,10 @@ impl Topic for SphereTopic {
 
     fn viewport_mut(&mut self) -> Option<&mut Viewport> {
         Some(&mut self.viewport)
+    }
+
+    fn practises(&mut self) -> Option<&mut dyn crate::practice::Practises> {
+        Some(self)
     }
 
     fn central_ui(&mut self, ui: &mut egui::Ui, cx: &mut TopicContext<'_>) {

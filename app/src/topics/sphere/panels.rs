@@ -159,6 +159,16 @@ pub fn view_bar_ui(topic: &mut SphereTopic, ui: &mut egui::Ui) {
             );
         }
         match (&topic.planned, topic.current_spec()) {
+            (Ok(_), Some(spec))
+                if topic.answer_hidden && !matches!(spec, SphereSpec::Split { level: 0, .. }) =>
+            {
+                ui.label(
+                    RichText::new(
+                        "Practice: this mesh's parameters and counts are hidden until you answer",
+                    )
+                    .strong(),
+                );
+            }
             (Ok(_), Some(spec)) => {
                 ui.label(RichText::new(spec.label()).strong());
                 ui.label(format!(
@@ -209,6 +219,10 @@ fn method_combo(ui: &mut egui::Ui, method: &mut Method) -> bool {
         });
     changed
 }
+
+/// What the panel says in place of what would give a practice answer away.
+const HIDDEN: &str =
+    "The chosen level and the counts are hidden while you answer the practice question.";
 
 pub fn controls_ui(topic: &mut SphereTopic, ui: &mut egui::Ui, cx: &mut TopicContext<'_>) {
     ui.heading("Sphere tessellation");
@@ -266,7 +280,9 @@ pub fn controls_ui(topic: &mut SphereTopic, ui: &mut egui::Ui, cx: &mut TopicCon
         topic.replan();
         topic.viewport.request_frame();
     }
-    if let Ok(spec) = &topic.planned {
+    if topic.answer_hidden {
+        ui.label(HIDDEN);
+    } else if let Ok(spec) = &topic.planned {
         let share = budget_share(spec, topic.state.budget);
         ui.label(format!("Chosen: {}", spec.label()));
         ui.add(egui::ProgressBar::new(share.min(1.0) as f32).text(format!(
@@ -321,6 +337,9 @@ pub fn controls_ui(topic: &mut SphereTopic, ui: &mut egui::Ui, cx: &mut TopicCon
     egui::CollapsingHeader::new("Measures of this mesh")
         .default_open(true)
         .show(ui, |ui| match &topic.shown {
+            Some(_) if topic.answer_hidden => {
+                ui.label(HIDDEN);
+            }
             Some(shown) => metrics_grid(ui, &shown.metrics),
             None => {
                 ui.label("No mesh yet.");
@@ -337,7 +356,11 @@ fn step_ui(topic: &mut SphereTopic, ui: &mut egui::Ui) {
         if ui.button("< Back").on_hover_text("Left arrow").clicked() {
             topic.step(false);
         }
-        ui.label(format!("level {shown} of {planned}"));
+        if topic.answer_hidden {
+            ui.label(format!("level {shown}"));
+        } else {
+            ui.label(format!("level {shown} of {planned}"));
+        }
         if ui.button("Next >").on_hover_text("Right arrow").clicked() {
             topic.step(true);
         }
@@ -409,6 +432,11 @@ fn method_color(method: Method) -> Color32 {
 }
 
 pub fn comparison_ui(topic: &mut SphereTopic, ui: &mut egui::Ui) {
+    if topic.answer_hidden {
+        ui.label(RichText::new("Every method at this budget").strong());
+        ui.label(HIDDEN);
+        return;
+    }
     let budget = topic.state.budget;
     let fit = topic.state.fit;
     topic.comparison.refresh(budget, fit, ui.ctx());

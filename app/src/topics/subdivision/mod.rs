@@ -2,6 +2,7 @@
 //! its extraordinary-vertex rules edited live, and Catmull–Clark beside it.
 
 mod panels;
+mod practice_view;
 mod spectrum;
 mod stencil;
 
@@ -114,6 +115,9 @@ pub struct SubdivisionTopic {
     /// Buffers of the builds on the UI thread, kept between edits so that
     /// rebuilding while a weight is dragged allocates nothing (not saved).
     refiner: Refiner,
+    /// A practice question's points, shown in the main view in place of
+    /// the mesh while the practice panel is open on it.
+    pub(crate) practice_scene: Option<practice_view::PracticeScene>,
 }
 
 /// What the work after a file dialog gives back.
@@ -290,9 +294,15 @@ impl SubdivisionTopic {
                 markers_on_screen: Vec::new(),
                 dialogs: None,
                 refiner: Refiner::new(),
+                practice_scene: None,
             },
             problem,
         )
+    }
+
+    /// The main view shows a practice question's points instead of the mesh.
+    pub fn shows_practice_points(&self) -> bool {
+        self.practice_scene.is_some()
     }
 
     pub fn state(&self) -> SubdivisionState {
@@ -696,7 +706,10 @@ impl SubdivisionTopic {
         } else {
             self.built.as_ref()
         };
-        let (scene, handles) = self.scene(built, dark);
+        let (scene, handles) = match (&self.practice_scene, which_b) {
+            (Some(practice), false) => (practice.scene(), Vec::new()),
+            _ => self.scene(built, dark),
+        };
         let extraordinary: Vec<usize> = built
             .map(|b| b.extraordinary.iter().take(400).map(|&(_, n)| n).collect())
             .unwrap_or_default();
@@ -765,6 +778,62 @@ pub fn encode_level(
     })
 }
 
+/// An edge or face point question shows its points in the view in place of
+/// the mesh (the new point hidden until it is answered); a weights question
+/// keeps the mesh, which gives nothing away.
+impl crate::practice::Practises for SubdivisionTopic {
+    fn practice_topic(&self) -> gfxlab_core::practice::Topic {
+        gfxlab_core::practice::Topic::Subdivision
+    }
+
+    fn pose(&mut self, given: &gfxlab_core::practice::Given) {
+        use gfxlab_core::practice::{Given, Question, Value};
+        let question = Question {
+            id: String::new(),
+            given: given.clone(),
+        };
+        let answer = match question
+            .solve()
+            .ok()
+            .and_then(|s| s.value("point").cloned())
+        {
+            Some(Value::Vector(p)) => glam::DVec3::from_array(p),
+            _ => glam::DVec3::ZERO,
+        };
+        self.practice_scene = match given {
+            Given::EdgePoint(points) => Some(practice_view::PracticeScene::line(points, answer)),
+            Given::FacePoint(grid) => Some(practice_view::PracticeScene::net(grid, answer)),
+            _ => None,
+        };
+        self.viewport.request_frame();
+    }
+
+    fn hide_answer(&mut self, hidden: bool) {
+        if let Some(scene) = &mut self.practice_scene {
+            scene.hidden = hidden;
+        }
+    }
+
+    fn show_attempt(&mut self, answers: Option<&[(&'static str, gfxlab_core::practice::Value)]>) {
+        use gfxlab_core::practice::Value;
+        if let Some(scene) = &mut self.practice_scene {
+            scene.student = answers
+                .unwrap_or_default()
+                .iter()
+                .find_map(|(name, v)| match v {
+                    Value::Vector(p) if *name == "point" => Some(glam::DVec3::from_array(*p)),
+                    _ => None,
+                });
+        }
+    }
+
+    fn leave(&mut self) {
+        if self.practice_scene.take().is_some() {
+            self.viewport.request_frame();
+        }
+    }
+}
+
 impl Topic for SubdivisionTopic {
     fn id(&self) -> &'static str {
         "subdivision"
@@ -785,6 +854,10 @@ impl Topic for SubdivisionTopic {
 
     fn save(&self, state: &mut AppState) {
         state.subdivision = self.state();
+    }
+
+    fn practises(&mut self) -> Option<&mut dyn crate::practice::Practises> {
+        Some(self)
     }
 
     fn meshes(&mut self) -> Option<&mut dyn OpensMeshes> {

@@ -1,0 +1,593 @@
+//! The practice panel: exam-style questions for the topic on screen, the
+//! student's answers checked field by field, the first wrong step named,
+//! hints one step at a time and the worked answer. The questions, their
+//! working and the grading are core's ([`gfxlab_core::practice`]); this is
+//! how they look, and what the score keeps.
+//!
+//! A topic that practises ([`Practises`]) is told to show each question's
+//! scene with the answer hidden, and then the student's answer beside the
+//! right one.
+
+use egui::{Color32, RichText};
+use gfxlab_core::practice::{
+    self, Difficulty, Field, Given, Grade, Kind, Question, Solution, Topic, Value,
+};
+
+use crate::state::practice::{SavedQuestion, Score, TopicPractice};
+
+/// Green for a right field, red for a wrong one.
+const RIGHT: Color32 = Color32::from_rgb(90, 200, 110);
+const WRONG: Color32 = Color32::from_rgb(235, 100, 100);
+
+/// A topic whose view can pose a practice question.
+pub trait Practises {
+    /// The exam topic whose questions it takes.
+    fn practice_topic(&self) -> Topic;
+    /// Show the question's scene (for the kinds that have one) with the
+    /// answer-revealing parts hidden. Undo brings the scene before back.
+    fn pose(&mut self, given: &Given);
+    /// Show or hide the parts of the view that give the answer away.
+    fn hide_answer(&mut self, hidden: bool);
+    /// After the working is shown: mark the student's answers in the view
+    /// beside the right ones (`None` clears the marks).
+    fn show_attempt(&mut self, answers: Option<&[(&'static str, Value)]>);
+    /// The practice panel was closed: show the topic's own scene again,
+    /// without the student's marks.
+    fn leave(&mut self) {
+        self.show_attempt(None);
+    }
+}
+
+/// A question on screen and what the student did with it.
+struct Attempt {
+    seed: u64,
+    difficulty: Difficulty,
+    question: Question,
+    solution: Solution,
+    /// What the student typed, field by field.
+    inputs: Vec<String>,
+    /// The last check, if any.
+    grade: Option<Grade>,
+    /// Why a field could not be read at the last check.
+    unreadable: Vec<Option<String>>,
+    /// Steps of the working shown as hints.
+    hints: usize,
+    working_shown: bool,
+    /// Checks so far.
+    checks: u32,
+    /// Counted as right in the score.
+    counted_right: bool,
+}
+
+/// One exam topic's practice panel.
+pub struct PracticePanel {
+    topic: Topic,
+    difficulty: Difficulty,
+    kind: Option<Kind>,
+    score: Score,
+    attempt: Option<Attempt>,
+    /// The seed field's text.
+    seed_text: String,
+    /// Why the seed field could not be used.
+    seed_problem: Option<String>,
+}
+
+impl PracticePanel {
+    /// The panel as saved; the question on screen is drawn again from its
+    /// seed. Anything that cannot be read gives the defaults.
+    pub fn new(topic: Topic, saved: &TopicPractice) -> Self {
+        let saved = if saved.validate(topic).is_ok() {
+            saved.clone()
+        } else {
+            TopicPractice::default()
+        };
+        let mut panel = Self {
+            topic,
+            difficulty: Difficulty::from_id(&saved.difficulty).unwrap_or_default(),
+            kind: saved.kind.as_deref().and_then(Kind::from_id),
+            score: saved.score,
+            attempt: None,
+            seed_text: String::new(),
+            seed_problem: None,
+        };
+        if let Some(q) = &saved.question
+            && let (Some(kind), Some(difficulty)) =
+                (Kind::from_id(&q.kind), Difficulty::from_id(&q.difficulty))
+        {
+            panel.draw(Some(kind), difficulty, q.seed);
+        }
+        panel
+    }
+
+    /// What is saved.
+    pub fn state(&self) -> TopicPractice {
+        TopicPractice {
+            score: self.score,
+            difficulty: self.difficulty.id().to_owned(),
+            kind: self.kind.map(|k| k.id().to_owned()),
+            question: self.attempt.as_ref().map(|a| SavedQuestion {
+                kind: a.question.kind().id().to_owned(),
+                difficulty: a.difficulty.id().to_owned(),
+                seed: a.seed,
+            }),
+        }
+    }
+
+    /// The topic's questions.
+    pub fn topic(&self) -> Topic {
+        self.topic
+    }
+
+    /// The question on screen.
+    pub fn question(&self) -> Option<&Question> {
+        self.attempt.as_ref().map(|a| &a.question)
+    }
+
+    /// The score so far.
+    pub fn score(&self) -> Score {
+        self.score
+    }
+
+    /// Chooses the kind of the next question (`None`: any of the topic's).
+    pub fn set_kind(&mut self, kind: Option<Kind>) {
+        self.kind = kind.filter(|k| k.topic() == self.topic);
+    }
+
+    /// The last check of the question on screen.
+    pub fn last_grade(&self) -> Option<&Grade> {
+        self.attempt.as_ref().and_then(|a| a.grade.as_ref())
+    }
+
+    /// The answer is hidden in the view: a question is on screen, not yet
+    /// answered right and its working not shown.
+    pub fn hides_answer(&self) -> bool {
+        self.attempt
+            .as_ref()
+            .is_some_and(|a| !a.working_shown && !a.grade.as_ref().is_some_and(|g| g.correct))
+    }
+
+    /// Draws question 1 of `seed` and puts it on screen. Returns false (and
+    /// changes nothing) when the kind is not one of the topic's.
+    fn draw(&mut self, kind: Option<Kind>, difficulty: Difficulty, seed: u64) -> bool {
+        let Ok(mut questions) = practice::generate(self.topic, kind, difficulty, seed, 1) else {
+            return false;
+        };
+        let Some(question) = questions.pop() else {
+            return false;
+        };
+        let Ok(solution) = question.solve() else {
+            return false;
+        };
+        let fields = question.kind().fields().len();
+        self.seed_text = seed.to_string();
+        self.seed_problem = None;
+        self.attempt = Some(Attempt {
+            seed,
+            difficulty,
+            question,
+            solution,
+            inputs: vec![String::new(); fields],
+            grade: None,
+            unreadable: vec![None; fields],
+            hints: 0,
+            working_shown: false,
+            checks: 0,
+            counted_right: false,
+        });
+        true
+    }
+
+    /// A new question from a fresh seed.
+    pub fn new_question(&mut self, seed: u64, view: &mut dyn Practises) {
+        if self.draw(self.kind, self.difficulty, seed) {
+            self.pose(view);
+        }
+    }
+
+    /// Puts the question on screen into the view, answer hidden.
+    fn pose(&self, view: &mut dyn Practises) {
+        if let Some(a) = &self.attempt {
+            view.pose(&a.question.given);
+            view.show_attempt(None);
+        }
+        view.hide_answer(self.hides_answer());
+    }
+
+    /// Types `text` into field `index` (for tests and the panel).
+    pub fn set_input(&mut self, index: usize, text: &str) {
+        if let Some(input) = self.attempt.as_mut().and_then(|a| a.inputs.get_mut(index)) {
+            text.clone_into(input);
+        }
+    }
+
+    /// Reads the student's fields (those that read) and grades them.
+    pub fn check(&mut self, view: &mut dyn Practises) {
+        let Some(a) = &mut self.attempt else { return };
+        let fields = a.question.kind().fields();
+        let mut answers = Vec::new();
+        for (i, (field, text)) in fields.iter().zip(&a.inputs).enumerate() {
+            let read = if text.trim().is_empty() {
+                Ok(None)
+            } else {
+                Value::from_text(field.shape, text).map(Some)
+            };
+            match read {
+                Ok(Some(value)) => answers.push((field.name, value)),
+                Ok(None) => {}
+                Err(problem) => {
+                    if let Some(slot) = a.unreadable.get_mut(i) {
+                        *slot = Some(problem);
+                    }
+                    continue;
+                }
+            }
+            if let Some(slot) = a.unreadable.get_mut(i) {
+                *slot = None;
+            }
+        }
+        let grade = practice::grade(&a.solution, &answers);
+        a.checks += 1;
+        if a.checks == 1 && !a.working_shown {
+            self.score.answered += 1;
+        }
+        if grade.correct && !a.working_shown && !a.counted_right {
+            a.counted_right = true;
+            self.score.right += 1;
+            if a.checks == 1 && a.hints == 0 {
+                self.score.clean += 1;
+            }
+            self.score.streak += 1;
+            self.score.best_streak = self.score.best_streak.max(self.score.streak);
+        } else if !grade.correct {
+            self.score.streak = 0;
+        }
+        a.grade = Some(grade);
+        view.hide_answer(self.hides_answer());
+    }
+
+    /// The student's answers as they read now (blank fields left out).
+    fn answers(a: &Attempt) -> Vec<(&'static str, Value)> {
+        a.question
+            .kind()
+            .fields()
+            .iter()
+            .zip(&a.inputs)
+            .filter(|(_, text)| !text.trim().is_empty())
+            .filter_map(|(field, text)| {
+                Value::from_text(field.shape, text)
+                    .ok()
+                    .map(|v| (field.name, v))
+            })
+            .collect()
+    }
+
+    /// Reveals the next step of the working; a question with a hint is no
+    /// longer clean.
+    pub fn hint(&mut self) {
+        if let Some(a) = &mut self.attempt {
+            a.hints = (a.hints + 1).min(a.solution.steps.len());
+        }
+    }
+
+    /// Reveals the whole working and marks the student's answer in the view.
+    pub fn show_working(&mut self, view: &mut dyn Practises) {
+        let Some(a) = &mut self.attempt else { return };
+        if !a.working_shown && !a.counted_right {
+            if a.checks == 0 {
+                self.score.answered += 1;
+            }
+            self.score.streak = 0;
+        }
+        a.working_shown = true;
+        view.hide_answer(false);
+        let answers = Self::answers(a);
+        view.show_attempt(Some(&answers));
+    }
+
+    /// Clears the score (not the question on screen).
+    pub fn reset_score(&mut self) {
+        self.score = Score::default();
+    }
+
+    /// The panel. `view` is the topic on screen.
+    pub fn ui(&mut self, ui: &mut egui::Ui, view: &mut dyn Practises) {
+        ui.horizontal(|ui| {
+            ui.heading("Practice");
+            ui.label(RichText::new("Ctrl+P").small().weak());
+        });
+        let s = self.score;
+        ui.horizontal_wrapped(|ui| {
+            ui.label(format!(
+                "Score {} of {} \u{b7} clean {} \u{b7} streak {} (best {})",
+                s.right, s.answered, s.clean, s.streak, s.best_streak
+            ));
+            if ui
+                .small_button("Reset score")
+                .on_hover_text("Start counting again; the question on screen stays")
+                .clicked()
+            {
+                self.reset_score();
+            }
+        });
+        ui.separator();
+        self.choice_ui(ui, view);
+        ui.separator();
+        if self.attempt.is_some() {
+            self.question_ui(ui, view);
+        } else {
+            ui.label(
+                "Press New question: its scene comes up in the view with the answer hidden. \
+                 Work it out, type your numbers (decimals or fractions such as 9/16; \u{201c}none\u{201d} \
+                 where there is no value) and press Check.",
+            );
+        }
+    }
+
+    /// Difficulty, kind, seed and New question.
+    fn choice_ui(&mut self, ui: &mut egui::Ui, view: &mut dyn Practises) {
+        ui.horizontal(|ui| {
+            ui.label("Difficulty:");
+            ui.selectable_value(&mut self.difficulty, Difficulty::Exam, "Exam")
+                .on_hover_text("Numbers to do by hand");
+            ui.selectable_value(&mut self.difficulty, Difficulty::Harder, "Harder")
+                .on_hover_text("Any numbers");
+        });
+        ui.horizontal(|ui| {
+            let label = self.kind.map_or("Any kind", Kind::title);
+            egui::ComboBox::from_label("question")
+                .selected_text(label)
+                .width(200.0)
+                .show_ui(ui, |ui| {
+                    ui.selectable_value(&mut self.kind, None, "Any kind");
+                    for kind in self.topic.kinds() {
+                        ui.selectable_value(&mut self.kind, Some(kind), kind.title());
+                    }
+                });
+        });
+        ui.horizontal(|ui| {
+            if ui
+                .button("New question")
+                .on_hover_text("Draw a question from a new seed")
+                .clicked()
+            {
+                let seed = fresh_seed(ui.ctx());
+                self.new_question(seed, view);
+            }
+            ui.label("Seed:");
+            let response = ui.add(
+                egui::TextEdit::singleline(&mut self.seed_text)
+                    .desired_width(80.0)
+                    .hint_text("number"),
+            );
+            let enter = response.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+            if ui
+                .button("Load")
+                .on_hover_text("Draw the question of this seed again")
+                .clicked()
+                || enter
+            {
+                match self.seed_text.trim().parse::<u64>() {
+                    Ok(seed) => self.new_question(seed, view),
+                    Err(_) => {
+                        self.seed_problem =
+                            Some("A seed is a whole number such as 1234.".to_owned());
+                    }
+                }
+            }
+        });
+        if let Some(problem) = &self.seed_problem {
+            ui.colored_label(WRONG, problem);
+        }
+    }
+
+    /// The question, the fields, Check / Hint / Show working and the working.
+    fn question_ui(&mut self, ui: &mut egui::Ui, view: &mut dyn Practises) {
+        let Some(a) = &mut self.attempt else { return };
+        ui.label(RichText::new(a.question.kind().title()).strong());
+        ui.label(a.question.prompt());
+        ui.add_space(4.0);
+        let fields = a.question.kind().fields();
+        let mut submit = false;
+        for (i, field) in fields.iter().enumerate() {
+            let label = ui.label(field.label);
+            let Some(input) = a.inputs.get_mut(i) else {
+                continue;
+            };
+            let mark = a.grade.as_ref().and_then(|g| g.fields.get(i));
+            let problem = a.unreadable.get(i).and_then(Option::as_ref);
+            ui.horizontal(|ui| {
+                let response = ui
+                    .add(
+                        egui::TextEdit::singleline(input)
+                            .desired_width((ui.available_width() - 96.0).max(80.0))
+                            .hint_text(hint_text(field)),
+                    )
+                    .labelled_by(label.id);
+                if response.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter)) {
+                    submit = true;
+                }
+                match (problem, mark) {
+                    (Some(_), _) => {
+                        ui.colored_label(WRONG, "unreadable");
+                    }
+                    (None, Some(m)) if m.correct => {
+                        ui.colored_label(RIGHT, "right");
+                    }
+                    (None, Some(m)) if m.given.is_none() => {
+                        ui.colored_label(WRONG, "not answered");
+                    }
+                    (None, Some(_)) => {
+                        ui.colored_label(WRONG, "wrong");
+                    }
+                    (None, None) => {}
+                }
+            });
+            if let Some(problem) = problem {
+                ui.label(RichText::new(problem).small().color(WRONG));
+            }
+        }
+        let steps = a.solution.steps.len();
+        let (hints, working_shown) = (a.hints, a.working_shown);
+        let mut hint = false;
+        let mut show = false;
+        ui.horizontal(|ui| {
+            if ui
+                .button("Check")
+                .on_hover_text("Mark each field right or wrong (Enter in a field)")
+                .clicked()
+            {
+                submit = true;
+            }
+            let more_hints = hints < steps && !working_shown;
+            if ui
+                .add_enabled(
+                    more_hints,
+                    egui::Button::new(format!("Hint ({hints} of {steps})")),
+                )
+                .on_hover_text("Show the next step of the working; the question is then no longer clean")
+                .clicked()
+            {
+                hint = true;
+            }
+            if ui
+                .add_enabled(!working_shown, egui::Button::new("Show working"))
+                .on_hover_text("Show every step with the numbers, and your answer beside the right one in the view")
+                .clicked()
+            {
+                show = true;
+            }
+        });
+        if submit {
+            self.check(view);
+        }
+        if hint {
+            self.hint();
+        }
+        if show {
+            self.show_working(view);
+        }
+        let Some(a) = &self.attempt else { return };
+        if let Some(grade) = &a.grade {
+            let right = grade.fields.iter().filter(|f| f.correct).count();
+            if grade.correct {
+                ui.colored_label(RIGHT, RichText::new("All right.").strong());
+            } else {
+                ui.colored_label(WRONG, format!("{right} of {} right.", grade.fields.len()));
+                if let Some(step) = &grade.first_wrong_step {
+                    ui.label(RichText::new(format!("First wrong step: {step}")).color(WRONG));
+                }
+            }
+        }
+        let shown = if a.working_shown {
+            a.solution.steps.len()
+        } else {
+            a.hints
+        };
+        if shown > 0 {
+            ui.add_space(4.0);
+            ui.label(RichText::new(if a.working_shown { "Working" } else { "Hints" }).strong());
+            let wrong_at = a.grade.as_ref().and_then(|g| g.first_wrong_index);
+            for (n, step) in a.solution.steps.iter().take(shown).enumerate() {
+                let text = RichText::new(format!("{}. {}", n + 1, step.text));
+                ui.label(if Some(n) == wrong_at {
+                    text.color(WRONG)
+                } else {
+                    text
+                });
+            }
+        }
+        if a.working_shown {
+            ui.add_space(4.0);
+            let answer: Vec<String> = a
+                .solution
+                .answer
+                .iter()
+                .map(|(f, v)| format!("{} = {}", f.name, v.text()))
+                .collect();
+            ui.label(RichText::new(format!("Answer: {}", answer.join("; "))).strong());
+        }
+        ui.label(
+            RichText::new(format!(
+                "Seed {} \u{b7} {} \u{b7} {}",
+                a.seed,
+                a.difficulty.id(),
+                a.question.kind().id()
+            ))
+            .small()
+            .weak(),
+        );
+    }
+}
+
+/// What a field's empty box says.
+fn hint_text(field: &Field) -> &'static str {
+    match field.shape {
+        practice::Shape::Number => "e.g. -10 or 9/16",
+        practice::Shape::Count => "a whole number",
+        practice::Shape::Point | practice::Shape::Direction => "x, y, z",
+        practice::Shape::Name(_) => "miss, behind, outside, inside",
+        practice::Shape::List => "w1, w2, \u{2026}",
+    }
+}
+
+/// A seed for a new question: from the clock, different each press.
+fn fresh_seed(ctx: &egui::Context) -> u64 {
+    let now = web_time::SystemTime::now()
+        .duration_since(web_time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos() as u64);
+    (now ^ ctx.cumulative_pass_nr().wrapping_mul(0x9E37_79B9_7F4A_7C15)) % 1_000_000
+}
+
+#[cfg(test)]
+mod tests {
+    use std::collections::BTreeSet;
+
+    use gfxlab_core::practice::{Difficulty, Topic, generate};
+
+    use super::*;
+
+    /// Every prompt, label, step and answer a question can show, for all
+    /// kinds at both difficulties.
+    fn every_text() -> Vec<String> {
+        let mut texts = Vec::new();
+        for topic in Topic::ALL {
+            for difficulty in Difficulty::ALL {
+                for q in generate(topic, None, difficulty, 1, 60).unwrap() {
+                    texts.push(q.prompt());
+                    texts.push(q.kind().title().to_owned());
+                    let solution = q.solve().unwrap();
+                    for step in &solution.steps {
+                        texts.push(step.text.clone());
+                        texts.push(step.formula.clone());
+                    }
+                    for (field, value) in &solution.answer {
+                        texts.push(field.label.to_owned());
+                        texts.push(hint_text(field).to_owned());
+                        texts.push(value.text());
+                    }
+                }
+            }
+        }
+        texts
+    }
+
+    #[test]
+    fn every_practice_text_has_its_glyphs_in_the_apps_font() {
+        let ctx = egui::Context::default();
+        // The fonts are loaded by the first pass.
+        let mut output = ctx.run_ui(egui::RawInput::default(), |_| {});
+        output.textures_delta.clear();
+        let font = egui::FontId::proportional(14.0);
+        let mut missing = BTreeSet::new();
+        ctx.fonts_mut(|fonts| {
+            for text in every_text() {
+                for c in text.chars() {
+                    if !fonts.has_glyph(&font, c) {
+                        missing.insert(c);
+                    }
+                }
+            }
+        });
+        assert!(missing.is_empty(), "no glyph for {missing:?}");
+    }
+}

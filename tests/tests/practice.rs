@@ -1,0 +1,248 @@
+//! Practice mode in the app: the panel in each exam topic before a check,
+//! after a wrong check and with the working shown; the answer hidden in the
+//! views until then; Ctrl+P; the score saved and restored.
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable as _;
+use gfxlab::state::practice::SavedQuestion;
+use gfxlab::topics::ray::RayTopic;
+use gfxlab::topics::subdivision::SubdivisionTopic;
+use gfxlab::{AppState, GfxApp};
+use gfxlab_core::practice::{Kind, Value};
+use gfxlab_tests::{app_harness, snapshot_options};
+
+/// Wide enough for the topic list, the controls, the practice panel and a
+/// view between them.
+const SIZE: egui::Vec2 = egui::vec2(1400.0, 820.0);
+
+fn harness_on(topic: &str) -> Harness<'static, GfxApp> {
+    let mut state = AppState {
+        topic: topic.to_owned(),
+        ..AppState::default()
+    };
+    state.practice.open = true;
+    let mut harness = app_harness(state, SIZE);
+    harness.run();
+    harness
+}
+
+/// Draws the question of `seed` of `kind` in the topic on screen.
+fn pose(harness: &mut Harness<'static, GfxApp>, kind: Kind, seed: u64) {
+    harness
+        .state_mut()
+        .with_practice(|panel, view| {
+            panel.set_kind(Some(kind));
+            panel.new_question(seed, view);
+        })
+        .expect("the topic takes practice questions");
+    harness.run();
+}
+
+/// The working's answers, as text a student would type.
+fn typed_answers(harness: &mut Harness<'static, GfxApp>) -> Vec<String> {
+    harness
+        .state_mut()
+        .with_practice(|panel, _| {
+            let question = panel.question().expect("a question is on screen");
+            let solution = question.solve().expect("it has a working");
+            solution
+                .answer
+                .iter()
+                .map(|(_, v)| match v {
+                    Value::Nothing => "none".to_owned(),
+                    other => other.text(),
+                })
+                .collect()
+        })
+        .expect("practice")
+}
+
+fn type_in(harness: &mut Harness<'static, GfxApp>, answers: &[String]) {
+    harness
+        .state_mut()
+        .with_practice(|panel, _| {
+            for (i, text) in answers.iter().enumerate() {
+                panel.set_input(i, text);
+            }
+        })
+        .expect("practice");
+    harness.run();
+}
+
+fn check(harness: &mut Harness<'static, GfxApp>) {
+    harness.get_by_label("Check").click();
+    harness.run();
+}
+
+/// The three pictures of one topic: before checking, after a check with
+/// field `wrong` off, and with the working shown.
+fn three_snapshots(topic: &str, kind: Kind, seed: u64, wrong: usize, wrong_text: &str) {
+    let mut harness = harness_on(topic);
+    pose(&mut harness, kind, seed);
+    harness.snapshot_options(format!("practice_{topic}_question"), &snapshot_options());
+
+    let mut answers = typed_answers(&mut harness);
+    wrong_text.clone_into(&mut answers[wrong]);
+    type_in(&mut harness, &answers);
+    check(&mut harness);
+    let first_wrong = harness
+        .state_mut()
+        .with_practice(|panel, _| panel.last_grade().and_then(|g| g.first_wrong_step.clone()))
+        .expect("practice")
+        .expect("a wrong field names its step");
+    assert!(
+        harness
+            .query_by_label_contains("First wrong step")
+            .is_some(),
+        "the panel names the step: {first_wrong}"
+    );
+    harness.snapshot_options(format!("practice_{topic}_wrong"), &snapshot_options());
+
+    harness.get_by_label("Show working").click();
+    harness.run();
+    harness.snapshot_options(format!("practice_{topic}_working"), &snapshot_options());
+}
+
+#[test]
+fn ray_practice_hides_the_answer_until_checked_and_marks_the_students_roots() {
+    three_snapshots("ray", Kind::RaySolve, 11, 4, "123");
+}
+
+#[test]
+fn sphere_practice_snapshots() {
+    three_snapshots("sphere", Kind::SphereLevel, 4, 0, "17");
+}
+
+#[test]
+fn subdivision_practice_snapshots() {
+    three_snapshots("subdivision", Kind::EvWeights, 2, 0, "-1/16, 0, 0, 0");
+}
+
+#[test]
+fn the_answer_shows_in_the_ray_views_only_after_a_right_check() {
+    let mut harness = harness_on("ray");
+    pose(&mut harness, Kind::RaySolve, 11);
+    let hidden = |h: &Harness<'static, GfxApp>| {
+        h.state().topic::<RayTopic>().intersection().is_some()
+            && h.query_by_label("Practice: the answer is hidden until you check it")
+                .is_some()
+    };
+    assert!(hidden(&harness));
+    let answers = typed_answers(&mut harness);
+    // The scene in the view is the question's.
+    let given = harness
+        .state_mut()
+        .with_practice(|panel, _| panel.question().map(|q| q.given.clone()))
+        .flatten()
+        .expect("a question");
+    let gfxlab_core::practice::Given::RaySolve(query) = given else {
+        panic!("a ray question")
+    };
+    assert_eq!(harness.state().topic::<RayTopic>().query(), &query);
+
+    type_in(&mut harness, &answers);
+    check(&mut harness);
+    assert!(!hidden(&harness), "a right answer shows the views again");
+    let score = harness
+        .state_mut()
+        .with_practice(|panel, _| panel.score())
+        .expect("practice");
+    assert_eq!(
+        (score.answered, score.right, score.clean, score.streak),
+        (1, 1, 1, 1)
+    );
+
+    // Ctrl+P closes the panel; the state saves its score and question.
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::P);
+    harness.run();
+    assert!(!harness.state().practice_open());
+    assert!(harness.query_by_label("Show working").is_none());
+    let saved = harness.state().state();
+    assert_eq!(saved.practice.ray.score.right, 1);
+    assert_eq!(
+        saved.practice.ray.question,
+        Some(SavedQuestion {
+            kind: "ray.solve".into(),
+            difficulty: "exam".into(),
+            seed: 11
+        })
+    );
+    // A link never carries the score.
+    let link = harness.state().link().fragment();
+    assert!(!link.contains("practice"), "{link}");
+
+    // Restored: the same question and score.
+    let mut restored = app_harness(saved, SIZE);
+    restored.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::P);
+    restored.run();
+    let (score, seed) = restored
+        .state_mut()
+        .with_practice(|panel, _| (panel.score(), panel.question().map(|q| q.given.clone())))
+        .expect("practice");
+    assert_eq!(score.right, 1);
+    assert_eq!(seed, Some(gfxlab_core::practice::Given::RaySolve(query)));
+}
+
+#[test]
+fn hints_cost_the_clean_mark_and_showing_the_working_ends_the_streak() {
+    let mut harness = harness_on("sphere");
+    pose(&mut harness, Kind::SphereCounts, 9);
+    let answers = typed_answers(&mut harness);
+    harness.get_by_label_contains("Hint (0 of").click();
+    harness.run();
+    assert!(harness.query_by_label_contains("Hint (1 of").is_some());
+    type_in(&mut harness, &answers);
+    check(&mut harness);
+    pose(&mut harness, Kind::SphereCounts, 10);
+    harness.get_by_label("Show working").click();
+    harness.run();
+    let score = harness
+        .state_mut()
+        .with_practice(|panel, _| panel.score())
+        .expect("practice");
+    assert_eq!(
+        (
+            score.answered,
+            score.right,
+            score.clean,
+            score.streak,
+            score.best_streak
+        ),
+        (2, 1, 0, 0, 1)
+    );
+    harness.get_by_label("Reset score").click();
+    harness.run();
+    let score = harness
+        .state_mut()
+        .with_practice(|panel, _| panel.score())
+        .expect("practice");
+    assert_eq!(score, gfxlab::state::practice::Score::default());
+}
+
+#[test]
+fn a_face_point_question_shows_its_net_then_the_new_point_beside_the_students() {
+    let mut harness = harness_on("subdivision");
+    pose(&mut harness, Kind::FacePoint, 3);
+    assert!(
+        harness
+            .state()
+            .topic::<SubdivisionTopic>()
+            .shows_practice_points()
+    );
+    harness.snapshot_options("practice_subdivision_net_question", &snapshot_options());
+    // The midpoint of the face, a common slip: the heights are left out.
+    type_in(&mut harness, &["1.5, 0, 1.5".to_owned()]);
+    check(&mut harness);
+    harness.get_by_label("Show working").click();
+    harness.run();
+    harness.snapshot_options("practice_subdivision_net_working", &snapshot_options());
+    // Closing the panel brings the mesh back.
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::P);
+    harness.run();
+    assert!(
+        !harness
+            .state()
+            .topic::<SubdivisionTopic>()
+            .shows_practice_points()
+    );
+}
