@@ -269,7 +269,9 @@ impl<T: 'static> Dialog<T> {
 
 /// The card rfd (0.15) puts on the page for a dialog. Its Cancel button only
 /// takes the card off the page: the dialog's future never answers. So a
-/// dialog whose card was seen and is gone before it answered was cancelled.
+/// dialog whose card is gone before it answered was cancelled, once the card
+/// was seen or has had time to come up (a Cancel faster than the app's next
+/// look at the page is still seen as one).
 #[cfg(target_arch = "wasm32")]
 mod page {
     use std::cell::Cell;
@@ -278,13 +280,28 @@ mod page {
     /// The id rfd gives the card's overlay.
     const OVERLAY_ID: &str = "rfd-overlay";
 
-    #[derive(Default)]
+    /// How long rfd may take to put its card on the page: it does so when
+    /// the dialog's task first runs, within a frame of the dialog opening.
+    const COMES_UP_WITHIN: std::time::Duration = std::time::Duration::from_millis(300);
+
     pub struct Card {
         /// Set by the dialog's task once the card answered (OK, a file, a
         /// download).
         pub answered: Rc<Cell<bool>>,
         /// The card has been on the page.
         seen: Cell<bool>,
+        /// When the dialog was opened.
+        opened: web_time::Instant,
+    }
+
+    impl Default for Card {
+        fn default() -> Self {
+            Self {
+                answered: Rc::default(),
+                seen: Cell::new(false),
+                opened: web_time::Instant::now(),
+            }
+        }
     }
 
     /// The card took the keyboard: give it back to the app's canvas, so
@@ -309,7 +326,8 @@ mod page {
             if on_page {
                 self.seen.set(true);
             }
-            self.seen.get() && !on_page && !self.answered.get()
+            let had_time = self.seen.get() || self.opened.elapsed() >= COMES_UP_WITHIN;
+            had_time && !on_page && !self.answered.get()
         }
     }
 }
