@@ -86,7 +86,9 @@ impl GfxApp {
         let saved = restore_state(cc.storage);
         let render_state = cc.wgpu_render_state.clone();
         let Some(text) = link else {
-            return Self::from_state(&cc.egui_ctx, render_state, saved);
+            let mut app = Self::from_state(&cc.egui_ctx, render_state, saved);
+            app.pose_saved_questions();
+            return app;
         };
         let parsed = crate::files::read_link_text(text)
             .and_then(|text| Link::parse(&text).map_err(|e| e.to_string()));
@@ -253,6 +255,29 @@ impl GfxApp {
         let which = view.practice_topic();
         let panel = self.practice.iter_mut().find(|p| p.topic() == which)?;
         Some(act(panel, view))
+    }
+
+    /// With the practice panel open, puts each saved question's scene back
+    /// into its topic's view (on a start without a link: a link's scene is
+    /// never replaced).
+    pub fn pose_saved_questions(&mut self) {
+        if !self.practice_open {
+            return;
+        }
+        for topic in &mut self.topics {
+            if let Some(view) = topic.practises() {
+                let which = view.practice_topic();
+                if let Some(question) = self
+                    .practice
+                    .iter()
+                    .find(|p| p.topic() == which)
+                    .and_then(PracticePanel::question)
+                {
+                    view.pose(&question.given);
+                }
+            }
+        }
+        self.sync_practice();
     }
 
     /// Shows or hides the practice panel (Ctrl+P). Closing it shows every

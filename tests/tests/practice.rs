@@ -246,3 +246,26 @@ fn a_face_point_question_shows_its_net_then_the_new_point_beside_the_students() 
             .shows_practice_points()
     );
 }
+
+#[test]
+fn a_saved_question_comes_back_with_its_scene() {
+    let mut harness = harness_on("subdivision");
+    pose(&mut harness, Kind::EdgePoint, 5);
+    let saved = harness.state().state();
+    let mut restored = app_harness(saved, SIZE);
+    restored.run();
+    assert!(
+        !restored
+            .state()
+            .topic::<SubdivisionTopic>()
+            .shows_practice_points()
+    );
+    restored.state_mut().pose_saved_questions();
+    restored.run();
+    assert!(
+        restored
+            .state()
+            .topic::<SubdivisionTopic>()
+            .shows_practice_points()
+    );
+}
