@@ -30,6 +30,15 @@ pub fn params_title(p: &Params) -> String {
 }
 
 pub fn view_bar_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
+    if topic.practice_scene.is_some() {
+        ui.label(
+            egui::RichText::new(
+                "Practice: the question's points (close the panel, Ctrl+P, for the mesh)",
+            )
+            .strong(),
+        );
+        return;
+    }
     // Wrapped, and the build's progress and Cancel first, so they stay in
     // sight however narrow the view is.
     ui.horizontal_wrapped(|ui| {
