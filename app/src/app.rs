@@ -267,13 +267,8 @@ impl GfxApp {
         for topic in &mut self.topics {
             if let Some(view) = topic.practises() {
                 let which = view.practice_topic();
-                if let Some(question) = self
-                    .practice
-                    .iter()
-                    .find(|p| p.topic() == which)
-                    .and_then(PracticePanel::question)
-                {
-                    view.pose(&question.given);
+                if let Some(panel) = self.practice.iter().find(|p| p.topic() == which) {
+                    panel.pose(view);
                 }
             }
         }

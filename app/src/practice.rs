@@ -23,10 +23,13 @@ const WRONG: Color32 = Color32::from_rgb(235, 100, 100);
 pub trait Practises {
     /// The exam topic whose questions it takes.
     fn practice_topic(&self) -> Topic;
-    /// Show the question's scene (for the kinds that have one) with the
-    /// answer-revealing parts hidden. Undo brings the scene before back.
-    fn pose(&mut self, given: &Given);
-    /// Show or hide the parts of the view that give the answer away.
+    /// Show the question's scene (for the kinds that have one); `solution`
+    /// is its working, for what is drawn once it is answered. Undo brings
+    /// the scene before back.
+    fn pose(&mut self, given: &Given, solution: &Solution);
+    /// Show or hide the parts of the view that give the answer away (the
+    /// shell calls it every frame: hidden while the panel is open on an
+    /// unanswered question of the topic).
     fn hide_answer(&mut self, hidden: bool);
     /// After the working is shown: mark the student's answers in the view
     /// beside the right ones (`None` clears the marks).
@@ -123,6 +126,15 @@ impl PracticePanel {
         self.attempt.as_ref().map(|a| &a.question)
     }
 
+    /// Puts the question on screen, if any, into the view: its scene, and
+    /// no marks of an earlier answer.
+    pub fn pose(&self, view: &mut dyn Practises) {
+        if let Some(a) = &self.attempt {
+            view.pose(&a.question.given, &a.solution);
+            view.show_attempt(None);
+        }
+    }
+
     /// The score so far.
     pub fn score(&self) -> Score {
         self.score
@@ -184,15 +196,6 @@ impl PracticePanel {
         }
     }
 
-    /// Puts the question on screen into the view, answer hidden.
-    fn pose(&self, view: &mut dyn Practises) {
-        if let Some(a) = &self.attempt {
-            view.pose(&a.question.given);
-            view.show_attempt(None);
-        }
-        view.hide_answer(self.hides_answer());
-    }
-
     /// Types `text` into field `index` (for tests and the panel).
     pub fn set_input(&mut self, index: usize, text: &str) {
         if let Some(input) = self.attempt.as_mut().and_then(|a| a.inputs.get_mut(index)) {
@@ -201,30 +204,10 @@ impl PracticePanel {
     }
 
     /// Reads the student's fields (those that read) and grades them.
-    pub fn check(&mut self, view: &mut dyn Practises) {
+    pub fn check(&mut self) {
         let Some(a) = &mut self.attempt else { return };
-        let fields = a.question.kind().fields();
-        let mut answers = Vec::new();
-        for (i, (field, text)) in fields.iter().zip(&a.inputs).enumerate() {
-            let read = if text.trim().is_empty() {
-                Ok(None)
-            } else {
-                Value::from_text(field.shape, text).map(Some)
-            };
-            match read {
-                Ok(Some(value)) => answers.push((field.name, value)),
-                Ok(None) => {}
-                Err(problem) => {
-                    if let Some(slot) = a.unreadable.get_mut(i) {
-                        *slot = Some(problem);
-                    }
-                    continue;
-                }
-            }
-            if let Some(slot) = a.unreadable.get_mut(i) {
-                *slot = None;
-            }
-        }
+        let (answers, unreadable) = Self::read_inputs(a);
+        a.unreadable = unreadable;
         let grade = practice::grade(&a.solution, &answers);
         a.checks += 1;
         if a.checks == 1 && !a.working_shown {
@@ -242,23 +225,28 @@ impl PracticePanel {
             self.score.streak = 0;
         }
         a.grade = Some(grade);
-        view.hide_answer(self.hides_answer());
     }
 
-    /// The student's answers as they read now (blank fields left out).
-    fn answers(a: &Attempt) -> Vec<(&'static str, Value)> {
-        a.question
-            .kind()
-            .fields()
-            .iter()
-            .zip(&a.inputs)
-            .filter(|(_, text)| !text.trim().is_empty())
-            .filter_map(|(field, text)| {
-                Value::from_text(field.shape, text)
-                    .ok()
-                    .map(|v| (field.name, v))
-            })
-            .collect()
+    /// The student's answers as they read now (blank fields left out), and
+    /// for each field why it could not be read, if it could not.
+    fn read_inputs(a: &Attempt) -> (Vec<(&'static str, Value)>, Vec<Option<String>>) {
+        let mut answers = Vec::new();
+        let mut unreadable = Vec::new();
+        for (field, text) in a.question.kind().fields().iter().zip(&a.inputs) {
+            let problem = if text.trim().is_empty() {
+                None
+            } else {
+                match Value::from_text(field.shape, text) {
+                    Ok(value) => {
+                        answers.push((field.name, value));
+                        None
+                    }
+                    Err(problem) => Some(problem),
+                }
+            };
+            unreadable.push(problem);
+        }
+        (answers, unreadable)
     }
 
     /// Reveals the next step of the working; a question with a hint is no
@@ -279,8 +267,7 @@ impl PracticePanel {
             self.score.streak = 0;
         }
         a.working_shown = true;
-        view.hide_answer(false);
-        let answers = Self::answers(a);
+        let (answers, _) = Self::read_inputs(a);
         view.show_attempt(Some(&answers));
     }
 
@@ -350,7 +337,7 @@ impl PracticePanel {
                 .on_hover_text("Draw a question from a new seed")
                 .clicked()
             {
-                let seed = fresh_seed(ui.ctx());
+                let seed = seed_from_clock(ui.ctx().cumulative_pass_nr());
                 self.new_question(seed, view);
             }
             ui.label("Seed:");
@@ -458,7 +445,7 @@ impl PracticePanel {
             }
         });
         if submit {
-            self.check(view);
+            self.check();
         }
         if hint {
             self.hint();
@@ -530,12 +517,13 @@ fn hint_text(field: &Field) -> &'static str {
     }
 }
 
-/// A seed for a new question: from the clock, different each press.
-fn fresh_seed(ctx: &egui::Context) -> u64 {
+/// A seed for a new question, from the clock (mixed with `salt`, so that
+/// two presses in one clock tick differ), short enough to type back.
+pub fn seed_from_clock(salt: u64) -> u64 {
     let now = web_time::SystemTime::now()
         .duration_since(web_time::UNIX_EPOCH)
         .map_or(0, |d| d.as_nanos() as u64);
-    (now ^ ctx.cumulative_pass_nr().wrapping_mul(0x9E37_79B9_7F4A_7C15)) % 1_000_000
+    (now ^ salt.wrapping_mul(0x9E37_79B9_7F4A_7C15)) % 1_000_000
 }
 
 #[cfg(test)]

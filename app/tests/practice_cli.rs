@@ -40,6 +40,21 @@ fn refused(args: &[&str], needles: &[&str]) {
     }
 }
 
+/// `practice grade` of these files is refused as [`refused`] says.
+fn grade_refused(questions: &str, answers: &str, needles: &[&str]) {
+    refused(
+        &[
+            "practice",
+            "grade",
+            "--questions",
+            questions,
+            "--answers",
+            answers,
+        ],
+        needles,
+    );
+}
+
 #[test]
 fn practice_json_follows_the_contract_and_the_seed_gives_the_same_questions() {
     let args = [
@@ -228,44 +243,18 @@ fn bad_files_and_fields_exit_2_naming_the_file_and_the_field() {
         &json!({"answers": {"q1": {"segments": 31}}}),
     );
     let missing = temp_path("no-such-file.json").display().to_string();
-    refused(
-        &[
-            "practice",
-            "grade",
-            "--questions",
-            &missing,
-            "--answers",
-            &answers,
-        ],
-        &["no-such-file.json"],
-    );
+    grade_refused(&missing, &answers, &["no-such-file.json"]);
     let broken = temp_path("broken.json");
     std::fs::write(&broken, "{\"questions\": [").unwrap();
     let broken = broken.display().to_string();
-    refused(
-        &[
-            "practice",
-            "grade",
-            "--questions",
-            &broken,
-            "--answers",
-            &answers,
-        ],
-        &["broken.json", "not valid JSON"],
-    );
+    grade_refused(&broken, &answers, &["broken.json", "not valid JSON"]);
     let unknown_kind = write(
         "unknown-kind.json",
         &json!({"questions": [{"id": "q1", "kind": "sphere.cube", "given": {}}]}),
     );
-    refused(
-        &[
-            "practice",
-            "grade",
-            "--questions",
-            &unknown_kind,
-            "--answers",
-            &answers,
-        ],
+    grade_refused(
+        &unknown_kind,
+        &answers,
         &["unknown-kind.json", "questions[0].kind", "sphere.cube"],
     );
     let bad_given = write(
@@ -273,30 +262,18 @@ fn bad_files_and_fields_exit_2_naming_the_file_and_the_field() {
         &json!({"questions": [{"id": "q1", "kind": "ray.solve",
             "given": {"eye": [0, 0, 0], "dir": [0, 0, 0], "center": [0, 0, 5], "radius": 1}}]}),
     );
-    refused(
-        &[
-            "practice",
-            "grade",
-            "--questions",
-            &bad_given,
-            "--answers",
-            &answers,
-        ],
+    grade_refused(
+        &bad_given,
+        &answers,
         &["bad-given.json", "questions[0].given.dir", "zero vector"],
     );
     let unknown_field = write(
         "unknown-field.json",
         &json!({"answers": {"q1": {"segments": 31, "m": 31}}}),
     );
-    refused(
-        &[
-            "practice",
-            "grade",
-            "--questions",
-            &good,
-            "--answers",
-            &unknown_field,
-        ],
+    grade_refused(
+        &good,
+        &unknown_field,
         &[
             "unknown-field.json",
             "answers.q1.m",
@@ -307,32 +284,16 @@ fn bad_files_and_fields_exit_2_naming_the_file_and_the_field() {
         "bad-value.json",
         &json!({"answers": {"q1": {"segments": "thirty"}}}),
     );
-    refused(
-        &[
-            "practice",
-            "grade",
-            "--questions",
-            &good,
-            "--answers",
-            &bad_value,
-        ],
+    grade_refused(
+        &good,
+        &bad_value,
         &["bad-value.json", "answers.q1.segments", "whole number"],
     );
     let unknown_id = write(
         "unknown-id.json",
         &json!({"answers": {"q9": {"segments": 31}}}),
     );
-    refused(
-        &[
-            "practice",
-            "grade",
-            "--questions",
-            &good,
-            "--answers",
-            &unknown_id,
-        ],
-        &["unknown-id.json", "answers.q9"],
-    );
+    grade_refused(&good, &unknown_id, &["unknown-id.json", "answers.q9"]);
     refused(
         &["practice", "--topic", "sphere", "--kind", "ray.solve"],
         &["ray.solve is a question of topic ray"],

@@ -93,7 +93,9 @@ pub fn practice(args: &PracticeArgs) -> Result<(), Failure> {
             args.count
         )));
     }
-    let seed = args.seed.unwrap_or_else(seed_from_clock);
+    let seed = args
+        .seed
+        .unwrap_or_else(|| crate::practice::seed_from_clock(0));
     let questions = practice::generate(topic, kind, difficulty, seed, args.count)
         .map_err(|e| Failure::input(format!("--kind: {}", e.message)))?;
     let text = if args.json {
@@ -105,14 +107,6 @@ pub fn practice(args: &PracticeArgs) -> Result<(), Failure> {
     };
     print(&text);
     Ok(())
-}
-
-/// A seed from the clock, for a command that was given none.
-fn seed_from_clock() -> u64 {
-    std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0, |d| d.as_secs() ^ u64::from(d.subsec_nanos()))
-        % 1_000_000
 }
 
 /// Prints `text`; a reader that stops early (`| head`) is not an error.

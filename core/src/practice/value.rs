@@ -103,31 +103,10 @@ impl Value {
             return Ok(Value::Nothing);
         }
         let wrong = || format!("expected {}, got {json}", shape.describe());
-        match shape {
-            Shape::Number => json_scalar(json).map(Value::Number).ok_or_else(wrong),
-            Shape::Count => json_scalar(json)
-                .and_then(whole)
-                .map(Value::Count)
-                .ok_or_else(wrong),
-            Shape::Point | Shape::Direction => {
-                let list = json.as_array().ok_or_else(wrong)?;
-                let coordinates: Option<Vec<f64>> = list.iter().map(json_scalar).collect();
-                coordinates
-                    .and_then(|c| <[f64; 3]>::try_from(c).ok())
-                    .map(Value::Vector)
-                    .ok_or_else(wrong)
-            }
-            Shape::Name(names) => json
-                .as_str()
-                .and_then(|s| name_in(names, s))
-                .map(Value::Name)
-                .ok_or_else(wrong),
-            Shape::List => {
-                let list = json.as_array().ok_or_else(wrong)?;
-                let numbers: Option<Vec<f64>> = list.iter().map(json_scalar).collect();
-                numbers.map(Value::List).ok_or_else(wrong)
-            }
-        }
+        let numbers = json
+            .as_array()
+            .and_then(|list| list.iter().map(json_scalar).collect());
+        shaped(shape, json_scalar(json), numbers, json.as_str()).ok_or_else(wrong)
     }
 
     /// The value read from what a student typed in a field of `shape`:
@@ -139,28 +118,11 @@ impl Value {
             return Ok(Value::Nothing);
         }
         let wrong = || format!("expected {}, got \"{text}\"", shape.describe());
-        let numbers = || -> Option<Vec<f64>> {
-            let inner = text
-                .trim_start_matches(['(', '['])
-                .trim_end_matches([')', ']']);
-            inner
-                .split([',', ';'])
-                .map(parse_number)
-                .collect::<Option<Vec<f64>>>()
-        };
-        match shape {
-            Shape::Number => parse_number(text).map(Value::Number).ok_or_else(wrong),
-            Shape::Count => parse_number(text)
-                .and_then(whole)
-                .map(Value::Count)
-                .ok_or_else(wrong),
-            Shape::Point | Shape::Direction => numbers()
-                .and_then(|c| <[f64; 3]>::try_from(c).ok())
-                .map(Value::Vector)
-                .ok_or_else(wrong),
-            Shape::Name(names) => name_in(names, text).map(Value::Name).ok_or_else(wrong),
-            Shape::List => numbers().map(Value::List).ok_or_else(wrong),
-        }
+        let inner = text
+            .trim_start_matches(['(', '['])
+            .trim_end_matches([')', ']']);
+        let numbers = inner.split([',', ';']).map(parse_number).collect();
+        shaped(shape, parse_number(text), numbers, Some(text)).ok_or_else(wrong)
     }
 
     /// Whether `given` is right for this expected value, for a field of
@@ -186,6 +148,25 @@ impl Value {
             }
             _ => false,
         }
+    }
+}
+
+/// A value of `shape` from what was read of an answer: it as one number,
+/// as a list of numbers, as a name (each `None` where it is not one).
+fn shaped(
+    shape: Shape,
+    scalar: Option<f64>,
+    numbers: Option<Vec<f64>>,
+    name: Option<&str>,
+) -> Option<Value> {
+    match shape {
+        Shape::Number => scalar.map(Value::Number),
+        Shape::Count => scalar.and_then(whole).map(Value::Count),
+        Shape::Point | Shape::Direction => numbers
+            .and_then(|c| <[f64; 3]>::try_from(c).ok())
+            .map(Value::Vector),
+        Shape::Name(names) => name.and_then(|s| name_in(names, s)).map(Value::Name),
+        Shape::List => numbers.map(Value::List),
     }
 }
 

@@ -7,7 +7,7 @@
 
 use glam::DVec3;
 
-use super::{Case, Precision, RayError, RaySphereQuery, Solver, exam_normal, intersect};
+use super::{Case, Precision, Quadratic, RayError, RaySphereQuery, Solver, exam_normal, intersect};
 use crate::practice::value::{format_number, format_vector};
 use crate::practice::{Difficulty, Draw, Field, PracticeError, Shape, Solution, Step, Value};
 use crate::practice::{draw_number, draw_vector};
@@ -333,7 +333,9 @@ pub fn draw(difficulty: Difficulty, draw: &mut Draw) -> RaySphereQuery {
         // An eye on the sphere itself (c = 0) is left out: a root of 0 is
         // a corner case, not an exam question.
         let on_sphere = found.quadratic.c == 0.0;
-        if found.case == case && !on_sphere && (difficulty == Difficulty::Harder || by_hand(&query))
+        if found.case == case
+            && !on_sphere
+            && (difficulty == Difficulty::Harder || by_hand(&found.quadratic))
         {
             return query;
         }
@@ -344,22 +346,19 @@ pub fn draw(difficulty: Difficulty, draw: &mut Draw) -> RaySphereQuery {
 /// The four cases, in the exam's order.
 const CASES: [Case; 4] = Case::ALL;
 
-/// Whole-number inputs whose discriminant is a perfect square and whose
-/// roots are whole numbers or halves (`−b ± √disc` divisible by `a`), or a
-/// miss.
-fn by_hand(q: &RaySphereQuery) -> bool {
-    let to_int = |x: f64| x as i64;
-    let d = q.direction.to_array().map(to_int);
-    let f = (q.eye - q.centre).to_array().map(to_int);
-    let r = to_int(q.radius);
-    let dot = |u: [i64; 3], v: [i64; 3]| u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
-    let (a, b, c) = (dot(d, d), 2 * dot(f, d), dot(f, f) - r * r);
-    let disc = b * b - 4 * a * c;
-    if disc < 0 {
+/// The quadratic of a whole-number scene, as the solver gave it (exact in
+/// `f64` for numbers this small), has a perfect-square discriminant and
+/// roots that are whole numbers or halves (`−b ± √disc` divisible by `a`),
+/// or no roots at all.
+fn by_hand(quadratic: &Quadratic) -> bool {
+    let Quadratic {
+        a, b, discriminant, ..
+    } = *quadratic;
+    if discriminant < 0.0 {
         return true;
     }
-    let s = disc.isqrt();
-    s * s == disc && (-b - s) % a == 0 && (-b + s) % a == 0
+    let s = discriminant.sqrt();
+    s.fract() == 0.0 && ((-b - s) % a) == 0.0 && ((-b + s) % a) == 0.0
 }
 
 /// A fixed scene of `case`, along the z axis.

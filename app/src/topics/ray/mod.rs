@@ -440,7 +440,11 @@ impl crate::practice::Practises for RayTopic {
         gfxlab_core::practice::Topic::Ray
     }
 
-    fn pose(&mut self, given: &gfxlab_core::practice::Given) {
+    fn pose(
+        &mut self,
+        given: &gfxlab_core::practice::Given,
+        _solution: &gfxlab_core::practice::Solution,
+    ) {
         if let gfxlab_core::practice::Given::RaySolve(query) = given {
             // One undo step back to the scene before; the stable solver in
             // f64, as the working uses.

@@ -562,7 +562,11 @@ impl crate::practice::Practises for SphereTopic {
 
     /// The question's method and budget, with the starting solid on screen
     /// (a split sphere) so that the view does not show the level asked for.
-    fn pose(&mut self, given: &gfxlab_core::practice::Given) {
+    fn pose(
+        &mut self,
+        given: &gfxlab_core::practice::Given,
+        _solution: &gfxlab_core::practice::Solution,
+    ) {
         use gfxlab_core::practice::Given;
         let (method, budget) = match *given {
             // A budget below the solid's faces cannot be planned: the solid

@@ -786,23 +786,24 @@ impl crate::practice::Practises for SubdivisionTopic {
         gfxlab_core::practice::Topic::Subdivision
     }
 
-    fn pose(&mut self, given: &gfxlab_core::practice::Given) {
-        use gfxlab_core::practice::{Given, Question, Value};
-        let question = Question {
-            id: String::new(),
-            given: given.clone(),
+    fn pose(
+        &mut self,
+        given: &gfxlab_core::practice::Given,
+        solution: &gfxlab_core::practice::Solution,
+    ) {
+        use gfxlab_core::practice::{Given, Value};
+        // Both kinds with points ask for the new `point`.
+        let answer = match solution.value("point") {
+            Some(Value::Vector(p)) => Some(glam::DVec3::from_array(*p)),
+            _ => None,
         };
-        let answer = match question
-            .solve()
-            .ok()
-            .and_then(|s| s.value("point").cloned())
-        {
-            Some(Value::Vector(p)) => glam::DVec3::from_array(p),
-            _ => glam::DVec3::ZERO,
-        };
-        self.practice_scene = match given {
-            Given::EdgePoint(points) => Some(practice_view::PracticeScene::line(points, answer)),
-            Given::FacePoint(grid) => Some(practice_view::PracticeScene::net(grid, answer)),
+        self.practice_scene = match (given, answer) {
+            (Given::EdgePoint(points), Some(answer)) => {
+                Some(practice_view::PracticeScene::line(points, answer))
+            }
+            (Given::FacePoint(grid), Some(answer)) => {
+                Some(practice_view::PracticeScene::net(grid, answer))
+            }
             _ => None,
         };
         self.viewport.request_frame();
