@@ -24,9 +24,8 @@ pub use single_thread::{Checkpoint, LatestWorker};
 #[cfg(not(target_arch = "wasm32"))]
 mod threaded {
     use std::future::Future;
-    use std::sync::Arc;
     use std::sync::atomic::{AtomicU64, Ordering};
-    use std::sync::mpsc;
+    use std::sync::{Arc, Condvar, Mutex, PoisonError, mpsc};
 
     /// One request: its number, what to build, and whom to wake when done.
     struct Request<Req> {
@@ -61,6 +60,9 @@ mod threaded {
         pending: Option<u64>,
         /// How many builds the thread has started (skipped requests not counted).
         started: Arc<AtomicU64>,
+        /// While true the thread starts nothing: requests queue up (see
+        /// [`LatestWorker::hold`]).
+        held: Arc<(Mutex<bool>, Condvar)>,
     }
 
     impl<Req: Send + 'static, Res: Send + 'static> LatestWorker<Req, Res> {
@@ -74,7 +76,9 @@ mod threaded {
             let (outbox, results) = mpsc::channel();
             let latest = Arc::new(AtomicU64::new(0));
             let started = Arc::new(AtomicU64::new(0));
-            let (thread_latest, thread_started) = (Arc::clone(&latest), Arc::clone(&started));
+            let held = Arc::new((Mutex::new(false), Condvar::new()));
+            let (thread_latest, thread_started, thread_held) =
+                (Arc::clone(&latest), Arc::clone(&started), Arc::clone(&held));
             // If the thread cannot be started, the closure and its receiver are
             // dropped and `submit` reports it.
             let _spawned = std::thread::Builder::new()
@@ -82,6 +86,15 @@ mod threaded {
                 .spawn(move || {
                     // Ends when the worker (its sender) is dropped.
                     while let Ok(mut next) = inbox.recv() {
+                        let (lock, released) = &*thread_held;
+                        drop(
+                            released
+                                .wait_while(
+                                    lock.lock().unwrap_or_else(PoisonError::into_inner),
+                                    |held| *held,
+                                )
+                                .unwrap_or_else(PoisonError::into_inner),
+                        );
                         // Only the newest of what has queued up is worth building.
                         while let Ok(newer) = inbox.try_recv() {
                             next = newer;
@@ -114,7 +127,17 @@ mod threaded {
                 latest,
                 pending: None,
                 started,
+                held,
             }
+        }
+
+        /// Holds the thread before its next build (`true`), so requests
+        /// queue up, or lets it go on (`false`), when it builds only the
+        /// newest of them. For tests that need a slow build at any speed.
+        pub fn hold(&mut self, held: bool) {
+            let (lock, released) = &*self.held;
+            *lock.lock().unwrap_or_else(PoisonError::into_inner) = held;
+            released.notify_all();
         }
 
         /// Asks for `request` to be built, replacing (and cancelling) any request
@@ -189,6 +212,9 @@ mod threaded {
         fn drop(&mut self) {
             // Whatever runs now is told to stop; the thread ends with the channel.
             self.latest.fetch_add(1, Ordering::AcqRel);
+            let (lock, released) = &*self.held;
+            *lock.lock().unwrap_or_else(PoisonError::into_inner) = false;
+            released.notify_all();
         }
     }
 }
@@ -252,6 +278,8 @@ mod single_thread {
         /// Woken to go on with the build in the next frame.
         repaint: Option<egui::Context>,
         started: u64,
+        /// See [`LatestWorker::hold`]: no slice runs while true.
+        held: bool,
     }
 
     impl<Req: 'static, Res: 'static> LatestWorker<Req, Res> {
@@ -265,7 +293,14 @@ mod single_thread {
                 begun: false,
                 repaint: None,
                 started: 0,
+                held: false,
             }
+        }
+
+        /// Holds the build (no slice runs while `true`), as the threaded
+        /// worker's `hold`.
+        pub fn hold(&mut self, held: bool) {
+            self.held = held;
         }
 
         /// Starts building `request` at the next poll, dropping any build
@@ -294,6 +329,9 @@ mod single_thread {
         /// Goes on with the build for a slice of this frame; its result
         /// once it is finished.
         pub fn poll(&mut self) -> Option<Result<Res, String>> {
+            if self.held {
+                return None;
+            }
             let build = self.pending.as_mut()?;
             if !self.begun {
                 self.begun = true;

@@ -1207,11 +1207,17 @@ fn the_split_stage_of_a_huge_sphere_is_built_in_the_background() {
 /// Found by the monkey: every budget change near 10 million triangles
 /// started another thread, and the replaced builds ran to the end (twelve
 /// changes left 13 threads and 3.2 GB). One worker builds the newest request
-/// only: replaced builds stop at their next check, queued ones are skipped.
+/// only: replaced builds stop at their next check (the worker's own tests),
+/// queued ones are skipped. The worker is held while the twelve changes
+/// come, standing for a build slower than the frames at any machine's speed.
 #[test]
 fn replaced_sphere_builds_are_skipped_not_piled_up() {
     use gfxlab_core::tessellation::{Base, Method, SphereSpec};
     let mut harness = started_on("sphere", SIZE);
+    harness
+        .state_mut()
+        .topic_mut::<SphereTopic>()
+        .hold_builds(true);
     let bases = [Base::Icosahedron, Base::Octahedron];
     for change in 0..12 {
         let sphere = harness.state_mut().topic_mut::<SphereTopic>();
@@ -1220,13 +1226,22 @@ fn replaced_sphere_builds_are_skipped_not_piled_up() {
         sphere.state.stage = gfxlab::state::sphere::Stage::Split;
         sphere.replan();
         harness.step();
+        assert!(
+            harness.state().topic::<SphereTopic>().is_busy(),
+            "change {change} waits for the worker"
+        );
     }
+    assert_eq!(harness.state().topic::<SphereTopic>().builds_started(), 0);
+    harness
+        .state_mut()
+        .topic_mut::<SphereTopic>()
+        .hold_builds(false);
     wait_for_sphere(&mut harness);
     let sphere = harness.state().topic::<SphereTopic>();
-    assert!(
-        sphere.builds_started() <= 3,
-        "{} of 12 requests were built",
-        sphere.builds_started()
+    assert_eq!(
+        sphere.builds_started(),
+        1,
+        "of 12 requests only the newest was built"
     );
     assert_eq!(
         sphere.shown.as_ref().map(|s| s.spec),

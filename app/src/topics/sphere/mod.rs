@@ -203,6 +203,13 @@ impl SphereTopic {
         self.worker.builds_started()
     }
 
+    /// Holds the background worker (`true`): requests queue up unbuilt
+    /// until it is let go (`false`), when only the newest is built. Tests
+    /// use it to stand for a build slower than any frame.
+    pub fn hold_builds(&mut self, held: bool) {
+        self.worker.hold(held);
+    }
+
     /// Stops the background build. The mesh on screen stays, and the
     /// step-through moves to it when it is a level of the same sphere, so
     /// what the panel says matches what is drawn.
