@@ -29,14 +29,126 @@ pub enum HeadlessError {
     StillRunning { what: String, seconds: u64 },
 }
 
-/// Create a wgpu render state without any window or display connection.
-pub fn create_render_state() -> Result<egui_wgpu::RenderState, HeadlessError> {
+/// The environment variable that picks the adapter for figures and the
+/// screenshot tests: unset or `cpu` prefers the software rasteriser
+/// (lavapipe) whatever GPUs the machine has, so reference images are
+/// reproduced wherever it exists; `gpu` prefers a hardware adapter; any
+/// other value picks the first adapter whose name or backend contains it
+/// (case ignored), e.g. `nvidia` or `gl`.
+pub const ADAPTER_ENV: &str = "GFXLAB_ADAPTER";
+
+/// Which adapter the tests and figures should take, from [`ADAPTER_ENV`].
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum AdapterChoice {
+    Software,
+    Hardware,
+    Named(String),
+}
+
+impl AdapterChoice {
+    pub fn from_env() -> Self {
+        Self::parse(std::env::var(ADAPTER_ENV).ok().as_deref())
+    }
+
+    pub fn parse(value: Option<&str>) -> Self {
+        match value.map(str::trim) {
+            None | Some("" | "cpu") => Self::Software,
+            Some("gpu") => Self::Hardware,
+            Some(name) => Self::Named(name.to_lowercase()),
+        }
+    }
+
+    /// The adapter to use among `adapters`, or why none fits.
+    ///
+    /// # Errors
+    /// When there is no adapter, or none matches a named choice (the
+    /// message lists those there are).
+    pub fn pick<'a, T>(
+        &self,
+        adapters: &'a [T],
+        info: impl Fn(&T) -> wgpu::AdapterInfo,
+    ) -> Result<&'a T, String> {
+        let describe_all = || {
+            adapters
+                .iter()
+                .map(|a| describe(&info(a)))
+                .collect::<Vec<_>>()
+                .join("; ")
+        };
+        // Native backends before GL, then the device kinds in order.
+        let backend_rank = |info: &wgpu::AdapterInfo| match info.backend {
+            wgpu::Backend::Vulkan | wgpu::Backend::Metal | wgpu::Backend::Dx12 => 0,
+            wgpu::Backend::Gl => 1,
+            wgpu::Backend::BrowserWebGpu | wgpu::Backend::Noop => 2,
+        };
+        let device_rank = |info: &wgpu::AdapterInfo, software_first: bool| {
+            let software = info.device_type == wgpu::DeviceType::Cpu;
+            let kind = match info.device_type {
+                wgpu::DeviceType::DiscreteGpu => 0,
+                wgpu::DeviceType::IntegratedGpu => 1,
+                _ => 2,
+            };
+            (software != software_first, kind)
+        };
+        let best = |software_first: bool, keep: &dyn Fn(&wgpu::AdapterInfo) -> bool| {
+            adapters.iter().filter(|a| keep(&info(a))).min_by_key(|a| {
+                let info = info(a);
+                (device_rank(&info, software_first), backend_rank(&info))
+            })
+        };
+        match self {
+            Self::Software => best(true, &|_| true),
+            Self::Hardware => best(false, &|_| true),
+            Self::Named(name) => best(true, &|info: &wgpu::AdapterInfo| {
+                info.name.to_lowercase().contains(name.as_str())
+                    || info
+                        .backend
+                        .to_string()
+                        .to_lowercase()
+                        .contains(name.as_str())
+            }),
+        }
+        .ok_or_else(|| match self {
+            Self::Named(name) if !adapters.is_empty() => format!(
+                "{ADAPTER_ENV}={name} matches none of the graphics adapters here ({})",
+                describe_all()
+            ),
+            _ => "no graphics adapter was found".to_owned(),
+        })
+    }
+}
+
+/// An adapter in words: its name, backend and kind, e.g. "llvmpipe (LLVM
+/// 19.1.7, 256 bits), Vulkan, software".
+pub fn describe(info: &wgpu::AdapterInfo) -> String {
+    let kind = match info.device_type {
+        wgpu::DeviceType::Cpu => "software",
+        wgpu::DeviceType::DiscreteGpu => "discrete GPU",
+        wgpu::DeviceType::IntegratedGpu => "integrated GPU",
+        wgpu::DeviceType::VirtualGpu => "virtual GPU",
+        wgpu::DeviceType::Other => "other",
+    };
+    format!("{}, {}, {kind}", info.name, info.backend)
+}
+
+/// The wgpu set-up for figures and the screenshot tests: no display, no
+/// browser backend, and the adapter [`AdapterChoice::from_env`] names.
+pub fn wgpu_setup() -> egui_wgpu::WgpuSetup {
     let mut setup = egui_wgpu::WgpuSetupCreateNew::without_display_handle();
     setup
         .instance_descriptor
         .backends
         .remove(wgpu::Backends::BROWSER_WEBGPU);
-    let setup = egui_wgpu::WgpuSetup::CreateNew(setup);
+    let choice = AdapterChoice::from_env();
+    setup.native_adapter_selector = Some(std::sync::Arc::new(move |adapters, _surface| {
+        choice.pick(adapters, wgpu::Adapter::get_info).cloned()
+    }));
+    egui_wgpu::WgpuSetup::CreateNew(setup)
+}
+
+/// Create a wgpu render state without any window or display connection.
+pub fn create_render_state() -> Result<egui_wgpu::RenderState, HeadlessError> {
+    let setup = wgpu_setup();
     let instance = pollster::block_on(setup.new_instance());
     let config = egui_wgpu::WgpuConfiguration {
         wgpu_setup: setup,
@@ -266,4 +378,101 @@ pub fn render_app_once(
     let ctx = egui::Context::default();
     let mut app = build(&ctx, render_state.clone());
     render_frames(&mut app, &ctx, &render_state, size, wait)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{AdapterChoice, describe, wgpu};
+
+    fn adapter(
+        name: &str,
+        device_type: wgpu::DeviceType,
+        backend: wgpu::Backend,
+    ) -> wgpu::AdapterInfo {
+        wgpu::AdapterInfo {
+            name: name.to_owned(),
+            vendor: 0,
+            device: 0,
+            device_type,
+            device_pci_bus_id: String::new(),
+            driver: String::new(),
+            driver_info: String::new(),
+            backend,
+            subgroup_min_size: 8,
+            subgroup_max_size: 8,
+            transient_saves_memory: None,
+            limit_bucket: None,
+        }
+    }
+
+    /// A laptop with a GPU, its GL twin, and lavapipe and llvmpipe.
+    fn machine() -> Vec<wgpu::AdapterInfo> {
+        use wgpu::{Backend, DeviceType};
+        vec![
+            adapter(
+                "NVIDIA GeForce RTX 4060",
+                DeviceType::DiscreteGpu,
+                Backend::Vulkan,
+            ),
+            adapter(
+                "Intel(R) Graphics",
+                DeviceType::IntegratedGpu,
+                Backend::Vulkan,
+            ),
+            adapter(
+                "llvmpipe (LLVM 19.1.7, 256 bits)",
+                DeviceType::Cpu,
+                Backend::Gl,
+            ),
+            adapter(
+                "llvmpipe (LLVM 19.1.7, 256 bits)",
+                DeviceType::Cpu,
+                Backend::Vulkan,
+            ),
+        ]
+    }
+
+    fn picked(value: Option<&str>) -> Result<String, String> {
+        let adapters = machine();
+        AdapterChoice::parse(value)
+            .pick(&adapters, Clone::clone)
+            .map(describe)
+    }
+
+    #[test]
+    fn the_software_rasteriser_is_preferred_whatever_gpus_there_are() {
+        let lavapipe = "llvmpipe (LLVM 19.1.7, 256 bits), vulkan, software";
+        assert_eq!(picked(None).as_deref(), Ok(lavapipe));
+        assert_eq!(picked(Some("cpu")).as_deref(), Ok(lavapipe));
+        assert_eq!(
+            picked(Some("gpu")).as_deref(),
+            Ok("NVIDIA GeForce RTX 4060, vulkan, discrete GPU")
+        );
+        assert_eq!(
+            picked(Some("Intel")).as_deref(),
+            Ok("Intel(R) Graphics, vulkan, integrated GPU")
+        );
+        assert_eq!(
+            picked(Some("gl")).as_deref(),
+            Ok("llvmpipe (LLVM 19.1.7, 256 bits), gl, software")
+        );
+    }
+
+    #[test]
+    fn a_choice_that_matches_nothing_says_what_there_is() {
+        let error = picked(Some("radeon")).expect_err("no such adapter");
+        assert!(
+            error.starts_with("GFXLAB_ADAPTER=radeon matches none"),
+            "{error}"
+        );
+        assert!(
+            error.contains("NVIDIA GeForce RTX 4060, vulkan, discrete GPU"),
+            "{error}"
+        );
+        let none: [wgpu::AdapterInfo; 0] = [];
+        assert_eq!(
+            AdapterChoice::Software.pick(&none, Clone::clone),
+            Err("no graphics adapter was found".to_owned())
+        );
+    }
 }

@@ -26,6 +26,7 @@ pub fn self_check() -> String {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     if let Some(command) = cli.command {
+        quiet_headless_vulkan();
         return run(command);
     }
     let options = eframe::NativeOptions {
@@ -48,6 +49,25 @@ fn main() -> ExitCode {
         Err(error) => {
             eprintln!("gfxlab: could not open the window: {error}");
             ExitCode::from(1)
+        }
+    }
+}
+
+/// Mesa's device-select Vulkan layer connects to a Wayland display to pick
+/// the default GPU, and on a machine without one prints "error:
+/// XDG_RUNTIME_DIR is invalid or not set" for every instance made. The
+/// commands never present to a display and choose their adapter themselves
+/// (`headless::wgpu_setup`), so they turn the layer off unless the user set
+/// its switch.
+#[cfg(not(target_arch = "wasm32"))]
+fn quiet_headless_vulkan() {
+    const SWITCH: &str = "NODEVICE_SELECT";
+    if std::env::var_os(SWITCH).is_none() {
+        // SAFETY: called at the start of `main`, before anything has started
+        // another thread that could read the environment at the same time.
+        #[expect(unsafe_code, reason = "set_var before any other thread exists")]
+        unsafe {
+            std::env::set_var(SWITCH, "1");
         }
     }
 }

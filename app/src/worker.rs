@@ -416,6 +416,20 @@ mod tests {
     }
 
     #[test]
+    fn a_held_worker_builds_only_the_newest_once_let_go() {
+        let mut worker = LatestWorker::new("test", |n: u32, _checkpoint| async move { n * 10 });
+        worker.hold(true);
+        for n in 1..=10 {
+            worker.submit(n, None).expect("running");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+        assert_eq!(worker.builds_started(), 0);
+        worker.hold(false);
+        assert_eq!(wait(&mut worker), 100);
+        assert_eq!(worker.builds_started(), 1);
+    }
+
+    #[test]
     fn a_cancelled_build_is_told_and_its_result_dropped() {
         let (told, saw) = (
             Arc::new(AtomicBool::new(false)),
@@ -495,6 +509,20 @@ mod tests {
             assert_eq!(worker.poll().map(|r| r.expect("answers")), Some(30));
             assert!(!worker.is_busy());
             assert!(worker.poll().is_none());
+            assert_eq!(worker.builds_started(), 1);
+        }
+
+        #[test]
+        fn a_held_worker_runs_no_slice_until_let_go() {
+            let done = Rc::new(Cell::new(0));
+            let mut worker = staged(&done);
+            worker.hold(true);
+            worker.submit(1, None).expect("always");
+            assert!(worker.poll().is_none());
+            assert_eq!((done.get(), worker.builds_started()), (0, 0));
+            worker.hold(false);
+            assert!(worker.poll().is_none());
+            assert_eq!(worker.poll().map(|r| r.expect("answers")), Some(10));
             assert_eq!(worker.builds_started(), 1);
         }
 

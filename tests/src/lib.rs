@@ -24,19 +24,43 @@ pub fn snapshot_options() -> SnapshotOptions {
         .output_path(concat!(env!("CARGO_MANIFEST_DIR"), "/snapshots"))
 }
 
-/// Start the real app (eframe creation path, wgpu renderer) from a state.
-///
-/// `.wgpu()` makes kittest create a wgpu render state exactly as eframe does
-/// and hand it to the app; creating it panics when no adapter exists, so a
-/// machine without Vulkan fails these tests instead of skipping them.
-pub fn app_harness(state: AppState, size: egui::Vec2) -> Harness<'static, GfxApp> {
+/// A harness builder rendering on the adapter `gfxlab screenshot` uses
+/// (`gfxlab::headless::wgpu_setup`: the software rasteriser unless
+/// `GFXLAB_ADAPTER` says otherwise), so the reference images are reproduced
+/// wherever lavapipe exists. The adapter is named once at the start of the
+/// tests' output. Creating the render state panics when no adapter exists,
+/// so a machine without one fails these tests instead of skipping them.
+pub fn app_builder(size: egui::Vec2) -> egui_kittest::HarnessBuilder<GfxApp> {
     Harness::builder()
         .with_size(size)
         .with_pixels_per_point(1.0)
-        .wgpu()
-        .build_eframe(move |cc| {
-            GfxApp::from_state(&cc.egui_ctx, cc.wgpu_render_state.clone(), state)
-        })
+        .wgpu_setup(gfxlab::headless::wgpu_setup())
+}
+
+/// Names the adapter the screenshot tests render on, once per test
+/// program, past the test runner's capture of output.
+pub fn name_adapter_once(render_state: Option<&egui_wgpu::RenderState>) {
+    static NAMED: std::sync::Once = std::sync::Once::new();
+    if let Some(render_state) = render_state {
+        NAMED.call_once(|| {
+            use std::io::Write as _;
+            let info = render_state.adapter.get_info();
+            let _ = writeln!(
+                std::io::stderr(),
+                "screenshot tests render on: {} (choose another with {})",
+                gfxlab::headless::describe(&info),
+                gfxlab::headless::ADAPTER_ENV
+            );
+        });
+    }
+}
+
+/// Start the real app (eframe creation path, wgpu renderer) from a state.
+pub fn app_harness(state: AppState, size: egui::Vec2) -> Harness<'static, GfxApp> {
+    app_builder(size).build_eframe(move |cc| {
+        name_adapter_once(cc.wgpu_render_state.as_ref());
+        GfxApp::from_state(&cc.egui_ctx, cc.wgpu_render_state.clone(), state)
+    })
 }
 
 /// Path of a file in `tests/data`.

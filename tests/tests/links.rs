@@ -80,11 +80,10 @@ fn file_copy_link_copies_it_too() {
 /// The app as `gfxlab --state TEXT` starts it (no saved settings here).
 fn started_with(text: &str) -> egui_kittest::Harness<'static, gfxlab::GfxApp> {
     let text = text.to_owned();
-    egui_kittest::Harness::builder()
-        .with_size(WINDOW_SIZE)
-        .with_pixels_per_point(1.0)
-        .wgpu()
-        .build_eframe(move |cc| gfxlab::GfxApp::new(cc, Some(&text)))
+    gfxlab_tests::app_builder(WINDOW_SIZE).build_eframe(move |cc| {
+        gfxlab_tests::name_adapter_once(cc.wgpu_render_state.as_ref());
+        gfxlab::GfxApp::new(cc, Some(&text))
+    })
 }
 
 #[test]
