@@ -55,7 +55,7 @@ fn main() -> ExitCode {
 
 /// Mesa's device-select Vulkan layer connects to a Wayland display to pick
 /// the default GPU, and on a machine without one prints "error:
-/// XDG_RUNTIME_DIR is invalid or not set" for every instance made. The
+/// `XDG_RUNTIME_DIR` is invalid or not set" for every instance made. The
 /// commands never present to a display and choose their adapter themselves
 /// (`headless::wgpu_setup`), so they turn the layer off unless the user set
 /// its switch.

@@ -17,6 +17,8 @@ use crate::state::practice::{SavedQuestion, Score, TopicPractice};
 
 /// Green for a right field, red for a wrong one.
 const RIGHT: Color32 = Color32::from_rgb(90, 200, 110);
+/// The student's own answer where a view draws it beside the right one.
+pub const STUDENT: Color32 = Color32::from_rgb(255, 90, 220);
 const WRONG: Color32 = Color32::from_rgb(235, 100, 100);
 
 /// A topic whose view can pose a practice question.

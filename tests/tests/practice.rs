@@ -6,6 +6,7 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable as _;
 use gfxlab::state::practice::SavedQuestion;
 use gfxlab::topics::ray::RayTopic;
+use gfxlab::topics::sphere::SphereTopic;
 use gfxlab::topics::subdivision::SubdivisionTopic;
 use gfxlab::{AppState, GfxApp};
 use gfxlab_core::practice::{Kind, Value};
@@ -76,7 +77,13 @@ fn check(harness: &mut Harness<'static, GfxApp>) {
 
 /// The three pictures of one topic: before checking, after a check with
 /// field `wrong` off, and with the working shown.
-fn three_snapshots(topic: &str, kind: Kind, seed: u64, wrong: usize, wrong_text: &str) {
+fn three_snapshots(
+    topic: &str,
+    kind: Kind,
+    seed: u64,
+    wrong: usize,
+    wrong_text: &str,
+) -> Harness<'static, GfxApp> {
     let mut harness = harness_on(topic);
     pose(&mut harness, kind, seed);
     harness.snapshot_options(format!("practice_{topic}_question"), &snapshot_options());
@@ -101,21 +108,65 @@ fn three_snapshots(topic: &str, kind: Kind, seed: u64, wrong: usize, wrong_text:
     harness.get_by_label("Show working").click();
     harness.run();
     harness.snapshot_options(format!("practice_{topic}_working"), &snapshot_options());
+    harness
 }
 
 #[test]
 fn ray_practice_hides_the_answer_until_checked_and_marks_the_students_roots() {
-    three_snapshots("ray", Kind::RaySolve, 11, 4, "123");
+    let _ = three_snapshots("ray", Kind::RaySolve, 11, 4, "123");
 }
 
+/// Budget 290 on the icosahedron: level 1 (80 triangles) is right; the
+/// student's level 2 (320, over the budget) is drawn beside it.
 #[test]
 fn sphere_practice_snapshots() {
-    three_snapshots("sphere", Kind::SphereLevel, 4, 0, "17");
+    use gfxlab_core::tessellation::{Base, SphereSpec};
+    let harness = three_snapshots("sphere", Kind::SphereLevel, 4, 0, "2");
+    let sphere = harness.state().topic::<SphereTopic>();
+    let shown = sphere.shown.as_ref().map(|s| s.spec);
+    assert_eq!(
+        shown,
+        Some(SphereSpec::Split {
+            base: Base::Icosahedron,
+            level: 1
+        }),
+        "the right level is on screen"
+    );
+    let attempt = sphere.attempt.as_ref().expect("the student's sphere");
+    assert_eq!(
+        attempt.spec,
+        SphereSpec::Split {
+            base: Base::Icosahedron,
+            level: 2
+        }
+    );
+    let mesh = attempt.mesh.as_ref().expect("small enough to draw");
+    assert_eq!(mesh.face_count(), 320);
 }
 
+/// Valence 8: the exam gives q2 … q6 −1/80 each; the student spreads the
+/// −1/16 over all seven neighbours, and view B subdivides with that.
 #[test]
 fn subdivision_practice_snapshots() {
-    three_snapshots("subdivision", Kind::EvWeights, 2, 0, "-1/16, 0, 0, 0");
+    let seven = ["-1/112"; 7].join(", ");
+    let harness = three_snapshots("subdivision", Kind::EvWeights, 2, 0, &seven);
+    let topic = harness.state().topic::<SubdivisionTopic>();
+    let rules = topic.practice_rules.as_ref().expect("a weights question");
+    assert_eq!(rules.valence, 8);
+    let student = rules.student.as_ref().expect("the student's rule");
+    // Shares of the stencil: (−1/112)/(−1/16) = 1/7 on each of q1 … q7.
+    let shares = student.rules.rule(8).straight.q;
+    assert_eq!(shares.len(), 8);
+    assert!(shares[0].abs() < 1e-15, "q0 gets none");
+    assert!(
+        shares[1..].iter().all(|s| (s - 1.0 / 7.0).abs() < 1e-12),
+        "{shares:?}"
+    );
+    let (a, b) = (
+        topic.built.as_ref().expect("the exam's surface"),
+        topic.compare_built.as_ref().expect("the student's surface"),
+    );
+    assert_eq!(a.faces, b.faces, "the same patch and level");
 }
 
 #[test]
@@ -268,4 +319,44 @@ fn a_saved_question_comes_back_with_its_scene() {
             .topic::<SubdivisionTopic>()
             .shows_practice_points()
     );
+}
+
+/// A UV sphere's lines could be counted, so the view leaves it out until
+/// the question is answered; then the student's sphere (one segment too
+/// many here) is drawn beside the right one.
+#[test]
+fn a_uv_question_hides_the_sphere_then_draws_the_students_beside_it() {
+    use gfxlab_core::tessellation::SphereSpec;
+    let mut harness = harness_on("sphere");
+    pose(&mut harness, Kind::SphereUv, 1);
+    harness.get_by_label_contains("the UV sphere is hidden until you answer");
+    let answers = typed_answers(&mut harness);
+    let number = |i: usize| answers[i].parse::<u32>().expect("a whole number");
+    let (segments, rings) = (number(0), number(1));
+    let mut mine = answers.clone();
+    mine[0] = (segments + 1).to_string();
+    type_in(&mut harness, &mine);
+    check(&mut harness);
+    harness.get_by_label("Show working").click();
+    harness.run();
+    assert!(
+        harness
+            .query_by_label_contains("the UV sphere is hidden")
+            .is_none()
+    );
+    let sphere = harness.state().topic::<SphereTopic>();
+    assert_eq!(
+        sphere.shown.as_ref().map(|s| s.spec),
+        Some(SphereSpec::Uv { rings, segments })
+    );
+    let attempt = sphere.attempt.as_ref().expect("the student's sphere");
+    assert_eq!(
+        attempt.spec,
+        SphereSpec::Uv {
+            rings,
+            segments: segments + 1
+        }
+    );
+    assert!(attempt.mesh.is_some());
+    harness.snapshot_options("practice_sphere_uv_working", &snapshot_options());
 }

@@ -473,3 +473,37 @@ fn questions_survive_their_json_and_refuse_what_the_app_refuses() {
     );
     assert!(generate(Topic::Ray, Some(Kind::SphereUv), Difficulty::Exam, 1, 1).is_err());
 }
+
+/// A right answer stands for the exam's rule itself; a wrong one for a
+/// rule with exactly the student's weights (shares of −1/16); a list of
+/// the wrong length is refused.
+#[test]
+fn an_ev_weights_answer_stands_for_a_rule() {
+    use crate::subdivision::practice::{rule_from_weights, solve_weights};
+    use crate::subdivision::rules::exam_rule;
+    for v in [3, 5, 6, 7, 8] {
+        let Some(Value::List(right)) = solve_weights(v).value("weights").cloned() else {
+            panic!("valence {v}: a list of weights");
+        };
+        assert_eq!(
+            rule_from_weights(v, &right).unwrap(),
+            exam_rule(v, 1.0),
+            "valence {v}"
+        );
+    }
+    // A student who gives q1 … q4 at valence 5 a quarter of −1/16 each.
+    let mine = rule_from_weights(5, &[-1.0 / 64.0; 4]).unwrap();
+    assert_eq!(mine.straight.q, vec![0.0, 0.25, 0.25, 0.25, 0.25]);
+    assert_eq!(mine.straight.r, vec![0.0; 5]);
+    assert_eq!(mine.diagonal.r, vec![0.0, 0.25, 0.25, 0.25, 0.25]);
+    assert_eq!(mine.diagonal.q, vec![0.0; 5]);
+    assert_eq!(rule_from_weights(5, &[0.0; 3]).unwrap_err().at, "weights");
+    assert_eq!(
+        rule_from_weights(5, &[f64::NAN; 4]).unwrap_err().at,
+        "weights"
+    );
+    assert_eq!(
+        rule_from_weights(2, &[0.0]).unwrap_err().at,
+        "given.valence"
+    );
+}

@@ -9,7 +9,7 @@ use glam::DVec3;
 use rand::Rng;
 
 use super::DEFAULT_TENSION;
-use super::rules::{MAX_RULE_VALENCE, exam_rule};
+use super::rules::{MAX_RULE_VALENCE, ValenceRule, by_share, exam_rule};
 use super::weights::FourPoint;
 use crate::practice::value::{format_number, format_vector};
 use crate::practice::{Difficulty, Draw, Field, PracticeError, Shape, Solution, Step, Value};
@@ -261,6 +261,36 @@ pub fn solve_weights(valence: usize) -> Solution {
             .zip([Value::List(weights)])
             .collect(),
     }
+}
+
+/// The rule a `subdivision.ev_weights` answer stands for, so a view can
+/// subdivide with it beside the exam's: the exam's layout at `valence`
+/// (see [`exam_rule`]) with the answer's weights on `q1 … q(v−1)` in place
+/// of the exam's (`q0` gets none), on the diagonal neighbours alike. The
+/// answer's weights are shares of the missing vertex's `−w`, so each is
+/// divided by `−w` to give the share of the stencil.
+///
+/// # Errors
+/// A valence outside 3 to [`MAX_RULE_VALENCE`], or a list that is not
+/// `valence − 1` finite weights.
+pub fn rule_from_weights(valence: usize, weights: &[f64]) -> Result<ValenceRule, PracticeError> {
+    validate(valence)?;
+    if weights.len() + 1 != valence || weights.iter().any(|w| !w.is_finite()) {
+        return Err(PracticeError::new(
+            "weights",
+            format!(
+                "valence {valence} needs {} finite weights, one for each of q1 … q{}",
+                valence - 1,
+                valence - 1
+            ),
+        ));
+    }
+    let outer = rule().outer;
+    Ok(by_share(valence, |i| {
+        i.checked_sub(1)
+            .and_then(|k| weights.get(k))
+            .map_or(0.0, |w| w / outer)
+    }))
 }
 
 /// Four points along a line of the net. Exam: `(i, yᵢ, zᵢ)` with whole

@@ -253,7 +253,7 @@ fn weights(v: usize, weight: impl Fn(usize) -> f64) -> Vec<f64> {
 
 /// The rule whose straight stencil gives `q_i` the weight `share(i)` and
 /// whose diagonal stencil gives `r_i` the same, counted from the face.
-fn by_share(v: usize, share: impl Fn(usize) -> f64 + Copy) -> ValenceRule {
+pub(crate) fn by_share(v: usize, share: impl Fn(usize) -> f64 + Copy) -> ValenceRule {
     ValenceRule {
         straight: Stencil {
             centre: 0.0,

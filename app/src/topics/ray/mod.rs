@@ -42,7 +42,7 @@ pub(crate) mod palette {
     pub const NORMAL: Color32 = Color32::from_rgb(120, 230, 120);
     pub const PERPENDICULAR: Color32 = Color32::from_rgb(200, 140, 255);
     /// A student's own answer, beside the right one.
-    pub const STUDENT: Color32 = Color32::from_rgb(255, 90, 220);
+    pub const STUDENT: Color32 = crate::practice::STUDENT;
 }
 
 /// Sphere mesh for the 3D view: a unit quad sphere, scaled and moved per frame.

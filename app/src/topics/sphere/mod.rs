@@ -70,7 +70,25 @@ pub struct SphereTopic {
     /// A practice question is open: the planned spec and the counts are
     /// not shown until it is answered.
     pub(crate) answer_hidden: bool,
+    /// After a practice question's working is shown: the sphere the
+    /// student's level (or UV counts) makes, drawn beside the right one.
+    pub attempt: Option<Attempt>,
 }
+
+/// The student's sphere in a practice question.
+pub struct Attempt {
+    pub spec: SphereSpec,
+    /// `None` when it is too large to draw beside the right one.
+    pub mesh: Option<Arc<gfxlab_core::Mesh>>,
+    pub key: u64,
+}
+
+/// The largest student's sphere drawn beside the right one (built on the
+/// UI thread when the working is shown).
+pub const ATTEMPT_DRAWN_UP_TO: u64 = 100_000;
+
+/// How far to the side of the right sphere the student's is drawn.
+const ATTEMPT_OFFSET: f32 = 2.6 * RADIUS;
 
 impl SphereTopic {
     pub fn new(state: SphereState) -> Self {
@@ -98,6 +116,7 @@ impl SphereTopic {
             budget_text,
             export: None,
             answer_hidden: false,
+            attempt: None,
         };
         topic.replan();
         topic
@@ -304,10 +323,61 @@ impl SphereTopic {
         self.built_for = Some(key);
     }
 
+    /// The student's sphere beside the right one, each named above it.
+    fn attempt_scene(&self, attempt: &Attempt, scene: &mut Scene, dark: bool) {
+        let text = if dark { Color32::WHITE } else { Color32::BLACK };
+        // Labels are drawn from their point to the right: start each one
+        // above its sphere's left edge so the student's stays in the view.
+        let above = Vec3::new(-0.8 * RADIUS, 1.25 * RADIUS, 0.0);
+        if let Some(shown) = &self.shown {
+            scene.labels.push(crate::viewport::Label {
+                position: above,
+                text: format!("right: {}", shown.spec.label()),
+                color: text,
+            });
+        }
+        let yours = Vec3::new(ATTEMPT_OFFSET, 0.0, 0.0) + above;
+        let Some(mesh) = &attempt.mesh else {
+            scene.labels.push(crate::viewport::Label {
+                position: Vec3::new(ATTEMPT_OFFSET, 0.0, 0.0),
+                text: format!(
+                    "yours: {} ({} triangles, too many to draw here)",
+                    attempt.spec.label(),
+                    attempt.spec.triangle_count()
+                ),
+                color: crate::practice::STUDENT,
+            });
+            return;
+        };
+        scene.meshes.push(SceneMesh {
+            key: attempt.key,
+            mesh: Arc::clone(mesh),
+            shading: Shading::Flat,
+            colors: MeshColors::Uniform(crate::practice::STUDENT),
+            surface: Surface::Opaque,
+            wireframe: Some(Wireframe {
+                color: Color32::from_rgb(60, 20, 50),
+                width_px: 1.0,
+            }),
+            material: crate::viewport::Material::Lit,
+        });
+        scene.labels.push(crate::viewport::Label {
+            position: yours,
+            text: format!("yours: {}", attempt.spec.label()),
+            color: crate::practice::STUDENT,
+        });
+    }
+
     fn scene(&self, cx: &TopicContext<'_>) -> Scene {
         let mut scene = Scene::default();
         let dark = cx.theme.is_dark();
-        if let Some(shown) = &self.shown {
+        // A UV sphere's rings and segments could be counted off the view.
+        let hidden = self.answer_hidden;
+        if let Some(shown) = self
+            .shown
+            .as_ref()
+            .filter(|shown| !(hidden && matches!(shown.spec, SphereSpec::Uv { .. })))
+        {
             if let Some(mesh) = &shown.mesh {
                 scene.meshes.push(SceneMesh {
                     key: shown.key,
@@ -334,6 +404,9 @@ impl SphereTopic {
                 ));
             }
         }
+        if let Some(attempt) = &self.attempt {
+            self.attempt_scene(attempt, &mut scene, dark);
+        }
         if self.state.reference_sphere {
             scene.meshes.push(SceneMesh {
                 key: reference_key(),
@@ -349,7 +422,6 @@ impl SphereTopic {
     }
 }
 
-/// Build `spec` and write it to `path` in the format its name asks for.
 /// The mesh of `spec` in the format `name` asks for.
 pub fn encode_sphere(spec: &SphereSpec, name: &str) -> Result<files::Encoded, String> {
     let format = files::format_for_name(name)?;
@@ -599,7 +671,51 @@ impl crate::practice::Practises for SphereTopic {
         self.answer_hidden = hidden;
     }
 
-    fn show_attempt(&mut self, _answers: Option<&[(&'static str, gfxlab_core::practice::Value)]>) {}
+    /// The student's level (or UV segments and rings) as a sphere beside
+    /// the right one, which the view then shows at its chosen level.
+    fn show_attempt(&mut self, answers: Option<&[(&'static str, gfxlab_core::practice::Value)]>) {
+        use gfxlab_core::practice::Value;
+        let count = |name: &str| {
+            answers?.iter().find_map(|(field, value)| match value {
+                Value::Count(n) if *field == name => u32::try_from(*n).ok(),
+                _ => None,
+            })
+        };
+        let spec = match self.state.method {
+            Method::Split(base) => count("level").map(|level| SphereSpec::Split { base, level }),
+            Method::Uv => count("segments")
+                .zip(count("rings"))
+                .map(|(segments, rings)| SphereSpec::Uv { rings, segments }),
+            _ => None,
+        }
+        .filter(|spec| spec.validate().is_ok());
+        self.attempt = spec.map(|spec| Attempt {
+            spec,
+            mesh: (spec.triangle_count() <= ATTEMPT_DRAWN_UP_TO)
+                .then(|| generate(&spec, RADIUS).ok()?.to_mesh().ok())
+                .flatten()
+                .map(|mesh| {
+                    Arc::new(mesh.transformed(glam::Mat4::from_translation(Vec3::new(
+                        ATTEMPT_OFFSET,
+                        0.0,
+                        0.0,
+                    ))))
+                }),
+            key: next_mesh_key(),
+        });
+        if answers.is_some() {
+            // The right one at its chosen level, not the starting solid.
+            self.state.shown_level = None;
+            self.state.stage = Stage::Pushed;
+        }
+        self.viewport.request_frame();
+    }
+
+    fn leave(&mut self) {
+        if self.attempt.take().is_some() {
+            self.viewport.request_frame();
+        }
+    }
 }
 
 impl Topic for SphereTopic {

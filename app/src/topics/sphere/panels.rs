@@ -163,9 +163,11 @@ pub fn view_bar_ui(topic: &mut SphereTopic, ui: &mut egui::Ui) {
                 if topic.answer_hidden && !matches!(spec, SphereSpec::Split { level: 0, .. }) =>
             {
                 ui.label(
-                    RichText::new(
-                        "Practice: this mesh's parameters and counts are hidden until you answer",
-                    )
+                    RichText::new(if matches!(spec, SphereSpec::Uv { .. }) {
+                        "Practice: the UV sphere is hidden until you answer (its lines could be counted)"
+                    } else {
+                        "Practice: this mesh's parameters and counts are hidden until you answer"
+                    })
                     .strong(),
                 );
             }

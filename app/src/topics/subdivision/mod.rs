@@ -2,7 +2,7 @@
 //! its extraordinary-vertex rules edited live, and Catmull–Clark beside it.
 
 mod panels;
-mod practice_view;
+pub mod practice_view;
 mod spectrum;
 mod stencil;
 
@@ -118,6 +118,9 @@ pub struct SubdivisionTopic {
     /// A practice question's points, shown in the main view in place of
     /// the mesh while the practice panel is open on it.
     pub(crate) practice_scene: Option<practice_view::PracticeScene>,
+    /// A practice question on the weights at one valence: the exam rule's
+    /// surface on a patch around such a vertex, and the student's beside it.
+    pub practice_rules: Option<practice_view::PracticeRules>,
 }
 
 /// What the work after a file dialog gives back.
@@ -271,6 +274,7 @@ impl SubdivisionTopic {
                 built_for: None,
                 compare_built: None,
                 compare_for: None,
+                practice_rules: None,
                 worker: LatestWorker::new("subdivision builder", {
                     let progress = Arc::clone(&progress);
                     move |(mesh, params, level): Request, checkpoint| {
@@ -315,6 +319,12 @@ impl SubdivisionTopic {
 
     pub fn params(&self) -> Params {
         self.state.params.to_params()
+    }
+
+    /// The parameters of the student's rule, shown as view B after the
+    /// working of a weights question is shown.
+    fn practice_b(&self) -> Option<&Params> {
+        self.practice_rules.as_ref()?.student.as_ref()
     }
 
     /// Show a new input mesh (the current one stays when loading fails).
@@ -432,13 +442,17 @@ impl SubdivisionTopic {
         } else if self.building.as_ref() != Some(&key) {
             self.start_build(ctx, key.clone());
         }
-        let Some(compare) = self.state.compare else {
-            self.compare_built = None;
-            self.compare_for = None;
-            return;
+        let b_params = match (self.practice_b(), self.state.compare) {
+            (Some(student), _) => student.clone(),
+            (None, Some(compare)) => compare.params(&params),
+            (None, None) => {
+                self.compare_built = None;
+                self.compare_for = None;
+                return;
+            }
         };
         let key = BuildKey {
-            params: compare.params(&params),
+            params: b_params,
             ..key
         };
         if self.compare_for.as_ref() != Some(&key) {
@@ -806,12 +820,19 @@ impl crate::practice::Practises for SubdivisionTopic {
             }
             _ => None,
         };
+        self.practice_rules = None;
+        if let Given::EvWeights { valence } = *given {
+            self.pose_weights(valence);
+        }
         self.viewport.request_frame();
     }
 
     fn hide_answer(&mut self, hidden: bool) {
         if let Some(scene) = &mut self.practice_scene {
             scene.hidden = hidden;
+        }
+        if let Some(rules) = &mut self.practice_rules {
+            rules.hidden = hidden;
         }
     }
 
@@ -826,10 +847,23 @@ impl crate::practice::Practises for SubdivisionTopic {
                     _ => None,
                 });
         }
+        let params = self.params();
+        if let Some(rules) = &mut self.practice_rules {
+            let weights = answers
+                .unwrap_or_default()
+                .iter()
+                .find_map(|(name, v)| match v {
+                    Value::List(w) if *name == "weights" => Some(w.as_slice()),
+                    _ => None,
+                });
+            rules.show_student(&params, weights);
+            self.viewport.request_frame();
+        }
     }
 
     fn leave(&mut self) {
-        if self.practice_scene.take().is_some() {
+        let had_rules = self.practice_rules.take().is_some();
+        if self.practice_scene.take().is_some() || had_rules {
             self.viewport.request_frame();
         }
     }
@@ -911,14 +945,25 @@ impl Topic for SubdivisionTopic {
                             self.state.editor_open = false;
                         }
                     });
-                    stencil::editor_ui(self, ui);
+                    if self.practice_rules.as_ref().is_some_and(|p| p.hidden) {
+                        ui.label(
+                            "The weights are hidden while a practice question asks for them: \
+                             check your answer or show the working first.",
+                        );
+                    } else {
+                        stencil::editor_ui(self, ui);
+                    }
                 });
         }
         egui::CentralPanel::no_frame().show(ui, |ui| {
-            if self.state.compare.is_none() {
-                self.viewport_ui(ui, cx, false);
-                return;
-            }
+            let b_title = match (self.practice_b(), self.state.compare) {
+                (Some(_), _) => "B: your weights".to_owned(),
+                (None, Some(compare)) => format!("B: {}", compare.title()),
+                (None, None) => {
+                    self.viewport_ui(ui, cx, false);
+                    return;
+                }
+            };
             let rect = ui.available_rect_before_wrap();
             ui.painter().rect_filled(rect, 0.0, ui.visuals().panel_fill);
             let half = rect.width() / 2.0;
@@ -928,10 +973,6 @@ impl Topic for SubdivisionTopic {
                 egui::vec2(half - 1.0, rect.height()),
             );
             let title_a = format!("A: {}", panels::params_title(&self.params()));
-            let title_b = format!(
-                "B: {}",
-                self.state.compare.map(Compare::title).unwrap_or_default()
-            );
             let moved_a = ui
                 .scope_builder(egui::UiBuilder::new().max_rect(left), |ui| {
                     ui.label(egui::RichText::new(title_a).strong());
@@ -940,7 +981,7 @@ impl Topic for SubdivisionTopic {
                 .inner;
             let moved_b = ui
                 .scope_builder(egui::UiBuilder::new().max_rect(right), |ui| {
-                    ui.label(egui::RichText::new(title_b).strong());
+                    ui.label(egui::RichText::new(b_title).strong());
                     if let Some(note) = self.comparison_note() {
                         ui.label(note);
                     }
@@ -961,6 +1002,44 @@ impl Topic for SubdivisionTopic {
                 self.viewport_b.set_camera(self.viewport.camera());
             }
         });
+    }
+}
+
+impl SubdivisionTopic {
+    /// A weights question at `valence`: a patch (two rings) around one
+    /// such vertex, subdivided three levels with the exam's rules and shown
+    /// with reflection lines, the stencil editor's weights hidden until the
+    /// question is answered.
+    fn pose_weights(&mut self, valence: usize) {
+        let patch = u32::try_from(valence)
+            .map_err(|_| "the valence is too large".to_owned())
+            .and_then(|v| {
+                gfxlab_core::shapes::extraordinary_patch(v, 2).map_err(|e| e.to_string())
+            });
+        match patch {
+            Ok(mesh) => {
+                self.show_mesh(
+                    MeshSource::Dropped(format!("valence-{valence} patch")),
+                    mesh,
+                );
+                self.state.params = SavedParams::default();
+                self.state.level = 3;
+                self.state.compare = None;
+                self.state.editor_valence = valence;
+                // Stripes show how smooth each surface is at the vertex,
+                // seen from above.
+                self.state.view = View::Zebra;
+                self.state.wireframe = false;
+                self.state.control_net = true;
+                self.viewport.set_camera(crate::viewport::OrbitCamera {
+                    pitch: 1.0,
+                    ..crate::viewport::OrbitCamera::default()
+                });
+                self.practice_rules = Some(practice_view::PracticeRules::new(valence));
+            }
+            // The question's valence is validated when it is drawn or read.
+            Err(error) => self.build_error = Some(format!("The question's patch: {error}.")),
+        }
     }
 }
 

@@ -39,6 +39,20 @@ pub fn view_bar_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
         );
         return;
     }
+    if let Some(rules) = &topic.practice_rules {
+        ui.label(
+            egui::RichText::new(format!(
+                "Practice: the exam's rule on a patch around a valence-{} vertex{}",
+                rules.valence,
+                if rules.student.is_some() {
+                    "; B subdivides with your weights"
+                } else {
+                    ""
+                }
+            ))
+            .strong(),
+        );
+    }
     // Wrapped, and the build's progress and Cancel first, so they stay in
     // sight however narrow the view is.
     ui.horizontal_wrapped(|ui| {

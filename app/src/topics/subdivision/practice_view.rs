@@ -15,7 +15,7 @@ const NET: Color32 = Color32::from_rgb(255, 170, 60);
 /// The working's new point.
 const ANSWER: Color32 = Color32::from_rgb(120, 230, 120);
 /// The student's own new point.
-const STUDENT: Color32 = Color32::from_rgb(255, 90, 220);
+const STUDENT: Color32 = crate::practice::STUDENT;
 
 /// A practice question's points in the view.
 #[derive(Clone, Debug, PartialEq)]
@@ -130,5 +130,45 @@ impl PracticeScene {
             });
         }
         scene
+    }
+}
+
+/// A weights question's view: the exam rule's surface (view A) and, once
+/// the working is shown, the student's rule's (view B).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PracticeRules {
+    pub valence: usize,
+    /// The weights are hidden in the stencil editor.
+    pub hidden: bool,
+    /// The parameters with the student's weights at `valence`.
+    pub student: Option<gfxlab_core::subdivision::Params>,
+}
+
+impl PracticeRules {
+    pub fn new(valence: usize) -> Self {
+        Self {
+            valence,
+            hidden: true,
+            student: None,
+        }
+    }
+
+    /// Shows the student's weights (`None`: no answer, or the working is
+    /// hidden again) as `current` with their rule at the valence asked.
+    /// An answer of the wrong length shows nothing beside the exam's: the
+    /// grader has said what is wrong with it.
+    pub fn show_student(
+        &mut self,
+        current: &gfxlab_core::subdivision::Params,
+        weights: Option<&[f64]>,
+    ) {
+        use gfxlab_core::subdivision::practice::rule_from_weights;
+        self.student = weights
+            .and_then(|w| rule_from_weights(self.valence, w).ok())
+            .map(|rule| {
+                let mut params = current.clone();
+                params.rules.entries.insert(self.valence, rule);
+                params
+            });
     }
 }
