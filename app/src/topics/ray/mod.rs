@@ -18,7 +18,7 @@ use crate::state::AppState;
 use crate::state::ray::{Layout, RayState};
 use crate::topic::{Topic, TopicContext};
 use crate::viewport::{
-    Label, LineSet, MeshColors, PointSet, Scene, SceneMesh, Shading, Surface, Viewport, Wireframe,
+    Label, LineSet, MeshColors, PointSet, Scene, SceneMesh, Shading, Surface, Viewport,
     scene::next_mesh_key,
 };
 
@@ -45,9 +45,22 @@ pub(crate) mod palette {
     pub const STUDENT: Color32 = crate::practice::STUDENT;
 }
 
-/// Sphere mesh for the 3D view: a unit quad sphere, scaled and moved per frame.
+/// How finely the 3D view's sphere is tessellated: the icosahedron split
+/// four times (5,120 triangles), smooth-shaded, so it reads as a sphere and
+/// not as a polyhedron at any size the view shows it.
+const SPHERE_LEVEL: u32 = 4;
+
+/// Sphere mesh for the 3D view: a unit icosphere, scaled and moved per frame.
 fn unit_sphere() -> gfxlab_core::Mesh {
-    gfxlab_core::shapes::icosahedron_quads()
+    use gfxlab_core::tessellation::{Base, SphereSpec, generate};
+    let spec = SphereSpec::Split {
+        base: Base::Icosahedron,
+        level: SPHERE_LEVEL,
+    };
+    generate(&spec, 1.0)
+        .ok()
+        .and_then(|mesh| mesh.to_mesh().ok())
+        .expect("a level-4 icosphere is far inside every size limit")
 }
 
 pub struct RayTopic {
@@ -249,10 +262,7 @@ impl RayTopic {
             shading: Shading::Smooth,
             colors: MeshColors::Uniform(palette::SPHERE),
             surface: Surface::Translucent(0.35),
-            wireframe: Some(Wireframe {
-                color: Color32::from_rgba_unmultiplied(200, 220, 255, 90),
-                width_px: 1.0,
-            }),
+            wireframe: None,
             material: crate::viewport::Material::Lit,
         });
         let e = query.eye.as_vec3();
