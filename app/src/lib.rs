@@ -8,6 +8,7 @@ pub mod files;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod headless;
 pub mod history;
+pub mod labels;
 pub mod meshes;
 pub mod notices;
 pub mod practice;

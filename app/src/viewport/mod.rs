@@ -325,22 +325,58 @@ impl Viewport {
             handle_drag,
             camera_changed_by_user: self.camera_changed_by_user,
         };
-        draw_labels(&painter, &result, scene);
+        draw_labels(&painter, &result, scene, handles);
         draw_axes_gizmo(&painter, rect, &self.camera);
         result
     }
 }
 
-fn draw_labels(painter: &egui::Painter, viewport: &ViewportResponse, scene: &Scene) {
+/// The labels of the scene, each up and to the right of its point unless
+/// that covers another label, a handle or a labelled point (then moved
+/// nearby with a leader line; see [`crate::labels`]).
+fn draw_labels(
+    painter: &egui::Painter,
+    viewport: &ViewportResponse,
+    scene: &Scene,
+    handles: &[Vec3],
+) {
+    /// The part of a handle or a labelled point a label must leave clear:
+    /// its centre (a label may touch its own point's dot, as drawn before).
+    const DOT: f32 = 1.5;
     let font = egui::FontId::proportional(13.0);
-    for label in &scene.labels {
-        let Some(pos) = viewport.project(label.position) else {
+    let points: Vec<Option<egui::Pos2>> = scene
+        .labels
+        .iter()
+        .map(|label| viewport.project(label.position))
+        .collect();
+    let obstacles = handles
+        .iter()
+        .filter_map(|h| viewport.project(*h))
+        .chain(points.iter().flatten().copied())
+        .map(|p| crate::labels::Layout::dot(p, DOT));
+    let mut layout = crate::labels::Layout::new(viewport.rect, obstacles);
+    for (label, point) in scene.labels.iter().zip(points) {
+        let Some(point) = point else {
             continue;
         };
-        let pos = pos + egui::vec2(6.0, -6.0);
-        let galley = painter.layout_no_wrap(label.text.clone(), font.clone(), label.color);
-        let text_rect = egui::Align2::LEFT_BOTTOM.anchor_size(pos, galley.size());
-        painter.rect_filled(text_rect.expand(2.0), 3.0, Color32::from_black_alpha(150));
+        let (galley, wanted) = crate::labels::measure(
+            painter,
+            label.text.clone(),
+            font.clone(),
+            label.color,
+            point + egui::vec2(6.0, -6.0),
+            egui::Align2::LEFT_BOTTOM,
+        );
+        // The backdrop is part of the label.
+        let placed = layout.place(point, wanted.expand(2.0));
+        let text_rect = placed.rect.shrink(2.0);
+        if let Some(leader) = placed.leader {
+            painter.line_segment(
+                leader,
+                egui::Stroke::new(1.0, label.color.gamma_multiply(0.7)),
+            );
+        }
+        painter.rect_filled(placed.rect, 3.0, Color32::from_black_alpha(150));
         painter.galley(text_rect.min, galley, label.color);
     }
 }

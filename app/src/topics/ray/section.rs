@@ -2,6 +2,8 @@
 //! with egui's painter. Eye, direction tip, centre and radius are handles.
 
 use egui::{Color32, Pos2, Rect, Sense, Stroke, Vec2, pos2, vec2};
+
+use crate::labels;
 use gfxlab_core::ray_sphere::{
     Case, Intersection, RaySphereQuery, closest_approach, cross_section_basis,
 };
@@ -266,6 +268,10 @@ impl SectionView {
             Color32::from_gray(30)
         };
         let font = egui::FontId::proportional(13.0);
+        // Labels are placed once everything is drawn (see the end).
+        let mut labels: Vec<Wanted> = Vec::new();
+        let mut handle_labels: Vec<Wanted> = Vec::new();
+        let mut obstacles: Vec<Rect> = Vec::new();
         let c = view.screen_of(query.centre);
         let r_px = (query.radius * view.scale) as f32;
         painter.circle(
@@ -305,13 +311,15 @@ impl SectionView {
                 4.0,
             ));
             let mid = c + (f - c) * 0.5;
-            painter.text(
+            labels.push(Wanted::new(
+                painter,
+                mid,
                 mid + vec2(6.0, 0.0),
                 egui::Align2::LEFT_CENTER,
                 format!("l = {}", num(distance)),
-                font.clone(),
+                &font,
                 palette::PERPENDICULAR,
-            );
+            ));
         }
         if let Some(result) = result {
             if let Some((t1, t2)) = result.roots {
@@ -323,6 +331,7 @@ impl SectionView {
                         continue;
                     }
                     painter.circle(p, 4.5, palette::ROOT, Stroke::new(1.0, Color32::BLACK));
+                    obstacles.push(labels::Layout::dot(p, 4.5));
                     let label = if same && name == "t2" {
                         continue;
                     } else if same {
@@ -330,20 +339,24 @@ impl SectionView {
                     } else {
                         format!("{name} = {}", num(t))
                     };
-                    painter.text(
+                    labels.push(Wanted::new(
+                        painter,
+                        p,
                         p + vec2(0.0, 16.0 * dir),
                         egui::Align2::CENTER_CENTER,
                         label,
-                        font.clone(),
+                        &font,
                         palette::ROOT,
-                    );
+                    ));
                 }
             }
             if let Some(hit) = result.hit {
                 let p = view.screen_of(hit.point);
                 let tip = view.screen_of(hit.point + hit.normal * query.radius * 0.6);
                 painter.arrow(p, tip - p, Stroke::new(2.5, palette::NORMAL));
-                painter.text(
+                labels.push(Wanted::new(
+                    painter,
+                    tip,
                     tip + (tip - p).normalized() * 12.0,
                     egui::Align2::CENTER_CENTER,
                     if result.case == Case::Inside {
@@ -351,10 +364,11 @@ impl SectionView {
                     } else {
                         "N = P − C"
                     },
-                    font.clone(),
+                    &font,
                     palette::NORMAL,
-                );
+                ));
                 painter.circle(p, 6.0, palette::HIT, Stroke::new(1.5, Color32::BLACK));
+                obstacles.push(labels::Layout::dot(p, 6.0));
             }
         }
         for (name, position) in practice.positions(query) {
@@ -363,13 +377,15 @@ impl SectionView {
                 continue;
             }
             painter.circle_stroke(p, 7.0, Stroke::new(2.5, palette::STUDENT));
-            painter.text(
+            labels.push(Wanted::new(
+                painter,
+                p,
                 p + vec2(10.0, 10.0),
                 egui::Align2::LEFT_TOP,
                 format!("your {name}"),
-                font.clone(),
+                &font,
                 palette::STUDENT,
-            );
+            ));
         }
         // Handles on top.
         let colors = [palette::EYE, palette::RAY, palette::CENTRE, palette::SPHERE];
@@ -381,15 +397,25 @@ impl SectionView {
                 HANDLE_RADIUS
             };
             painter.circle(*p, radius, color, Stroke::new(1.5, Color32::BLACK));
+            obstacles.push(labels::Layout::dot(*p, HANDLE_RADIUS));
             if let Some(name) = names.get(i) {
-                painter.text(
+                handle_labels.push(Wanted::new(
+                    painter,
+                    *p,
                     *p + vec2(10.0, -10.0),
                     egui::Align2::LEFT_BOTTOM,
                     *name,
-                    font.clone(),
+                    &font,
                     text_color,
-                );
+                ));
             }
+        }
+        // The handles' names first (they are what a user grabs), then the
+        // rest in the order drawn; none covers another or a handle.
+        let mut layout = labels::Layout::new(rect.shrink(2.0), obstacles);
+        for label in handle_labels.into_iter().chain(labels) {
+            let placed = layout.place(label.point, label.rect);
+            labels::draw(painter, placed, label.galley, label.color);
         }
         painter.text(
             rect.left_top() + vec2(8.0, 8.0),
@@ -410,4 +436,33 @@ fn nearest(handles: &[Pos2], p: Pos2) -> Option<usize> {
         .filter(|(_, d)| *d <= PICK_RADIUS)
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .map(|(i, _)| i)
+}
+
+/// A label of the cross-section waiting to be placed: the point it names,
+/// its text laid out, and where it would go without placement.
+struct Wanted {
+    point: Pos2,
+    galley: std::sync::Arc<egui::Galley>,
+    rect: Rect,
+    color: Color32,
+}
+
+impl Wanted {
+    fn new(
+        painter: &egui::Painter,
+        point: Pos2,
+        pos: Pos2,
+        align: egui::Align2,
+        text: impl Into<String>,
+        font: &egui::FontId,
+        color: Color32,
+    ) -> Self {
+        let (galley, rect) = labels::measure(painter, text, font.clone(), color, pos, align);
+        Self {
+            point,
+            galley,
+            rect,
+            color,
+        }
+    }
 }
