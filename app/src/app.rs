@@ -15,8 +15,10 @@ use crate::notices::Notices;
 use crate::practice::PracticePanel;
 use crate::state::AppState;
 use crate::state::link::Link;
+use crate::state::walkthrough::WalkthroughState;
 use crate::theme::ThemeChoice;
 use crate::topic::{Topic, TopicContext};
+use crate::walkthrough::{self, Part};
 
 /// Files up to this size load on the UI thread (instantly); larger ones on a
 /// worker thread with a progress notice and a Cancel button.
@@ -71,6 +73,10 @@ pub struct GfxApp {
     practice: Vec<PracticePanel>,
     /// The practice panel is shown (Ctrl+P).
     practice_open: bool,
+    /// The walkthrough on screen and its step (saved).
+    walkthrough: WalkthroughState,
+    /// Where the topic's view was drawn last frame (figures of the view alone).
+    central: egui::Rect,
 }
 
 /// A dropped file's bytes as the browser delivers them: for the topic at
@@ -122,6 +128,37 @@ impl GfxApp {
         app
     }
 
+    /// The app at step `step` (from 0) of the walkthrough of `part`, over
+    /// the defaults: the step's scene, its bar and its highlight (figures
+    /// and handouts of the walkthrough).
+    ///
+    /// # Errors
+    /// When the walkthrough does not read or has no such step (the message
+    /// says which steps there are).
+    pub fn at_walkthrough_step(
+        ctx: &egui::Context,
+        render_state: Option<egui_wgpu::RenderState>,
+        part: Part,
+        step: usize,
+    ) -> Result<Self, String> {
+        let walkthrough = part.walkthrough()?;
+        let at = walkthrough.steps.get(step).ok_or_else(|| {
+            format!(
+                "walkthrough ({}) has steps 1 to {}, not {}",
+                part.id(),
+                walkthrough.steps.len(),
+                step + 1
+            )
+        })?;
+        let mut app = Self::from_link(ctx, render_state, &AppState::default(), &at.link);
+        app.walkthrough = WalkthroughState {
+            part: Some(part),
+            step,
+            trying: false,
+        };
+        Ok(app)
+    }
+
     /// What is still computed or read in the background for the scene on
     /// screen, in words; `None` when the view shows everything (figures
     /// wait for that).
@@ -146,15 +183,19 @@ impl GfxApp {
     /// link's scene; the other topics, and their undo history, stay as they
     /// are. A link that cannot be read changes nothing and says why.
     pub fn open_link(&mut self, ctx: &egui::Context, text: &str) {
-        let link = match Link::parse(text) {
-            Ok(link) => link,
+        match Link::parse(text) {
+            Ok(link) => self.show_link(ctx, &link),
             Err(problem) => {
                 self.notices.error(format!(
                     "This link could not be opened: {problem}. Nothing was changed."
                 ));
-                return;
             }
-        };
+        }
+    }
+
+    /// Put `link`'s topic on screen with its scene (and its theme); the
+    /// other topics, and their undo history, stay as they are.
+    fn show_link(&mut self, ctx: &egui::Context, link: &Link) {
         let mut fresh = crate::topics::registry(link.apply_to(&self.state()), &mut self.notices);
         let Some(index) = fresh.iter().position(|t| t.id() == link.state.topic) else {
             return;
@@ -201,6 +242,7 @@ impl GfxApp {
             .map(|t| PracticePanel::new(t, state.practice.of(t)))
             .collect();
         let practice_open = state.practice.open;
+        let walkthrough = state.walkthrough.clone();
         let topics = crate::topics::registry(state, &mut notices);
         if render_state.is_none() {
             notices.error(
@@ -225,6 +267,8 @@ impl GfxApp {
             show_about: false,
             practice,
             practice_open,
+            walkthrough,
+            central: egui::Rect::NOTHING,
         }
     }
 
@@ -238,6 +282,7 @@ impl GfxApp {
             topic.save(&mut state);
         }
         state.practice.open = self.practice_open;
+        state.walkthrough = self.walkthrough.clone();
         for panel in &self.practice {
             *state.practice.of_mut(panel.topic()) = panel.state();
         }
@@ -556,6 +601,14 @@ impl GfxApp {
         if ctx.input_mut(|i| i.consume_shortcut(&practice)) {
             self.toggle_practice();
         }
+        let steps = self
+            .walkthrough
+            .part
+            .and_then(|p| p.walkthrough().ok())
+            .map_or(0, |w| w.steps.len());
+        if let Some(action) = walkthrough::player::keys(ctx, &self.walkthrough, steps) {
+            self.walkthrough_act(ctx, action);
+        }
         for (index, key) in TOPIC_KEYS.into_iter().enumerate().take(self.topics.len()) {
             let shortcut = egui::KeyboardShortcut::new(egui::Modifiers::COMMAND, key);
             if ctx.input_mut(|i| i.consume_shortcut(&shortcut)) {
@@ -617,6 +670,18 @@ impl GfxApp {
                 }
             });
             ui.menu_button("Help", |ui| {
+                ui.menu_button("Walkthroughs", |ui| {
+                    for part in Part::ALL {
+                        if ui
+                            .button(walkthrough::player::menu_title(part))
+                            .on_hover_text("The exam's model answer, step by step in the live view")
+                            .clicked()
+                        {
+                            let ctx = ui.ctx().clone();
+                            self.start_walkthrough(&ctx, part);
+                        }
+                    }
+                });
                 if ui.button("About gfxlab").clicked() {
                     self.show_about = true;
                 }
@@ -664,6 +729,94 @@ impl GfxApp {
         }
     }
 
+    /// Opens the walkthrough of `part` at its first step (or, when it is
+    /// the one on screen, where the student is).
+    pub fn start_walkthrough(&mut self, ctx: &egui::Context, part: Part) {
+        if self.walkthrough.part == Some(part) {
+            return;
+        }
+        self.walkthrough = WalkthroughState {
+            part: Some(part),
+            step: 0,
+            trying: false,
+        };
+        self.walkthrough_act(ctx, walkthrough::player::Action::Go(0));
+    }
+
+    /// The walkthrough on screen and its step (tests and figures read it).
+    pub fn walkthrough(&self) -> &WalkthroughState {
+        &self.walkthrough
+    }
+
+    /// Where the topic's view was drawn in the last frame.
+    pub fn view_rect(&self) -> egui::Rect {
+        self.central
+    }
+
+    /// Carries out what the walkthrough bar (or a key) asked for.
+    pub fn walkthrough_act(&mut self, ctx: &egui::Context, action: walkthrough::player::Action) {
+        use walkthrough::player::Action;
+        let Some(part) = self.walkthrough.part else {
+            return;
+        };
+        let walkthrough = match part.walkthrough() {
+            Ok(walkthrough) => walkthrough,
+            Err(problem) => {
+                self.notices.error(format!(
+                    "The walkthrough could not be read ({problem}); nothing was changed."
+                ));
+                self.walkthrough = WalkthroughState::default();
+                return;
+            }
+        };
+        let go = match action {
+            Action::Go(step) => step,
+            Action::Again => self.walkthrough.step,
+            Action::Try => {
+                self.walkthrough.trying = true;
+                return;
+            }
+            Action::Leave => {
+                self.walkthrough = WalkthroughState::default();
+                walkthrough::highlight::set(ctx, None);
+                return;
+            }
+        };
+        let Some(step) = walkthrough.steps.get(go) else {
+            return;
+        };
+        self.walkthrough.step = go;
+        self.walkthrough.trying = false;
+        let mut link = step.link.clone();
+        // The student's theme stays; the step sets up the topic only.
+        link.state.theme = self.theme;
+        self.show_link(ctx, &link);
+    }
+
+    /// The walkthrough bar across the top, and the step's highlight.
+    fn walkthrough_bar(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
+        let Some(walkthrough) = self.walkthrough.part.and_then(|p| p.walkthrough().ok()) else {
+            walkthrough::highlight::set(&ctx, None);
+            return;
+        };
+        let highlighted = walkthrough
+            .steps
+            .get(self.walkthrough.step)
+            .and_then(|s| s.highlight)
+            .filter(|_| !self.walkthrough.trying);
+        walkthrough::highlight::set(&ctx, highlighted);
+        let live = self.state();
+        let action = egui::Panel::top("walkthrough")
+            .show(ui, |ui| {
+                walkthrough::player::bar_ui(ui, walkthrough, &self.walkthrough, &live)
+            })
+            .inner;
+        if let Some(action) = action {
+            self.walkthrough_act(&ctx, action);
+        }
+    }
+
     /// One frame of the whole app inside `ui` (the window's root, kittest's or
     /// the headless renderer's).
     pub fn frame_ui(&mut self, ui: &mut egui::Ui) {
@@ -673,6 +826,7 @@ impl GfxApp {
         self.shortcuts(&ctx);
 
         egui::Panel::top("menu bar").show(ui, |ui| self.menu_ui(ui));
+        self.walkthrough_bar(ui);
         egui::Panel::left("topics")
             .resizable(false)
             .exact_size(170.0)
@@ -683,6 +837,8 @@ impl GfxApp {
         let mut notices = std::mem::take(&mut self.notices);
         self.sync_practice();
         let central;
+        let walkthrough_part = self.walkthrough.part;
+        let mut start = None;
         {
             let practice_open = self.practice_open;
             let practice = &mut self.practice;
@@ -701,6 +857,15 @@ impl GfxApp {
                 .default_size(320.0)
                 .min_size(240.0)
                 .show(ui, |ui| {
+                    if let Some(part) = Part::of_topic(topic.id())
+                        && walkthrough_part != Some(part)
+                        && ui
+                            .button(format!("Walkthrough of part ({})", part.id()))
+                            .on_hover_text("The exam's model answer for this topic, step by step")
+                            .clicked()
+                    {
+                        start = Some(part);
+                    }
                     egui::ScrollArea::vertical().show(ui, |ui| topic.controls_ui(ui, &mut cx));
                 });
             if practice_open && let Some(view) = topic.practises() {
@@ -723,6 +888,10 @@ impl GfxApp {
                 })
                 .response
                 .rect;
+        }
+        self.central = central;
+        if let Some(part) = start {
+            self.start_walkthrough(&ctx, part);
         }
         // Notices float over the top of the central view.
         if !notices.list().is_empty() {
@@ -852,6 +1021,11 @@ mod tests {
             sphere: SphereState::default(),
             subdivision: custom_subdivision(),
             practice: custom_practice(),
+            walkthrough: crate::state::walkthrough::WalkthroughState {
+                part: Some(crate::walkthrough::Part::B),
+                step: 3,
+                trying: true,
+            },
         }
     }
 

@@ -18,6 +18,7 @@ pub mod theme;
 pub mod topic;
 pub mod topics;
 pub mod viewport;
+pub mod walkthrough;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 pub mod widgets;

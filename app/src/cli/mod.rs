@@ -15,6 +15,7 @@ mod screenshot;
 mod sphere;
 mod stencil;
 mod subdivide;
+mod walkthrough;
 
 pub use choice::{Choice, choice};
 pub use info::{InfoArgs, info_table};
@@ -26,6 +27,7 @@ pub use screenshot::{
 pub use sphere::{SphereArgs, SphereRequest, SphereSpecArgs, sphere_request, sphere_state};
 pub use stencil::StencilArgs;
 pub use subdivide::{SchemeArgs, SubdivideArgs, SubdivisionViewArgs};
+pub use walkthrough::WalkthroughArgs;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -64,6 +66,10 @@ pub enum Command {
     /// Exam-style questions from a seed, as a worksheet or JSON; `practice
     /// grade` checks a student's answers step by step.
     Practice(Box<PracticeArgs>),
+    /// Write a walkthrough of the exam's model answer as a handout: one PNG
+    /// per step and DIR/index.md with each step's title, text and formula
+    /// beside its picture.
+    Walkthrough(WalkthroughArgs),
     /// Print, as JSON, what the maths answers for a fixed set of scenes of
     /// every topic; two builds (the desktop and the browser) must agree.
     SelfCheck,
@@ -115,6 +121,7 @@ pub fn run(command: Command) -> ExitCode {
         Command::Subdivide(args) => subdivide::subdivide(&args),
         Command::Stencil(args) => stencil::stencil(&args),
         Command::Practice(args) => practice::practice(&args),
+        Command::Walkthrough(args) => walkthrough::walkthrough(&args),
         Command::SelfCheck => {
             use std::io::Write as _;
             // A reader that stops early (`| head`) is not an error.

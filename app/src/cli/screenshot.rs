@@ -81,6 +81,13 @@ pub struct ScreenshotArgs {
     pub state: Option<String>,
     #[command(flatten)]
     pub scene: SceneArgs,
+    /// Render a step of a walkthrough (a, b or c; with --step) instead of
+    /// the scene options: its scene, bar and highlight.
+    #[arg(long, value_name = "PART", value_parser = parse_part, requires = "step", conflicts_with = "state")]
+    pub walkthrough: Option<crate::walkthrough::Part>,
+    /// The walkthrough's step, from 1.
+    #[arg(long, value_name = "N", requires = "walkthrough")]
+    pub step: Option<usize>,
     /// Image size in pixels, `WIDTHxHEIGHT`.
     #[arg(long, default_value = "1280x800", value_parser = parse_size)]
     pub size: [u32; 2],
@@ -94,7 +101,7 @@ pub struct ScreenshotArgs {
     pub timeout: f64,
 }
 
-fn parse_timeout(text: &str) -> Result<f64, String> {
+pub(super) fn parse_timeout(text: &str) -> Result<f64, String> {
     let seconds: f64 = text
         .trim()
         .parse()
@@ -113,7 +120,7 @@ pub struct StateArgs {
     pub scene: SceneArgs,
 }
 
-fn parse_size(text: &str) -> Result<[u32; 2], String> {
+pub(super) fn parse_size(text: &str) -> Result<[u32; 2], String> {
     let (w, h) = text.split_once(['x', 'X']).ok_or_else(|| {
         format!("expected WIDTHxHEIGHT, such as 1280x800, not \u{201c}{text}\u{201d}")
     })?;
@@ -180,6 +187,7 @@ pub fn screenshot_state(args: &SceneArgs) -> Result<AppState, Failure> {
             camera: None,
         },
         practice: crate::state::practice::PracticeState::default(),
+        walkthrough: crate::state::walkthrough::WalkthroughState::default(),
     })
 }
 
@@ -208,6 +216,17 @@ pub fn read_link(text: &str) -> Result<Link, Failure> {
 }
 
 pub fn screenshot(args: &ScreenshotArgs) -> Result<(), Failure> {
+    if let (Some(part), Some(step)) = (args.walkthrough, args.step) {
+        let image = super::walkthrough::render_step(
+            part,
+            step,
+            args.scene.theme,
+            args.size,
+            args.timeout,
+            false,
+        )?;
+        return write_png(&image, &args.out);
+    }
     let link = match &args.state {
         Some(text) => read_link(text)?,
         None => scene_link(&args.scene)?,
@@ -221,12 +240,24 @@ pub fn screenshot(args: &ScreenshotArgs) -> Result<(), Failure> {
         crate::headless::HeadlessError::StillRunning { .. } => Failure::input(e.to_string()),
         e => Failure::other(e.to_string()),
     })?;
+    write_png(&image, &args.out)
+}
+
+/// Writes `image` to `path` as a PNG (atomically: all or nothing).
+pub(super) fn write_png(image: &image::RgbaImage, path: &std::path::Path) -> Result<(), Failure> {
     let mut png = Vec::new();
     image
         .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
         .map_err(|e| Failure::other(format!("could not encode the PNG: {e}")))?;
-    files::write_atomically(&args.out, &png)
-        .map_err(|e| Failure::input(format!("could not write {}: {e}", args.out.display())))
+    files::write_atomically(path, &png)
+        .map_err(|e| Failure::input(format!("could not write {}: {e}", path.display())))
+}
+
+/// `a`, `b` or `c`.
+pub(super) fn parse_part(text: &str) -> Result<crate::walkthrough::Part, String> {
+    crate::walkthrough::Part::from_id(text.trim()).ok_or_else(|| {
+        format!("there is no part \u{201c}{text}\u{201d} of the exam; choose a, b or c")
+    })
 }
 
 /// `gfxlab state`: print the fragment of the link to the scene the options describe.

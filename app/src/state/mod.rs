@@ -8,6 +8,7 @@ pub mod ray;
 pub mod sphere;
 pub mod subdivision;
 pub mod viewer;
+pub mod walkthrough;
 
 use crate::meshes::MeshSource;
 use crate::theme::ThemeChoice;
@@ -26,6 +27,8 @@ pub struct AppState {
     pub subdivision: subdivision::SubdivisionState,
     /// Practice mode's scores and questions (never part of a link).
     pub practice: practice::PracticeState,
+    /// The walkthrough and step on screen (never part of a link).
+    pub walkthrough: walkthrough::WalkthroughState,
 }
 
 impl AppState {
@@ -36,7 +39,8 @@ impl AppState {
         self.ray.validate()?;
         self.sphere.validate()?;
         self.subdivision.validate()?;
-        self.practice.validate()
+        self.practice.validate()?;
+        self.walkthrough.validate()
     }
 
     /// The saved camera of `topic`'s view, to set (figures from the command line).

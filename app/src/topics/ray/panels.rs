@@ -11,6 +11,7 @@ use glam::DVec3;
 
 use super::{Edit, Layout, RayTopic, eye_view, palette};
 use crate::topic::TopicContext;
+use crate::walkthrough::highlight;
 use crate::widgets::swatch;
 
 /// A number as the panels print it: up to 6 significant digits, no noise.
@@ -113,20 +114,23 @@ pub fn controls_ui(topic: &mut RayTopic, ui: &mut egui::Ui, _cx: &mut TopicConte
     });
     ui.separator();
 
-    egui::CollapsingHeader::new("Presets")
-        .default_open(true)
-        .show(ui, |ui| {
-            ui.horizontal_wrapped(|ui| {
-                for preset in Preset::ALL {
-                    let selected = topic.edit.query == preset.query();
-                    if ui.selectable_label(selected, preset.title()).clicked() {
-                        topic.apply_preset(preset);
+    highlight::section(ui, highlight::RAY_PRESETS, |ui| {
+        egui::CollapsingHeader::new("Presets")
+            .default_open(true)
+            .show(ui, |ui| {
+                ui.horizontal_wrapped(|ui| {
+                    for preset in Preset::ALL {
+                        let selected = topic.edit.query == preset.query();
+                        if ui.selectable_label(selected, preset.title()).clicked() {
+                            topic.apply_preset(preset);
+                        }
                     }
-                }
-            });
-        });
+                });
+            })
+    });
 
-    egui::CollapsingHeader::new("Solver").default_open(true).show(ui, |ui| {
+    highlight::section(ui, highlight::RAY_SOLVER, |ui| {
+        egui::CollapsingHeader::new("Solver").default_open(true).show(ui, |ui| {
         let mut edit = topic.edit;
         ui.horizontal(|ui| {
             ui.label("Formula:");
@@ -139,14 +143,19 @@ pub fn controls_ui(topic: &mut RayTopic, ui: &mut egui::Ui, _cx: &mut TopicConte
             ui.radio_value(&mut edit.precision, Precision::F64, "f64 (double)");
         });
         topic.set_edit(edit, true);
+    })
     });
 
-    egui::CollapsingHeader::new("Scene")
-        .default_open(true)
-        .show(ui, |ui| scene_fields_ui(topic, ui));
-    egui::CollapsingHeader::new("The quadratic")
-        .default_open(true)
-        .show(ui, |ui| formula_ui(topic, ui));
+    highlight::section(ui, highlight::RAY_SCENE, |ui| {
+        egui::CollapsingHeader::new("Scene")
+            .default_open(true)
+            .show(ui, |ui| scene_fields_ui(topic, ui))
+    });
+    highlight::section(ui, highlight::RAY_QUADRATIC, |ui| {
+        egui::CollapsingHeader::new("The quadratic")
+            .default_open(true)
+            .show(ui, |ui| formula_ui(topic, ui))
+    });
     egui::CollapsingHeader::new("Eye view").default_open(true).show(ui, |ui| {
         ui.label(RichText::new("Ray-traced from E looking along D with the same intersection code; shaded by N\u{b7}L.").small());
         if topic.practice.hidden {
@@ -156,9 +165,11 @@ pub fn controls_ui(topic: &mut RayTopic, ui: &mut egui::Ui, _cx: &mut TopicConte
         let Edit { query, solver, precision } = topic.edit;
         topic.eye_view.ui(ui, &query, solver, precision);
     });
-    egui::CollapsingHeader::new("Precision explorer")
-        .default_open(false)
-        .show(ui, |ui| precision_ui(topic, ui));
+    highlight::section(ui, highlight::RAY_PRECISION, |ui| {
+        egui::CollapsingHeader::new("Precision explorer")
+            .default_open(false)
+            .show(ui, |ui| precision_ui(topic, ui))
+    });
 }
 
 fn vec_row(ui: &mut egui::Ui, name: &str, v: &mut DVec3, speed: f64) {

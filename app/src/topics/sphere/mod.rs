@@ -778,7 +778,13 @@ impl Topic for SphereTopic {
             .resizable(true)
             .default_size(230.0)
             .min_size(120.0)
-            .show(ui, |ui| panels::comparison_ui(self, ui));
+            .show(ui, |ui| {
+                crate::walkthrough::highlight::section(
+                    ui,
+                    crate::walkthrough::highlight::SPHERE_COMPARISON,
+                    |ui| panels::comparison_ui(self, ui),
+                );
+            });
         egui::CentralPanel::no_frame().show(ui, |ui| {
             let scene = self.scene(cx);
             self.viewport.background = cx.theme.viewport_background();

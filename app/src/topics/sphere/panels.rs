@@ -10,6 +10,7 @@ use gfxlab_core::tessellation::{
 
 use super::{Coloring, DRAW_LIMIT, RADIUS, SphereTopic, Stage, ramp};
 use crate::topic::TopicContext;
+use crate::walkthrough::highlight;
 use crate::worker::LatestWorker;
 
 /// Budgets above this are compared on a worker thread.
@@ -231,43 +232,47 @@ pub fn controls_ui(topic: &mut SphereTopic, ui: &mut egui::Ui, cx: &mut TopicCon
     ui.label("Approximate a sphere with at most D triangles. A platonic solid split 1-to-4 has N0\u{b7}4^n faces (N0 = 4, 8 or 20); a latitude/longitude sphere with n rings and m segments has 2m(n \u{2212} 2).");
     ui.separator();
 
-    let mut replan = method_combo(ui, &mut topic.state.method);
-    ui.horizontal(|ui| {
-        let label = ui.label("Budget D");
-        let edit = ui
-            .add(egui::TextEdit::singleline(&mut topic.budget_text).desired_width(90.0))
-            .labelled_by(label.id);
-        if edit.lost_focus() || (edit.changed() && !edit.has_focus()) {
-            match topic.budget_text.trim().replace(['_', ','], "").parse::<u64>() {
-                Ok(value) if (1..=MAX_TRIANGLES).contains(&value) => {
-                    topic.state.budget = value;
-                    replan = true;
-                }
-                _ => {
-                    cx.notices.error(format!(
-                        "The budget must be a whole number of triangles from 1 to {MAX_TRIANGLES}, not \u{201c}{}\u{201d}.",
-                        topic.budget_text.trim()
-                    ));
-                    topic.budget_text = topic.state.budget.to_string();
+    let mut replan = highlight::section(ui, highlight::SPHERE_METHOD, |ui| {
+        method_combo(ui, &mut topic.state.method)
+    });
+    highlight::section(ui, highlight::SPHERE_BUDGET, |ui| {
+        ui.horizontal(|ui| {
+            let label = ui.label("Budget D");
+            let edit = ui
+                .add(egui::TextEdit::singleline(&mut topic.budget_text).desired_width(90.0))
+                .labelled_by(label.id);
+            if edit.lost_focus() || (edit.changed() && !edit.has_focus()) {
+                match topic.budget_text.trim().replace(['_', ','], "").parse::<u64>() {
+                    Ok(value) if (1..=MAX_TRIANGLES).contains(&value) => {
+                        topic.state.budget = value;
+                        replan = true;
+                    }
+                    _ => {
+                        cx.notices.error(format!(
+                            "The budget must be a whole number of triangles from 1 to {MAX_TRIANGLES}, not \u{201c}{}\u{201d}.",
+                            topic.budget_text.trim()
+                        ));
+                        topic.budget_text = topic.state.budget.to_string();
+                    }
                 }
             }
+            ui.label("triangles");
+        });
+        let mut budget = topic.state.budget.clamp(4, 10_000_000) as f64;
+        if ui
+            .add(
+                egui::Slider::new(&mut budget, 4.0..=1e7)
+                    .logarithmic(true)
+                    .integer()
+                    .text("budget (log scale)"),
+            )
+            .changed()
+        {
+            topic.state.budget = budget.round() as u64;
+            topic.budget_text = topic.state.budget.to_string();
+            replan = true;
         }
-        ui.label("triangles");
     });
-    let mut budget = topic.state.budget.clamp(4, 10_000_000) as f64;
-    if ui
-        .add(
-            egui::Slider::new(&mut budget, 4.0..=1e7)
-                .logarithmic(true)
-                .integer()
-                .text("budget (log scale)"),
-        )
-        .changed()
-    {
-        topic.state.budget = budget.round() as u64;
-        topic.budget_text = topic.state.budget.to_string();
-        replan = true;
-    }
     ui.horizontal(|ui| {
         ui.label("Fit:");
         replan |= ui
@@ -309,9 +314,11 @@ pub fn controls_ui(topic: &mut SphereTopic, ui: &mut egui::Ui, cx: &mut TopicCon
         }
     });
 
-    egui::CollapsingHeader::new("Step through")
-        .default_open(true)
-        .show(ui, |ui| step_ui(topic, ui));
+    highlight::section(ui, highlight::SPHERE_STEP, |ui| {
+        egui::CollapsingHeader::new("Step through")
+            .default_open(true)
+            .show(ui, |ui| step_ui(topic, ui))
+    });
     egui::CollapsingHeader::new("Display")
         .default_open(true)
         .show(ui, |ui| {
@@ -336,17 +343,19 @@ pub fn controls_ui(topic: &mut SphereTopic, ui: &mut egui::Ui, cx: &mut TopicCon
                 "True sphere as a faint reference",
             );
         });
-    egui::CollapsingHeader::new("Measures of this mesh")
-        .default_open(true)
-        .show(ui, |ui| match &topic.shown {
-            Some(_) if topic.answer_hidden => {
-                ui.label(HIDDEN);
-            }
-            Some(shown) => metrics_grid(ui, &shown.metrics),
-            None => {
-                ui.label("No mesh yet.");
-            }
-        });
+    highlight::section(ui, highlight::SPHERE_MEASURES, |ui| {
+        egui::CollapsingHeader::new("Measures of this mesh")
+            .default_open(true)
+            .show(ui, |ui| match &topic.shown {
+                Some(_) if topic.answer_hidden => {
+                    ui.label(HIDDEN);
+                }
+                Some(shown) => metrics_grid(ui, &shown.metrics),
+                None => {
+                    ui.label("No mesh yet.");
+                }
+            })
+    });
 }
 
 fn step_ui(topic: &mut SphereTopic, ui: &mut egui::Ui) {

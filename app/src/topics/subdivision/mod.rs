@@ -951,7 +951,11 @@ impl Topic for SubdivisionTopic {
                              check your answer or show the working first.",
                         );
                     } else {
-                        stencil::editor_ui(self, ui);
+                        crate::walkthrough::highlight::section(
+                            ui,
+                            crate::walkthrough::highlight::SUBDIVISION_EDITOR,
+                            |ui| stencil::editor_ui(self, ui),
+                        );
                     }
                 });
         }

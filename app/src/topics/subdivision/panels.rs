@@ -9,6 +9,7 @@ use super::{DRAW_LIMIT, SubdivisionTopic, stencil};
 use crate::meshes::MeshSource;
 use crate::state::subdivision::{Compare, MAX_LEVEL, View};
 use crate::topic::TopicContext;
+use crate::walkthrough::highlight;
 use crate::widgets::value_grid;
 
 /// A short description of a parameter set, for titles.
@@ -116,9 +117,9 @@ pub fn controls_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui, cx: &mut Top
     ui.add_space(6.0);
     mesh_ui(topic, ui, cx);
     ui.separator();
-    scheme_ui(topic, ui);
+    highlight::section(ui, highlight::SUBDIVISION_SCHEME, |ui| scheme_ui(topic, ui));
     ui.separator();
-    rules_ui(topic, ui);
+    highlight::section(ui, highlight::SUBDIVISION_RULES, |ui| rules_ui(topic, ui));
     ui.separator();
     let label = if topic.state.editor_open {
         "Close the stencil editor"

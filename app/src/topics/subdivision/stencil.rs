@@ -145,7 +145,11 @@ pub fn editor_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
                     });
                     match topic.state.details_tab {
                         super::DetailsTab::Weights => details_ui(topic, ui),
-                        super::DetailsTab::Spectrum => super::spectrum::spectrum_ui(topic, ui),
+                        super::DetailsTab::Spectrum => crate::walkthrough::highlight::section(
+                            ui,
+                            crate::walkthrough::highlight::SUBDIVISION_SPECTRUM,
+                            |ui| super::spectrum::spectrum_ui(topic, ui),
+                        ),
                     }
                 });
         });
