@@ -916,3 +916,60 @@ fn a_figure_that_cannot_wait_long_enough_exits_2_saying_what_was_running() {
         assert_eq!(output.status.code(), Some(2), "--timeout {bad}");
     }
 }
+
+/// Found by a user asking for a 5 M-triangle budget: above 1.5 M triangles
+/// the view drew only the faint reference sphere. Such meshes are drawn
+/// from shared vertices now: at the centre of the level-9 icosphere
+/// (5,242,880 triangles) the view shows its lit grey surface (each channel
+/// above 90; measured 106, 117, 132) where the faint reference sphere alone
+/// is a dark blue, and the torus's
+/// level 6 (1,179,648 quads, 2.4 M triangles) covers the view as level 3
+/// does, where a view that drew nothing shows the background.
+#[test]
+fn the_largest_meshes_are_drawn_from_shared_vertices() {
+    let sphere = |level| {
+        [
+            "--topic",
+            "sphere",
+            "--method",
+            "icosahedron",
+            "--level",
+            level,
+        ]
+    };
+    let huge = screenshot_pixels(&sphere("9"), "sphere-level9.png");
+    let centre = view_centre(&huge);
+    assert!(
+        centre[..3].iter().all(|&c| c > 90),
+        "level 9's centre {centre:?}"
+    );
+    let torus = |level| {
+        [
+            "--topic",
+            "subdivision",
+            "--asset",
+            "torus",
+            "--net",
+            "off",
+            "--wireframe",
+            "off",
+            "--levels",
+            level,
+        ]
+    };
+    let huge = screenshot_pixels(&torus("6"), "torus-level6.png");
+    let small = screenshot_pixels(&torus("3"), "torus-level3-again.png");
+    let (mut differ, mut pixels) = (0, 0);
+    for y in 76..498 {
+        for x in 172..474 {
+            pixels += 1;
+            if !close(huge.get_pixel(x, y).0, small.get_pixel(x, y).0, 24) {
+                differ += 1;
+            }
+        }
+    }
+    assert!(
+        differ * 100 <= pixels * 3,
+        "{differ} of {pixels} pixels of the view differ between levels 6 and 3"
+    );
+}

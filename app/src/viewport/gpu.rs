@@ -38,7 +38,7 @@ struct Globals {
     viewport: [f32; 4],
 }
 
-/// Mirrors `MeshParams` in viewport.wgsl (three `vec4<f32>`, 48 bytes).
+/// Mirrors `MeshParams` in viewport.wgsl (four `vec4<f32>`, 64 bytes).
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
 struct MeshParams {
@@ -47,10 +47,27 @@ struct MeshParams {
     params: [f32; 4],
     /// Material number (see [`material_params`]), its parameter, unused ×2.
     material: [f32; 4],
+    /// The colour of a mesh drawn from shared vertices.
+    base_color: [f32; 4],
 }
 
-// Uniform structs are laid out in 16-byte steps; the WGSL struct is 48 bytes.
-const _: () = assert!(size_of::<MeshParams>() == 48);
+// Uniform structs are laid out in 16-byte steps; the WGSL struct is 64 bytes.
+const _: () = assert!(size_of::<MeshParams>() == 64);
+
+/// Meshes with more triangles than this are drawn from shared vertices and
+/// an index buffer ([`SharedVertex`], smooth shading, one colour, no
+/// wireframe) instead of one [`MeshVertex`] per corner: 24 bytes a vertex
+/// and 12 a triangle, so a closed mesh (about half as many vertices as
+/// triangles) takes about 24 bytes a triangle instead of 192.
+pub const EXPANDED_UP_TO: usize = 1_500_000;
+
+/// A vertex shared by the triangles around it (the large-mesh path).
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct SharedVertex {
+    position: [f32; 3],
+    normal: [f32; 3],
+}
 
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
@@ -97,6 +114,8 @@ pub struct Pipelines {
     mesh_layout: wgpu::BindGroupLayout,
     mesh_opaque: wgpu::RenderPipeline,
     mesh_blended: wgpu::RenderPipeline,
+    shared_opaque: wgpu::RenderPipeline,
+    shared_blended: wgpu::RenderPipeline,
     lines_tested: wgpu::RenderPipeline,
     lines_on_top: wgpu::RenderPipeline,
     points_tested: wgpu::RenderPipeline,
@@ -168,6 +187,12 @@ impl Pipelines {
             array_stride: size_of::<MeshVertex>() as u64,
             step_mode: wgpu::VertexStepMode::Vertex,
             attributes: &mesh_attributes,
+        };
+        let shared_attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+        let shared_buffer = wgpu::VertexBufferLayout {
+            array_stride: size_of::<SharedVertex>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &shared_attributes,
         };
         let line_attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4, 3 => Float32x4];
         let line_buffer = wgpu::VertexBufferLayout {
@@ -241,12 +266,12 @@ impl Pipelines {
                 operation: wgpu::BlendOperation::Add,
             },
         };
-        let mesh = |label, depth_write, blend| {
+        let mesh = |label, vertex_entry, buffer, depth_write, blend| {
             build(PipelineSpec {
                 label,
-                vertex_entry: "vs_mesh",
+                vertex_entry,
                 fragment_entry: "fs_mesh",
-                buffer: mesh_buffer.clone(),
+                buffer,
                 depth: Depth::Tested,
                 depth_write,
                 blend,
@@ -267,8 +292,34 @@ impl Pipelines {
         };
         Self {
             samples,
-            mesh_opaque: mesh("viewport mesh (opaque)", true, None),
-            mesh_blended: mesh("viewport mesh (blended)", false, Some(over)),
+            mesh_opaque: mesh(
+                "viewport mesh (opaque)",
+                "vs_mesh",
+                mesh_buffer.clone(),
+                true,
+                None,
+            ),
+            mesh_blended: mesh(
+                "viewport mesh (blended)",
+                "vs_mesh",
+                mesh_buffer,
+                false,
+                Some(over),
+            ),
+            shared_opaque: mesh(
+                "viewport shared mesh (opaque)",
+                "vs_mesh_shared",
+                shared_buffer.clone(),
+                true,
+                None,
+            ),
+            shared_blended: mesh(
+                "viewport shared mesh (blended)",
+                "vs_mesh_shared",
+                shared_buffer,
+                false,
+                Some(over),
+            ),
             lines_tested: overlay(
                 "viewport lines",
                 "vs_line",
@@ -382,7 +433,10 @@ impl Target {
 
 struct GpuMesh {
     vertices: wgpu::Buffer,
-    vertex_count: u32,
+    /// Corners to draw: vertices of the expanded path, indices of the shared one.
+    count: u32,
+    /// The shared path's index buffer (`None`: one vertex per corner).
+    indices: Option<wgpu::Buffer>,
     params: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
 }
@@ -568,14 +622,21 @@ impl ViewportRenderer {
                     let Some(gpu) = self.meshes.get(&MeshKey::of(scene_mesh)) else {
                         continue;
                     };
-                    pass.set_pipeline(if blended {
-                        &self.pipelines.mesh_blended
-                    } else {
-                        &self.pipelines.mesh_opaque
+                    let pipelines = &self.pipelines;
+                    pass.set_pipeline(match (&gpu.indices, blended) {
+                        (None, false) => &pipelines.mesh_opaque,
+                        (None, true) => &pipelines.mesh_blended,
+                        (Some(_), false) => &pipelines.shared_opaque,
+                        (Some(_), true) => &pipelines.shared_blended,
                     });
                     pass.set_bind_group(1, &gpu.bind_group, &[]);
                     pass.set_vertex_buffer(0, gpu.vertices.slice(..));
-                    pass.draw(0..gpu.vertex_count, 0..1);
+                    if let Some(indices) = &gpu.indices {
+                        pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
+                        pass.draw_indexed(0..gpu.count, 0, 0..1);
+                    } else {
+                        pass.draw(0..gpu.count, 0..1);
+                    }
                 }
             };
             let draw_instances =
@@ -666,13 +727,19 @@ impl ViewportRenderer {
         for scene_mesh in &scene.meshes {
             let key = MeshKey::of(scene_mesh);
             if !self.meshes.contains_key(&key) {
-                let vertices =
-                    mesh_vertices(&scene_mesh.mesh, scene_mesh.shading, &scene_mesh.colors);
-                let gpu = self.upload_mesh(device, &vertices);
+                let gpu = match SharedMesh::of(&scene_mesh.mesh) {
+                    Some(shared) => self.upload_shared(device, &shared),
+                    None => {
+                        let vertices =
+                            mesh_vertices(&scene_mesh.mesh, scene_mesh.shading, &scene_mesh.colors);
+                        self.upload_mesh(device, &vertices)
+                    }
+                };
                 self.meshes.insert(key, gpu);
             }
             if let Some(gpu) = self.meshes.get(&key) {
-                queue.write_buffer(&gpu.params, 0, bytemuck::bytes_of(&mesh_params(scene_mesh)));
+                let params = mesh_params(scene_mesh, gpu.indices.is_some());
+                queue.write_buffer(&gpu.params, 0, bytemuck::bytes_of(&params));
             }
         }
     }
@@ -683,6 +750,35 @@ impl ViewportRenderer {
             contents: bytemuck::cast_slice(vertices),
             usage: wgpu::BufferUsages::VERTEX,
         });
+        self.mesh_with(device, vertex_buffer, vertices.len() as u32, None)
+    }
+
+    fn upload_shared(&self, device: &wgpu::Device, shared: &SharedMesh) -> GpuMesh {
+        let vertex_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("viewport shared mesh vertices"),
+            contents: bytemuck::cast_slice(&shared.vertices),
+            usage: wgpu::BufferUsages::VERTEX,
+        });
+        let index_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("viewport shared mesh indices"),
+            contents: bytemuck::cast_slice(&shared.indices),
+            usage: wgpu::BufferUsages::INDEX,
+        });
+        self.mesh_with(
+            device,
+            vertex_buffer,
+            shared.indices.len() as u32,
+            Some(index_buffer),
+        )
+    }
+
+    fn mesh_with(
+        &self,
+        device: &wgpu::Device,
+        vertex_buffer: wgpu::Buffer,
+        count: u32,
+        indices: Option<wgpu::Buffer>,
+    ) -> GpuMesh {
         let params = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("viewport mesh params"),
             size: size_of::<MeshParams>() as u64,
@@ -699,7 +795,8 @@ impl ViewportRenderer {
         });
         GpuMesh {
             vertices: vertex_buffer,
-            vertex_count: vertices.len() as u32,
+            count,
+            indices,
             params,
             bind_group,
         }
@@ -737,8 +834,9 @@ fn frame_fingerprint(
     for m in &scene.meshes {
         m.key.hash(&mut h);
         m.shading.hash(&mut h);
-        // Surface, wireframe and material.
-        bytemuck::bytes_of(&mesh_params(m)).hash(&mut h);
+        // Surface, wireframe and material (whether a mesh is drawn from
+        // shared vertices follows from its key, hashed above).
+        bytemuck::bytes_of(&mesh_params(m, false)).hash(&mut h);
     }
     line_bytes.hash(&mut h);
     point_bytes.hash(&mut h);
@@ -765,7 +863,8 @@ fn srgb_clear(linear: [f32; 4]) -> wgpu::Color {
     }
 }
 
-fn mesh_params(scene_mesh: &SceneMesh) -> MeshParams {
+/// The uniforms of `scene_mesh`, drawn from shared vertices when `shared`.
+fn mesh_params(scene_mesh: &SceneMesh, shared: bool) -> MeshParams {
     let (opacity, visible) = match scene_mesh.surface {
         Surface::Opaque => (1.0, 1.0),
         Surface::Translucent(alpha) => (alpha.clamp(0.0, 1.0), 1.0),
@@ -775,10 +874,76 @@ fn mesh_params(scene_mesh: &SceneMesh) -> MeshParams {
         Some(wire) => (linear_rgba(wire.color), wire.width_px.clamp(0.0, 32.0)),
         None => ([0.0; 4], 0.0),
     };
+    let base_color = match &scene_mesh.colors {
+        MeshColors::Uniform(c) => linear_rgba(*c),
+        // The shared path has one colour: per-vertex and per-face colours
+        // fall back to grey there (the topics say so beside the view).
+        MeshColors::PerVertex(_) | MeshColors::PerFace(_) => linear_rgba(Color32::GRAY),
+    };
     MeshParams {
-        wire_color,
+        // No barycentrics on the shared path, so no wireframe either.
+        wire_color: if shared { [0.0; 4] } else { wire_color },
         params: [width, opacity, visible, 0.0],
         material: material_params(scene_mesh.material),
+        base_color,
+    }
+}
+
+/// A large mesh as the shared path draws it: each vertex once, with its
+/// smooth normal, and three indices a triangle.
+struct SharedMesh {
+    vertices: Vec<SharedVertex>,
+    indices: Vec<u32>,
+}
+
+impl SharedMesh {
+    /// Whether `mesh` is drawn from shared vertices (above [`EXPANDED_UP_TO`]).
+    fn applies(mesh: &Mesh) -> bool {
+        triangle_count(mesh) > EXPANDED_UP_TO
+    }
+
+    /// The shared form of `mesh`, when it is that large.
+    fn of(mesh: &Mesh) -> Option<SharedMesh> {
+        if !Self::applies(mesh) {
+            return None;
+        }
+        let normals = mesh.vertex_normals();
+        let vertices = mesh
+            .positions()
+            .iter()
+            .zip(normals.iter().chain(std::iter::repeat(&Vec3::ZERO)))
+            .map(|(p, n)| SharedVertex {
+                position: p.to_array(),
+                normal: n.to_array(),
+            })
+            .collect();
+        let indices = mesh
+            .fan_triangles()
+            .iter()
+            .flat_map(|t| t.corners)
+            .collect();
+        Some(SharedMesh { vertices, indices })
+    }
+
+    /// Bytes on the GPU.
+    fn bytes(&self) -> usize {
+        self.vertices.len() * size_of::<SharedVertex>() + self.indices.len() * size_of::<u32>()
+    }
+}
+
+/// Triangles of `mesh`'s fan triangulation (an n-gon makes n − 2).
+fn triangle_count(mesh: &Mesh) -> usize {
+    mesh.face_sizes()
+        .map(|n| (n as usize).saturating_sub(2))
+        .sum()
+}
+
+/// GPU bytes a mesh takes in the viewport, and on which path (for the
+/// benchmarks and the topics' notes): `(bytes, shared)`.
+pub fn gpu_bytes(mesh: &Mesh) -> (usize, bool) {
+    match SharedMesh::of(mesh) {
+        Some(shared) => (shared.bytes(), true),
+        None => (triangle_count(mesh) * 3 * size_of::<MeshVertex>(), false),
     }
 }
 
@@ -1018,5 +1183,35 @@ mod tests {
             [2.0, 1.0, 0.0, 0.0]
         );
         assert_eq!(material_params(Material::Normals)[0], 3.0);
+    }
+}
+
+#[cfg(test)]
+mod shared_tests {
+    use gfxlab_core::tessellation::{Base, SphereSpec, generate};
+
+    use super::{EXPANDED_UP_TO, gpu_bytes, triangle_count};
+
+    fn sphere(base: Base, level: u32) -> gfxlab_core::Mesh {
+        generate(&SphereSpec::Split { base, level }, 1.0)
+            .expect("a valid sphere")
+            .to_mesh()
+            .expect("a valid mesh")
+    }
+
+    /// The octahedron's level 9 (2,097,152 triangles, 1,048,578 vertices)
+    /// goes the shared way at 24 bytes a vertex and 12 a triangle: just
+    /// over 24 bytes a triangle, under the 40 allowed. Level 8 (524,288)
+    /// stays one 64-byte vertex per corner, as drawn before.
+    #[test]
+    fn large_meshes_take_at_most_40_bytes_a_triangle() {
+        let large = sphere(Base::Octahedron, 9);
+        assert!(triangle_count(&large) > EXPANDED_UP_TO);
+        let (bytes, shared) = gpu_bytes(&large);
+        assert!(shared);
+        assert_eq!(bytes, 1_048_578 * 24 + 2_097_152 * 12);
+        assert!(bytes as f64 / 2_097_152.0 <= 40.0);
+        let small = sphere(Base::Octahedron, 8);
+        assert_eq!(gpu_bytes(&small), (524_288 * 3 * 64, false));
     }
 }

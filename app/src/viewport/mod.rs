@@ -10,6 +10,7 @@ use egui::{Color32, Pos2, Rect, Sense, Vec2};
 use glam::{Mat4, Vec3};
 
 pub use camera::{OrbitCamera, WorldRay};
+pub use gpu::EXPANDED_UP_TO;
 use gpu::{FrameSpec, ViewportRenderer, project_to_pixels};
 pub use scene::{
     Depth, Framing, Label, LineSet, LineStyle, Material, MeshColors, PointSet, Scene, SceneMesh,

@@ -20,6 +20,9 @@ struct MeshParams {
     // x: material (0 lit, 1 zebra, 2 curvature, 3 normals),
     // y: zebra stripes across half a turn / curvature scale, zw: unused.
     material: vec4<f32>,
+    // Linear RGBA of a mesh drawn from shared vertices (vs_mesh_shared),
+    // whose vertices carry no colour.
+    base_color: vec4<f32>,
 };
 
 const MATERIAL_ZEBRA: f32 = 1.0;
@@ -71,6 +74,26 @@ fn vs_mesh(in: MeshIn) -> MeshOut {
     out.color = in.color;
     out.bary = in.bary;
     out.hide = in.hide;
+    return out;
+}
+
+// A large mesh drawn from shared vertices and an index buffer: position
+// and normal only (24 bytes a vertex), one colour for the whole mesh, and
+// no wireframe (no barycentrics per corner; the wire colour's alpha is 0).
+struct SharedIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+};
+
+@vertex
+fn vs_mesh_shared(in: SharedIn) -> MeshOut {
+    var out: MeshOut;
+    out.clip = globals.clip_from_world * vec4<f32>(in.position, 1.0);
+    out.world = in.position;
+    out.normal = in.normal;
+    out.color = mesh.base_color;
+    out.bary = vec3<f32>(1.0);
+    out.hide = vec3<f32>(1.0);
     return out;
 }
 

@@ -25,9 +25,10 @@ use crate::viewport::{
 
 /// Sphere radius used throughout the topic (errors are relative anyway).
 pub const RADIUS: f32 = 1.0;
-/// Meshes above this many triangles are computed and measured but not drawn
-/// (the viewport would need more than ~300 MB of vertex data).
-pub const DRAW_LIMIT: u64 = 1_500_000;
+/// Meshes above this many triangles are drawn from shared vertices
+/// (smooth, one colour, no wireframe; see [`crate::viewport::EXPANDED_UP_TO`]),
+/// so face colours and the new vertices' marks are not made for them.
+pub const FULL_DRAW_UP_TO: u64 = crate::viewport::EXPANDED_UP_TO as u64;
 /// Meshes above this many triangles are built on a worker thread.
 const BACKGROUND_ABOVE: u64 = 150_000;
 
@@ -535,20 +536,15 @@ fn build_shown(
     new_vertices: Vec<Vec3>,
     coloring: Coloring,
 ) -> Shown {
-    let drawable = (mesh.triangles.len() as u64) <= DRAW_LIMIT;
-    let colors = if drawable {
+    let colors = if (mesh.triangles.len() as u64) <= FULL_DRAW_UP_TO {
         face_colors(mesh, coloring)
     } else {
-        MeshColors::Uniform(Color32::GRAY)
+        MeshColors::Uniform(BASE_COLOR)
     };
     Shown {
         spec,
         stage,
-        mesh: if drawable {
-            mesh.to_mesh().ok().map(Arc::new)
-        } else {
-            None
-        },
+        mesh: mesh.to_mesh().ok().map(Arc::new),
         metrics: measured,
         key: next_mesh_key(),
         new_vertices,

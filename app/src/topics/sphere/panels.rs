@@ -8,7 +8,7 @@ use gfxlab_core::tessellation::{
     compare, comparison_of, comparison_row, generate, metrics, plan,
 };
 
-use super::{Coloring, DRAW_LIMIT, RADIUS, SphereTopic, Stage, ramp};
+use super::{Coloring, FULL_DRAW_UP_TO, RADIUS, SphereTopic, Stage, ramp};
 use crate::topic::TopicContext;
 use crate::walkthrough::highlight;
 use crate::worker::LatestWorker;
@@ -198,11 +198,11 @@ pub fn view_bar_ui(topic: &mut SphereTopic, ui: &mut egui::Ui) {
         }
     });
     if let Some(spec) = topic.current_spec()
-        && spec.triangle_count() > DRAW_LIMIT
+        && spec.triangle_count() > FULL_DRAW_UP_TO
     {
         ui.label(
             RichText::new(format!(
-                "This mesh has {} triangles, more than the {DRAW_LIMIT} the 3D view draws; its counts and measures are below.",
+                "This mesh has {} triangles: above {FULL_DRAW_UP_TO} the view draws it smooth-shaded from shared vertices, without the wireframe, colours or new-vertex marks.",
                 spec.triangle_count(),
             ))
             .small(),

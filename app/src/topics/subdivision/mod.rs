@@ -35,9 +35,10 @@ pub use stencil::mirror_index;
 /// Results up to this many faces are computed on the UI thread at once
 /// (a few milliseconds), so edits update the surface while dragging.
 const SYNC_FACES: u64 = 120_000;
-/// Results above this many faces are computed and counted but not drawn
-/// (the viewport expands each triangle corner to its own vertex).
-pub const DRAW_LIMIT: u64 = 700_000;
+/// Results above this many quads (twice as many triangles) are drawn from
+/// shared vertices: smooth, without the wireframe (see
+/// [`crate::viewport::EXPANDED_UP_TO`]).
+pub const FULL_DRAW_UP_TO: u64 = crate::viewport::EXPANDED_UP_TO as u64 / 2;
 
 /// How the view's shading draws on the GPU.
 fn material(view: View, stripes: f32) -> Material {
@@ -56,7 +57,7 @@ pub struct Built {
     pub faces: usize,
     pub vertices: usize,
     pub edges: usize,
-    /// The drawable mesh, unless it is above [`DRAW_LIMIT`].
+    /// The mesh to draw.
     pub mesh: Option<Arc<Mesh>>,
     pub key: u64,
     /// Extraordinary vertices (interior, valence ≠ 4): position on the
@@ -216,12 +217,7 @@ fn finish_built(
         .into_iter()
         .filter_map(|(v, n)| Some((*last.positions().get(v as usize)?, n)))
         .collect();
-    let drawable = last.face_count() as u64 <= DRAW_LIMIT;
-    let mesh = if drawable {
-        Some(Arc::new(last.to_mesh().map_err(|e| plain(&e.into()))?))
-    } else {
-        None
-    };
+    let mesh = Some(Arc::new(last.to_mesh().map_err(|e| plain(&e.into()))?));
     Ok(Built {
         params: params.clone(),
         level,

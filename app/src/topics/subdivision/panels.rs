@@ -5,7 +5,7 @@ use gfxlab_core::subdivision::{
     Params, Preset, RuleSet, Scheme, TENSION_RANGE, rules::OMEGA_RANGE,
 };
 
-use super::{DRAW_LIMIT, SubdivisionTopic, stencil};
+use super::{FULL_DRAW_UP_TO, SubdivisionTopic, stencil};
 use crate::meshes::MeshSource;
 use crate::state::subdivision::{Compare, MAX_LEVEL, View};
 use crate::topic::TopicContext;
@@ -236,9 +236,9 @@ fn scheme_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
         .labelled_by(label.id);
     topic.state.level = level;
     if let Some(faces) = topic.planned_faces() {
-        if faces > DRAW_LIMIT {
+        if faces > FULL_DRAW_UP_TO {
             ui.label(format!(
-                "{faces} faces: computed and counted, but too many to draw (limit {DRAW_LIMIT})."
+                "{faces} faces: above {FULL_DRAW_UP_TO} the view draws the surface smooth-shaded, without the wireframe."
             ));
         } else {
             ui.label(format!("{faces} faces at this level."));
