@@ -14,6 +14,7 @@ use crate::meshes::{self, MeshSource};
 use crate::notices::Notices;
 use crate::practice::PracticePanel;
 use crate::state::AppState;
+use crate::state::display::{DisplayState, ProjectorScale};
 use crate::state::link::Link;
 use crate::state::walkthrough::WalkthroughState;
 use crate::theme::ThemeChoice;
@@ -52,6 +53,13 @@ pub fn restore_state(storage: Option<&dyn eframe::Storage>) -> AppState {
         .unwrap_or_default()
 }
 
+/// The theme, and projector mode's scale and contrast, on `ctx`.
+fn apply_display(ctx: &egui::Context, theme: ThemeChoice, display: &DisplayState) {
+    ctx.set_theme(theme.egui_theme());
+    ctx.set_zoom_factor(display.zoom());
+    crate::theme::set_high_contrast(ctx, theme, display.projector);
+}
+
 pub struct GfxApp {
     theme: ThemeChoice,
     current: usize,
@@ -77,6 +85,8 @@ pub struct GfxApp {
     walkthrough: WalkthroughState,
     /// Where the topic's view was drawn last frame (figures of the view alone).
     central: egui::Rect,
+    /// Projector mode and the side panels shown (saved).
+    display: DisplayState,
 }
 
 /// A dropped file's bytes as the browser delivers them: for the topic at
@@ -243,6 +253,8 @@ impl GfxApp {
             .collect();
         let practice_open = state.practice.open;
         let walkthrough = state.walkthrough.clone();
+        let display = state.display.clone();
+        apply_display(ctx, theme, &display);
         let topics = crate::topics::registry(state, &mut notices);
         if render_state.is_none() {
             notices.error(
@@ -250,7 +262,6 @@ impl GfxApp {
             );
         }
         let current = topics.iter().position(|t| t.id() == topic).unwrap_or(0);
-        ctx.set_theme(theme.egui_theme());
         Self {
             theme,
             current,
@@ -269,6 +280,7 @@ impl GfxApp {
             practice_open,
             walkthrough,
             central: egui::Rect::NOTHING,
+            display,
         }
     }
 
@@ -283,6 +295,7 @@ impl GfxApp {
         }
         state.practice.open = self.practice_open;
         state.walkthrough = self.walkthrough.clone();
+        state.display = self.display.clone();
         for panel in &self.practice {
             *state.practice.of_mut(panel.topic()) = panel.state();
         }
@@ -418,7 +431,18 @@ impl GfxApp {
 
     pub fn set_theme(&mut self, ctx: &egui::Context, theme: ThemeChoice) {
         self.theme = theme;
-        ctx.set_theme(theme.egui_theme());
+        apply_display(ctx, theme, &self.display);
+    }
+
+    /// Projector mode and the side panels (View menu, F5).
+    pub fn display(&self) -> &DisplayState {
+        &self.display
+    }
+
+    /// Changes projector mode or the panels shown, at once.
+    pub fn set_display(&mut self, ctx: &egui::Context, display: DisplayState) {
+        self.display = display;
+        apply_display(ctx, self.theme, &self.display);
     }
 
     /// The 3D view of the topic on screen, if it has one.
@@ -597,6 +621,11 @@ impl GfxApp {
         if ctx.input_mut(|i| i.consume_shortcut(&theme)) {
             self.set_theme(ctx, self.theme.toggled());
         }
+        if ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::F5)) {
+            let mut display = self.display.clone();
+            display.projector = !display.projector;
+            self.set_display(ctx, display);
+        }
         let practice = egui::KeyboardShortcut::new(egui::Modifiers::COMMAND, egui::Key::P);
         if ctx.input_mut(|i| i.consume_shortcut(&practice)) {
             self.toggle_practice();
@@ -667,6 +696,25 @@ impl GfxApp {
                     .changed()
                 {
                     self.toggle_practice();
+                }
+                ui.separator();
+                let mut display = self.display.clone();
+                ui.checkbox(&mut display.projector, "Projector mode (F5)")
+                    .on_hover_text(
+                        "The whole UI larger, with thicker lines and high contrast, for a lecture hall",
+                    );
+                ui.horizontal(|ui| {
+                    ui.label("Scale:");
+                    for scale in ProjectorScale::ALL {
+                        ui.radio_value(&mut display.scale, scale, scale.label());
+                    }
+                });
+                ui.checkbox(&mut display.topic_list, "Topic list")
+                    .on_hover_text("Hide it to give the view more room (Ctrl+1 … still switch topics)");
+                ui.checkbox(&mut display.controls, "Controls panel")
+                    .on_hover_text("Hide it to give the view more room");
+                if display != self.display {
+                    self.set_display(&ctx, display);
                 }
             });
             ui.menu_button("Help", |ui| {
@@ -827,10 +875,12 @@ impl GfxApp {
 
         egui::Panel::top("menu bar").show(ui, |ui| self.menu_ui(ui));
         self.walkthrough_bar(ui);
-        egui::Panel::left("topics")
-            .resizable(false)
-            .exact_size(170.0)
-            .show(ui, |ui| self.topic_list_ui(ui));
+        if self.display.topic_list {
+            egui::Panel::left("topics")
+                .resizable(false)
+                .exact_size(170.0)
+                .show(ui, |ui| self.topic_list_ui(ui));
+        }
 
         let render_state = self.render_state.clone();
         let theme = self.theme;
@@ -838,6 +888,7 @@ impl GfxApp {
         self.sync_practice();
         let central;
         let walkthrough_part = self.walkthrough.part;
+        let show_controls = self.display.controls;
         let mut start = None;
         {
             let practice_open = self.practice_open;
@@ -852,22 +903,26 @@ impl GfxApp {
                 notices: &mut notices,
                 theme,
             };
-            egui::Panel::right("controls")
-                .resizable(true)
-                .default_size(320.0)
-                .min_size(240.0)
-                .show(ui, |ui| {
-                    if let Some(part) = Part::of_topic(topic.id())
-                        && walkthrough_part != Some(part)
-                        && ui
-                            .button(format!("Walkthrough of part ({})", part.id()))
-                            .on_hover_text("The exam's model answer for this topic, step by step")
-                            .clicked()
-                    {
-                        start = Some(part);
-                    }
-                    egui::ScrollArea::vertical().show(ui, |ui| topic.controls_ui(ui, &mut cx));
-                });
+            if show_controls {
+                egui::Panel::right("controls")
+                    .resizable(true)
+                    .default_size(320.0)
+                    .min_size(240.0)
+                    .show(ui, |ui| {
+                        if let Some(part) = Part::of_topic(topic.id())
+                            && walkthrough_part != Some(part)
+                            && ui
+                                .button(format!("Walkthrough of part ({})", part.id()))
+                                .on_hover_text(
+                                    "The exam's model answer for this topic, step by step",
+                                )
+                                .clicked()
+                        {
+                            start = Some(part);
+                        }
+                        egui::ScrollArea::vertical().show(ui, |ui| topic.controls_ui(ui, &mut cx));
+                    });
+            }
             if practice_open && let Some(view) = topic.practises() {
                 let which = view.practice_topic();
                 if let Some(panel) = practice.iter_mut().find(|p| p.topic() == which) {
@@ -1025,6 +1080,12 @@ mod tests {
                 part: Some(crate::walkthrough::Part::B),
                 step: 3,
                 trying: true,
+            },
+            display: crate::state::display::DisplayState {
+                projector: true,
+                scale: crate::state::display::ProjectorScale::Double,
+                topic_list: false,
+                controls: true,
             },
         }
     }

@@ -49,3 +49,33 @@ impl ThemeChoice {
         }
     }
 }
+
+/// Projector mode's high contrast (`on`), or the plain look: text in pure
+/// white on dark (black on light), stronger outlines and separators, and
+/// the selection filled brighter, so the back row can read it.
+pub fn set_high_contrast(ctx: &egui::Context, theme: ThemeChoice, on: bool) {
+    let egui_theme = theme.egui_theme();
+    let mut visuals = match theme {
+        ThemeChoice::Dark => egui::Visuals::dark(),
+        ThemeChoice::Light => egui::Visuals::light(),
+    };
+    if on {
+        let (text, line) = match theme {
+            ThemeChoice::Dark => (Color32::WHITE, Color32::from_gray(200)),
+            ThemeChoice::Light => (Color32::BLACK, Color32::from_gray(40)),
+        };
+        visuals.override_text_color = Some(text);
+        visuals.widgets.noninteractive.bg_stroke = egui::Stroke::new(1.5, line);
+        for widget in [
+            &mut visuals.widgets.inactive,
+            &mut visuals.widgets.hovered,
+            &mut visuals.widgets.active,
+            &mut visuals.widgets.open,
+        ] {
+            widget.fg_stroke = egui::Stroke::new(widget.fg_stroke.width.max(1.5), text);
+            widget.bg_stroke = egui::Stroke::new(widget.bg_stroke.width.max(1.5), line);
+        }
+        visuals.selection.stroke = egui::Stroke::new(2.0, text);
+    }
+    ctx.set_visuals_of(egui_theme, visuals);
+}

@@ -188,6 +188,7 @@ pub fn screenshot_state(args: &SceneArgs) -> Result<AppState, Failure> {
         },
         practice: crate::state::practice::PracticeState::default(),
         walkthrough: crate::state::walkthrough::WalkthroughState::default(),
+        display: crate::state::display::DisplayState::default(),
     })
 }
 

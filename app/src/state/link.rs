@@ -180,12 +180,15 @@ impl Link {
 
 /// The topics a link can name, in alphabetical order: the keys of
 /// [`AppState`] that hold a topic's state (all but the shell's `theme` and
-/// `topic`, practice mode's scores and the walkthrough's place).
+/// `topic`, practice mode's scores, the walkthrough's place and the
+/// window's layout).
 pub fn topic_ids() -> Vec<String> {
     state_map(&AppState::default())
         .into_iter()
         .map(|(key, _)| key)
-        .filter(|key| !["theme", "topic", "practice", "walkthrough"].contains(&key.as_str()))
+        .filter(|key| {
+            !["theme", "topic", "practice", "walkthrough", "display"].contains(&key.as_str())
+        })
         .collect()
 }
 

@@ -2,6 +2,7 @@
 //! what a screenshot renders and what a link reproduces. The topics, the
 //! shell and the command line all build on it; nothing here draws.
 
+pub mod display;
 pub mod link;
 pub mod practice;
 pub mod ray;
@@ -29,6 +30,8 @@ pub struct AppState {
     pub practice: practice::PracticeState,
     /// The walkthrough and step on screen (never part of a link).
     pub walkthrough: walkthrough::WalkthroughState,
+    /// Projector mode and the side panels shown (never part of a link).
+    pub display: display::DisplayState,
 }
 
 impl AppState {

@@ -498,6 +498,11 @@ pub struct FrameSpec {
     pub size: [u32; 2],
     pub camera: OrbitCamera,
     pub background: Color32,
+    /// Pixels per point: line widths, dashes, point sizes and the wireframe
+    /// are given in points and drawn this many pixels wide, so they keep
+    /// their size beside the UI on a high-density screen or when the UI is
+    /// scaled up (projector mode).
+    pub scale: f32,
 }
 
 impl ViewportRenderer {
@@ -564,14 +569,15 @@ impl ViewportRenderer {
         };
         queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
 
-        let (line_draws, line_bytes) = line_instances(scene);
-        let (point_draws, point_bytes) = point_instances(scene);
+        let scale = finite_scale(frame.scale);
+        let (line_draws, line_bytes) = line_instances(scene, scale);
+        let (point_draws, point_bytes) = point_instances(scene, scale);
         let fingerprint = frame_fingerprint(size, frame, scene, &line_bytes, &point_bytes);
         if self.last_frame == Some(fingerprint) && self.target.is_some() {
             return self.texture_id.unwrap_or_default();
         }
         self.last_frame = Some(fingerprint);
-        self.sync_meshes(device, queue, scene);
+        self.sync_meshes(device, queue, scene, scale);
         self.lines.upload(device, queue, &line_bytes);
         self.points.upload(device, queue, &point_bytes);
 
@@ -721,24 +727,29 @@ impl ViewportRenderer {
         self.target = Some(target);
     }
 
-    fn sync_meshes(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, scene: &Scene) {
+    fn sync_meshes(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        scene: &Scene,
+        scale: f32,
+    ) {
         let wanted: HashSet<MeshKey> = scene.meshes.iter().map(MeshKey::of).collect();
         self.meshes.retain(|key, _| wanted.contains(key));
         for scene_mesh in &scene.meshes {
             let key = MeshKey::of(scene_mesh);
             if !self.meshes.contains_key(&key) {
-                let gpu = match SharedMesh::of(&scene_mesh.mesh) {
-                    Some(shared) => self.upload_shared(device, &shared),
-                    None => {
-                        let vertices =
-                            mesh_vertices(&scene_mesh.mesh, scene_mesh.shading, &scene_mesh.colors);
-                        self.upload_mesh(device, &vertices)
-                    }
+                let gpu = if let Some(shared) = SharedMesh::of(&scene_mesh.mesh) {
+                    self.upload_shared(device, &shared)
+                } else {
+                    let vertices =
+                        mesh_vertices(&scene_mesh.mesh, scene_mesh.shading, &scene_mesh.colors);
+                    self.upload_mesh(device, &vertices)
                 };
                 self.meshes.insert(key, gpu);
             }
             if let Some(gpu) = self.meshes.get(&key) {
-                let params = mesh_params(scene_mesh, gpu.indices.is_some());
+                let params = mesh_params(scene_mesh, gpu.indices.is_some(), scale);
                 queue.write_buffer(&gpu.params, 0, bytemuck::bytes_of(&params));
             }
         }
@@ -836,7 +847,7 @@ fn frame_fingerprint(
         m.shading.hash(&mut h);
         // Surface, wireframe and material (whether a mesh is drawn from
         // shared vertices follows from its key, hashed above).
-        bytemuck::bytes_of(&mesh_params(m, false)).hash(&mut h);
+        bytemuck::bytes_of(&mesh_params(m, false, finite_scale(frame.scale))).hash(&mut h);
     }
     line_bytes.hash(&mut h);
     point_bytes.hash(&mut h);
@@ -863,15 +874,28 @@ fn srgb_clear(linear: [f32; 4]) -> wgpu::Color {
     }
 }
 
-/// The uniforms of `scene_mesh`, drawn from shared vertices when `shared`.
-fn mesh_params(scene_mesh: &SceneMesh, shared: bool) -> MeshParams {
+/// A usable pixels-per-point: finite, 0.25 to 8.
+fn finite_scale(scale: f32) -> f32 {
+    if scale.is_finite() {
+        scale.clamp(0.25, 8.0)
+    } else {
+        1.0
+    }
+}
+
+/// The uniforms of `scene_mesh`, drawn from shared vertices when `shared`,
+/// its wireframe `scale` pixels a point wide.
+fn mesh_params(scene_mesh: &SceneMesh, shared: bool, scale: f32) -> MeshParams {
     let (opacity, visible) = match scene_mesh.surface {
         Surface::Opaque => (1.0, 1.0),
         Surface::Translucent(alpha) => (alpha.clamp(0.0, 1.0), 1.0),
         Surface::Hidden => (0.0, 0.0),
     };
     let (wire_color, width) = match scene_mesh.wireframe {
-        Some(wire) => (linear_rgba(wire.color), wire.width_px.clamp(0.0, 32.0)),
+        Some(wire) => (
+            linear_rgba(wire.color),
+            (wire.width_px * scale).clamp(0.0, 32.0),
+        ),
         None => ([0.0; 4], 0.0),
     };
     let base_color = match &scene_mesh.colors {
@@ -1046,7 +1070,7 @@ fn mesh_vertices(mesh: &Mesh, shading: Shading, colors: &MeshColors) -> Vec<Mesh
     out
 }
 
-fn line_instances(scene: &Scene) -> (Vec<(Depth, std::ops::Range<u32>)>, Vec<u8>) {
+fn line_instances(scene: &Scene, scale: f32) -> (Vec<(Depth, std::ops::Range<u32>)>, Vec<u8>) {
     let mut instances: Vec<LineInstance> = Vec::new();
     let mut draws = Vec::new();
     for set in &scene.lines {
@@ -1054,7 +1078,9 @@ fn line_instances(scene: &Scene) -> (Vec<(Depth, std::ops::Range<u32>)>, Vec<u8>
         let color = linear_rgba(set.color);
         let (dash, gap) = match set.style {
             LineStyle::Solid => (0.0, 0.0),
-            LineStyle::Dashed { dash_px, gap_px } => (dash_px.max(0.0), gap_px.max(0.0)),
+            LineStyle::Dashed { dash_px, gap_px } => {
+                ((dash_px * scale).max(0.0), (gap_px * scale).max(0.0))
+            }
         };
         for [a, b] in &set.segments {
             if !(a.is_finite() && b.is_finite()) {
@@ -1064,7 +1090,7 @@ fn line_instances(scene: &Scene) -> (Vec<(Depth, std::ops::Range<u32>)>, Vec<u8>
                 p0: a.to_array(),
                 p1: b.to_array(),
                 color,
-                params: [set.width_px.clamp(0.5, 64.0), dash, gap, 0.0],
+                params: [(set.width_px * scale).clamp(0.5, 64.0), dash, gap, 0.0],
             });
         }
         draws.push((set.depth, start..instances.len() as u32));
@@ -1072,7 +1098,7 @@ fn line_instances(scene: &Scene) -> (Vec<(Depth, std::ops::Range<u32>)>, Vec<u8>
     (draws, bytemuck::cast_slice(&instances).to_vec())
 }
 
-fn point_instances(scene: &Scene) -> (Vec<(Depth, std::ops::Range<u32>)>, Vec<u8>) {
+fn point_instances(scene: &Scene, scale: f32) -> (Vec<(Depth, std::ops::Range<u32>)>, Vec<u8>) {
     let mut instances: Vec<PointInstance> = Vec::new();
     let mut draws = Vec::new();
     for set in &scene.points {
@@ -1085,7 +1111,7 @@ fn point_instances(scene: &Scene) -> (Vec<(Depth, std::ops::Range<u32>)>, Vec<u8
             instances.push(PointInstance {
                 position: p.to_array(),
                 color,
-                params: [set.radius_px.clamp(1.0, 64.0), 0.0, 0.0, 0.0],
+                params: [(set.radius_px * scale).clamp(1.0, 64.0), 0.0, 0.0, 0.0],
             });
         }
         draws.push((set.depth, start..instances.len() as u32));
@@ -1131,6 +1157,7 @@ mod tests {
             size: [64, 48],
             camera: OrbitCamera::default(),
             background: Color32::BLACK,
+            scale: 1.0,
         };
         frame_fingerprint(frame.size, &frame, scene, &[], &[])
     }

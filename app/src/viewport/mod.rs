@@ -297,6 +297,7 @@ impl Viewport {
                     size: size_px,
                     camera: self.camera,
                     background: self.background,
+                    scale: ppp,
                 },
                 scene,
             );

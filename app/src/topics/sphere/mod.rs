@@ -770,10 +770,16 @@ impl Topic for SphereTopic {
         self.update_shown(ui.ctx(), cx.notices);
         self.poll_export(ui.ctx(), cx.notices);
         egui::Panel::top("sphere view bar").show(ui, |ui| panels::view_bar_ui(self, ui));
+        // The view keeps most of the height on a small screen or at
+        // projector mode's scale.
+        // (Of the window, not of what is left: a panel keeps the size of
+        // its first frame, when the layout is not settled yet.)
+        let room = ui.ctx().content_rect().height();
         egui::Panel::bottom("sphere comparison")
             .resizable(true)
-            .default_size(230.0)
-            .min_size(120.0)
+            .default_size((room * 0.3).clamp(100.0, 230.0))
+            .min_size(100.0)
+            .max_size((room * 0.45).max(100.0))
             .show(ui, |ui| {
                 crate::walkthrough::highlight::section(
                     ui,
