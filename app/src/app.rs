@@ -77,6 +77,8 @@ pub struct GfxApp {
     #[cfg(target_arch = "wasm32")]
     seen_hash: Option<String>,
     show_about: bool,
+    /// The overlay of every key of the topic on screen (F1).
+    show_keys: bool,
     /// One practice panel for each exam topic.
     practice: Vec<PracticePanel>,
     /// The practice panel is shown (Ctrl+P).
@@ -276,6 +278,7 @@ impl GfxApp {
             #[cfg(target_arch = "wasm32")]
             seen_hash: None,
             show_about: false,
+            show_keys: false,
             practice,
             practice_open,
             walkthrough,
@@ -621,6 +624,9 @@ impl GfxApp {
         if ctx.input_mut(|i| i.consume_shortcut(&theme)) {
             self.set_theme(ctx, self.theme.toggled());
         }
+        if ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::F1)) {
+            self.show_keys = !self.show_keys;
+        }
         if ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::F5)) {
             let mut display = self.display.clone();
             display.projector = !display.projector;
@@ -730,6 +736,12 @@ impl GfxApp {
                         }
                     }
                 });
+                if ui
+                    .add(egui::Button::new("Keys of this topic").shortcut_text("F1"))
+                    .clicked()
+                {
+                    self.show_keys = true;
+                }
                 if ui.button("About gfxlab").clicked() {
                     self.show_about = true;
                 }
@@ -865,6 +877,63 @@ impl GfxApp {
         }
     }
 
+    /// The F1 overlay: every key of the app and of the topic on screen.
+    fn keys_ui(&mut self, ctx: &egui::Context) {
+        const APP: &[(&str, &str)] = &[
+            ("F1", "show or hide this list"),
+            ("Ctrl+1 \u{2026} Ctrl+4", "choose a topic"),
+            ("Ctrl+O", "open a mesh or a rule set"),
+            ("Ctrl+Shift+C", "copy a link to this scene"),
+            ("Ctrl+P", "show or hide the practice panel"),
+            ("Ctrl+T", "switch between the dark and light theme"),
+            ("F5", "projector mode"),
+            ("Ctrl+Q", "quit"),
+        ];
+        const WALKTHROUGH: &[(&str, &str)] = &[
+            ("Right or Page Down", "next step of the walkthrough"),
+            ("Left or Page Up", "previous step"),
+            ("Esc", "leave the walkthrough, keeping its scene"),
+        ];
+        let topic = self.current_topic();
+        let (title, own) = (topic.title(), topic.shortcuts());
+        let walkthrough = self.walkthrough.part.is_some();
+        let mut open = true;
+        egui::Window::new(format!("Keys \u{b7} {title}"))
+            .collapsible(false)
+            .resizable(false)
+            .anchor(egui::Align2::CENTER_CENTER, egui::Vec2::ZERO)
+            .open(&mut open)
+            .show(ctx, |ui| {
+                let section = |ui: &mut egui::Ui, heading: &str, keys: &[(&str, &str)]| {
+                    if keys.is_empty() {
+                        return;
+                    }
+                    ui.strong(heading);
+                    egui::Grid::new(heading)
+                        .num_columns(2)
+                        .striped(true)
+                        .show(ui, |ui| {
+                            for (key, what) in keys {
+                                ui.label(RichText::new(*key).monospace());
+                                ui.label(*what);
+                                ui.end_row();
+                            }
+                        });
+                    ui.add_space(6.0);
+                };
+                section(ui, title, own);
+                // Every topic has a 3D view.
+                section(ui, "3D view", crate::topic::VIEW_SHORTCUTS);
+                if walkthrough {
+                    section(ui, "Walkthrough", WALKTHROUGH);
+                }
+                section(ui, "Everywhere", APP);
+            });
+        if !open {
+            self.show_keys = false;
+        }
+    }
+
     /// One frame of the whole app inside `ui` (the window's root, kittest's or
     /// the headless renderer's).
     pub fn frame_ui(&mut self, ui: &mut egui::Ui) {
@@ -962,6 +1031,9 @@ impl GfxApp {
         }
         self.notices = notices;
 
+        if self.show_keys {
+            self.keys_ui(&ctx);
+        }
         if self.show_about {
             egui::Window::new("About gfxlab")
                 .collapsible(false)

@@ -48,7 +48,21 @@ pub trait Topic: std::any::Any {
     fn practises(&mut self) -> Option<&mut dyn crate::practice::Practises> {
         None
     }
+    /// The topic's own keys and what they do, for the F1 overlay (keys
+    /// first, in the words a user reads them: "Ctrl+Z", "Left / Right").
+    fn shortcuts(&self) -> &'static [(&'static str, &'static str)] {
+        &[]
+    }
 }
+
+/// The keys of every 3D view.
+pub const VIEW_SHORTCUTS: &[(&str, &str)] = &[
+    ("Left-drag", "rotate the 3D view"),
+    ("Right- or middle-drag, Shift+drag", "pan"),
+    ("Wheel", "zoom toward the pointer"),
+    ("F or double-click", "frame the scene"),
+    ("R", "reset the view"),
+];
 
 /// A topic that shows a mesh the user opens (a file, dropped bytes or a
 /// built-in mesh); the shell reads the file and hands over the result.

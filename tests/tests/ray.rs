@@ -142,3 +142,54 @@ fn dragging_the_eye_into_the_sphere_flips_the_case_to_inside() {
         &Preset::OutsideHit.query()
     );
 }
+
+/// The arrow keys move the selected handle of the cross-section a tenth of
+/// a unit (Shift: a hundredth) so a scene can be set up without a mouse;
+/// each press is one undo step, and Esc lets the handle go.
+#[test]
+fn arrow_keys_nudge_the_selected_handle() {
+    let mut harness = app_harness(ray_state(Preset::OutsideHit), WINDOW_SIZE);
+    harness.run();
+    let query =
+        |h: &egui_kittest::Harness<'static, gfxlab::GfxApp>| *h.state().topic::<RayTopic>().query();
+    let start = query(&harness);
+    harness
+        .state_mut()
+        .topic_mut::<RayTopic>()
+        .select_handle(Some(0));
+    harness.key_press(egui::Key::ArrowRight);
+    harness.run();
+    let moved = query(&harness).eye - start.eye;
+    assert!(
+        (moved.length() - 0.1).abs() < 1e-9,
+        "the eye moved {moved:?}"
+    );
+    assert_eq!(query(&harness).centre, start.centre, "only the eye moves");
+    harness.key_press_modifiers(egui::Modifiers::SHIFT, egui::Key::ArrowUp);
+    harness.run();
+    let fine = query(&harness).eye - start.eye - moved;
+    assert!((fine.length() - 0.01).abs() < 1e-9, "then {fine:?}");
+    assert!(fine.dot(moved).abs() < 1e-12, "up is across right");
+    // The radius handle: Right makes the sphere larger.
+    harness
+        .state_mut()
+        .topic_mut::<RayTopic>()
+        .select_handle(Some(3));
+    harness.key_press(egui::Key::ArrowRight);
+    harness.run();
+    assert!((query(&harness).radius - (start.radius + 0.1)).abs() < 1e-9);
+    // One undo step a press.
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.run();
+    assert!((query(&harness).radius - start.radius).abs() < 1e-12);
+    harness.get_by_label_contains("Arrow keys move r");
+    harness.key_press(egui::Key::Escape);
+    harness.run();
+    assert_eq!(harness.state().topic::<RayTopic>().selected_handle(), None);
+    harness.key_press(egui::Key::ArrowRight);
+    harness.run();
+    assert!(
+        (query(&harness).radius - start.radius).abs() < 1e-12,
+        "nothing selected, nothing moves"
+    );
+}

@@ -136,6 +136,17 @@ impl RayTopic {
         &self.edit.query
     }
 
+    /// The cross-section's handle the arrow keys move (0 E, 1 the tip of
+    /// D, 2 C, 3 the radius), if one is selected.
+    pub fn selected_handle(&self) -> Option<usize> {
+        self.section.selected()
+    }
+
+    /// Selects the handle the arrow keys move, as a click on it does.
+    pub fn select_handle(&mut self, handle: Option<usize>) {
+        self.section.select(handle);
+    }
+
     /// Screen positions of the cross-section's handles (E, E + D, C, radius).
     pub fn section_handles(&self) -> &[egui::Pos2] {
         self.section.last_handles()
@@ -494,6 +505,19 @@ impl crate::practice::Practises for RayTopic {
 impl Topic for RayTopic {
     fn id(&self) -> &'static str {
         "ray"
+    }
+
+    fn shortcuts(&self) -> &'static [(&'static str, &'static str)] {
+        &[
+            (
+                "Click or drag a handle",
+                "select E, the tip of D, C or r in the cross-section",
+            ),
+            ("Arrow keys", "move the selected handle a tenth of a unit"),
+            ("Shift+arrow keys", "move it a hundredth"),
+            ("Esc", "let the handle go"),
+            ("Ctrl+Z / Ctrl+Shift+Z", "undo / redo"),
+        ]
     }
 
     fn title(&self) -> &'static str {

@@ -148,17 +148,100 @@ pub struct SectionChange {
 #[derive(Default)]
 pub struct SectionView {
     drag: Option<Drag>,
+    /// The handle the arrow keys move (E, E + D, C, radius): the one last
+    /// clicked or dragged; Esc lets it go.
+    selected: Option<usize>,
     /// Screen positions of the handles (E, E + D, C, radius) in the last frame.
     last_handles: Vec<Pos2>,
 }
 
 const HANDLE_RADIUS: f32 = 7.0;
 const PICK_RADIUS: f32 = 11.0;
+/// The handles by number, as the arrow keys move them.
+const NUDGED: [&str; 4] = ["E", "the tip of D", "C", "r"];
+/// The radius handle's number.
+const RADIUS_HANDLE: usize = 3;
 
 impl SectionView {
     /// Screen positions of the handles (E, E + D, C, radius) in the last frame.
     pub fn last_handles(&self) -> &[Pos2] {
         &self.last_handles
+    }
+
+    /// The handle the arrow keys move, if one is selected.
+    pub fn selected(&self) -> Option<usize> {
+        self.selected
+    }
+
+    /// Selects the handle the arrow keys move (`None`: none).
+    pub fn select(&mut self, handle: Option<usize>) {
+        self.selected = handle.filter(|&h| h < NUDGED.len());
+    }
+
+    /// The selected handle moved by the arrow keys pressed this frame: a
+    /// tenth of a unit along the cross-section's axes (Shift: a hundredth);
+    /// the radius handle grows with Right or Up. Each press is one undo step.
+    fn nudge(
+        &mut self,
+        ui: &egui::Ui,
+        query: &RaySphereQuery,
+        handles: &[DVec3],
+    ) -> Option<SectionChange> {
+        let handle = self.selected?;
+        if ui.ctx().egui_wants_keyboard_input() {
+            return None;
+        }
+        if ui.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::Escape)) {
+            self.selected = None;
+            return None;
+        }
+        let frame = PlaneFrame::of(query);
+        let mut moved = None;
+        // Shift first: a plain key's match also takes a shifted press.
+        for shift in [true, false] {
+            let modifiers = if shift {
+                egui::Modifiers::SHIFT
+            } else {
+                egui::Modifiers::NONE
+            };
+            let step = if shift { 0.01 } else { 0.1 };
+            for (key, along) in [
+                (egui::Key::ArrowRight, frame.ex),
+                (egui::Key::ArrowLeft, -frame.ex),
+                (egui::Key::ArrowUp, frame.ey),
+                (egui::Key::ArrowDown, -frame.ey),
+            ] {
+                if ui.input_mut(|i| i.consume_key(modifiers, key)) {
+                    let at = moved.map_or_else(
+                        || handles.get(handle).copied(),
+                        |q: RaySphereQuery| {
+                            RayTopic::handles(&q, self.radius_direction(&q))
+                                .get(handle)
+                                .copied()
+                        },
+                    )?;
+                    let base = moved.unwrap_or(*query);
+                    let target = if handle == RADIUS_HANDLE {
+                        // The radius grows with Right and Up, whichever way
+                        // its handle points.
+                        let out = (at - base.centre).normalize_or(DVec3::X);
+                        let grow = if along == frame.ex || along == frame.ey {
+                            1.0
+                        } else {
+                            -1.0
+                        };
+                        at + out * step * grow
+                    } else {
+                        at + along * step
+                    };
+                    moved = Some(RayTopic::moved_handle(&base, handle, target));
+                }
+            }
+        }
+        moved.map(|query| SectionChange {
+            query,
+            starts_drag: true,
+        })
     }
 
     /// World direction from C to the radius handle (45° in the plane).
@@ -178,9 +261,6 @@ impl SectionView {
     ) -> Option<SectionChange> {
         let size = ui.available_size().max(vec2(16.0, 16.0));
         let (rect, response) = ui.allocate_exact_size(size, Sense::click_and_drag());
-        response.widget_info(|| {
-            egui::WidgetInfo::labeled(egui::Role::Canvas, true, "Cross-section view")
-        });
         let dark = ui.visuals().dark_mode;
         let painter = ui.painter_at(rect);
         painter.rect_filled(
@@ -213,9 +293,14 @@ impl SectionView {
                 view,
                 offset: screen.get(handle).map_or(Vec2::ZERO, |s| *s - p),
             });
+            self.selected = Some(handle);
             starts_drag = true;
         }
-        let mut change = None;
+        if response.clicked() {
+            // A click selects the handle under it, or lets the selection go.
+            self.selected = pressed_on;
+        }
+        let mut change = self.nudge(ui, query, &handles);
         if response.dragged()
             && let (Some(drag), Some(p)) = (self.drag, response.interact_pointer_pos())
         {
@@ -243,6 +328,32 @@ impl SectionView {
             highlighted,
             dark,
         );
+        if let Some(at) = self.selected.and_then(|h| screen.get(h)) {
+            painter.circle_stroke(
+                *at,
+                HANDLE_RADIUS + 5.0,
+                Stroke::new(2.0, crate::walkthrough::highlight::COLOR),
+            );
+        }
+        let hint = self
+            .selected
+            .and_then(|h| NUDGED.get(h))
+            .map(|name| format!("Arrow keys move {name} (Shift: finer, Esc: done)"));
+        // Screen readers hear what the keys do.
+        let label = hint.as_ref().map_or_else(
+            || "Cross-section view".to_owned(),
+            |hint| format!("Cross-section view. {hint}"),
+        );
+        response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Canvas, true, &label));
+        if let Some(hint) = hint {
+            painter.text(
+                rect.left_bottom() + vec2(8.0, -8.0),
+                egui::Align2::LEFT_BOTTOM,
+                hint,
+                egui::FontId::proportional(12.0),
+                crate::walkthrough::highlight::COLOR,
+            );
+        }
         self.last_handles = screen;
         change
     }

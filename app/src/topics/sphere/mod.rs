@@ -719,6 +719,13 @@ impl Topic for SphereTopic {
         "sphere"
     }
 
+    fn shortcuts(&self) -> &'static [(&'static str, &'static str)] {
+        &[(
+            "Left / Right",
+            "step back / on through the split levels and their halves",
+        )]
+    }
+
     fn title(&self) -> &'static str {
         "Sphere tessellation"
     }

@@ -870,6 +870,15 @@ impl Topic for SubdivisionTopic {
         "subdivision"
     }
 
+    fn shortcuts(&self) -> &'static [(&'static str, &'static str)] {
+        &[
+            ("Up or Page Up", "one level finer"),
+            ("Down or Page Down", "one level coarser"),
+            ("Click a marked vertex", "edit the stencil of its valence"),
+            ("Ctrl+Z / Ctrl+Shift+Z", "undo / redo a change of the rules"),
+        ]
+    }
+
     fn title(&self) -> &'static str {
         "Quad subdivision"
     }

@@ -1,0 +1,37 @@
+//! F1 shows every key of the topic on screen and of the app; F1 again (or
+//! the window's close button) hides it.
+
+use egui_kittest::kittest::Queryable as _;
+use gfxlab::AppState;
+use gfxlab_tests::{WINDOW_SIZE, app_harness, snapshot_options};
+
+#[test]
+fn f1_lists_the_keys_of_the_topic_on_screen() {
+    let state = AppState {
+        topic: "ray".to_owned(),
+        ..AppState::default()
+    };
+    let mut harness = app_harness(state, WINDOW_SIZE);
+    harness.run();
+    assert!(harness.query_by_label_contains("Keys \u{b7}").is_none());
+    harness.key_press(egui::Key::F1);
+    harness.run();
+    harness.get_by_label("Keys \u{b7} Ray\u{2013}sphere");
+    harness.get_by_label("move the selected handle a tenth of a unit");
+    harness.get_by_label("frame the scene");
+    harness.get_by_label("projector mode");
+    harness.snapshot_options("keys_ray", &snapshot_options());
+    // Another topic, its own keys.
+    harness.get_by_label("Quad subdivision").click();
+    harness.run();
+    harness.get_by_label("Keys \u{b7} Quad subdivision");
+    harness.get_by_label("one level finer");
+    assert!(
+        harness
+            .query_by_label("move the selected handle a tenth of a unit")
+            .is_none()
+    );
+    harness.key_press(egui::Key::F1);
+    harness.run();
+    assert!(harness.query_by_label_contains("Keys \u{b7}").is_none());
+}
