@@ -35,3 +35,24 @@ fn f1_lists_the_keys_of_the_topic_on_screen() {
     harness.run();
     assert!(harness.query_by_label_contains("Keys \u{b7}").is_none());
 }
+
+/// Every symbol of the quadratic's table says what it is on hover.
+#[test]
+fn the_quadratics_symbols_have_their_definitions() {
+    let state = AppState {
+        topic: "ray".to_owned(),
+        ..AppState::default()
+    };
+    let mut harness = app_harness(state, WINDOW_SIZE);
+    harness.run();
+    for (symbol, meaning) in [
+        ("a = D\u{b7}D", "the squared length of the direction D"),
+        ("c = |E\u{2212}C|\u{b2} \u{2212} r\u{b2}", "negative when the eye is inside"),
+        ("t1", "where the line enters the sphere"),
+        ("disc = 4a(r\u{b2} \u{2212} l\u{b2})", "with l the distance from C to the line"),
+    ] {
+        harness.get_by_label(symbol).hover();
+        harness.run_steps(8);
+        harness.get_by_label_contains(meaning);
+    }
+}

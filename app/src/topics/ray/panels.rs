@@ -268,29 +268,58 @@ fn formula_ui(topic: &RayTopic, ui: &mut egui::Ui) {
         .num_columns(2)
         .striped(true)
         .show(ui, |ui| {
-            let mut row = |name: &str, value: String| {
-                ui.label(RichText::new(name).monospace());
-                ui.label(RichText::new(value).monospace());
+            // Each symbol's definition on hover (the name and its value).
+            let mut row = |name: &str, value: String, meaning: &str| {
+                ui.label(RichText::new(name).monospace()).on_hover_text(meaning);
+                ui.label(RichText::new(value).monospace()).on_hover_text(meaning);
                 ui.end_row();
             };
-            row("a = D\u{b7}D", num(quad.a));
-            row("b = 2(E\u{2212}C)\u{b7}D", num(quad.b));
-            row("c = |E\u{2212}C|\u{b2} \u{2212} r\u{b2}", num(quad.c));
+            row(
+                "a = D\u{b7}D",
+                num(quad.a),
+                "a: the coefficient of t\u{b2}, the squared length of the direction D (never 0 for a real ray)",
+            );
+            row(
+                "b = 2(E\u{2212}C)\u{b7}D",
+                num(quad.b),
+                "b: the coefficient of t, twice the dot product of E \u{2212} C (from the centre C to the eye E) with D",
+            );
+            row(
+                "c = |E\u{2212}C|\u{b2} \u{2212} r\u{b2}",
+                num(quad.c),
+                "c: the squared distance of the eye E from the centre C, less the squared radius r\u{b2}; negative when the eye is inside",
+            );
             let disc_name = match result.solver {
                 Solver::Textbook => "b\u{b2} \u{2212} 4ac",
                 Solver::Stable => "4a(r\u{b2} \u{2212} l\u{b2})",
             };
-            row(&format!("disc = {disc_name}"), num(quad.discriminant));
+            row(
+                &format!("disc = {disc_name}"),
+                num(quad.discriminant),
+                "The discriminant b\u{b2} \u{2212} 4ac: negative when the ray's line misses the sphere, 0 when it touches it (tangent). The stable solver computes it as 4a(r\u{b2} \u{2212} l\u{b2}), with l the distance from C to the line.",
+            );
             match result.roots {
                 Some((t1, t2)) => {
-                    row("t1", num(t1));
-                    row("t2", num(t2));
+                    row("t1", num(t1), "t1: the smaller root, where the line enters the sphere (t < 0 is behind the eye)");
+                    row("t2", num(t2), "t2: the larger root, where the line leaves the sphere");
                 }
-                None => row("t1, t2", "no real roots".to_owned()),
+                None => row(
+                    "t1, t2",
+                    "no real roots".to_owned(),
+                    "The roots t of a t\u{b2} + b t + c = 0: none when the discriminant is negative",
+                ),
             }
             if let Some(hit) = result.hit {
-                row("P = E + tD", vec_text(hit.point));
-                row("N (unit)", vec_text(hit.normal));
+                row(
+                    "P = E + tD",
+                    vec_text(hit.point),
+                    "P: the hit point, E + t1\u{b7}D from outside, E + t2\u{b7}D from inside",
+                );
+                row(
+                    "N (unit)",
+                    vec_text(hit.normal),
+                    "N: the normal at P, made unit length: P \u{2212} C (outward) when the eye is outside, C \u{2212} P (inward, facing the eye) when inside",
+                );
             }
         });
     ui.add_space(4.0);
