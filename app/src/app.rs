@@ -529,7 +529,7 @@ impl GfxApp {
                 Err(mpsc::TryRecvError::Disconnected) => {}
             }
         }
-        if let Some(dialog) = self.open_dialog.take() {
+        if let Some(mut dialog) = self.open_dialog.take() {
             match dialog.poll(ctx) {
                 #[cfg(not(target_arch = "wasm32"))]
                 DialogPoll::Done(Chosen::Path(path)) => self.open_path(path),

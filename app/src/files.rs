@@ -40,6 +40,16 @@ impl FileKind {
             Self::Rules => &[("gfxlab rules (.json)", &["json"])],
         }
     }
+
+    /// The endings the in-app dialog lists (all the filters' but "*").
+    #[cfg(not(target_arch = "wasm32"))]
+    fn endings(self) -> Vec<&'static str> {
+        self.filters()
+            .iter()
+            .flat_map(|(_, endings)| endings.iter().copied())
+            .filter(|e| *e != "*")
+            .collect()
+    }
 }
 
 /// A file the user chose to open: on the desktop its path (the work reads
@@ -100,16 +110,49 @@ pub enum DialogPoll<T> {
 /// thread; in the browser rfd's dialog (the page's file picker; a saved file
 /// is a download) runs as a task of the page, so the app keeps drawing.
 pub struct Dialog<T> {
-    receiver: mpsc::Receiver<T>,
+    receiver: mpsc::Receiver<Answer<T>>,
     #[cfg(target_arch = "wasm32")]
     card: page::Card,
+    /// The in-app dialog, when the native one could not be shown.
+    #[cfg(not(target_arch = "wasm32"))]
+    builtin: Option<builtin::Builtin<T>>,
 }
 
-impl<T: 'static> Dialog<T> {
+/// What a dialog's job sends back.
+enum Answer<T> {
+    /// The work on the chosen file is done.
+    Done(T),
+    /// The native dialog could not be shown (it answered at once, as rfd
+    /// does without an xdg-desktop-portal); the in-app dialog is to ask,
+    /// then this work runs on the path it gives.
+    #[cfg(not(target_arch = "wasm32"))]
+    Unshown(builtin::Ask, builtin::Work<T>),
+}
+
+impl<T: Send + 'static> Dialog<T> {
     /// What happened since the last frame; asks for another frame while waiting.
-    pub fn poll(&self, ctx: &egui::Context) -> DialogPoll<T> {
+    pub fn poll(&mut self, ctx: &egui::Context) -> DialogPoll<T> {
+        #[cfg(not(target_arch = "wasm32"))]
+        if let Some(builtin) = &mut self.builtin {
+            return match builtin.show(ctx) {
+                builtin::Shown::Open => DialogPoll::Waiting,
+                builtin::Shown::Closed => DialogPoll::Closed,
+                builtin::Shown::Chosen(path, work) => {
+                    self.builtin = None;
+                    self.receiver = spawn_answer(move || Some(Answer::Done(work(path))));
+                    ctx.request_repaint();
+                    DialogPoll::Waiting
+                }
+            };
+        }
         match self.receiver.try_recv() {
-            Ok(result) => {
+            #[cfg(not(target_arch = "wasm32"))]
+            Ok(Answer::Unshown(ask, work)) => {
+                self.builtin = Some(builtin::Builtin::new(ask, work));
+                ctx.request_repaint();
+                DialogPoll::Waiting
+            }
+            Ok(Answer::Done(result)) => {
                 #[cfg(target_arch = "wasm32")]
                 page::focus_the_app();
                 DialogPoll::Done(result)
@@ -146,7 +189,16 @@ impl<T: From<Result<String, String>> + Send + 'static> Dialog<T> {
     ) -> Self {
         let dialog = dialog(title, kind).set_file_name(file_name);
         #[cfg(not(target_arch = "wasm32"))]
-        return Self::spawn(save_job(dialog, file_name.to_owned(), encode, T::from));
+        return Self::spawn(save_job(
+            dialog,
+            builtin::Ask::Save {
+                title: title.to_owned(),
+                endings: kind.endings(),
+                file_name: file_name.to_owned(),
+            },
+            encode,
+            T::from,
+        ));
         #[cfg(target_arch = "wasm32")]
         Self::spawn(|answered| save_job(dialog, file_name.to_owned(), encode, T::from, answered))
     }
@@ -154,22 +206,22 @@ impl<T: From<Result<String, String>> + Send + 'static> Dialog<T> {
 
 /// The desktop's save: the dialog, then the bytes written to the path.
 #[cfg(not(target_arch = "wasm32"))]
-fn save_job<T>(
+fn save_job<T: Send + 'static>(
     dialog: rfd::FileDialog,
-    _file_name: String,
+    ask: builtin::Ask,
     encode: impl FnOnce(&str) -> Result<Encoded, String> + Send + 'static,
     done: impl FnOnce(Result<String, String>) -> T + Send + 'static,
-) -> impl FnOnce() -> Option<T> + Send + 'static {
-    move || {
-        let path = dialog.save_file()?;
+) -> impl FnOnce() -> Option<Answer<T>> + Send + 'static {
+    let work = move |path: std::path::PathBuf| {
         let write = || {
             let Encoded { bytes, what } = encode(&path.display().to_string())?;
             write_atomically(&path, &bytes)
                 .map_err(|e| format!("could not write {}: {e}", path.display()))?;
             Ok(format!("Saved {what} to {}.", path.display()))
         };
-        Some(done(write()))
-    }
+        done(write())
+    };
+    move || builtin::native_then(ask, work, || dialog.save_file())
 }
 
 /// The browser's save: the bytes made first, then rfd's download card.
@@ -218,19 +270,153 @@ impl<T: Send + 'static> Dialog<T> {
         work: impl FnOnce(Chosen) -> T + Send + 'static,
     ) -> Self {
         let dialog = dialog(title, kind);
-        Self::spawn(move || dialog.pick_file().map(|path| work(Chosen::Path(path))))
+        let ask = builtin::Ask::Open {
+            title: title.to_owned(),
+            endings: kind.endings(),
+        };
+        Self::spawn(move || {
+            builtin::native_then(
+                ask,
+                move |path| work(Chosen::Path(path)),
+                || dialog.pick_file(),
+            )
+        })
     }
 
     /// Run `job` on a worker thread; `None` is a dialog closed unanswered.
-    fn spawn(job: impl FnOnce() -> Option<T> + Send + 'static) -> Self {
-        let (sender, receiver) = mpsc::channel();
-        std::thread::spawn(move || {
-            if let Some(result) = job() {
-                // The receiver is gone when the topic was dropped; nothing to do then.
-                let _ = sender.send(result);
+    fn spawn(job: impl FnOnce() -> Option<Answer<T>> + Send + 'static) -> Self {
+        Self {
+            receiver: spawn_answer(job),
+            builtin: None,
+        }
+    }
+}
+
+/// Runs `job` on a worker thread and hands over its answer, if any.
+#[cfg(not(target_arch = "wasm32"))]
+fn spawn_answer<T: Send + 'static>(
+    job: impl FnOnce() -> Option<Answer<T>> + Send + 'static,
+) -> mpsc::Receiver<Answer<T>> {
+    let (sender, receiver) = mpsc::channel();
+    std::thread::spawn(move || {
+        if let Some(answer) = job() {
+            // The receiver is gone when the topic was dropped; nothing to do then.
+            let _ = sender.send(answer);
+        }
+    });
+    receiver
+}
+
+/// The in-app file dialog ([`crate::file_picker`]), for when the native one cannot be
+/// shown: on Linux without an xdg-desktop-portal rfd answers at once with
+/// nothing, so a dialog that answered faster than anyone could press Cancel
+/// was never on screen. `GFXLAB_FILE_DIALOG=builtin` (or [`prefer_builtin`])
+/// always uses it.
+#[cfg(not(target_arch = "wasm32"))]
+pub mod builtin {
+    use std::path::PathBuf;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::time::{Duration, Instant};
+
+    use super::Answer;
+    use crate::file_picker::{FilePicker, Mode, Outcome};
+
+    /// A native dialog that answers sooner than this was not shown.
+    pub const UNSHOWN_WITHIN: Duration = Duration::from_millis(250);
+
+    /// The work on the chosen path.
+    pub type Work<T> = Box<dyn FnOnce(PathBuf) -> T + Send>;
+
+    static PREFERRED: AtomicBool = AtomicBool::new(false);
+
+    /// Always use the in-app dialog (`true`), or the native one first.
+    pub fn prefer_builtin(yes: bool) {
+        PREFERRED.store(yes, Ordering::Relaxed);
+    }
+
+    fn preferred() -> bool {
+        PREFERRED.load(Ordering::Relaxed)
+            || std::env::var("GFXLAB_FILE_DIALOG").is_ok_and(|v| v.trim() == "builtin")
+    }
+
+    /// What the in-app dialog asks for: its title, the endings of the
+    /// files it lists, and for a save the name it suggests.
+    #[derive(Clone, Debug)]
+    pub enum Ask {
+        Open {
+            title: String,
+            endings: Vec<&'static str>,
+        },
+        Save {
+            title: String,
+            endings: Vec<&'static str>,
+            file_name: String,
+        },
+    }
+
+    /// On the job's thread: the native dialog (unless the in-app one is
+    /// preferred), then the work on its path; the in-app dialog's turn when
+    /// the native one was not shown; nothing when it was cancelled.
+    pub(super) fn native_then<T: Send + 'static>(
+        ask: Ask,
+        work: impl FnOnce(PathBuf) -> T + Send + 'static,
+        native: impl FnOnce() -> Option<PathBuf>,
+    ) -> Option<Answer<T>> {
+        if !preferred() {
+            let asked = Instant::now();
+            if let Some(path) = native() {
+                return Some(Answer::Done(work(path)));
             }
-        });
-        Self { receiver }
+            if asked.elapsed() >= UNSHOWN_WITHIN {
+                // Shown, and cancelled.
+                return None;
+            }
+        }
+        Some(Answer::Unshown(ask, Box::new(work)))
+    }
+
+    /// The in-app dialog on screen, and the work waiting for its path.
+    pub struct Builtin<T> {
+        picker: FilePicker,
+        work: Option<Work<T>>,
+    }
+
+    /// What the in-app dialog did this frame.
+    pub enum Shown<T> {
+        Open,
+        Closed,
+        Chosen(PathBuf, Work<T>),
+    }
+
+    impl<T> Builtin<T> {
+        pub fn new(ask: Ask, work: Work<T>) -> Self {
+            let start = std::env::current_dir().unwrap_or_default();
+            let picker = match ask {
+                Ask::Open { title, endings } => {
+                    FilePicker::new(Mode::Open, &title, &endings, start, "")
+                }
+                Ask::Save {
+                    title,
+                    endings,
+                    file_name,
+                } => FilePicker::new(Mode::Save, &title, &endings, start, &file_name),
+            };
+            Self {
+                picker,
+                work: Some(work),
+            }
+        }
+
+        pub fn show(&mut self, ctx: &egui::Context) -> Shown<T> {
+            match self.picker.show(ctx) {
+                Outcome::Open => Shown::Open,
+                Outcome::Cancelled => Shown::Closed,
+                Outcome::Chosen(path) => match self.work.take() {
+                    Some(work) => Shown::Chosen(path, work),
+                    None => Shown::Closed,
+                },
+            }
+        }
     }
 }
 
@@ -260,7 +446,7 @@ impl<T: 'static> Dialog<T> {
         let job = job(std::rc::Rc::clone(&card.answered));
         wasm_bindgen_futures::spawn_local(async move {
             if let Some(result) = job.await {
-                let _ = sender.send(result);
+                let _ = sender.send(Answer::Done(result));
             }
         });
         Self { receiver, card }

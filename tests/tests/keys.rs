@@ -47,9 +47,15 @@ fn the_quadratics_symbols_have_their_definitions() {
     harness.run();
     for (symbol, meaning) in [
         ("a = D\u{b7}D", "the squared length of the direction D"),
-        ("c = |E\u{2212}C|\u{b2} \u{2212} r\u{b2}", "negative when the eye is inside"),
+        (
+            "c = |E\u{2212}C|\u{b2} \u{2212} r\u{b2}",
+            "negative when the eye is inside",
+        ),
         ("t1", "where the line enters the sphere"),
-        ("disc = 4a(r\u{b2} \u{2212} l\u{b2})", "with l the distance from C to the line"),
+        (
+            "disc = 4a(r\u{b2} \u{2212} l\u{b2})",
+            "with l the distance from C to the line",
+        ),
     ] {
         harness.get_by_label(symbol).hover();
         harness.run_steps(8);

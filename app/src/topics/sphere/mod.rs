@@ -198,7 +198,7 @@ impl SphereTopic {
     }
 
     fn poll_export(&mut self, ctx: &egui::Context, notices: &mut crate::notices::Notices) {
-        let Some(dialog) = self.export.take() else {
+        let Some(mut dialog) = self.export.take() else {
             return;
         };
         match dialog.poll(ctx) {

@@ -581,7 +581,7 @@ impl SubdivisionTopic {
     }
 
     fn poll_dialogs(&mut self, ctx: &egui::Context, notices: &mut crate::notices::Notices) {
-        let Some(dialog) = self.dialogs.take() else {
+        let Some(mut dialog) = self.dialogs.take() else {
             return;
         };
         let message = match dialog.poll(ctx) {
