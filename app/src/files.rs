@@ -593,6 +593,36 @@ pub fn read_link_text(arg: &str) -> Result<String, String> {
 
 #[cfg(test)]
 mod tests {
+    /// A native dialog that answers at once was never shown: the in-app
+    /// dialog asks instead; one that took a person's time to cancel was
+    /// cancelled; a path is worked on.
+    #[cfg(not(target_arch = "wasm32"))]
+    #[test]
+    fn an_instant_answer_from_the_native_dialog_hands_over_to_the_in_app_one() {
+        use super::builtin::{Ask, UNSHOWN_WITHIN, native_then};
+        let ask = || Ask::Open {
+            title: "Open".to_owned(),
+            endings: vec!["obj"],
+        };
+        let work = |path: std::path::PathBuf| path.display().to_string();
+        match native_then(ask(), work, || None) {
+            Some(super::Answer::Unshown(Ask::Open { title, .. }, work)) => {
+                assert_eq!(title, "Open");
+                assert_eq!(work("a.obj".into()), "a.obj");
+            }
+            _ => panic!("an instant None hands over to the in-app dialog"),
+        }
+        let cancelled = native_then(ask(), work, || {
+            std::thread::sleep(UNSHOWN_WITHIN + std::time::Duration::from_millis(50));
+            None
+        });
+        assert!(cancelled.is_none(), "a slow None is a Cancel");
+        match native_then(ask(), work, || Some("b.obj".into())) {
+            Some(super::Answer::Done(done)) => assert_eq!(done, "b.obj"),
+            _ => panic!("a chosen path is worked on"),
+        }
+    }
+
     use super::*;
 
     #[test]
