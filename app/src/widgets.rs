@@ -21,3 +21,25 @@ pub fn value_grid(ui: &mut egui::Ui, id_salt: &str, rows: &[(&str, String)]) {
             }
         });
 }
+
+/// A painted part of a custom view (a handle, a marked value) as its own
+/// node for screen readers, under `id`: its role, what it says ("eye E (0,
+/// 0, −5)") and where it is on screen.
+pub fn accessible_part(
+    ui: &egui::Ui,
+    id: egui::Id,
+    role: egui::accesskit::Role,
+    label: &str,
+    rect: egui::Rect,
+) {
+    ui.ctx().accesskit_node_builder(id, |node| {
+        node.set_role(role);
+        node.set_label(label);
+        node.set_bounds(egui::accesskit::Rect {
+            x0: f64::from(rect.min.x),
+            y0: f64::from(rect.min.y),
+            x1: f64::from(rect.max.x),
+            y1: f64::from(rect.max.y),
+        });
+    });
+}

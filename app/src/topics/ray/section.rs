@@ -345,6 +345,23 @@ impl SectionView {
             |hint| format!("Cross-section view. {hint}"),
         );
         response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Canvas, true, &label));
+        // Each handle is a node of its own, with its value.
+        let text = |v: DVec3| format!("({}, {}, {})", num(v.x), num(v.y), num(v.z));
+        let spoken = [
+            format!("eye E {}", text(query.eye)),
+            format!("tip of D, E + D {}", text(query.eye + query.direction)),
+            format!("centre C {}", text(query.centre)),
+            format!("radius r = {}", num(query.radius)),
+        ];
+        for (i, (at, said)) in screen.iter().zip(&spoken).enumerate() {
+            crate::widgets::accessible_part(
+                ui,
+                response.id.with(("handle", i)),
+                egui::accesskit::Role::Button,
+                said,
+                Rect::from_center_size(*at, Vec2::splat(2.0 * HANDLE_RADIUS)),
+            );
+        }
         if let Some(hint) = hint {
             painter.text(
                 rect.left_bottom() + vec2(8.0, -8.0),

@@ -172,7 +172,7 @@ fn spectrum_plot(ui: &mut egui::Ui, a: &StencilAnalysis) {
         [a.subdominant.lambda1.re, a.subdominant.lambda1.im],
         [a.subdominant.lambda2.re, a.subdominant.lambda2.im],
     ];
-    Plot::new("spectrum plane")
+    let plane = Plot::new("spectrum plane")
         .height(200.0)
         .data_aspect(1.0)
         .allow_scroll(false)
@@ -192,6 +192,31 @@ fn spectrum_plot(ui: &mut egui::Ui, a: &StencilAnalysis) {
                     .color(Color32::from_rgb(255, 170, 60)),
             );
         });
+    // The subdominant pair as nodes for screen readers.
+    let complex = |z: &gfxlab_core::subdivision::analysis::Eigenvalue| {
+        if z.im.abs() < 1e-12 {
+            format!("{:.6}", z.re)
+        } else {
+            format!(
+                "{:.6} {} {:.6}i",
+                z.re,
+                if z.im < 0.0 { '\u{2212}' } else { '+' },
+                z.im.abs()
+            )
+        }
+    };
+    for (name, z) in [
+        ("\u{3bb}1", &a.subdominant.lambda1),
+        ("\u{3bb}2", &a.subdominant.lambda2),
+    ] {
+        crate::widgets::accessible_part(
+            ui,
+            plane.response.id.with(name),
+            egui::accesskit::Role::ListItem,
+            &format!("eigenvalue {name} = {}", complex(z)),
+            plane.response.rect,
+        );
+    }
 }
 
 fn map_plot(ui: &mut egui::Ui, a: &StencilAnalysis) {

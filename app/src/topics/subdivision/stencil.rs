@@ -348,6 +348,11 @@ fn diagram_ui(
                 format!("weight {}", slot.name()),
             )
         });
+        // What a screen reader says of it: "= −1/32".
+        ui.ctx().accesskit_node_builder(response.id, |node| {
+            node.set_value(fraction(w));
+            node.set_numeric_value(w);
+        });
         if response.clicked() || response.drag_started() {
             topic.editor.selected = Some(slot);
         }
