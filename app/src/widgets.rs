@@ -10,13 +10,27 @@ pub fn swatch(ui: &mut egui::Ui, color: Color32) {
 
 /// A striped two-column table of names and values (values in monospace).
 pub fn value_grid(ui: &mut egui::Ui, id_salt: &str, rows: &[(&str, String)]) {
+    let rows: Vec<(&str, String, &str)> = rows
+        .iter()
+        .map(|(name, value)| (*name, value.clone(), ""))
+        .collect();
+    explained_grid(ui, id_salt, &rows);
+}
+
+/// [`value_grid`] with each row's definition shown on hover (none where
+/// it is empty).
+pub fn explained_grid(ui: &mut egui::Ui, id_salt: &str, rows: &[(&str, String, &str)]) {
     egui::Grid::new(id_salt)
         .num_columns(2)
         .striped(true)
         .show(ui, |ui| {
-            for (name, value) in rows {
-                ui.label(*name);
-                ui.label(egui::RichText::new(value).monospace());
+            for (name, value, meaning) in rows {
+                let name = ui.label(*name);
+                let value = ui.label(egui::RichText::new(value).monospace());
+                if !meaning.is_empty() {
+                    name.on_hover_text(*meaning);
+                    value.on_hover_text(*meaning);
+                }
                 ui.end_row();
             }
         });

@@ -62,3 +62,26 @@ fn the_quadratics_symbols_have_their_definitions() {
         harness.get_by_label_contains(meaning);
     }
 }
+
+/// The sphere's measures say what each is on hover.
+#[test]
+fn the_spheres_measures_have_their_definitions() {
+    let state = AppState {
+        topic: "sphere".to_owned(),
+        ..AppState::default()
+    };
+    let mut harness = app_harness(state, WINDOW_SIZE);
+    harness.run();
+    for (name, meaning) in [
+        (
+            "Euler characteristic",
+            "V \u{2212} E + F: 2 for any closed surface",
+        ),
+        ("Edges E", "so E = 3F/2"),
+        ("Faces F", "2m(n \u{2212} 2) for a UV sphere"),
+    ] {
+        harness.get_by_label(name).hover();
+        harness.run_steps(8);
+        harness.get_by_label_contains(meaning);
+    }
+}

@@ -399,31 +399,70 @@ fn step_ui(topic: &mut SphereTopic, ui: &mut egui::Ui) {
 
 pub fn metrics_grid(ui: &mut egui::Ui, m: &Metrics) {
     let yes_no = if m.closed_manifold { "yes" } else { "no" };
-    crate::widgets::value_grid(
+    crate::widgets::explained_grid(
         ui,
         "sphere metrics",
         &[
-            ("Vertices V", m.vertices.to_string()),
-            ("Edges E", m.edges.to_string()),
-            ("Faces F", m.faces.to_string()),
-            ("Euler characteristic", m.euler.to_string()),
-            ("Closed and manifold", yes_no.to_owned()),
+            (
+                "Vertices V",
+                m.vertices.to_string(),
+                "V: the corners of the mesh; F/2 + 2 for a closed triangle mesh of genus 0",
+            ),
+            (
+                "Edges E",
+                m.edges.to_string(),
+                "E: each shared by two triangles when closed, so E = 3F/2",
+            ),
+            (
+                "Faces F",
+                m.faces.to_string(),
+                "F: the triangles; N0\u{b7}4^n for a platonic solid split n times, 2m(n \u{2212} 2) for a UV sphere",
+            ),
+            (
+                "Euler characteristic",
+                m.euler.to_string(),
+                "V \u{2212} E + F: 2 for any closed surface without holes, as a sphere",
+            ),
+            (
+                "Closed and manifold",
+                yes_no.to_owned(),
+                "Every edge between exactly two triangles, and every vertex's triangles one fan",
+            ),
             (
                 "Largest distance from sphere",
                 format!("{:.6} r", m.max_deviation),
+                "The farthest any point of the mesh lies from the true sphere, in radii (at a face's centre for these meshes)",
             ),
             (
                 "Mean distance (area-weighted)",
                 format!("{:.6} r", m.mean_deviation),
+                "The mean distance of the mesh's surface from the true sphere, each triangle counted by its area, in radii",
             ),
-            ("Surface area error", percent(m.area_error)),
-            ("Volume error", percent(m.volume_error)),
+            (
+                "Surface area error",
+                percent(m.area_error),
+                "The mesh's area against the sphere's 4\u{3c0}r\u{b2}",
+            ),
+            (
+                "Volume error",
+                percent(m.volume_error),
+                "The volume the mesh encloses against the sphere's (4/3)\u{3c0}r\u{b3}",
+            ),
             (
                 "Largest/smallest triangle area",
                 format!("{:.4}", m.area_ratio),
+                "How uneven the triangles are: 1 when all have the same area",
             ),
-            ("Smallest angle", format!("{:.2}\u{b0}", m.min_angle_deg)),
-            ("Largest angle", format!("{:.2}\u{b0}", m.max_angle_deg)),
+            (
+                "Smallest angle",
+                format!("{:.2}\u{b0}", m.min_angle_deg),
+                "The sharpest corner of any triangle (60\u{b0} when all are equilateral; slivers near 0\u{b0})",
+            ),
+            (
+                "Largest angle",
+                format!("{:.2}\u{b0}", m.max_angle_deg),
+                "The widest corner of any triangle",
+            ),
         ],
     );
 }
