@@ -21,7 +21,12 @@ pub fn snapshot_options() -> SnapshotOptions {
     SnapshotOptions::new()
         .threshold(0.0)
         .max_failed_pixels(0)
-        .output_path(concat!(env!("CARGO_MANIFEST_DIR"), "/snapshots"))
+        .output_path(snapshot_dir())
+}
+
+/// Where the recorded pictures are: `tests/snapshots/`.
+pub fn snapshot_dir() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("snapshots")
 }
 
 /// A harness builder rendering on the adapter `gfxlab screenshot` uses
@@ -37,21 +42,53 @@ pub fn app_builder(size: egui::Vec2) -> egui_kittest::HarnessBuilder<GfxApp> {
         .wgpu_setup(gfxlab::headless::wgpu_setup())
 }
 
+/// The adapter the screenshot tests of this program render on, in words.
+static ADAPTER: std::sync::OnceLock<(String, bool)> = std::sync::OnceLock::new();
+
 /// Names the adapter the screenshot tests render on, once per test
 /// program, past the test runner's capture of output.
 pub fn name_adapter_once(render_state: Option<&egui_wgpu::RenderState>) {
-    static NAMED: std::sync::Once = std::sync::Once::new();
     if let Some(render_state) = render_state {
-        NAMED.call_once(|| {
+        ADAPTER.get_or_init(|| {
             use std::io::Write as _;
             let info = render_state.adapter.get_info();
+            let named = gfxlab::headless::describe(&info);
             let _ = writeln!(
                 std::io::stderr(),
-                "screenshot tests render on: {} (choose another with {})",
-                gfxlab::headless::describe(&info),
+                "screenshot tests render on: {named} (choose another with {})",
                 gfxlab::headless::ADAPTER_ENV
             );
+            (named, info.device_type == egui_wgpu::wgpu::DeviceType::Cpu)
         });
+    }
+}
+
+/// Compares the harness's frame with `tests/snapshots/NAME.png` (see
+/// [`snapshot_options`]). A mismatch fails at once and says plainly where
+/// it was rendered, how many pixels differ and where the diff image is, so
+/// a contributor can tell a rasteriser's difference from a regression.
+#[track_caller]
+pub fn snapshot<S>(harness: &mut Harness<'_, S>, name: impl Into<String>) {
+    let name = name.into();
+    if let Err(error) = harness.try_snapshot_options(&name, &snapshot_options()) {
+        let (adapter, software) = ADAPTER
+            .get()
+            .cloned()
+            .unwrap_or_else(|| ("an adapter not named".to_owned(), false));
+        let hint = if software {
+            "The reference images are recorded on lavapipe, so this is a change to \
+             the picture: look at the diff image, and if the change is intended \
+             re-record with UPDATE_SNAPSHOTS=1."
+        } else {
+            "The reference images are recorded on Mesa's lavapipe; this adapter is \
+             not a software rasteriser, so the difference may be its rasterisation \
+             and not your change. Install lavapipe (mesa-vulkan-drivers) and run \
+             with GFXLAB_ADAPTER=cpu to tell the two apart."
+        };
+        panic!(
+            "snapshot {name} differs, rendered on {adapter}: {error}\n\
+             The diff image is tests/snapshots/{name}.diff.png. {hint}"
+        );
     }
 }
 

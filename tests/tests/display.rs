@@ -5,7 +5,7 @@
 use egui_kittest::kittest::Queryable as _;
 use gfxlab::AppState;
 use gfxlab::state::display::{DisplayState, ProjectorScale};
-use gfxlab_tests::{app_harness, snapshot_options};
+use gfxlab_tests::app_harness;
 
 /// A projector's common resolution, in pixels.
 const SIZE: egui::Vec2 = egui::vec2(1280.0, 720.0);
@@ -34,7 +34,7 @@ fn projector_mode_scales_the_whole_ui() {
         },
     );
     assert!((harness.ctx.zoom_factor() - 1.5).abs() < 1e-6);
-    harness.snapshot_options("projector_ray_1_5x", &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, "projector_ray_1_5x");
 }
 
 #[test]
@@ -57,7 +57,7 @@ fn at_2x_with_the_side_panels_hidden_the_view_has_the_room() {
         harness.query_by_label("Export mesh\u{2026}").is_none(),
         "the controls are hidden"
     );
-    harness.snapshot_options("projector_sphere_2x_view_only", &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, "projector_sphere_2x_view_only");
 }
 
 #[test]

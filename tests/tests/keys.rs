@@ -3,7 +3,7 @@
 
 use egui_kittest::kittest::Queryable as _;
 use gfxlab::AppState;
-use gfxlab_tests::{WINDOW_SIZE, app_harness, snapshot_options};
+use gfxlab_tests::{WINDOW_SIZE, app_harness};
 
 #[test]
 fn f1_lists_the_keys_of_the_topic_on_screen() {
@@ -20,7 +20,7 @@ fn f1_lists_the_keys_of_the_topic_on_screen() {
     harness.get_by_label("move the selected handle a tenth of a unit");
     harness.get_by_label("frame the scene");
     harness.get_by_label("projector mode");
-    harness.snapshot_options("keys_ray", &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, "keys_ray");
     // Another topic, its own keys.
     harness.get_by_label("Quad subdivision").click();
     harness.run();

@@ -6,7 +6,7 @@ use gfxlab::AppState;
 use gfxlab::state::link::Link;
 use gfxlab::topics::ray::RayTopic;
 use gfxlab_core::ray_sphere::Preset;
-use gfxlab_tests::{WINDOW_SIZE, app_harness, snapshot_options};
+use gfxlab_tests::{WINDOW_SIZE, app_harness};
 
 /// The text the last frames put on the clipboard.
 fn copied(harness: &egui_kittest::Harness<'_, gfxlab::GfxApp>) -> Option<String> {
@@ -123,7 +123,7 @@ fn starting_with_a_bad_link_opens_the_usual_scene_and_says_why() {
         harness.get_by_label_contains(reason);
         harness.get_by_label_contains("This link could not be opened");
         if text.starts_with("v7") {
-            harness.snapshot_options("links_future_version_notice", &snapshot_options());
+            gfxlab_tests::snapshot(&mut harness, "links_future_version_notice");
         }
     }
 }

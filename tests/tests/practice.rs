@@ -10,7 +10,7 @@ use gfxlab::topics::sphere::SphereTopic;
 use gfxlab::topics::subdivision::SubdivisionTopic;
 use gfxlab::{AppState, GfxApp};
 use gfxlab_core::practice::{Kind, Value};
-use gfxlab_tests::{app_harness, snapshot_options};
+use gfxlab_tests::app_harness;
 
 /// Wide enough for the topic list, the controls, the practice panel and a
 /// view between them.
@@ -86,7 +86,7 @@ fn three_snapshots(
 ) -> Harness<'static, GfxApp> {
     let mut harness = harness_on(topic);
     pose(&mut harness, kind, seed);
-    harness.snapshot_options(format!("practice_{topic}_question"), &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, format!("practice_{topic}_question"));
 
     let mut answers = typed_answers(&mut harness);
     wrong_text.clone_into(&mut answers[wrong]);
@@ -103,11 +103,11 @@ fn three_snapshots(
             .is_some(),
         "the panel names the step: {first_wrong}"
     );
-    harness.snapshot_options(format!("practice_{topic}_wrong"), &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, format!("practice_{topic}_wrong"));
 
     harness.get_by_label("Show working").click();
     harness.run();
-    harness.snapshot_options(format!("practice_{topic}_working"), &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, format!("practice_{topic}_working"));
     harness
 }
 
@@ -280,13 +280,13 @@ fn a_face_point_question_shows_its_net_then_the_new_point_beside_the_students() 
             .topic::<SubdivisionTopic>()
             .shows_practice_points()
     );
-    harness.snapshot_options("practice_subdivision_net_question", &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, "practice_subdivision_net_question");
     // The midpoint of the face, a common slip: the heights are left out.
     type_in(&mut harness, &["1.5, 0, 1.5".to_owned()]);
     check(&mut harness);
     harness.get_by_label("Show working").click();
     harness.run();
-    harness.snapshot_options("practice_subdivision_net_working", &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, "practice_subdivision_net_working");
     // Closing the panel brings the mesh back.
     harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::P);
     harness.run();
@@ -358,5 +358,5 @@ fn a_uv_question_hides_the_sphere_then_draws_the_students_beside_it() {
         }
     );
     assert!(attempt.mesh.is_some());
-    harness.snapshot_options("practice_sphere_uv_working", &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, "practice_sphere_uv_working");
 }

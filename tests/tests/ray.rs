@@ -5,7 +5,7 @@ use gfxlab::AppState;
 use gfxlab::state::ray::RayState;
 use gfxlab::topics::ray::RayTopic;
 use gfxlab_core::ray_sphere::{Case, Preset};
-use gfxlab_tests::{WINDOW_SIZE, app_harness, snapshot_options};
+use gfxlab_tests::{WINDOW_SIZE, app_harness};
 
 fn ray_state(preset: Preset) -> AppState {
     AppState {
@@ -28,7 +28,7 @@ fn preset_snapshot(preset: Preset) {
         .intersection()
         .expect("a valid preset");
     assert_eq!(result.case, preset.expected_case(), "{preset:?}");
-    harness.snapshot_options(format!("ray_preset_{}", preset.id()), &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, format!("ray_preset_{}", preset.id()));
 }
 
 #[test]
@@ -63,7 +63,7 @@ fn preset_tangent() {
             .expect("valid")
             .tangent
     );
-    harness.snapshot_options("ray_preset_tangent", &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, "ray_preset_tangent");
 }
 
 #[test]
@@ -88,7 +88,7 @@ fn precision_explorer() {
     harness.run();
     harness.get_by_label("Precision explorer").click();
     harness.run();
-    harness.snapshot_options("ray_precision_explorer", &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, "ray_precision_explorer");
 }
 
 #[test]
@@ -132,7 +132,7 @@ fn dragging_the_eye_into_the_sphere_flips_the_case_to_inside() {
     let hit = result.hit.expect("an inside hit");
     // Inward normal: it points back against the ray.
     assert!(hit.normal.dot(app.topic::<RayTopic>().query().direction) < 0.0);
-    harness.snapshot_options("ray_eye_dragged_inside", &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, "ray_eye_dragged_inside");
 
     // One undo step takes the whole drag back.
     harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);

@@ -4,7 +4,7 @@ use gfxlab::AppState;
 use gfxlab::state::sphere::{SphereState, Stage};
 use gfxlab::topics::sphere::SphereTopic;
 use gfxlab_core::tessellation::{Base, Method, SphereSpec};
-use gfxlab_tests::{WINDOW_SIZE, app_harness, snapshot_options};
+use gfxlab_tests::{WINDOW_SIZE, app_harness};
 
 fn sphere_state(method: Method, budget: u64) -> AppState {
     AppState {
@@ -27,7 +27,7 @@ fn method_snapshot(method: Method) {
     let shown = topic.shown.as_ref().expect("a mesh is shown");
     assert_eq!(shown.metrics.faces, spec.triangle_count());
     assert_eq!(shown.metrics.euler, 2);
-    harness.snapshot_options(format!("sphere_{}", method.id()), &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, format!("sphere_{}", method.id()));
 }
 
 macro_rules! method_tests {
@@ -104,7 +104,7 @@ fn stepping_back_shows_the_split_before_the_push() {
         shown.metrics.max_deviation
     );
     assert!(level1 > level2 * 3.0, "{level1} vs {level2}");
-    harness.snapshot_options("sphere_step_split_substep", &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, "sphere_step_split_substep");
 
     // Twice more: back to level 1, fully pushed.
     harness.key_press(egui::Key::ArrowLeft);
@@ -174,5 +174,5 @@ fn uv_sphere_coloured_by_triangle_area() {
         shown.metrics.area_ratio,
         geodesic.area_ratio
     );
-    harness.snapshot_options("sphere_uv_area_colouring", &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, "sphere_uv_area_colouring");
 }

@@ -6,7 +6,7 @@ use gfxlab::meshes::{Input, MeshSource};
 use gfxlab::state::subdivision::{Compare, Part, SavedParams, SubdivisionState, View};
 use gfxlab::topics::subdivision::SubdivisionTopic;
 use gfxlab_core::subdivision::{Preset, RuleSet, Scheme};
-use gfxlab_tests::{WINDOW_SIZE, app_harness, snapshot_options, step_while_busy};
+use gfxlab_tests::{WINDOW_SIZE, app_harness, step_while_busy};
 
 /// Smaller frames for the many preset-by-level figures.
 const SMALL: egui::Vec2 = egui::vec2(900.0, 560.0);
@@ -28,7 +28,6 @@ fn state(asset: &str, level: u32, preset: Preset) -> AppState {
 }
 
 fn cube_levels(preset: Preset) {
-    let mut results = egui_kittest::SnapshotResults::new();
     for level in 0..=3 {
         let mut harness = app_harness(state("cube", level, preset), SMALL);
         harness.run();
@@ -42,11 +41,10 @@ fn cube_levels(preset: Preset) {
         assert_eq!(built.faces, 6 * 4usize.pow(level));
         assert_eq!(built.extraordinary.len(), 8);
         assert!(built.extraordinary.iter().all(|&(_, n)| n == 3));
-        harness.snapshot_options(
+        gfxlab_tests::snapshot(
+            &mut harness,
             format!("subdivision_cube_{}_level{level}", preset.id()),
-            &snapshot_options(),
         );
-        results.extend_harness(&mut harness);
     }
 }
 
@@ -81,7 +79,7 @@ fn stencil_editor_valence_3() {
     // The exam's valence-3 stencil: the two other neighbours share it.
     harness.get_by_label("weight q1");
     assert!(harness.query_by_label_contains("Sum = 1").is_some());
-    harness.snapshot_options("subdivision_stencil_v3", &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, "subdivision_stencil_v3");
 }
 
 #[test]
@@ -89,7 +87,7 @@ fn stencil_editor_valence_5_diagonal() {
     let mut harness = app_harness(editor_state("patch_v5", 5, Part::Diagonal), WINDOW_SIZE);
     harness.run();
     harness.get_by_label("weight r4");
-    harness.snapshot_options("subdivision_stencil_v5_diagonal", &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, "subdivision_stencil_v5_diagonal");
 }
 
 #[test]
@@ -99,7 +97,7 @@ fn zebra_view() {
     s.subdivision.control_net = false;
     let mut harness = app_harness(s, WINDOW_SIZE);
     harness.run();
-    harness.snapshot_options("subdivision_zebra_v5", &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, "subdivision_zebra_v5");
 }
 
 #[test]
@@ -109,7 +107,7 @@ fn curvature_view() {
     s.subdivision.control_net = false;
     let mut harness = app_harness(s, WINDOW_SIZE);
     harness.run();
-    harness.snapshot_options("subdivision_curvature_icosa", &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, "subdivision_curvature_icosa");
 }
 
 #[test]
@@ -127,7 +125,7 @@ fn side_by_side_against_catmull_clark() {
     assert_eq!(b.faces, 96);
     // Linked camera.
     assert_eq!(topic.viewport.camera(), topic.viewport_b.camera());
-    harness.snapshot_options("subdivision_compare_catmull_clark", &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, "subdivision_compare_catmull_clark");
 }
 
 #[test]
@@ -172,7 +170,7 @@ fn dragging_a_weight_updates_the_surface_and_undo_restores_it() {
             .query_by_label_contains("not 1: the surface")
             .is_some()
     );
-    harness.snapshot_options("subdivision_stencil_edited", &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, "subdivision_stencil_edited");
 
     harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     harness.run();
@@ -294,7 +292,7 @@ fn clicking_an_extraordinary_vertex_opens_its_stencil() {
     assert_eq!(topic.state.editor_valence, 5);
 }
 
-fn spectrum_snapshot(asset: &str, valence: usize, preset: Preset) -> egui_kittest::SnapshotResults {
+fn spectrum_snapshot(asset: &str, valence: usize, preset: Preset) {
     let mut s = editor_state(asset, valence, Part::Straight);
     s.subdivision.params.rules = RuleSet::preset(preset);
     s.subdivision.details_tab = gfxlab::state::subdivision::DetailsTab::Spectrum;
@@ -308,34 +306,31 @@ fn spectrum_snapshot(asset: &str, valence: usize, preset: Preset) -> egui_kittes
     .expect("analysis");
     // The verdict on screen is the analysis of the rules in use.
     harness.get_by_label(&expected.verdict.to_string());
-    harness.snapshot_options(
+    gfxlab_tests::snapshot(
+        &mut harness,
         format!("subdivision_spectrum_v{valence}_{}", preset.id()),
-        &snapshot_options(),
     );
-    harness.take_snapshot_results()
 }
 
 #[test]
 fn spectrum_panel_valence_3_each_preset() {
-    let mut results = egui_kittest::SnapshotResults::new();
     for preset in [
         Preset::Exam,
         Preset::Kobbelt { omega: 1.0 },
         Preset::Opposite,
     ] {
-        results.extend(spectrum_snapshot("patch_v3", 3, preset));
+        spectrum_snapshot("patch_v3", 3, preset);
     }
 }
 
 #[test]
 fn spectrum_panel_valence_5_each_preset() {
-    let mut results = egui_kittest::SnapshotResults::new();
     for preset in [
         Preset::Exam,
         Preset::Kobbelt { omega: 1.0 },
         Preset::Opposite,
     ] {
-        results.extend(spectrum_snapshot("patch_v5", 5, preset));
+        spectrum_snapshot("patch_v5", 5, preset);
     }
 }
 

@@ -6,7 +6,7 @@ use gfxlab::meshes::MeshSource;
 use gfxlab::state::viewer::{ViewerOptions, ViewerState};
 use gfxlab::topics::viewer::MeshViewer;
 use gfxlab::viewport::Shading;
-use gfxlab_tests::{WINDOW_SIZE, app_harness, data_path, snapshot_options};
+use gfxlab_tests::{WINDOW_SIZE, app_harness, data_path};
 
 /// A file dropped on the window, as the windowing integration hands it over.
 #[derive(Debug)]
@@ -51,7 +51,7 @@ fn asset_snapshot(id: &str) {
         app.topic::<MeshViewer>().source(),
         &MeshSource::Asset(id.to_owned())
     );
-    harness.snapshot_options(format!("viewer_{id}"), &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, format!("viewer_{id}"));
 }
 
 macro_rules! asset_tests {
@@ -86,7 +86,7 @@ fn flat_shading_with_points_and_normals() {
     };
     let mut harness = app_harness(state, WINDOW_SIZE);
     harness.run();
-    harness.snapshot_options("viewer_torus_flat_points_normals", &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, "viewer_torus_flat_points_normals");
 }
 
 #[test]
@@ -95,7 +95,7 @@ fn light_theme() {
     state.theme = gfxlab::ThemeChoice::Light;
     let mut harness = app_harness(state, WINDOW_SIZE);
     harness.run();
-    harness.snapshot_options("viewer_cube_light", &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, "viewer_cube_light");
 }
 
 /// Screen pixels (points = pixels here) where the viewer's mesh surely is:
@@ -157,7 +157,7 @@ fn switching_the_theme_recolours_the_surface() {
         unchanged.first()
     );
 
-    harness.snapshot_options("viewer_torus_theme_switched", &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, "viewer_torus_theme_switched");
 }
 
 #[test]
@@ -201,7 +201,7 @@ fn dragging_in_the_viewport_rotates_the_camera() {
         changed > 5_000,
         "the view should change visibly; {changed} pixels changed"
     );
-    harness.snapshot_options("viewer_cube_after_drag", &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, "viewer_cube_after_drag");
 }
 
 #[test]
@@ -222,7 +222,7 @@ fn opening_a_file_shows_it_with_its_quads() {
     assert_eq!((stats.vertices, stats.edges, stats.faces), (5, 8, 5));
     assert_eq!((stats.triangles, stats.quads), (4, 1));
     assert_eq!(stats.euler_characteristic, 2);
-    harness.snapshot_options("viewer_opened_obj", &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, "viewer_opened_obj");
 }
 
 #[test]
@@ -265,7 +265,7 @@ fn a_malformed_file_is_refused_with_a_notice_and_the_mesh_stays() {
         "the message names the file: {}",
         notices[0].text
     );
-    harness.snapshot_options("viewer_malformed_file_notice", &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, "viewer_malformed_file_notice");
 
     // Dismissing the notice leaves the mesh as it was.
     harness.get_by_label("Dismiss").click();

@@ -11,7 +11,6 @@ use gfxlab::viewport::{
     Label, LineSet, Material, MeshColors, OrbitCamera, PointSet, Scene, SceneMesh, Shading,
     Surface, Viewport, Wireframe,
 };
-use gfxlab_tests::snapshot_options;
 use glam::Vec3;
 
 fn demo_scene() -> Scene {
@@ -122,7 +121,7 @@ fn viewport_harness_with(
 fn every_primitive_kind_renders() {
     let (mut harness, _render_state) = viewport_harness(demo_scene());
     harness.run();
-    harness.snapshot_options("viewport_primitives", &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, "viewport_primitives");
 }
 
 #[test]
@@ -176,7 +175,7 @@ fn torus_camera() -> OrbitCamera {
 fn snapshot_material(name: &str, material: Material) {
     let (mut harness, _render_state) = viewport_harness_with(torus_scene(material), torus_camera());
     harness.run();
-    harness.snapshot_options(name, &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, name);
 }
 
 #[test]
@@ -324,5 +323,5 @@ fn two_linked_viewports_render_side_by_side() {
         differing > 20_000,
         "the two views should show different materials; {differing} pixels differ"
     );
-    harness.snapshot_options("viewport_material_linked_pair", &snapshot_options());
+    gfxlab_tests::snapshot(&mut harness, "viewport_material_linked_pair");
 }

@@ -8,7 +8,7 @@ use gfxlab::GfxApp;
 use gfxlab::topics::ray::RayTopic;
 use gfxlab::walkthrough::Part;
 use gfxlab_core::ray_sphere::Preset;
-use gfxlab_tests::{app_builder, app_harness, name_adapter_once, snapshot_options};
+use gfxlab_tests::{app_builder, app_harness, name_adapter_once};
 
 /// Small enough to keep the pictures small, large enough for the bar,
 /// the panels and a view.
@@ -27,17 +27,15 @@ fn at_step(part: Part, step: usize) -> Harness<'static, GfxApp> {
 
 fn every_step_of(part: Part) {
     let walkthrough = part.walkthrough().expect("the file reads");
-    let mut results = egui_kittest::SnapshotResults::new();
     for (i, step) in walkthrough.steps.iter().enumerate() {
         let mut harness = at_step(part, i);
         harness.get_by_label(&step.title);
         harness.get_by_label_contains(&format!("step {} of {}", i + 1, walkthrough.steps.len()));
         assert_eq!(harness.state().topic_id(), part.topic());
-        harness.snapshot_options(
+        gfxlab_tests::snapshot(
+            &mut harness,
             format!("walkthrough_{}_{:02}", part.id(), i + 1),
-            &snapshot_options(),
         );
-        results.extend(harness.take_snapshot_results());
     }
 }
 

@@ -1,0 +1,67 @@
+//! The snapshot comparison still catches what matters: a one-pixel line
+//! moved by a pixel, a label's text changed, a colour changed. Each change
+//! is made to a recorded picture (`ray_preset_outside.png`) and compared
+//! with the picture as recorded, under the same options as every test.
+
+use gfxlab_tests::snapshot_options;
+
+/// The reference, copied to a folder of this test's own so no recorded
+/// picture is ever written.
+fn reference() -> (image::RgbaImage, egui_kittest::SnapshotOptions) {
+    let recorded = gfxlab_tests::snapshot_dir().join("ray_preset_outside.png");
+    let image = image::open(&recorded)
+        .expect("the recorded picture")
+        .to_rgba8();
+    let dir = std::env::temp_dir().join(format!("gfxlab-honest-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp folder");
+    image.save(dir.join("honest.png")).expect("copy");
+    (image, snapshot_options().output_path(dir))
+}
+
+fn differs(changed: &image::RgbaImage, options: &egui_kittest::SnapshotOptions) -> bool {
+    egui_kittest::try_image_snapshot_options(changed, "honest", options).is_err()
+}
+
+#[test]
+fn a_changed_frame_fails_the_comparison() {
+    if std::env::var_os("UPDATE_SNAPSHOTS").is_some() {
+        // Recording writes whatever it is given; there is nothing to check.
+        return;
+    }
+    let (image, options) = reference();
+    assert!(!differs(&image, &options), "the same picture passes");
+
+    // The ray's line in the cross-section (the row at y = 280 across the
+    // view, orange) moved down one pixel.
+    let mut moved = image.clone();
+    for x in 172..470 {
+        let above = *image.get_pixel(x, 280);
+        moved.put_pixel(x, 281, above);
+        moved.put_pixel(x, 280, *image.get_pixel(x, 279));
+    }
+    assert!(differs(&moved, &options), "a line moved by a pixel");
+
+    // A label's text changed: the "t1 = 3" label's pixels blanked.
+    let mut relabelled = image.clone();
+    let background = *image.get_pixel(175, 60);
+    for y in 258..272 {
+        for x in 322..360 {
+            relabelled.put_pixel(x, y, background);
+        }
+    }
+    assert!(differs(&relabelled, &options), "a label changed");
+
+    // A colour changed slightly: the sphere's fill one step bluer.
+    let mut recoloured = image.clone();
+    for y in 250..300 {
+        for x in 230..260 {
+            let mut p = *image.get_pixel(x, y);
+            p.0[2] = p.0[2].saturating_add(1);
+            recoloured.put_pixel(x, y, p);
+        }
+    }
+    assert!(
+        differs(&recoloured, &options),
+        "a colour changed by one step"
+    );
+}
