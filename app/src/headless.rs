@@ -163,6 +163,33 @@ pub fn create_render_state() -> Result<egui_wgpu::RenderState, HeadlessError> {
     .map_err(|e| HeadlessError::NoAdapter(e.to_string()))
 }
 
+/// How a figure is drawn: the window's size in points, how many pixels a
+/// point is (2 or 4 for slides and print), and whether the 3D views'
+/// background is left transparent.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Figure {
+    pub size: [u32; 2],
+    pub scale: f32,
+    pub transparent: bool,
+}
+
+impl Figure {
+    /// A window of `size` pixels, one a point, opaque.
+    pub fn of_size(size: [u32; 2]) -> Self {
+        Self {
+            size,
+            scale: 1.0,
+            transparent: false,
+        }
+    }
+
+    /// The picture's size in pixels.
+    pub fn pixels(&self) -> [u32; 2] {
+        self.size
+            .map(|side| (side as f32 * self.scale).round() as u32)
+    }
+}
+
 /// Run the app at `size` (pixels) until its background builds and
 /// measurements are done (at most `wait`), then for a few frames more, and
 /// return the last frame.
@@ -173,24 +200,42 @@ pub fn render_frames(
     size: [u32; 2],
     wait: std::time::Duration,
 ) -> Result<RgbaImage, HeadlessError> {
+    render_figure(app, ctx, render_state, Figure::of_size(size), wait)
+}
+
+/// [`render_frames`] for a [`Figure`]: the window laid out at its size in
+/// points and drawn `scale` pixels a point.
+pub fn render_figure(
+    app: &mut GfxApp,
+    ctx: &egui::Context,
+    render_state: &egui_wgpu::RenderState,
+    figure: Figure,
+    wait: std::time::Duration,
+) -> Result<RgbaImage, HeadlessError> {
+    let size = figure.pixels();
     if !(16..=8192).contains(&size[0]) || !(16..=8192).contains(&size[1]) {
         return Err(HeadlessError::BadSize(size[0], size[1]));
     }
-    let pixels_per_point = 1.0;
+    crate::viewport::set_transparent_background(ctx, figure.transparent);
     let screen = egui::Rect::from_min_size(
         egui::Pos2::ZERO,
-        egui::vec2(size[0] as f32, size[1] as f32) / pixels_per_point,
+        egui::vec2(figure.size[0] as f32, figure.size[1] as f32),
     );
     let mut output = None;
     let started = std::time::Instant::now();
     // Frames since the background work (if any) was done.
     let mut idle_frames = 0;
     for frame in 0usize.. {
-        let input = egui::RawInput {
+        let mut input = egui::RawInput {
             screen_rect: Some(screen),
             time: Some(frame as f64 / 60.0),
             ..Default::default()
         };
+        input
+            .viewports
+            .entry(egui::ViewportId::ROOT)
+            .or_default()
+            .native_pixels_per_point = Some(figure.scale);
         let mut full = ctx.run_ui(input, |ui| app.frame_ui(ui));
         apply_textures(render_state, &mut full.textures_delta);
         // Settled once nothing asks for an immediate repaint (a delayed one,
@@ -219,7 +264,38 @@ pub fn render_frames(
     }
     let output = output.ok_or_else(|| HeadlessError::Render("no frame was produced".to_owned()))?;
     let primitives = ctx.tessellate(output.shapes, output.pixels_per_point);
-    paint(render_state, &primitives, size, output.pixels_per_point)
+    paint(
+        render_state,
+        &primitives,
+        size,
+        output.pixels_per_point,
+        figure.transparent,
+    )
+}
+
+/// The part of a figure (`image`, drawn `scale` pixels a point) that `rect`
+/// (in points) covers, such as the topic's view alone.
+pub fn crop(image: &RgbaImage, rect: egui::Rect, scale: f32) -> Option<RgbaImage> {
+    let bounds = egui::Rect::from_min_size(
+        egui::Pos2::ZERO,
+        egui::vec2(image.width() as f32, image.height() as f32),
+    );
+    let rect = egui::Rect::from_min_max(rect.min * scale, rect.max * scale).intersect(bounds);
+    if !rect.is_positive() {
+        return None;
+    }
+    let (x, y) = (rect.min.x.round() as u32, rect.min.y.round() as u32);
+    let (w, h) = (rect.width().round() as u32, rect.height().round() as u32);
+    Some(
+        image::imageops::crop_imm(
+            image,
+            x,
+            y,
+            w.min(image.width() - x),
+            h.min(image.height() - y),
+        )
+        .to_image(),
+    )
 }
 
 fn apply_textures(render_state: &egui_wgpu::RenderState, delta: &mut egui::TexturesDelta) {
@@ -242,6 +318,7 @@ fn paint(
     primitives: &[egui::ClippedPrimitive],
     size: [u32; 2],
     pixels_per_point: f32,
+    transparent: bool,
 ) -> Result<RgbaImage, HeadlessError> {
     let device = &render_state.device;
     let queue = &render_state.queue;
@@ -277,7 +354,11 @@ fn paint(
                     view: &view,
                     resolve_target: None,
                     ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                        load: wgpu::LoadOp::Clear(if transparent {
+                            wgpu::Color::TRANSPARENT
+                        } else {
+                            wgpu::Color::BLACK
+                        }),
                         store: wgpu::StoreOp::Store,
                     },
                     depth_slice: None,
@@ -374,10 +455,26 @@ pub fn render_app_once(
     size: [u32; 2],
     wait: std::time::Duration,
 ) -> Result<RgbaImage, HeadlessError> {
+    render_app_figure(build, Figure::of_size(size), false, wait)
+}
+
+/// [`render_app_once`] for a [`Figure`]; with `view_only`, the topic's view
+/// alone.
+pub fn render_app_figure(
+    build: impl FnOnce(&egui::Context, egui_wgpu::RenderState) -> GfxApp,
+    figure: Figure,
+    view_only: bool,
+    wait: std::time::Duration,
+) -> Result<RgbaImage, HeadlessError> {
     let render_state = create_render_state()?;
     let ctx = egui::Context::default();
     let mut app = build(&ctx, render_state.clone());
-    render_frames(&mut app, &ctx, &render_state, size, wait)
+    let image = render_figure(&mut app, &ctx, &render_state, figure, wait)?;
+    if !view_only {
+        return Ok(image);
+    }
+    crop(&image, app.view_rect(), figure.scale)
+        .ok_or_else(|| HeadlessError::Render("the view was not drawn".to_owned()))
 }
 
 #[cfg(test)]

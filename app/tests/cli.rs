@@ -973,3 +973,45 @@ fn the_largest_meshes_are_drawn_from_shared_vertices() {
         "{differ} of {pixels} pixels of the view differ between levels 6 and 3"
     );
 }
+
+/// Figures for slides: `--scale 2` draws the same layout twice as large,
+/// `--view-only` keeps the topic's view alone and `--transparent` leaves
+/// its background clear, so the sphere sits on the slide's own colour.
+#[test]
+fn figures_for_slides_scale_crop_and_clear_the_background() {
+    let args = [
+        "--topic",
+        "sphere",
+        "--method",
+        "icosahedron",
+        "--level",
+        "3",
+    ];
+    let one = screenshot_pixels(&args, "figure-1x.png");
+    assert_eq!((one.width(), one.height()), (800, 500));
+    let mut twice = args.to_vec();
+    twice.extend(["--scale", "2"]);
+    let two = screenshot_pixels(&twice, "figure-2x.png");
+    assert_eq!((two.width(), two.height()), (1600, 1000));
+    let mut slide = twice.clone();
+    slide.extend(["--view-only", "--transparent"]);
+    let view = screenshot_pixels(&slide, "figure-slide.png");
+    assert!(
+        view.width() < 1600 && view.height() < 1000,
+        "{}×{}",
+        view.width(),
+        view.height()
+    );
+    let (w, h) = (view.width(), view.height());
+    // A corner of the view is background: clear. Its centre is the sphere.
+    assert_eq!(view.get_pixel(w / 20, h / 3).0[3], 0, "background");
+    assert_eq!(view.get_pixel(w / 2, h / 2).0[3], 255, "the sphere");
+    for bad in ["0", "9", "big"] {
+        let output = gfxlab()
+            .args(["screenshot", "--scale", bad, "--out"])
+            .arg(temp_path("never.png"))
+            .output()
+            .expect("run gfxlab");
+        assert_eq!(output.status.code(), Some(2), "--scale {bad}");
+    }
+}

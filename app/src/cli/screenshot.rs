@@ -88,9 +88,11 @@ pub struct ScreenshotArgs {
     /// The walkthrough's step, from 1.
     #[arg(long, value_name = "N", requires = "walkthrough")]
     pub step: Option<usize>,
-    /// Image size in pixels, `WIDTHxHEIGHT`.
+    /// Window size, `WIDTHxHEIGHT` (pixels at --scale 1).
     #[arg(long, default_value = "1280x800", value_parser = parse_size)]
     pub size: [u32; 2],
+    #[command(flatten)]
+    pub figure: FigureArgs,
     /// Where to write the PNG.
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
@@ -112,6 +114,42 @@ pub(super) fn parse_timeout(text: &str) -> Result<f64, String> {
         ));
     }
     Ok(seconds)
+}
+
+/// How a figure is drawn, for slides and print.
+#[derive(clap::Args, Debug, Clone, Copy)]
+pub struct FigureArgs {
+    /// Pixels a point: 2 or 4 for slides and print (the layout stays that
+    /// of --size; the picture is this many times larger).
+    #[arg(long, default_value_t = 1.0, value_parser = parse_scale)]
+    pub scale: f32,
+    /// Leave the 3D view's background transparent.
+    #[arg(long)]
+    pub transparent: bool,
+    /// The topic's view alone, not the whole window.
+    #[arg(long)]
+    pub view_only: bool,
+}
+
+impl FigureArgs {
+    pub(super) fn figure(self, size: [u32; 2]) -> crate::headless::Figure {
+        crate::headless::Figure {
+            size,
+            scale: self.scale,
+            transparent: self.transparent,
+        }
+    }
+}
+
+fn parse_scale(text: &str) -> Result<f32, String> {
+    let scale: f32 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("\u{201c}{text}\u{201d} is not a number"))?;
+    if !(scale.is_finite() && (0.5..=4.0).contains(&scale)) {
+        return Err(format!("the scale must be 0.5 to 4, not {scale}"));
+    }
+    Ok(scale)
 }
 
 #[derive(clap::Args, Debug)]
@@ -222,9 +260,9 @@ pub fn screenshot(args: &ScreenshotArgs) -> Result<(), Failure> {
             part,
             step,
             args.scene.theme,
-            args.size,
+            args.figure.figure(args.size),
             args.timeout,
-            false,
+            args.figure.view_only,
         )?;
         return write_png(&image, &args.out);
     }
@@ -232,9 +270,10 @@ pub fn screenshot(args: &ScreenshotArgs) -> Result<(), Failure> {
         Some(text) => read_link(text)?,
         None => scene_link(&args.scene)?,
     };
-    let image = crate::headless::render_app_once(
+    let image = crate::headless::render_app_figure(
         |ctx, render_state| GfxApp::from_link(ctx, Some(render_state), &AppState::default(), &link),
-        args.size,
+        args.figure.figure(args.size),
+        args.figure.view_only,
         std::time::Duration::from_secs_f64(args.timeout),
     )
     .map_err(|e| match e {

@@ -18,9 +18,10 @@ pub struct WalkthroughArgs {
     /// The folder to write into (made if missing).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
-    /// Each picture shows the topic's view alone, not the whole window.
-    #[arg(long)]
-    pub view_only: bool,
+    /// Pixels a point, the view alone, a transparent background: as
+    /// `gfxlab screenshot`.
+    #[command(flatten)]
+    pub figure: super::screenshot::FigureArgs,
     /// Light or dark look.
     #[arg(long, value_parser = super::choice::<ThemeChoice>(), default_value = "dark")]
     pub theme: ThemeChoice,
@@ -59,9 +60,9 @@ pub fn walkthrough(args: &WalkthroughArgs) -> Result<(), Failure> {
             args.part,
             n,
             args.theme,
-            args.size,
+            args.figure.figure(args.size),
             args.timeout,
-            args.view_only,
+            args.figure.view_only,
         )?;
         let name = picture_name(n);
         write_png(&image, &args.out.join(&name))?;
@@ -80,30 +81,42 @@ pub fn walkthrough(args: &WalkthroughArgs) -> Result<(), Failure> {
         .map_err(|e| Failure::input(format!("could not write {}: {e}", path.display())))
 }
 
-/// Step `n` (from 1) of `part`'s walkthrough rendered at `size`: the whole
+/// Step `n` (from 1) of `part`'s walkthrough as `figure`: the whole
 /// window, or with `view_only` the topic's view alone.
 pub(super) fn render_step(
     part: Part,
     n: usize,
     theme: ThemeChoice,
-    size: [u32; 2],
+    figure: crate::headless::Figure,
     timeout: f64,
     view_only: bool,
 ) -> Result<image::RgbaImage, Failure> {
     let step = n
         .checked_sub(1)
         .ok_or_else(|| Failure::input("steps are counted from 1"))?;
-    let render_state =
-        crate::headless::create_render_state().map_err(|e| Failure::other(e.to_string()))?;
-    let ctx = egui::Context::default();
-    let mut app = GfxApp::at_walkthrough_step(&ctx, Some(render_state.clone()), part, step)
-        .map_err(Failure::input)?;
-    app.set_theme(&ctx, theme);
-    let image = crate::headless::render_frames(
-        &mut app,
-        &ctx,
-        &render_state,
-        size,
+    // Checked before a graphics adapter is opened, so a bad step is an
+    // input error whatever the machine.
+    let walkthrough = part.walkthrough().map_err(Failure::other)?;
+    if step >= walkthrough.steps.len() {
+        return Err(Failure::input(format!(
+            "walkthrough ({}) has steps 1 to {}, not {n}",
+            part.id(),
+            walkthrough.steps.len()
+        )));
+    }
+    let mut built = Ok(());
+    let image = crate::headless::render_app_figure(
+        |ctx, render_state| {
+            let mut app = GfxApp::at_walkthrough_step(ctx, Some(render_state.clone()), part, step)
+                .unwrap_or_else(|e| {
+                    built = Err(e);
+                    GfxApp::from_state(ctx, Some(render_state), crate::state::AppState::default())
+                });
+            app.set_theme(ctx, theme);
+            app
+        },
+        figure,
+        view_only,
         std::time::Duration::from_secs_f64(timeout),
     )
     .map_err(|e| match e {
@@ -111,25 +124,6 @@ pub(super) fn render_step(
         | crate::headless::HeadlessError::BadSize(..) => Failure::input(e.to_string()),
         e => Failure::other(e.to_string()),
     })?;
-    if !view_only {
-        return Ok(image);
-    }
-    // The view's rect is in points, and figures are one pixel per point.
-    let rect = app.view_rect().intersect(egui::Rect::from_min_size(
-        egui::Pos2::ZERO,
-        egui::vec2(image.width() as f32, image.height() as f32),
-    ));
-    if !rect.is_positive() {
-        return Err(Failure::other("the view was not drawn"));
-    }
-    let (x, y) = (rect.min.x.round() as u32, rect.min.y.round() as u32);
-    let (w, h) = (rect.width().round() as u32, rect.height().round() as u32);
-    Ok(image::imageops::crop_imm(
-        &image,
-        x,
-        y,
-        w.min(image.width() - x),
-        h.min(image.height() - y),
-    )
-    .to_image())
+    built.map_err(Failure::input)?;
+    Ok(image)
 }

@@ -870,7 +870,8 @@ fn srgb_clear(linear: [f32; 4]) -> wgpu::Color {
         r: encode(linear[0]),
         g: encode(linear[1]),
         b: encode(linear[2]),
-        a: 1.0,
+        // Opaque, unless a figure asks for a clear background.
+        a: f64::from(linear[3]),
     }
 }
 

@@ -11,6 +11,20 @@ use glam::{Mat4, Vec3};
 
 pub use camera::{OrbitCamera, WorldRay};
 pub use gpu::EXPANDED_UP_TO;
+
+fn transparent_key() -> egui::Id {
+    egui::Id::unique("viewport transparent background")
+}
+
+/// Leave the 3D views' background transparent (figures for slides), or
+/// draw it (`false`, as always in the window).
+pub fn set_transparent_background(ctx: &egui::Context, transparent: bool) {
+    ctx.data_mut(|d| d.insert_temp(transparent_key(), transparent));
+}
+
+fn transparent_background(ctx: &egui::Context) -> bool {
+    ctx.data(|d| d.get_temp::<bool>(transparent_key()).unwrap_or(false))
+}
 use gpu::{FrameSpec, ViewportRenderer, project_to_pixels};
 pub use scene::{
     Depth, Framing, Label, LineSet, LineStyle, Material, MeshColors, PointSet, Scene, SceneMesh,
@@ -296,7 +310,11 @@ impl Viewport {
                 &FrameSpec {
                     size: size_px,
                     camera: self.camera,
-                    background: self.background,
+                    background: if transparent_background(ui.ctx()) {
+                        Color32::TRANSPARENT
+                    } else {
+                        self.background
+                    },
                     scale: ppp,
                 },
                 scene,
