@@ -808,6 +808,50 @@ impl GfxApp {
         &self.walkthrough
     }
 
+    /// Every topic's id and 2D diagrams, in the topic list's order.
+    pub fn all_diagrams(&self) -> Vec<(&'static str, &'static [crate::topic::Diagram])> {
+        self.topics.iter().map(|t| (t.id(), t.diagrams())).collect()
+    }
+
+    /// The 2D diagrams of the topic on screen, for figures.
+    pub fn diagrams(&self) -> &'static [crate::topic::Diagram] {
+        self.current_topic().diagrams()
+    }
+
+    /// A frame that shows one diagram of the topic on screen and nothing
+    /// else, filling `ui` (a figure of it); `background` fills it with the
+    /// panels' colour, otherwise only the diagram's own parts are drawn.
+    /// False, drawing nothing, when the topic has no diagram `id`.
+    pub fn diagram_ui(&mut self, ui: &mut egui::Ui, id: &str, background: bool) -> bool {
+        let ctx = ui.ctx().clone();
+        self.poll_background(&ctx);
+        if !self.diagrams().iter().any(|d| d.id == id) {
+            return false;
+        }
+        let frame = if background {
+            egui::Frame::central_panel(ui.style())
+        } else {
+            egui::Frame::NONE.inner_margin(egui::Margin::same(8))
+        };
+        let render_state = self.render_state.clone();
+        let mut notices = std::mem::take(&mut self.notices);
+        let mut cx = TopicContext {
+            render_state: render_state.as_ref(),
+            notices: &mut notices,
+            theme: self.theme,
+        };
+        let topic = self
+            .topics
+            .get_mut(self.current)
+            .expect("`current` is only ever set to an index of the topic list");
+        let mut drawn = false;
+        egui::CentralPanel::default()
+            .frame(frame)
+            .show(ui, |ui| drawn = topic.diagram_ui(id, ui, &mut cx));
+        self.notices = notices;
+        drawn
+    }
+
     /// Where the topic's view was drawn in the last frame.
     pub fn view_rect(&self) -> egui::Rect {
         self.central

@@ -212,10 +212,93 @@ pub fn render_figure(
     figure: Figure,
     wait: std::time::Duration,
 ) -> Result<RgbaImage, HeadlessError> {
+    check_size(figure)?;
+    let output = settle(
+        app,
+        ctx,
+        Some(render_state),
+        figure,
+        wait,
+        &mut |app, ui| {
+            app.frame_ui(ui);
+        },
+    )?;
+    paint_output(ctx, render_state, output, figure)
+}
+
+/// One diagram of the topic on screen (`id`, one of [`GfxApp::diagrams`])
+/// alone, at the figure's size and scale; with `figure.transparent` only
+/// the diagram's own parts are drawn.
+pub fn render_diagram(
+    app: &mut GfxApp,
+    ctx: &egui::Context,
+    render_state: &egui_wgpu::RenderState,
+    id: &str,
+    figure: Figure,
+    wait: std::time::Duration,
+) -> Result<RgbaImage, HeadlessError> {
+    check_size(figure)?;
+    let output = diagram_output(app, ctx, Some(render_state), id, figure, wait)?;
+    paint_output(ctx, render_state, output, figure)
+}
+
+/// The shapes of one diagram (see [`render_diagram`]) once the topic's
+/// background work for it is done: what an SVG of it is written from. No
+/// GPU is needed (`render_state` is only for the fonts' and views'
+/// textures when there is one).
+pub fn diagram_output(
+    app: &mut GfxApp,
+    ctx: &egui::Context,
+    render_state: Option<&egui_wgpu::RenderState>,
+    id: &str,
+    figure: Figure,
+    wait: std::time::Duration,
+) -> Result<egui::FullOutput, HeadlessError> {
+    if !app.diagrams().iter().any(|d| d.id == id) {
+        return Err(HeadlessError::Render(format!("there is no diagram {id}")));
+    }
+    let background = !figure.transparent;
+    settle(app, ctx, render_state, figure, wait, &mut |app, ui| {
+        app.diagram_ui(ui, id, background);
+    })
+}
+
+fn check_size(figure: Figure) -> Result<(), HeadlessError> {
     let size = figure.pixels();
     if !(16..=8192).contains(&size[0]) || !(16..=8192).contains(&size[1]) {
         return Err(HeadlessError::BadSize(size[0], size[1]));
     }
+    Ok(())
+}
+
+fn paint_output(
+    ctx: &egui::Context,
+    render_state: &egui_wgpu::RenderState,
+    output: egui::FullOutput,
+    figure: Figure,
+) -> Result<RgbaImage, HeadlessError> {
+    let primitives = ctx.tessellate(output.shapes, output.pixels_per_point);
+    paint(
+        render_state,
+        &primitives,
+        figure.pixels(),
+        output.pixels_per_point,
+        figure.transparent,
+    )
+}
+
+/// Runs frames of `draw` at the figure's size until the app's background
+/// builds and measurements are done (at most `wait`), then a few more, and
+/// returns the last frame's output (its textures already handed to
+/// `render_state` when there is one).
+fn settle(
+    app: &mut GfxApp,
+    ctx: &egui::Context,
+    render_state: Option<&egui_wgpu::RenderState>,
+    figure: Figure,
+    wait: std::time::Duration,
+    draw: &mut dyn FnMut(&mut GfxApp, &mut egui::Ui),
+) -> Result<egui::FullOutput, HeadlessError> {
     crate::viewport::set_transparent_background(ctx, figure.transparent);
     let screen = egui::Rect::from_min_size(
         egui::Pos2::ZERO,
@@ -236,8 +319,12 @@ pub fn render_figure(
             .entry(egui::ViewportId::ROOT)
             .or_default()
             .native_pixels_per_point = Some(figure.scale);
-        let mut full = ctx.run_ui(input, |ui| app.frame_ui(ui));
-        apply_textures(render_state, &mut full.textures_delta);
+        let mut full = ctx.run_ui(input, |ui| draw(app, ui));
+        match render_state {
+            Some(render_state) => apply_textures(render_state, &mut full.textures_delta),
+            // Vectors need no textures: the font atlas is not drawn from.
+            None => full.textures_delta.clear(),
+        }
         // Settled once nothing asks for an immediate repaint (a delayed one,
         // such as a worker's poll, does not hold up a figure) and nothing is
         // computed for the scene any more.
@@ -262,15 +349,7 @@ pub fn render_figure(
             break;
         }
     }
-    let output = output.ok_or_else(|| HeadlessError::Render("no frame was produced".to_owned()))?;
-    let primitives = ctx.tessellate(output.shapes, output.pixels_per_point);
-    paint(
-        render_state,
-        &primitives,
-        size,
-        output.pixels_per_point,
-        figure.transparent,
-    )
+    output.ok_or_else(|| HeadlessError::Render("no frame was produced".to_owned()))
 }
 
 /// The part of a figure (`image`, drawn `scale` pixels a point) that `rect`

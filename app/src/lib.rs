@@ -16,6 +16,7 @@ pub mod notices;
 pub mod practice;
 pub mod self_check;
 pub mod state;
+pub mod svg;
 pub mod theme;
 pub mod topic;
 pub mod topics;

@@ -53,6 +53,28 @@ pub trait Topic: std::any::Any {
     fn shortcuts(&self) -> &'static [(&'static str, &'static str)] {
         &[]
     }
+    /// The 2D diagrams the topic can draw on their own, for figures
+    /// (`gfxlab figure --diagram`, File > Export figure).
+    fn diagrams(&self) -> &'static [Diagram] {
+        &[]
+    }
+    /// Draw diagram `id` filling `ui` as a figure shows it, with what it
+    /// needs to stand alone (a legend where the panel's table gave the
+    /// colours). False, drawing nothing, for an id not in
+    /// [`Topic::diagrams`].
+    fn diagram_ui(&mut self, id: &str, ui: &mut egui::Ui, cx: &mut TopicContext<'_>) -> bool {
+        let _ = (id, ui, cx);
+        false
+    }
+}
+
+/// A 2D diagram of a topic, for figures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Diagram {
+    /// Its name on the command line (`--diagram section`).
+    pub id: &'static str,
+    /// What it shows, in menus.
+    pub title: &'static str,
 }
 
 /// The keys of every 3D view.

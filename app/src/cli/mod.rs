@@ -8,6 +8,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand, ValueEnum};
 
 mod choice;
+mod figure;
 mod info;
 mod practice;
 mod ray;
@@ -18,6 +19,7 @@ mod subdivide;
 mod walkthrough;
 
 pub use choice::{Choice, choice};
+pub use figure::DiagramArgs;
 pub use info::{InfoArgs, info_table};
 pub use practice::PracticeArgs;
 pub use ray::{RayArgs, RaySceneArgs, ray_explanation, ray_json, ray_state};
@@ -48,6 +50,10 @@ pub struct Cli {
 pub enum Command {
     /// Render one full frame of the app (viewport included) to a PNG, with no window or display.
     Screenshot(Box<ScreenshotArgs>),
+    /// Write one 2D diagram of a topic alone, as SVG (vectors, text as
+    /// text) or PNG: section or plot (ray), chart (sphere), stencil or
+    /// eigenvalues (subdivision).
+    Figure(Box<DiagramArgs>),
     /// Print the link (the text after `#`) to the scene the options describe,
     /// without opening a window: the same options as `screenshot`.
     State(Box<StateArgs>),
@@ -115,6 +121,7 @@ pub fn run(command: Command) -> ExitCode {
     let result = match command {
         Command::Screenshot(args) => screenshot::screenshot(&args),
         Command::State(args) => screenshot::state(&args),
+        Command::Figure(args) => figure::figure(&args),
         Command::Info(args) => info::info(&args),
         Command::Ray(args) => ray::ray(&args),
         Command::Sphere(args) => sphere::sphere(&args),

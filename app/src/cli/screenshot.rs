@@ -62,22 +62,38 @@ pub struct SceneArgs {
     pub subdivision: SubdivisionViewArgs,
 }
 
+/// Every option of [`SceneArgs`], which a link (`--state`) replaces: the
+/// groups of the flattened option sets, and the options of the two sets
+/// that flatten others into themselves.
+pub(super) const SCENE_OPTIONS: &[&str] = &[
+    "RaySceneArgs",
+    "SphereSpecArgs",
+    "SchemeArgs",
+    "topic",
+    "theme",
+    "open",
+    "asset",
+    "shading",
+    "wireframe",
+    "points",
+    "normals",
+    "grid",
+    "yaw",
+    "pitch",
+    "levels",
+    "view",
+    "compare",
+    "net",
+    "stencil",
+    "stencil_part",
+    "spectrum",
+];
+
 #[derive(clap::Args, Debug)]
 pub struct ScreenshotArgs {
     /// Render the scene of a link (`v1/…`, a whole link, or a file holding
     /// either) instead of the scene options.
-    #[arg(
-        long,
-        value_name = "TEXT_OR_FILE",
-        // The groups of the flattened option sets; the two sets that flatten
-        // others into themselves by their own options.
-        conflicts_with_all = [
-            "RaySceneArgs", "SphereSpecArgs", "SchemeArgs",
-            "topic", "theme", "open", "asset", "shading", "wireframe", "points", "normals",
-            "grid", "yaw", "pitch",
-            "levels", "view", "compare", "net", "stencil", "stencil_part", "spectrum",
-        ]
-    )]
+    #[arg(long, value_name = "TEXT_OR_FILE", conflicts_with_all = SCENE_OPTIONS)]
     pub state: Option<String>,
     #[command(flatten)]
     pub scene: SceneArgs,
@@ -141,7 +157,7 @@ impl FigureArgs {
     }
 }
 
-fn parse_scale(text: &str) -> Result<f32, String> {
+pub(super) fn parse_scale(text: &str) -> Result<f32, String> {
     let scale: f32 = text
         .trim()
         .parse()
@@ -323,23 +339,26 @@ mod tests {
             .map(|a| a.get_id().to_string())
             .collect();
         assert!(scene.len() > 30, "{scene:?}");
-        let screenshot = cli
-            .find_subcommand("screenshot")
-            .expect("the screenshot command");
-        let state = screenshot
-            .get_arguments()
-            .find(|a| a.get_id() == "state")
-            .expect("screenshot --state");
-        let conflicts: Vec<String> = screenshot
-            .get_arg_conflicts_with(state)
-            .iter()
-            .map(|a| a.get_id().to_string())
-            .collect();
-        for id in &scene {
-            assert!(
-                conflicts.contains(id),
-                "--{id} does not conflict with --state"
-            );
+        for command in ["screenshot", "figure"] {
+            let command = cli
+                .find_subcommand(command)
+                .expect("a command that renders a scene");
+            let state = command
+                .get_arguments()
+                .find(|a| a.get_id() == "state")
+                .expect("its --state");
+            let conflicts: Vec<String> = command
+                .get_arg_conflicts_with(state)
+                .iter()
+                .map(|a| a.get_id().to_string())
+                .collect();
+            for id in &scene {
+                assert!(
+                    conflicts.contains(id),
+                    "{}: --{id} does not conflict with --state",
+                    command.get_name()
+                );
+            }
         }
     }
 

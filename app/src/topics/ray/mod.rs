@@ -524,6 +524,28 @@ impl Topic for RayTopic {
         "Ray\u{2013}sphere"
     }
 
+    fn diagrams(&self) -> &'static [crate::topic::Diagram] {
+        &[
+            crate::topic::Diagram {
+                id: "section",
+                title: "Cross-section: the ray, the sphere and the hit",
+            },
+            crate::topic::Diagram {
+                id: "plot",
+                title: "Plot of f(t) = a t\u{b2} + b t + c with its roots",
+            },
+        ]
+    }
+
+    fn diagram_ui(&mut self, id: &str, ui: &mut egui::Ui, _cx: &mut TopicContext<'_>) -> bool {
+        match id {
+            "section" => self.section_ui(ui),
+            "plot" => panels::plot_ui(self, ui),
+            _ => return false,
+        }
+        true
+    }
+
     fn summary(&self) -> &'static str {
         "Drag a ray and a sphere; watch the quadratic, its roots and the hit."
     }

@@ -730,6 +730,31 @@ impl Topic for SphereTopic {
         "Sphere tessellation"
     }
 
+    fn diagrams(&self) -> &'static [crate::topic::Diagram] {
+        &[crate::topic::Diagram {
+            id: "chart",
+            title: "Chart of each method's error against its triangles",
+        }]
+    }
+
+    fn diagram_ui(&mut self, id: &str, ui: &mut egui::Ui, cx: &mut TopicContext<'_>) -> bool {
+        if id != "chart" {
+            return false;
+        }
+        // The mesh on screen is the chart's marker.
+        self.update_shown(ui.ctx(), cx.notices);
+        ui.strong(format!(
+            "Largest distance from the sphere against triangles, every method; \
+             the mesh on screen: {}",
+            self.shown.as_ref().map_or_else(
+                || "none".to_owned(),
+                |s| format!("{} ({} triangles)", s.spec.label(), s.metrics.faces)
+            )
+        ));
+        panels::chart_ui(self, ui, true);
+        true
+    }
+
     fn summary(&self) -> &'static str {
         "Tessellate a sphere to a triangle budget; step through the levels and compare errors."
     }

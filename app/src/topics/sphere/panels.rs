@@ -560,35 +560,49 @@ pub fn comparison_ui(topic: &mut SphereTopic, ui: &mut egui::Ui) {
                         });
                 }
             });
-        let curves = topic.comparison.curves().to_vec();
-        let marker = topic.shown.as_ref().map(|s| {
-            [
-                (s.metrics.faces as f64).log10(),
-                s.metrics.max_deviation.max(1e-12).log10(),
-            ]
-        });
-        // No legend: each table row carries its curve's colour.
-        Plot::new("sphere error chart")
-            .allow_scroll(false)
-            .allow_zoom(false)
-            .allow_drag(false)
-            .x_axis_label("log10 triangles")
-            .y_axis_label("log10 largest distance")
-            .show(right, |plot| {
-                for (method, points) in curves {
-                    plot.line(
-                        Line::new(method.id(), points)
-                            .color(method_color(method))
-                            .width(1.5),
-                    );
-                }
-                if let Some(marker) = marker {
-                    plot.points(
-                        Points::new("current mesh", vec![marker])
-                            .radius(6.0)
-                            .color(Color32::WHITE),
-                    );
-                }
-            });
+        chart_ui(topic, right, false);
+    });
+}
+
+/// The chart of every method's largest distance against its triangles
+/// (log-log), with the mesh on screen marked; `legend` names the curves
+/// (the comparison table beside it gives their colours otherwise).
+pub fn chart_ui(topic: &mut SphereTopic, ui: &mut egui::Ui, legend: bool) {
+    let curves = topic.comparison.curves().to_vec();
+    let marker = topic.shown.as_ref().map(|s| {
+        [
+            (s.metrics.faces as f64).log10(),
+            s.metrics.max_deviation.max(1e-12).log10(),
+        ]
+    });
+    let marker_colour = if ui.visuals().dark_mode {
+        Color32::WHITE
+    } else {
+        Color32::BLACK
+    };
+    let mut plot = Plot::new("sphere error chart")
+        .allow_scroll(false)
+        .allow_zoom(false)
+        .allow_drag(false)
+        .x_axis_label("log10 triangles")
+        .y_axis_label("log10 largest distance");
+    if legend {
+        plot = plot.legend(egui_plot::Legend::default().position(egui_plot::Corner::RightTop));
+    }
+    plot.show(ui, |plot| {
+        for (method, points) in curves {
+            plot.line(
+                Line::new(method.id(), points)
+                    .color(method_color(method))
+                    .width(1.5),
+            );
+        }
+        if let Some(marker) = marker {
+            plot.points(
+                Points::new("current mesh", vec![marker])
+                    .radius(6.0)
+                    .color(marker_colour),
+            );
+        }
     });
 }

@@ -883,6 +883,32 @@ impl Topic for SubdivisionTopic {
         "Quad subdivision"
     }
 
+    fn diagrams(&self) -> &'static [crate::topic::Diagram] {
+        &[
+            crate::topic::Diagram {
+                id: "stencil",
+                title: "Stencil ring diagram with its weights",
+            },
+            crate::topic::Diagram {
+                id: "eigenvalues",
+                title: "Eigenvalues of the local subdivision matrix",
+            },
+        ]
+    }
+
+    fn diagram_ui(&mut self, id: &str, ui: &mut egui::Ui, _cx: &mut TopicContext<'_>) -> bool {
+        // The rules the diagrams show are the state's; the surface built
+        // from them is kept in step as in the view, so a figure waits for
+        // the same work.
+        self.update(ui.ctx());
+        match id {
+            "stencil" => stencil::figure_ui(self, ui),
+            "eigenvalues" => spectrum::eigenvalues_figure_ui(self, ui),
+            _ => return false,
+        }
+        true
+    }
+
     fn summary(&self) -> &'static str {
         "The 4-point scheme on quad meshes; edit the weights at extraordinary vertices live."
     }

@@ -146,7 +146,7 @@ pub fn spectrum_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
     ui.columns(2, |columns| {
         let [left, right] = columns else { return };
         left.strong("Eigenvalues in the complex plane");
-        spectrum_plot(left, &analysis);
+        spectrum_plot(left, &analysis, 200.0);
         right.strong("Characteristic map, levels 0\u{2013}2");
         map_plot(right, &analysis);
     });
@@ -155,7 +155,32 @@ pub fn spectrum_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
     sweep_ui(topic, ui, valence, &params);
 }
 
-fn spectrum_plot(ui: &mut egui::Ui, a: &StencilAnalysis) {
+/// The eigenvalues of the local subdivision matrix at the editor's valence
+/// as a figure: a title with the subdominant pair, then the plane filling
+/// the rest.
+pub fn eigenvalues_figure_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
+    let valence = topic.state.editor_valence.max(3);
+    let params = topic.params();
+    let analysis = match topic.spectrum.analysis(valence, &params) {
+        Ok(a) => a.clone(),
+        Err(e) => {
+            ui.colored_label(ui.visuals().error_fg_color, e.clone());
+            return;
+        }
+    };
+    let sub = &analysis.subdominant;
+    ui.strong(format!(
+        "Eigenvalues of S at valence {valence}, {}: \u{3bb}1 = {:.6}, \u{3bb}2 = {:.6}, |\u{3bb}3| = {:.6}",
+        analysis.scheme.title(),
+        sub.lambda1.re,
+        sub.lambda2.re,
+        sub.lambda3.modulus
+    ));
+    let height = ui.available_height().max(16.0);
+    spectrum_plot(ui, &analysis, height);
+}
+
+fn spectrum_plot(ui: &mut egui::Ui, a: &StencilAnalysis, height: f32) {
     let circle: PlotPoints = (0..=96)
         .map(|i| {
             let t = std::f64::consts::TAU * f64::from(i) / 96.0;
@@ -173,7 +198,7 @@ fn spectrum_plot(ui: &mut egui::Ui, a: &StencilAnalysis) {
         [a.subdominant.lambda2.re, a.subdominant.lambda2.im],
     ];
     let plane = Plot::new("spectrum plane")
-        .height(200.0)
+        .height(height)
         .data_aspect(1.0)
         .allow_scroll(false)
         .allow_drag(false)

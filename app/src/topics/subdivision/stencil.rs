@@ -124,7 +124,11 @@ pub fn editor_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
             let v = topic.state.editor_valence.max(3);
             let part = topic.state.editor_part;
             let rule = topic.state.params.rules.rule(v);
-            diagram_ui(topic, ui, v, part, &rule);
+            let size = Vec2::new(
+                ui.available_width().min(320.0),
+                ui.available_height().clamp(200.0, 300.0),
+            );
+            diagram_ui(topic, ui, v, part, &rule, size);
         });
         ui.separator();
         ui.vertical(|ui| {
@@ -278,17 +282,32 @@ fn layout(rect: Rect, v: usize, part: Part) -> (Pos2, Vec<Pos2>, Vec<Pos2>, Pos2
     (c, q, r, virtual_point)
 }
 
+/// The ring diagram of the stencil chosen in the editor (valence and part)
+/// as a figure: a title naming them, then the diagram filling the rest.
+pub fn figure_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
+    let v = topic.state.editor_valence.max(3);
+    let part = topic.state.editor_part;
+    let rule = topic.state.params.rules.rule(v);
+    let what = match part {
+        Part::Straight => "Straight stencil (edge points)",
+        Part::Diagonal => "Diagonal stencil (face points)",
+    };
+    ui.strong(format!(
+        "{what} at a valence-{v} vertex, {} rules",
+        topic.state.params.rules.id()
+    ));
+    let size = ui.available_size().max(Vec2::splat(16.0));
+    diagram_ui(topic, ui, v, part, &rule, size);
+}
+
 fn diagram_ui(
     topic: &mut SubdivisionTopic,
     ui: &mut egui::Ui,
     v: usize,
     part: Part,
     rule: &ValenceRule,
+    size: Vec2,
 ) {
-    let size = Vec2::new(
-        ui.available_width().min(320.0),
-        ui.available_height().clamp(200.0, 300.0),
-    );
     let (rect, _) = ui.allocate_exact_size(size, Sense::hover());
     let painter = ui.painter_at(rect);
     let visuals = ui.visuals().clone();
