@@ -563,12 +563,15 @@ def check_download(browser, check, backend):
 OPENED_MESH = os.path.join(ROOT, "tests/data/quad_pyramid.obj")
 EXPORTED_NAME = "sphere-icosahedron-3.glb"
 
-# The sphere topic's "Export mesh…" button in a 1100×700 frame.
-EXPORT_BUTTON = (836, 266)
+# The sphere topic's "Export mesh…" button in a 1100×700 frame, below the
+# "Walkthrough of part (b)" button at the top of the controls panel (see
+# target/browser-test/native-sphere.png when the panel changes).
+EXPORT_BUTTON = (836, 289)
 
-# Where the ray topic's "Miss" preset button is in a 1100×700 frame (the
-# panels are laid out by egui the same way on both renderers).
-MISS_BUTTON = (883, 210)
+# Where the ray topic's "The ray misses the sphere" preset is in a 1100×700
+# frame (the panels are laid out by egui the same way on both renderers;
+# see target/browser-test/native-ray.png when the panel changes).
+MISS_BUTTON = (883, 233)
 
 if __name__ == "__main__":
     sys.exit(main())
