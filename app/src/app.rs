@@ -89,6 +89,9 @@ pub struct GfxApp {
     central: egui::Rect,
     /// Projector mode and the side panels shown (saved).
     display: DisplayState,
+    /// File > Export figure: its window and the figure being written.
+    #[cfg(not(target_arch = "wasm32"))]
+    figure_export: crate::figure_export::FigureExport,
 }
 
 /// A dropped file's bytes as the browser delivers them: for the topic at
@@ -284,6 +287,8 @@ impl GfxApp {
             walkthrough,
             central: egui::Rect::NOTHING,
             display,
+            #[cfg(not(target_arch = "wasm32"))]
+            figure_export: crate::figure_export::FigureExport::default(),
         }
     }
 
@@ -615,6 +620,16 @@ impl GfxApp {
         if ctx.input_mut(|i| i.consume_shortcut(&copy_link)) {
             self.copy_link(ctx);
         }
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            let export = egui::KeyboardShortcut::new(
+                egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
+                egui::Key::E,
+            );
+            if ctx.input_mut(|i| i.consume_shortcut(&export)) {
+                self.figure_export.open = !self.figure_export.open;
+            }
+        }
         if ctx.input_mut(|i| i.consume_shortcut(&open)) {
             self.start_open_dialog();
         }
@@ -667,6 +682,16 @@ impl GfxApp {
                     .clicked()
                 {
                     self.copy_link(ui.ctx());
+                }
+                #[cfg(not(target_arch = "wasm32"))]
+                if ui
+                    .add(egui::Button::new("Export figure\u{2026}").shortcut_text("Ctrl+Shift+E"))
+                    .on_hover_text(
+                        "The window, the view or a diagram as PNG at 1\u{d7}, 2\u{d7} or 4\u{d7}, or a diagram as SVG",
+                    )
+                    .clicked()
+                {
+                    self.figure_export.open = true;
                 }
                 ui.menu_button("Built-in meshes", |ui| {
                     for asset in gfxlab_core::assets::ASSETS {
@@ -928,6 +953,10 @@ impl GfxApp {
             ("Ctrl+1 \u{2026} Ctrl+4", "choose a topic"),
             ("Ctrl+O", "open a mesh or a rule set"),
             ("Ctrl+Shift+C", "copy a link to this scene"),
+            (
+                "Ctrl+Shift+E",
+                "export a figure: the window, the view or a diagram",
+            ),
             ("Ctrl+P", "show or hide the practice panel"),
             ("Ctrl+T", "switch between the dark and light theme"),
             ("F5", "projector mode"),
@@ -1078,6 +1107,8 @@ impl GfxApp {
         if self.show_keys {
             self.keys_ui(&ctx);
         }
+        #[cfg(not(target_arch = "wasm32"))]
+        self.figure_export_ui(&ctx);
         if self.show_about {
             egui::Window::new("About gfxlab")
                 .collapsible(false)
@@ -1092,6 +1123,27 @@ impl GfxApp {
 }
 
 impl GfxApp {
+    /// The Export figure window, with the scene on screen.
+    #[cfg(not(target_arch = "wasm32"))]
+    fn figure_export_ui(&mut self, ctx: &egui::Context) {
+        if !self.figure_export.open && !self.figure_export.busy() {
+            return;
+        }
+        let scene = crate::figure_export::Scene {
+            state: self.state(),
+            topic: self.topic_id(),
+            diagrams: self.diagrams(),
+            window: ctx.content_rect().size(),
+            render_state: self.render_state.as_ref(),
+        };
+        let notices = &mut self.notices;
+        self.figure_export
+            .ui(ctx, &scene, &mut |result| match result {
+                Ok(message) => notices.info(message),
+                Err(message) => notices.error(message),
+            });
+    }
+
     /// In the browser: remember the page's address, and open a link that was
     /// put into the address bar since the last frame.
     #[cfg(target_arch = "wasm32")]

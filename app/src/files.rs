@@ -22,6 +22,10 @@ pub enum FileKind {
     MeshExport,
     /// A gfxlab rule set (.json).
     Rules,
+    /// A figure as a picture (.png).
+    FigurePng,
+    /// A figure as vectors (.svg).
+    FigureSvg,
 }
 
 impl FileKind {
@@ -38,6 +42,8 @@ impl FileKind {
                 ("Wavefront OBJ (.obj)", &["obj"]),
             ],
             Self::Rules => &[("gfxlab rules (.json)", &["json"])],
+            Self::FigurePng => &[("PNG picture (.png)", &["png"])],
+            Self::FigureSvg => &[("SVG vectors (.svg)", &["svg"])],
         }
     }
 

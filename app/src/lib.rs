@@ -5,6 +5,8 @@ pub mod app;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
 #[cfg(not(target_arch = "wasm32"))]
+pub mod figure_export;
+#[cfg(not(target_arch = "wasm32"))]
 pub mod file_picker;
 pub mod files;
 #[cfg(not(target_arch = "wasm32"))]

@@ -1,0 +1,132 @@
+//! File > Export figure…: a diagram as SVG and the window as a PNG at 2×,
+//! written through the in-app file dialog (this machine has no desktop
+//! portal), while the window keeps running. Its own test program: the
+//! preference for the in-app dialog is process-wide.
+
+use egui::accesskit::Role;
+use egui_kittest::Harness;
+use egui_kittest::kittest::{NodeT as _, Queryable as _};
+use gfxlab::{AppState, GfxApp};
+use gfxlab_tests::{WINDOW_SIZE, app_harness};
+
+/// Types `path` into the in-app save dialog once it is up, and waits for
+/// the export's notice, which it returns.
+fn save_as(harness: &mut Harness<'_, GfxApp>, path: &std::path::Path) -> String {
+    for _ in 0..100 {
+        harness.step();
+        if harness.query_by_label("File name").is_some() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    let name_field = harness
+        .get_all_by_role(Role::TextInput)
+        .last()
+        .expect("the file name field");
+    name_field.click();
+    harness.run_steps(3);
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    harness.run_steps(3);
+    let name_field = harness
+        .get_all_by_role(Role::TextInput)
+        .last()
+        .expect("still there");
+    name_field.type_text(path.to_str().expect("a UTF-8 path"));
+    harness.run_steps(3);
+    harness.key_press(egui::Key::Enter);
+    let start = std::time::Instant::now();
+    loop {
+        harness.step();
+        if let Some(node) = harness.query_by_label_contains("Saved ") {
+            return node
+                .accesskit_node()
+                .label()
+                .or_else(|| node.value())
+                .unwrap_or_else(|| format!("{node:?}"));
+        }
+        if let Some(node) = harness.query_by_label_contains("could not") {
+            panic!("the export failed: {:?}", node.accesskit_node().label());
+        }
+        assert!(
+            start.elapsed() < std::time::Duration::from_mins(2),
+            "the figure was never written"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
+
+fn temp(name: &str) -> std::path::PathBuf {
+    let path = std::env::temp_dir().join(format!("gfxlab-figure-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_file(&path);
+    path
+}
+
+#[test]
+fn a_diagram_is_exported_as_svg_with_its_labels_as_text() {
+    gfxlab::files::builtin::prefer_builtin(true);
+    let state = AppState {
+        topic: "ray".to_owned(),
+        ..AppState::default()
+    };
+    let mut harness = app_harness(state, WINDOW_SIZE);
+    harness.run();
+    harness.key_press_modifiers(
+        egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
+        egui::Key::E,
+    );
+    harness.run();
+    harness.get_by_label("Export figure");
+    // SVG is for diagrams only: off until one is chosen.
+    assert!(
+        harness
+            .get_by_label("SVG (vectors)")
+            .accesskit_node()
+            .is_disabled()
+    );
+    harness
+        .get_by_label("Cross-section: the ray, the sphere and the hit")
+        .click();
+    harness.run();
+    harness.get_by_label("SVG (vectors)").click();
+    harness.run();
+    harness.get_by_label_contains("The figure: 640 \u{d7} 480 points");
+    gfxlab_tests::snapshot(&mut harness, "figure_export_window");
+    harness.get_by_label("Export\u{2026}").click();
+    let out = temp("section.svg");
+    let notice = save_as(&mut harness, &out);
+    assert!(notice.contains("the section diagram as SVG"), "{notice}");
+    let svg = std::fs::read_to_string(&out).expect("the SVG was written");
+    assert!(svg.starts_with("<?xml"), "{svg}");
+    for label in ["E", "E + D", "C", "t1 = 3", "t2 = 7"] {
+        assert!(
+            svg.contains(&format!(">{label}</text>")),
+            "no text {label:?} in {svg}"
+        );
+    }
+}
+
+#[test]
+fn the_window_is_exported_as_a_png_at_twice_its_size() {
+    gfxlab::files::builtin::prefer_builtin(true);
+    let mut harness = app_harness(AppState::default(), WINDOW_SIZE);
+    harness.run();
+    harness.get_by_label("File").click();
+    harness.run();
+    harness
+        .get_by_label_contains("Export figure\u{2026}")
+        .click();
+    harness.run();
+    // The defaults: the whole window, PNG at 2×.
+    harness.get_by_label_contains("The figure: 2200 \u{d7} 1400 pixels");
+    harness.get_by_label("Export\u{2026}").click();
+    let out = temp("window.png");
+    let notice = save_as(&mut harness, &out);
+    assert!(
+        notice.contains("the window (2200 \u{d7} 1400 pixels)"),
+        "{notice}"
+    );
+    let image = image::open(&out).expect("a PNG").to_rgba8();
+    assert_eq!(image.dimensions(), (2200, 1400));
+    // The window itself is as it was: the figure drew on its own copy.
+    harness.get_by_label("Export figure");
+}
