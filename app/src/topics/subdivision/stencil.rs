@@ -138,7 +138,7 @@ pub fn editor_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
                 .max_height(height)
                 .auto_shrink([false, false])
                 .show(ui, |ui| {
-                    ui.horizontal(|ui| {
+                    ui.horizontal_wrapped(|ui| {
                         let tab = &mut topic.state.details_tab;
                         ui.selectable_value(tab, super::DetailsTab::Weights, "Weights");
                         ui.selectable_value(
@@ -181,7 +181,7 @@ fn selectors_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui, v: usize) {
             topic.state.editor_valence = n;
         }
     });
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         let part = &mut topic.state.editor_part;
         ui.selectable_value(part, Part::Straight, "Straight on (edges)");
         ui.selectable_value(part, Part::Diagonal, "Diagonal (faces)");
@@ -246,7 +246,7 @@ fn details_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
             });
         }
     }
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         ui.checkbox(&mut topic.state.mirror, "Mirror-symmetric");
         if ui
             .button("Reset")
