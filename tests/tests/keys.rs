@@ -85,3 +85,57 @@ fn the_spheres_measures_have_their_definitions() {
         harness.get_by_label_contains(meaning);
     }
 }
+
+/// The subdivision panels' symbols say what they are on hover: the
+/// mesh's extraordinary vertices, the tension, a stencil's sum and the
+/// spectrum's matrix and eigenvalues.
+#[test]
+fn the_subdivision_symbols_have_their_definitions() {
+    let state = AppState {
+        topic: "subdivision".to_owned(),
+        subdivision: gfxlab::state::subdivision::SubdivisionState {
+            editor_open: true,
+            editor_valence: 5,
+            ..Default::default()
+        },
+        ..AppState::default()
+    };
+    let mut harness = app_harness(state, WINDOW_SIZE);
+    harness.run();
+    for (name, meaning) in [
+        (
+            "Extraordinary",
+            "Vertices whose valence (the edges that meet there) is not 4",
+        ),
+        ("Tension w", "w = 0 gives straight lines"),
+        (
+            "Sum = 1 (affine invariant)",
+            "moving, turning or scaling the mesh",
+        ),
+    ] {
+        // The label, not the slider it names.
+        harness
+            .get_all_by_label(name)
+            .next()
+            .expect("the label")
+            .hover();
+        harness.run_steps(8);
+        harness.get_by_label_contains(meaning);
+    }
+    harness.get_by_label("Spectrum (C1 check)").click();
+    harness.run();
+    for (name, meaning) in [
+        (
+            "Local subdivision matrix S",
+            "its eigenvalues decide how the surface looks there",
+        ),
+        (", |\u{3bb}3| = ", "must be real and larger than |\u{3bb}3|"),
+    ] {
+        // Below the fold of the editor's column: scrolled to first.
+        harness.get_by_label_contains(name).scroll_to_me();
+        harness.run_steps(4);
+        harness.get_by_label_contains(name).hover();
+        harness.run_steps(8);
+        harness.get_by_label_contains(meaning);
+    }
+}

@@ -10,7 +10,6 @@ use crate::meshes::MeshSource;
 use crate::state::subdivision::{Compare, MAX_LEVEL, View};
 use crate::topic::TopicContext;
 use crate::walkthrough::highlight;
-use crate::widgets::value_grid;
 
 /// A short description of a parameter set, for titles.
 pub fn params_title(p: &Params) -> String {
@@ -194,13 +193,27 @@ fn mesh_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui, cx: &mut TopicContex
             .join(", "),
         None => "\u{2014}".to_owned(),
     };
-    value_grid(
+    crate::widgets::explained_grid(
         ui,
         "subdivision input",
         &[
-            ("Faces", mesh.face_count().to_string()),
-            ("Vertices", mesh.vertex_count().to_string()),
-            ("Extraordinary", ev_text),
+            (
+                "Faces",
+                mesh.face_count().to_string(),
+                "Faces of the mesh before any step",
+            ),
+            (
+                "Vertices",
+                mesh.vertex_count().to_string(),
+                "Vertices of the mesh before any step",
+            ),
+            (
+                "Extraordinary",
+                ev_text,
+                "Vertices whose valence (the edges that meet there) is not 4: \
+                 \u{201c}8 \u{d7} v3\u{201d} is eight vertices of valence 3. The 4-point rule needs \
+                 a vertex straight on beyond each, which the rule set makes up.",
+            ),
         ],
     );
     if let Some((made, left)) = topic.input.paired {
@@ -219,12 +232,28 @@ fn mesh_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui, cx: &mut TopicContex
     }
 }
 
+/// What the tension is.
+const TENSION: &str = "The 4-point rule's tension w: a new edge point is \
+    \u{2212}w, \u{bd} + w, \u{bd} + w, \u{2212}w times the four points along the line; \
+    w = 1/16 is the standard rule (exact for cubics), w = 0 gives straight lines.";
+
 fn scheme_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
     ui.strong("Scheme");
     let mut scheme = topic.state.params.scheme;
     ui.horizontal(|ui| {
         for s in Scheme::ALL {
-            ui.radio_value(&mut scheme, s, s.title());
+            ui.radio_value(&mut scheme, s, s.title())
+                .on_hover_text(match s {
+                    Scheme::Interpolating => {
+                        "Keeps every old vertex and adds a point on each edge (the 4-point \
+                         rule) and in each face (its tensor product, 81/256, \u{2212}9/256, \
+                         1/256): the surface passes through the mesh's vertices."
+                    }
+                    Scheme::CatmullClark => {
+                        "Approximating: moves the old vertices too, so the smooth limit \
+                         surface does not pass through the mesh's vertices."
+                    }
+                });
         }
     });
     if scheme != topic.state.params.scheme {
@@ -246,7 +275,7 @@ fn scheme_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
     }
     if topic.state.params.scheme == Scheme::Interpolating {
         let mut w = topic.state.params.tension;
-        let label = ui.label("Tension w");
+        let label = ui.label("Tension w").on_hover_text(TENSION);
         let response = ui
             .add(
                 egui::Slider::new(&mut w, TENSION_RANGE.0..=TENSION_RANGE.1)
@@ -254,14 +283,18 @@ fn scheme_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
                     .max_decimals(5),
             )
             .labelled_by(label.id)
-            .on_hover_text(
-                "4-point weights \u{2212}w, \u{bd} + w, \u{bd} + w, \u{2212}w; 1/16 is standard",
-            );
+            .on_hover_text(TENSION);
         if response.changed() {
             let started = response.drag_started() || !response.dragged();
             topic.edit_continuing(started, |p| p.tension = w);
         }
-        if ui.small_button("w = 1/16").clicked() {
+        if ui
+            .small_button("w = 1/16")
+            .on_hover_text(
+                "Back to the standard tension: weights \u{2212}1/16, 9/16, 9/16, \u{2212}1/16",
+            )
+            .clicked()
+        {
             topic.edit(|p| p.tension = gfxlab_core::subdivision::DEFAULT_TENSION);
         }
     }

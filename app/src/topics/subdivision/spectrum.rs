@@ -100,7 +100,12 @@ pub fn spectrum_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
         analysis.size,
         analysis.rings,
         analysis.scheme.title()
-    ));
+    ))
+    .on_hover_text(
+        "S maps the points of the rings around the vertex to the same rings one level \
+         finer: subdividing near the vertex is multiplying by S again and again, so its \
+         eigenvalues decide how the surface looks there in the limit.",
+    );
     let c = analysis.verdict.conditions();
     let e = &analysis.verdict.explanations();
     egui::Grid::new("spectrum conditions")
@@ -141,7 +146,8 @@ pub fn spectrum_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
     ui.label(format!(
         "\u{3bb}1 = {:.6}, \u{3bb}2 = {:.6}, |\u{3bb}3| = {:.6}",
         sub.lambda1.re, sub.lambda2.re, sub.lambda3.modulus
-    ));
+    ))
+    .on_hover_text(SUBDOMINANT);
     ui.add_space(4.0);
     ui.columns(2, |columns| {
         let [left, right] = columns else { return };
@@ -154,6 +160,12 @@ pub fn spectrum_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
     ui.add_space(4.0);
     sweep_ui(topic, ui, valence, &params);
 }
+
+/// What the subdominant eigenvalues are.
+const SUBDOMINANT: &str = "The eigenvalues of S by size: \u{3bb}0 = 1 (affine rules), then \
+    \u{3bb}1 and \u{3bb}2, the subdominant pair, which set the tangent plane, then |\u{3bb}3|, \
+    the largest of the rest. For a C1 surface \u{3bb}1 = \u{3bb}2 must be real and larger \
+    than |\u{3bb}3|.";
 
 /// The eigenvalues of the local subdivision matrix at the editor's valence
 /// as a figure: a title with the subdominant pair, then the plane filling

@@ -224,12 +224,14 @@ fn details_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
     let stencil = stencil_of(&rule, part);
     let sum = stencil.sum();
     if (sum - 1.0).abs() < 1e-9 {
-        ui.label(format!("Sum = {} (affine invariant)", fraction(sum)));
+        ui.label(format!("Sum = {} (affine invariant)", fraction(sum)))
+            .on_hover_text(AFFINE);
     } else {
         ui.colored_label(
             ui.visuals().warn_fg_color,
             format!("Sum = {sum:.4}, not 1: the surface will not follow the mesh when it moves."),
-        );
+        )
+        .on_hover_text(AFFINE);
         if ui
             .button("Normalize")
             .on_hover_text("Scale every weight so they sum to 1")
@@ -454,6 +456,32 @@ fn weights_grid_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui, v: usize, pa
         });
 }
 
+/// What the sum of a stencil's weights says.
+const AFFINE: &str = "The sum of the weights that make a new point. When it is 1 the rule is \
+    affine invariant: moving, turning or scaling the mesh moves every new point the same way.";
+
+/// What the ring's names stand for.
+const RING_NAMES: [(&str, &str); 3] = [
+    ("p", "p: the extraordinary vertex itself"),
+    (
+        "q",
+        "q0, q1, \u{2026}: p's neighbours along its edges, q0 the one the new edge point is on",
+    ),
+    (
+        "r",
+        "r0, r1, \u{2026}: the vertices across p's faces, diagonally from p (r0 in the face of q0 and q1)",
+    ),
+];
+
+fn ring_name_meaning(name: &str) -> &'static str {
+    RING_NAMES
+        .iter()
+        .find(|(start, _)| name.starts_with(start))
+        .map_or("a vertex of the ring beyond p's faces", |(_, meaning)| {
+            meaning
+        })
+}
+
 fn effective_ui(ui: &mut egui::Ui, v: usize, params: &Params) {
     ui.strong("Effective weights of the real vertices");
     let (edge, face) = match effective_weights(v, params) {
@@ -472,27 +500,27 @@ fn effective_ui(ui: &mut egui::Ui, v: usize, params: &Params) {
             .num_columns(2)
             .striped(true)
             .show(ui, |ui| {
-                ui.label("p");
-                ui.label(fraction(w.centre));
-                ui.end_row();
-                for (i, x) in w.q.iter().enumerate() {
-                    ui.label(format!("q{i}"));
-                    ui.label(fraction(*x));
+                let row = |ui: &mut egui::Ui, name: String, x: f64, meaning: &str| {
+                    ui.label(name).on_hover_text(meaning);
+                    ui.label(fraction(x)).on_hover_text(meaning);
                     ui.end_row();
+                };
+                row(ui, "p".to_owned(), w.centre, ring_name_meaning("p"));
+                for (i, x) in w.q.iter().enumerate() {
+                    row(ui, format!("q{i}"), *x, ring_name_meaning("q"));
                 }
                 for (i, x) in w.r.iter().enumerate() {
-                    ui.label(format!("r{i}"));
-                    ui.label(fraction(*x));
-                    ui.end_row();
+                    row(ui, format!("r{i}"), *x, ring_name_meaning("r"));
                 }
                 for (name, x) in &w.outer {
-                    ui.label(name.replace('_', ""));
-                    ui.label(fraction(*x));
-                    ui.end_row();
+                    row(
+                        ui,
+                        name.replace('_', ""),
+                        *x,
+                        "a vertex of the next ring out, beyond p's faces",
+                    );
                 }
-                ui.label("sum");
-                ui.label(fraction(w.sum()));
-                ui.end_row();
+                row(ui, "sum".to_owned(), w.sum(), AFFINE);
             });
     };
     egui::CollapsingHeader::new(format!("Edge point p q0 (valence {v})"))
