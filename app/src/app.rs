@@ -877,6 +877,19 @@ impl GfxApp {
         drawn
     }
 
+    /// Where the topic's 3D view was drawn in the frame `ctx` finished
+    /// last; `None` for a topic without one, or showing another view.
+    pub fn viewport_rect(&mut self, ctx: &egui::Context) -> Option<egui::Rect> {
+        self.current_topic_mut()
+            .viewport_mut()?
+            .drawn_in_last_frame(ctx)
+    }
+
+    /// Whether the topic on screen has a 3D view.
+    pub fn has_viewport(&mut self) -> bool {
+        self.current_topic_mut().viewport_mut().is_some()
+    }
+
     /// Where the topic's view was drawn in the last frame.
     pub fn view_rect(&self) -> egui::Rect {
         self.central
@@ -1134,6 +1147,7 @@ impl GfxApp {
             topic: self.topic_id(),
             diagrams: self.diagrams(),
             window: ctx.content_rect().size(),
+            has_3d: self.has_viewport(),
             render_state: self.render_state.as_ref(),
         };
         let notices = &mut self.notices;

@@ -22,6 +22,8 @@ pub enum Subject {
     /// The topic's view alone: the central area, without the menu bar and
     /// the side panels.
     View,
+    /// The 3D view alone, without its bar or the panels beside it.
+    ThreeD,
     /// One 2D diagram of the topic, by its id.
     Diagram(&'static str),
 }
@@ -69,6 +71,8 @@ pub struct Scene<'a> {
     pub diagrams: &'static [Diagram],
     /// The window's size in points.
     pub window: egui::Vec2,
+    /// Whether the topic has a 3D view.
+    pub has_3d: bool,
     pub render_state: Option<&'a egui_wgpu::RenderState>,
 }
 
@@ -96,6 +100,7 @@ impl FigureExport {
         // A choice the topic on screen does not offer falls back to the window.
         let offered = match self.subject {
             Subject::Window | Subject::View => true,
+            Subject::ThreeD => scene.has_3d,
             Subject::Diagram(id) => scene.diagrams.iter().any(|d| d.id == id),
         };
         if !offered {
@@ -121,6 +126,9 @@ impl FigureExport {
             Subject::View,
             "The topic's view alone (no menus or side panels)",
         );
+        if scene.has_3d {
+            ui.radio_value(&mut self.subject, Subject::ThreeD, "The 3D view alone");
+        }
         for diagram in scene.diagrams {
             ui.radio_value(
                 &mut self.subject,
@@ -205,7 +213,7 @@ impl FigureExport {
     fn size(&self, scene: &Scene<'_>) -> [u32; 2] {
         match self.subject {
             Subject::Diagram(_) => self.diagram_size,
-            Subject::Window | Subject::View => [
+            Subject::Window | Subject::View | Subject::ThreeD => [
                 scene.window.x.round().clamp(16.0, 8192.0) as u32,
                 scene.window.y.round().clamp(16.0, 8192.0) as u32,
             ],
@@ -231,6 +239,7 @@ impl FigureExport {
         let what = match self.subject {
             Subject::Window => "window",
             Subject::View => "view",
+            Subject::ThreeD => "3d",
             Subject::Diagram(id) => id,
         };
         let ending = match self.format {
@@ -292,6 +301,7 @@ fn draw(
     let what = match subject {
         Subject::Window => "the window".to_owned(),
         Subject::View => "the view".to_owned(),
+        Subject::ThreeD => "the 3D view".to_owned(),
         Subject::Diagram(id) => format!("the {id} diagram"),
     };
     if format == Format::Svg {
@@ -314,6 +324,18 @@ fn draw(
             .and_then(|image| {
                 headless::crop(&image, app.view_rect(), figure.scale).ok_or_else(|| {
                     headless::HeadlessError::Render("the view was not drawn".to_owned())
+                })
+            }),
+        Subject::ThreeD => headless::render_figure(&mut app, &ctx, render_state, figure, WAIT)
+            .and_then(|image| {
+                let rect = app.viewport_rect(&ctx).ok_or_else(|| {
+                    headless::HeadlessError::Render(
+                        "the 3D view is not on screen in this scene (choose View: 3D or Both)"
+                            .to_owned(),
+                    )
+                })?;
+                headless::crop(&image, rect, figure.scale).ok_or_else(|| {
+                    headless::HeadlessError::Render("the 3D view was not drawn".to_owned())
                 })
             }),
         Subject::Diagram(id) => {

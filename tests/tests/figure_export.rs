@@ -130,3 +130,37 @@ fn the_window_is_exported_as_a_png_at_twice_its_size() {
     // The window itself is as it was: the figure drew on its own copy.
     harness.get_by_label("Export figure");
 }
+
+#[test]
+fn the_3d_view_alone_is_the_view_without_its_bar_or_the_panels_beside_it() {
+    gfxlab::files::builtin::prefer_builtin(true);
+    let state = AppState {
+        topic: "ray".to_owned(),
+        ..AppState::default()
+    };
+    let mut harness = app_harness(state, WINDOW_SIZE);
+    harness.run();
+    harness.key_press_modifiers(
+        egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
+        egui::Key::E,
+    );
+    harness.run();
+    harness.get_by_label("The 3D view alone").click();
+    harness.run();
+    harness.get_by_label("1\u{d7}").click();
+    harness.run();
+    harness.get_by_label("Export\u{2026}").click();
+    let out = temp("ray-3d.png");
+    let notice = save_as(&mut harness, &out);
+    assert!(notice.contains("the 3D view ("), "{notice}");
+    let image = image::open(&out).expect("a PNG").to_rgba8();
+    let (w, h) = image.dimensions();
+    // The ray topic shows both views side by side, the f(t) plot below and
+    // the view bar above: the 3D view is the right half of what is left
+    // between the topic list (170) and the controls panel.
+    assert!(w > 200 && w < 400, "{w}x{h}");
+    assert!(h > 300 && h < 600, "{w}x{h}");
+    // Its own background everywhere at the edge: no bar, no panel.
+    let background = *image.get_pixel(w - 3, 3);
+    assert_eq!(background, *image.get_pixel(w - 3, h - 3), "{w}x{h}");
+}

@@ -124,6 +124,9 @@ pub struct Viewport {
     frame_pending: bool,
     /// Whether the last [`Viewport::ui`] call moved the camera by a gesture.
     camera_changed_by_user: bool,
+    /// Where the last [`Viewport::ui`] call drew the view, and in which
+    /// frame (egui's frame count), for figures of the 3D view alone.
+    drawn: Option<(u64, Rect)>,
 }
 
 impl Default for Viewport {
@@ -141,7 +144,15 @@ impl Viewport {
             grab: None,
             frame_pending: false,
             camera_changed_by_user: false,
+            drawn: None,
         }
+    }
+
+    /// Where the view was drawn in the frame that `ctx` finished last;
+    /// `None` when it was not drawn then (a topic showing another view).
+    pub fn drawn_in_last_frame(&self, ctx: &egui::Context) -> Option<Rect> {
+        let (frame, rect) = self.drawn?;
+        (frame + 1 == ctx.cumulative_frame_nr()).then_some(rect)
     }
 
     /// The camera (a copy; the camera state is plain data).
@@ -193,6 +204,7 @@ impl Viewport {
     ) -> ViewportResponse {
         let size = ui.available_size().max(Vec2::splat(16.0));
         let (rect, response) = ui.allocate_exact_size(size, Sense::click_and_drag());
+        self.drawn = Some((ui.ctx().cumulative_frame_nr(), rect));
         response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Canvas, true, "3D viewport"));
         let aspect = rect.width() / rect.height().max(1.0);
 
