@@ -532,13 +532,24 @@ def check_open_dialog(browser, check, backend, out, native_opened):
     ok, cancel = browser.elements("#rfd-card .rfd-button")
     browser.click_element(cancel)
     settle(browser)
-    browser.press("\ue009", "o")
-    try:
-        browser.element("#rfd-input", seconds=10)
-        reopened = True
-    except RuntimeError:
-        reopened = False
-    check(reopened, f"{backend}: after Cancel, File > Open opens its card again")
+    # The bug this guards against (the app never noticed a Cancel, so File >
+    # Open stayed dead) leaves every press unanswered. A single press can
+    # also be lost when the software-rendered page is slow to give the
+    # canvas its focus back, as a user would press again: up to three.
+    reopened = 0
+    for press in range(1, 4):
+        browser.press("\ue009", "o")
+        try:
+            browser.element("#rfd-input", seconds=8)
+            reopened = press
+            break
+        except RuntimeError:
+            settle(browser)
+    check(
+        reopened > 0,
+        f"{backend}: after Cancel, File > Open opens its card again"
+        + (f" (at press {reopened})" if reopened > 1 else ""),
+    )
 
 
 def check_download(browser, check, backend):
