@@ -5,7 +5,10 @@
 //! a topic) and that no NaN or infinity reaches a 3D view or a topic's state.
 //! Everything comes from one seed; a failure prints it with the last events,
 //! and `GFXLAB_MONKEY_SEED=<seed>` replays exactly that run;
-//! `GFXLAB_MONKEY_EVENTS=<n>` sends more (or fewer) actions per topic.
+//! `GFXLAB_MONKEY_EVENTS=<n>` sends more (or fewer) actions per topic, and
+//! `GFXLAB_MONKEY_SOAK=<file>` appends, every few actions, the process's
+//! resident memory and the longest frame since the last line to that file
+//! (the soak run, `scripts/soak`).
 //!
 //! Between actions the monkey keeps sizes in bounds, each logged like an
 //! action, so that a run stays short and deterministic (every computation
@@ -282,6 +285,50 @@ struct Monkey {
     files: Vec<PathBuf>,
     texts: &'static [&'static str],
     size: Vec2,
+    /// The soak run's samples, when `GFXLAB_MONKEY_SOAK` names a file.
+    soak: Option<Soak>,
+}
+
+/// What the soak run records: the longest frame since the last sample.
+struct Soak {
+    file: std::fs::File,
+    longest: std::time::Duration,
+}
+
+impl Soak {
+    fn from_env() -> Option<Self> {
+        let path = std::env::var_os("GFXLAB_MONKEY_SOAK")?;
+        let file = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(&path)
+            .unwrap_or_else(|e| panic!("cannot write {}: {e}", path.to_string_lossy()));
+        Some(Self {
+            file,
+            longest: std::time::Duration::ZERO,
+        })
+    }
+
+    /// One line: topic, actions sent, resident memory (KiB), longest frame
+    /// since the last line (ms).
+    fn sample(&mut self, topic: &str, sent: usize) {
+        use std::io::Write as _;
+        let statm = std::fs::read_to_string("/proc/self/statm").unwrap_or_default();
+        let pages: u64 = statm
+            .split_whitespace()
+            .nth(1)
+            .and_then(|p| p.parse().ok())
+            .unwrap_or(0);
+        // Linux's page is 4 KiB on the machines this runs on.
+        let rss_kib = pages * 4;
+        writeln!(
+            self.file,
+            "{topic},{sent},{rss_kib},{:.1}",
+            self.longest.as_secs_f64() * 1000.0
+        )
+        .expect("the soak file takes a line");
+        self.longest = std::time::Duration::ZERO;
+    }
 }
 
 impl Drop for Monkey {
@@ -333,6 +380,16 @@ impl Monkey {
             files: droppable_files(),
             texts,
             size: SIZE,
+            soak: Soak::from_env(),
+        }
+    }
+
+    /// One frame of the app, timed for the soak run.
+    fn step(&mut self) {
+        let start = std::time::Instant::now();
+        self.harness.step();
+        if let Some(soak) = &mut self.soak {
+            soak.longest = soak.longest.max(start.elapsed());
         }
     }
 
@@ -346,7 +403,7 @@ impl Monkey {
     /// One frame with exactly these events.
     fn frame(&mut self, events: impl IntoIterator<Item = Event>) {
         self.harness.input_mut().events.extend(events);
-        self.harness.step();
+        self.step();
     }
 
     fn window(&self) -> Rect {
@@ -647,7 +704,7 @@ impl Monkey {
                     .input_mut()
                     .dropped_files
                     .push(std::sync::Arc::new(DroppedPath(file)));
-                self.harness.step();
+                self.step();
             }
             97 => {
                 let size = vec2(
@@ -657,7 +714,7 @@ impl Monkey {
                 self.log(&format!("resize the window to {size:?}"));
                 self.size = size;
                 self.harness.set_size(size);
-                self.harness.step();
+                self.step();
             }
             _ => {
                 let at = pos2(
@@ -794,7 +851,7 @@ impl Monkey {
             node.accesskit_node().label().unwrap_or_default()
         };
         self.log(&format!("set {label:?} to {value} (accessibility)"));
-        self.harness.step();
+        self.step();
     }
 
     /// The app answers and nothing on screen or in a topic is NaN or infinite.
@@ -802,7 +859,7 @@ impl Monkey {
         if self.size != SIZE {
             self.size = SIZE;
             self.harness.set_size(SIZE);
-            self.harness.step();
+            self.step();
         }
         for name in self.harness.unnamed_widgets() {
             self.unnamed
@@ -829,6 +886,23 @@ impl Monkey {
 
     /// Sends `goal` actions while the topic is on screen, checking as it goes.
     fn run(&mut self, goal: usize) {
+        self.send(goal);
+        self.report();
+    }
+
+    /// On to `topic` (the soak run moves one monkey through every topic).
+    fn retarget(&mut self, topic: &'static str) {
+        self.topic_index = topic_ids()
+            .iter()
+            .position(|t| *t == topic)
+            .expect("a topic id");
+        self.topic = topic;
+        self.on_topic = 0;
+    }
+
+    /// Actions until `goal` of them were on the monkey's topic, checked
+    /// every [`CHECK_EVERY`].
+    fn send(&mut self, goal: usize) {
         while self.on_topic < goal {
             if self.harness.state().topic_id() != self.topic {
                 // A random Ctrl+N or click left the topic: come back.
@@ -844,9 +918,17 @@ impl Monkey {
             }
             if self.sent.is_multiple_of(CHECK_EVERY) {
                 self.check();
+                let (topic, sent) = (self.topic, self.sent);
+                if let Some(soak) = &mut self.soak {
+                    soak.sample(topic, sent);
+                }
             }
         }
         self.check();
+    }
+
+    /// The widgets that lacked a name, and what was sent.
+    fn report(&self) {
         if !self.unnamed.is_empty() {
             eprintln!(
                 "input widgets without an accessible name on the {} topic:\n  {}",
@@ -1010,6 +1092,34 @@ fn monkey(topic: &'static str) {
     let mut monkey = Monkey::new(topic, seed(), EXTREME_TEXT);
     monkey.run(events_for(topic));
     eprintln!("{topic}: {:.1} s", start.elapsed().as_secs_f64());
+}
+
+/// The soak run (`scripts/soak`; not part of the test command): one app,
+/// the monkey moving through the topics 500 actions at a time until it has
+/// sent `GFXLAB_MONKEY_EVENTS` in all, with memory and frame times sampled
+/// into `GFXLAB_MONKEY_SOAK`.
+#[test]
+#[ignore = "the soak run: scripts/soak"]
+fn soak() {
+    let total = std::env::var("GFXLAB_MONKEY_EVENTS")
+        .ok()
+        .and_then(|n| n.trim().parse().ok())
+        .unwrap_or(100_000_usize);
+    let topics = topic_ids();
+    let first = *topics.first().expect("a topic");
+    let mut monkey = Monkey::new(first, seed(), EXTREME_TEXT);
+    assert!(
+        monkey.soak.is_some(),
+        "GFXLAB_MONKEY_SOAK names the file for the samples"
+    );
+    for topic in topics.iter().cycle() {
+        if monkey.sent >= total {
+            break;
+        }
+        monkey.retarget(topic);
+        monkey.send(500);
+    }
+    monkey.report();
 }
 
 #[test]
