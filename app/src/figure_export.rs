@@ -343,10 +343,7 @@ fn draw(
         }
     }
     .map_err(|e| e.to_string())?;
-    let mut png = Vec::new();
-    image
-        .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
-        .map_err(|e| format!("could not encode the PNG: {e}"))?;
+    let png = headless::encode_png(&image)?;
     let [w, h] = figure.pixels();
     Ok(Encoded {
         bytes: png,

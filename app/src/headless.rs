@@ -352,6 +352,15 @@ fn settle(
     output.ok_or_else(|| HeadlessError::Render("no frame was produced".to_owned()))
 }
 
+/// `image` as the bytes of a PNG file.
+pub fn encode_png(image: &RgbaImage) -> Result<Vec<u8>, String> {
+    let mut png = Vec::new();
+    image
+        .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .map_err(|e| format!("could not encode the PNG: {e}"))?;
+    Ok(png)
+}
+
 /// The part of a figure (`image`, drawn `scale` pixels a point) that `rect`
 /// (in points) covers, such as the topic's view alone.
 pub fn crop(image: &RgbaImage, rect: egui::Rect, scale: f32) -> Option<RgbaImage> {

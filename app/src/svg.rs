@@ -140,52 +140,10 @@ impl Writer {
             Shape::Text(text) => self.text(text),
             Shape::Mesh(mesh) => self.mesh(mesh),
             Shape::QuadraticBezier(b) => {
-                let [p0, p1, p2] = b.points;
-                let d = format!(
-                    "M{} {} Q{} {} {} {}{}",
-                    num(p0.x),
-                    num(p0.y),
-                    num(p1.x),
-                    num(p1.y),
-                    num(p2.x),
-                    num(p2.y),
-                    if b.closed { " Z" } else { "" }
-                );
-                let stroke = solid(&b.stroke, &b.points);
-                self.path_d(
-                    &d,
-                    if b.closed {
-                        b.fill
-                    } else {
-                        Color32::TRANSPARENT
-                    },
-                    stroke,
-                );
+                self.bezier('Q', &b.points, b.closed, b.fill, &b.stroke);
             }
             Shape::CubicBezier(b) => {
-                let [p0, p1, p2, p3] = b.points;
-                let d = format!(
-                    "M{} {} C{} {} {} {} {} {}{}",
-                    num(p0.x),
-                    num(p0.y),
-                    num(p1.x),
-                    num(p1.y),
-                    num(p2.x),
-                    num(p2.y),
-                    num(p3.x),
-                    num(p3.y),
-                    if b.closed { " Z" } else { "" }
-                );
-                let stroke = solid(&b.stroke, &b.points);
-                self.path_d(
-                    &d,
-                    if b.closed {
-                        b.fill
-                    } else {
-                        Color32::TRANSPARENT
-                    },
-                    stroke,
-                );
+                self.bezier('C', &b.points, b.closed, b.fill, &b.stroke);
             }
         }
     }
@@ -207,8 +165,33 @@ impl Writer {
         );
     }
 
-    fn path_d(&mut self, d: &str, fill: Color32, stroke: Stroke) {
-        let _ = writeln!(self.out, r#"<path d="{d}"{}/>"#, paint(fill, stroke));
+    /// A Bézier curve: `points` start, control points and end, `command`
+    /// SVG's letter for its degree (`Q` quadratic, `C` cubic).
+    fn bezier(
+        &mut self,
+        command: char,
+        points: &[Pos2],
+        closed: bool,
+        fill: Color32,
+        stroke: &PathStroke,
+    ) {
+        let Some((start, rest)) = points.split_first() else {
+            return;
+        };
+        let mut d = format!("M{} {} {command}", num(start.x), num(start.y));
+        for p in rest {
+            let _ = write!(d, "{} {} ", num(p.x), num(p.y));
+        }
+        let mut d = d.trim_end().to_owned();
+        if closed {
+            d.push_str(" Z");
+        }
+        let fill = if closed { fill } else { Color32::TRANSPARENT };
+        let _ = writeln!(
+            self.out,
+            r#"<path d="{d}"{}/>"#,
+            paint(fill, solid(stroke, points))
+        );
     }
 
     fn rect(&mut self, r: &epaint::RectShape) {
@@ -532,6 +515,39 @@ mod tests {
             "{svg}"
         );
         assert!(svg.contains("</g>"), "{svg}");
+    }
+
+    #[test]
+    fn bezier_curves_are_paths_of_their_degree() {
+        let stroke = PathStroke::new(1.0, Color32::WHITE);
+        let shapes = shapes_of(|painter| {
+            painter.add(epaint::QuadraticBezierShape::from_points_stroke(
+                [Pos2::ZERO, Pos2::new(10.0, 0.0), Pos2::new(10.0, 10.0)],
+                false,
+                Color32::TRANSPARENT,
+                stroke.clone(),
+            ));
+            painter.add(epaint::CubicBezierShape::from_points_stroke(
+                [
+                    Pos2::ZERO,
+                    Pos2::new(5.0, 0.0),
+                    Pos2::new(10.0, 5.0),
+                    Pos2::new(10.0, 10.0),
+                ],
+                true,
+                Color32::RED,
+                stroke,
+            ));
+        });
+        let svg = document(&shapes, egui::vec2(200.0, 100.0));
+        assert!(
+            svg.contains(r##"<path d="M0 0 Q10 0 10 10" fill="none" stroke="#ffffff""##),
+            "{svg}"
+        );
+        assert!(
+            svg.contains(r##"<path d="M0 0 C5 0 10 5 10 10 Z" fill="#ff0000""##),
+            "{svg}"
+        );
     }
 
     #[test]

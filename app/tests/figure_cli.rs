@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{gfxlab, temp_path};
+use common::{gfxlab, succeeds_quietly, temp_path};
 
 fn run(args: &[&str], out: &std::path::Path) -> std::process::Output {
     gfxlab()
@@ -15,20 +15,6 @@ fn run(args: &[&str], out: &std::path::Path) -> std::process::Output {
         .arg(out)
         .output()
         .expect("runs")
-}
-
-fn succeeds(output: &std::process::Output) {
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    assert!(
-        output.stdout.is_empty() && output.stderr.is_empty(),
-        "quiet on success: {}{}",
-        String::from_utf8_lossy(&output.stdout),
-        String::from_utf8_lossy(&output.stderr)
-    );
 }
 
 /// The SVG at `path`, checked by usvg (it must parse as a valid document
@@ -72,7 +58,7 @@ fn has_labels(texts: &[String], labels: &[&str], what: &str) {
 #[test]
 fn the_ray_diagrams_are_vectors_with_their_labels_as_text() {
     let section = temp_path("section.svg");
-    succeeds(&run(
+    succeeds_quietly(&run(
         &[
             "--topic",
             "ray",
@@ -101,7 +87,7 @@ fn the_ray_diagrams_are_vectors_with_their_labels_as_text() {
     );
 
     let plot = temp_path("plot.svg");
-    succeeds(&run(&["--topic", "ray", "--diagram", "plot"], &plot));
+    succeeds_quietly(&run(&["--topic", "ray", "--diagram", "plot"], &plot));
     let texts = svg_texts(&plot, (640.0, 480.0));
     has_labels(
         &texts,
@@ -116,7 +102,7 @@ fn the_ray_diagrams_are_vectors_with_their_labels_as_text() {
     );
     // A miss has no roots to label.
     let miss = temp_path("plot-miss.svg");
-    succeeds(&run(
+    succeeds_quietly(&run(
         &["--topic", "ray", "--preset", "miss", "--diagram", "plot"],
         &miss,
     ));
@@ -127,7 +113,7 @@ fn the_ray_diagrams_are_vectors_with_their_labels_as_text() {
 #[test]
 fn the_sphere_chart_names_every_method_and_the_mesh_on_screen() {
     let chart = temp_path("chart.svg");
-    succeeds(&run(
+    succeeds_quietly(&run(
         &[
             "--topic",
             "sphere",
@@ -161,7 +147,7 @@ fn the_sphere_chart_names_every_method_and_the_mesh_on_screen() {
 #[test]
 fn the_subdivision_diagrams_show_the_weights_and_the_eigenvalues() {
     let stencil = temp_path("stencil.svg");
-    succeeds(&run(
+    succeeds_quietly(&run(
         &[
             "--topic",
             "subdivision",
@@ -189,7 +175,7 @@ fn the_subdivision_diagrams_show_the_weights_and_the_eigenvalues() {
     );
 
     let eigenvalues = temp_path("eigenvalues.svg");
-    succeeds(&run(
+    succeeds_quietly(&run(
         &[
             "--topic",
             "subdivision",
@@ -219,7 +205,7 @@ fn the_subdivision_diagrams_show_the_weights_and_the_eigenvalues() {
 #[test]
 fn a_png_figure_has_the_size_and_scale_asked_and_can_be_transparent() {
     let png = temp_path("stencil@2x.png");
-    succeeds(&run(
+    succeeds_quietly(&run(
         &[
             "--topic",
             "subdivision",

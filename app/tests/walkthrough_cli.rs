@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{gfxlab, temp_path};
+use common::{gfxlab, succeeds_quietly, temp_path};
 
 fn png_size(path: &std::path::Path) -> (u32, u32) {
     let image = image::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
@@ -22,15 +22,7 @@ fn the_handout_has_a_picture_and_a_section_for_every_step() {
         .arg(&dir)
         .output()
         .expect("runs");
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    assert!(
-        output.stdout.is_empty() && output.stderr.is_empty(),
-        "quiet on success"
-    );
+    succeeds_quietly(&output);
     let index = std::fs::read_to_string(dir.join("index.md")).expect("index.md");
     assert!(index.starts_with("# Walkthrough (b): Sphere tessellation to a budget"));
     for (i, step) in walkthrough.steps.iter().enumerate() {

@@ -3,6 +3,7 @@
 //! One place owns the snapshot options so every screenshot test compares the
 //! same way, and one builder starts the real eframe app on wgpu.
 
+use egui_kittest::kittest::{NodeT as _, Queryable as _};
 use egui_kittest::{Harness, SnapshotOptions};
 use gfxlab::{AppState, GfxApp};
 
@@ -125,4 +126,52 @@ pub fn step_while_busy(
         harness.step();
     }
     harness.step();
+}
+
+/// Types `path` over the suggested name in the in-app save dialog once it
+/// is up (frames are stepped, not run: a save's spinner keeps them coming),
+/// and waits for the save's notice, which it returns; fails on a notice
+/// that says the file could not be written.
+pub fn save_in_app_dialog(harness: &mut Harness<'_, GfxApp>, path: &std::path::Path) -> String {
+    for _ in 0..100 {
+        harness.step();
+        if harness.query_by_label("File name").is_some() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    let name_field = harness
+        .get_all_by_role(egui::accesskit::Role::TextInput)
+        .last()
+        .expect("the file name field");
+    name_field.click();
+    harness.run_steps(3);
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    harness.run_steps(3);
+    let name_field = harness
+        .get_all_by_role(egui::accesskit::Role::TextInput)
+        .last()
+        .expect("still there");
+    name_field.type_text(path.to_str().expect("a UTF-8 path"));
+    harness.run_steps(3);
+    harness.key_press(egui::Key::Enter);
+    let start = std::time::Instant::now();
+    loop {
+        harness.step();
+        if let Some(node) = harness.query_by_label_contains("Saved ") {
+            return node
+                .accesskit_node()
+                .label()
+                .or_else(|| node.value())
+                .unwrap_or_else(|| format!("{node:?}"));
+        }
+        if let Some(node) = harness.query_by_label_contains("could not") {
+            panic!("the export failed: {:?}", node.accesskit_node().label());
+        }
+        assert!(
+            start.elapsed() < std::time::Duration::from_mins(2),
+            "the figure was never written"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
 }

@@ -3,56 +3,26 @@
 //! portal), while the window keeps running. Its own test program: the
 //! preference for the in-app dialog is process-wide.
 
-use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT as _, Queryable as _};
 use gfxlab::{AppState, GfxApp};
-use gfxlab_tests::{WINDOW_SIZE, app_harness};
+use gfxlab_tests::{WINDOW_SIZE, app_harness, save_in_app_dialog};
 
-/// Types `path` into the in-app save dialog once it is up, and waits for
-/// the export's notice, which it returns.
-fn save_as(harness: &mut Harness<'_, GfxApp>, path: &std::path::Path) -> String {
-    for _ in 0..100 {
-        harness.step();
-        if harness.query_by_label("File name").is_some() {
-            break;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(10));
-    }
-    let name_field = harness
-        .get_all_by_role(Role::TextInput)
-        .last()
-        .expect("the file name field");
-    name_field.click();
-    harness.run_steps(3);
-    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
-    harness.run_steps(3);
-    let name_field = harness
-        .get_all_by_role(Role::TextInput)
-        .last()
-        .expect("still there");
-    name_field.type_text(path.to_str().expect("a UTF-8 path"));
-    harness.run_steps(3);
-    harness.key_press(egui::Key::Enter);
-    let start = std::time::Instant::now();
-    loop {
-        harness.step();
-        if let Some(node) = harness.query_by_label_contains("Saved ") {
-            return node
-                .accesskit_node()
-                .label()
-                .or_else(|| node.value())
-                .unwrap_or_else(|| format!("{node:?}"));
-        }
-        if let Some(node) = harness.query_by_label_contains("could not") {
-            panic!("the export failed: {:?}", node.accesskit_node().label());
-        }
-        assert!(
-            start.elapsed() < std::time::Duration::from_mins(2),
-            "the figure was never written"
-        );
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
+/// The app on `topic` with the Export figure window opened by its key.
+fn export_window_on(topic: &str) -> Harness<'static, GfxApp> {
+    gfxlab::files::builtin::prefer_builtin(true);
+    let state = AppState {
+        topic: topic.to_owned(),
+        ..AppState::default()
+    };
+    let mut harness = app_harness(state, WINDOW_SIZE);
+    harness.run();
+    harness.key_press_modifiers(
+        egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
+        egui::Key::E,
+    );
+    harness.run();
+    harness
 }
 
 fn temp(name: &str) -> std::path::PathBuf {
@@ -63,18 +33,7 @@ fn temp(name: &str) -> std::path::PathBuf {
 
 #[test]
 fn a_diagram_is_exported_as_svg_with_its_labels_as_text() {
-    gfxlab::files::builtin::prefer_builtin(true);
-    let state = AppState {
-        topic: "ray".to_owned(),
-        ..AppState::default()
-    };
-    let mut harness = app_harness(state, WINDOW_SIZE);
-    harness.run();
-    harness.key_press_modifiers(
-        egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
-        egui::Key::E,
-    );
-    harness.run();
+    let mut harness = export_window_on("ray");
     harness.get_by_label("Export figure");
     // SVG is for diagrams only: off until one is chosen.
     assert!(
@@ -93,7 +52,7 @@ fn a_diagram_is_exported_as_svg_with_its_labels_as_text() {
     gfxlab_tests::snapshot(&mut harness, "figure_export_window");
     harness.get_by_label("Export\u{2026}").click();
     let out = temp("section.svg");
-    let notice = save_as(&mut harness, &out);
+    let notice = save_in_app_dialog(&mut harness, &out);
     assert!(notice.contains("the section diagram as SVG"), "{notice}");
     let svg = std::fs::read_to_string(&out).expect("the SVG was written");
     assert!(svg.starts_with("<?xml"), "{svg}");
@@ -120,7 +79,7 @@ fn the_window_is_exported_as_a_png_at_twice_its_size() {
     harness.get_by_label_contains("The figure: 2200 \u{d7} 1400 pixels");
     harness.get_by_label("Export\u{2026}").click();
     let out = temp("window.png");
-    let notice = save_as(&mut harness, &out);
+    let notice = save_in_app_dialog(&mut harness, &out);
     assert!(
         notice.contains("the window (2200 \u{d7} 1400 pixels)"),
         "{notice}"
@@ -133,25 +92,14 @@ fn the_window_is_exported_as_a_png_at_twice_its_size() {
 
 #[test]
 fn the_3d_view_alone_is_the_view_without_its_bar_or_the_panels_beside_it() {
-    gfxlab::files::builtin::prefer_builtin(true);
-    let state = AppState {
-        topic: "ray".to_owned(),
-        ..AppState::default()
-    };
-    let mut harness = app_harness(state, WINDOW_SIZE);
-    harness.run();
-    harness.key_press_modifiers(
-        egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
-        egui::Key::E,
-    );
-    harness.run();
+    let mut harness = export_window_on("ray");
     harness.get_by_label("The 3D view alone").click();
     harness.run();
     harness.get_by_label("1\u{d7}").click();
     harness.run();
     harness.get_by_label("Export\u{2026}").click();
     let out = temp("ray-3d.png");
-    let notice = save_as(&mut harness, &out);
+    let notice = save_in_app_dialog(&mut harness, &out);
     assert!(notice.contains("the 3D view ("), "{notice}");
     let image = image::open(&out).expect("a PNG").to_rgba8();
     let (w, h) = image.dimensions();

@@ -8,7 +8,7 @@ use egui_kittest::kittest::Queryable as _;
 use gfxlab::AppState;
 use gfxlab::meshes::MeshSource;
 use gfxlab::topics::viewer::MeshViewer;
-use gfxlab_tests::{WINDOW_SIZE, app_harness, data_path};
+use gfxlab_tests::{WINDOW_SIZE, app_harness, data_path, save_in_app_dialog};
 
 #[test]
 fn file_open_works_through_the_in_app_dialog() {
@@ -66,39 +66,9 @@ fn export_works_through_the_in_app_dialog() {
     let mut harness = app_harness(state, WINDOW_SIZE);
     harness.run();
     harness.get_by_label("Export mesh\u{2026}").click();
-    for _ in 0..50 {
-        harness.step();
-        if harness.query_by_label("File name").is_some() {
-            break;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(10));
-    }
     let out = std::env::temp_dir().join(format!("gfxlab-picker-export-{}.obj", std::process::id()));
     let _ = std::fs::remove_file(&out);
-    let name_field = harness
-        .get_all_by_role(Role::TextInput)
-        .last()
-        .expect("the file name field");
-    name_field.click();
-    // The spinner of the export keeps the frames coming: step, not run.
-    harness.run_steps(3);
-    // Select the suggested name and type the path over it.
-    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
-    harness.run_steps(3);
-    let name_field = harness
-        .get_all_by_role(Role::TextInput)
-        .last()
-        .expect("still there");
-    name_field.type_text(out.to_str().expect("a UTF-8 path"));
-    harness.run_steps(3);
-    harness.key_press(egui::Key::Enter);
-    for _ in 0..200 {
-        harness.step();
-        if harness.query_by_label_contains("Saved ").is_some() {
-            break;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(10));
-    }
+    save_in_app_dialog(&mut harness, &out);
     harness.get_by_label_contains("Saved icosahedron, level 3");
     let text = std::fs::read_to_string(&out).expect("the file was written");
     assert_eq!(text.lines().filter(|l| l.starts_with("f ")).count(), 1280);

@@ -301,10 +301,7 @@ pub fn screenshot(args: &ScreenshotArgs) -> Result<(), Failure> {
 
 /// Writes `image` to `path` as a PNG (atomically: all or nothing).
 pub(super) fn write_png(image: &image::RgbaImage, path: &std::path::Path) -> Result<(), Failure> {
-    let mut png = Vec::new();
-    image
-        .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
-        .map_err(|e| Failure::other(format!("could not encode the PNG: {e}")))?;
+    let png = crate::headless::encode_png(image).map_err(Failure::other)?;
     files::write_atomically(path, &png)
         .map_err(|e| Failure::input(format!("could not write {}: {e}", path.display())))
 }

@@ -13,6 +13,22 @@ pub fn gfxlab() -> Command {
     command
 }
 
+/// The command succeeded and printed nothing (commands are quiet on
+/// success).
+pub fn succeeds_quietly(output: &std::process::Output) {
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert!(
+        output.stdout.is_empty() && output.stderr.is_empty(),
+        "quiet on success: {}{}",
+        String::from_utf8_lossy(&output.stdout),
+        String::from_utf8_lossy(&output.stderr)
+    );
+}
+
 /// A built-in mesh in `assets/`.
 pub fn asset_path(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))

@@ -77,16 +77,30 @@ fn sweep_setup(topic: &SubdivisionTopic, valence: usize) -> Option<(SweepParamet
     }
 }
 
-/// The panel for the valence the editor shows.
-pub fn spectrum_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
+/// The analysis at the valence the editor shows, with that valence and the
+/// rules it was made from; `None` when it could not be made, said in `ui`.
+fn editor_analysis(
+    topic: &mut SubdivisionTopic,
+    ui: &mut egui::Ui,
+) -> Option<(usize, Params, StencilAnalysis)> {
     let valence = topic.state.editor_valence.max(3);
     let params = topic.params();
-    let analysis = match topic.spectrum.analysis(valence, &params) {
-        Ok(a) => a.clone(),
+    match topic.spectrum.analysis(valence, &params) {
+        Ok(a) => {
+            let analysis = a.clone();
+            Some((valence, params, analysis))
+        }
         Err(e) => {
             ui.colored_label(ui.visuals().error_fg_color, e.clone());
-            return;
+            None
         }
+    }
+}
+
+/// The panel for the valence the editor shows.
+pub fn spectrum_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
+    let Some((valence, params, analysis)) = editor_analysis(topic, ui) else {
+        return;
     };
     let good = Color32::from_rgb(90, 200, 120);
     let bad = ui.visuals().warn_fg_color;
@@ -171,14 +185,8 @@ const SUBDOMINANT: &str = "The eigenvalues of S by size: \u{3bb}0 = 1 (affine ru
 /// as a figure: a title with the subdominant pair, then the plane filling
 /// the rest.
 pub fn eigenvalues_figure_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
-    let valence = topic.state.editor_valence.max(3);
-    let params = topic.params();
-    let analysis = match topic.spectrum.analysis(valence, &params) {
-        Ok(a) => a.clone(),
-        Err(e) => {
-            ui.colored_label(ui.visuals().error_fg_color, e.clone());
-            return;
-        }
+    let Some((valence, _, analysis)) = editor_analysis(topic, ui) else {
+        return;
     };
     let sub = &analysis.subdominant;
     ui.strong(format!(
