@@ -567,6 +567,19 @@ impl Monkey {
 
     /// One random action.
     fn act(&mut self) {
+        // A file dialog (opened by a click that reached a "…" button after
+        // all, as the layout moved) is closed unanswered: a run must not
+        // write files where the tests run.
+        if let Some(cancel) = self
+            .harness
+            .query_by_label("File name")
+            .and_then(|_| self.harness.query_by_label("Cancel"))
+        {
+            cancel.click();
+            self.log("close the file dialog");
+            self.step();
+            return;
+        }
         match self.rng.below(100) {
             0..=15 => {
                 if let Some(at) = self.safe_point() {
