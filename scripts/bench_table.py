@@ -194,6 +194,52 @@ def subdivision_inputs():
         return []
 
 
+def side_by_side(name):
+    """The whole side-by-side record of `name`, or None."""
+    try:
+        with open(os.path.join(SIDE_BY_SIDE, f"{name}.json"), encoding="utf-8") as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return None
+
+
+# (side-by-side name, measure, has the "≥ 1.6× on 2 cores" target)
+PARALLEL = [
+    (f"parallel_step_{scheme}_{name}", f"{title} step, {what}", True)
+    for scheme, title in (("interpolating", "interpolating"), ("catmull-clark", "Catmull–Clark"))
+    for name, what in (
+        ("torus_10000_to_160000", "torus 40 k → 160 k faces"),
+        ("patch5_10125_to_162000", "valence-5 patch 40.5 k → 162 k faces"),
+        ("torus_10000_to_2560000", "torus 640 k → 2.56 M faces"),
+    )
+] + [
+    ("parallel_icosphere_7", "icosphere level 7 (327,680 triangles)", True),
+    ("parallel_icosphere_8", "icosphere level 8 (1,310,720 triangles)", True),
+    ("parallel_split_step_7", "split step of any mesh, icosphere 7 → 8", True),
+    ("parallel_metrics_6", "sphere metrics, icosphere level 6", True),
+    ("parallel_metrics_7", "sphere metrics, icosphere level 7", True),
+    ("parallel_sweep_5", "spectrum sweep, 33 samples, valence 5", False),
+    ("parallel_sweep_9", "spectrum sweep, 33 samples, valence 9", False),
+]
+
+
+def parallel():
+    """Every core against the serial path (the same code in a one-thread
+    pool), timed side by side."""
+    cores = os.cpu_count()
+    for name, measure, targeted in PARALLEL:
+        record = side_by_side(name)
+        speedup = None if record is None else 1 / record["ratio_median"]
+        row(
+            f"{measure}, {cores} cores",
+            "—" if record is None else ms(record["ours_median_s"]),
+            "—" if record is None else f"one thread {ms(record['baseline_median_s'])}",
+            "—" if speedup is None else f"{speedup:.2f}× faster side by side",
+            "≥ 1.6× faster on 2 cores" if targeted else "extra row (no target)",
+            None if speedup is None or not targeted else speedup >= 1.6,
+        )
+
+
 def rays():
     n = 1_000_000
     for precision in ("f32", "f64"):
@@ -300,6 +346,7 @@ def main():
     subdivision()
     rays()
     spectrum()
+    parallel()
     screenshot()
     print("| measure | ours | baseline | ratio | target | |")
     print("|---|---|---|---|---|---|")

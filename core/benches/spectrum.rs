@@ -12,13 +12,18 @@
 //! (the matrix has many exactly repeated and zero eigenvalues); the
 //! rotational blocks are what makes the spectrum both fast and computable.
 //!
-//! Everything runs on one core. The machine is shared and noisy: compare
-//! numbers from the same run only.
+//! * `side_by_side/parallel_sweep_*`: a sweep of the spectrum panel's 33
+//!   samples on every core against the serial path (the same code in a
+//!   one-thread pool), timed in alternating pairs.
+//!
+//! The machine is shared and noisy: compare numbers from the same run only.
+
+mod common;
 
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use gfxlab_core::subdivision::analysis::{analyse, local_matrix, spectrum};
+use gfxlab_core::subdivision::analysis::{SweepParameter, analyse, local_matrix, spectrum, sweep};
 use gfxlab_core::subdivision::{Params, Scheme};
 
 fn schemes() -> [(&'static str, Params); 2] {
@@ -61,5 +66,28 @@ fn parts(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, update, parts);
+/// Sweeps of the tension at valences 5 and 9 (33 samples, as the app's
+/// spectrum panel takes), every core against one.
+fn parallel_sweep(c: &mut Criterion) {
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("a one-thread pool");
+    let params = Params::default();
+    for n in [5, 9] {
+        let run = || sweep(n, &params, SweepParameter::Tension, 0.0..=0.125, 33).expect("valid");
+        common::pair(
+            c,
+            &format!("parallel_sweep_{n}"),
+            || {
+                black_box(one.install(run));
+            },
+            || {
+                black_box(run());
+            },
+        );
+    }
+}
+
+criterion_group!(benches, update, parts, parallel_sweep);
 criterion_main!(benches);

@@ -22,7 +22,12 @@
 //!   the mesh, four levels with a kept [`Refiner`], the plain mesh and its
 //!   vertex normals.
 //!
-//! Everything runs on one core. The machine is shared and noisy: compare
+//! * `side_by_side/parallel_step_*`: one step making at least 100 k faces
+//!   on every core against the serial path (the same code in a one-thread
+//!   pool), both with kept buffers.
+//!
+//! The other rows run on the default pool: steps of at least
+//! 8,192 faces use every core. The machine is shared and noisy: compare
 //! numbers from the same run only.
 
 mod common;
@@ -213,6 +218,57 @@ fn schemes_side_by_side(c: &mut Criterion) {
     }
 }
 
+/// The steps of the parallel targets: (name, mesh, levels before the
+/// step), making 160 k, 162 k and 2.56 M faces.
+fn parallel_inputs() -> Vec<(&'static str, Mesh, u32)> {
+    let mut inputs: Vec<_> = refine_inputs()
+        .into_iter()
+        .map(|(name, mesh)| (name, mesh, 1))
+        .collect();
+    inputs.push((
+        "torus_10000",
+        shapes::torus(100, 100, 1.0, 0.35).expect("valid torus"),
+        3,
+    ));
+    inputs
+}
+
+/// One step on every core against the serial path (the same code in a
+/// one-thread pool), each with its own kept [`Refiner`], timed in
+/// alternating pairs: the ratio the "≥ 1.6× on 2 cores" target is for.
+fn parallel_side_by_side(c: &mut Criterion) {
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("a one-thread pool");
+    for (name, mesh, levels) in parallel_inputs() {
+        for scheme in Scheme::ALL {
+            let p = params(scheme);
+            let base = subdivision::prepare(&mesh, scheme)
+                .expect("a valid surface")
+                .mesh;
+            let coarse = Refiner::new()
+                .subdivide(&base, &p, levels)
+                .expect("fits the cap")
+                .clone();
+            let faces = coarse.half_edge_count();
+            let (mut serial, mut parallel) = (Refiner::new(), Refiner::new());
+            common::pair(
+                c,
+                &format!("parallel_step_{}_{name}_to_{faces}", scheme.id()),
+                || {
+                    one.install(|| {
+                        black_box(serial.subdivide(&coarse, &p, 1).expect("fits the cap"));
+                    });
+                },
+                || {
+                    black_box(parallel.subdivide(&coarse, &p, 1).expect("fits the cap"));
+                },
+            );
+        }
+    }
+}
+
 fn edit_to_surface(c: &mut Criterion) {
     let inputs = [
         ("cube", shapes::cube()),
@@ -248,10 +304,42 @@ fn edit_to_surface(c: &mut Criterion) {
     group.finish();
 }
 
+/// What the subdivision topic does on the UI thread for an edit (prepare,
+/// refine with a kept [`Refiner`], the plain mesh and its normals) at sizes
+/// around the synchronous limit: the figures the limit is set from (the
+/// largest size done in 16 ms on every core).
+fn edit_to_surface_large(c: &mut Criterion) {
+    let mut group = c.benchmark_group("edit_to_surface_large");
+    group.sample_size(10);
+    let cube = shapes::cube();
+    let torus = shapes::torus(100, 100, 1.0, 0.35).expect("valid torus");
+    for (mesh, levels) in [(&cube, 6), (&cube, 7), (&torus, 1), (&torus, 2)] {
+        let p = params(Scheme::Interpolating);
+        let base = subdivision::prepare(mesh, Scheme::Interpolating)
+            .expect("a valid surface")
+            .mesh;
+        let faces = subdivision::faces_after(&base, levels);
+        let mut refiner = Refiner::new();
+        group.bench_with_input(BenchmarkId::new("interpolating", faces), mesh, |b, mesh| {
+            b.iter(|| {
+                let base = subdivision::prepare(mesh, Scheme::Interpolating)
+                    .expect("a valid surface")
+                    .mesh;
+                let finest = refiner.subdivide(&base, &p, levels).expect("fits the cap");
+                let surface = finest.to_mesh().expect("finite");
+                black_box(surface.vertex_normals())
+            });
+        });
+    }
+    group.finish();
+}
+
 criterion_group!(
     benches,
+    edit_to_surface_large,
     refine_two_levels,
     schemes_side_by_side,
+    parallel_side_by_side,
     edit_to_surface
 );
 criterion_main!(benches);

@@ -1,14 +1,15 @@
 //! Sphere benchmarks: icosphere levels 4–8 against hexasphere at equal
 //! triangle counts (its `subdivisions = 2^k − 1`), against a write-only floor
 //! (allocate and fill the output arrays), the UV sphere at equal counts, and
-//! the metrics pass.
+//! the metrics pass; and the split and the metrics on every core against
+//! the serial path (the same code in a one-thread pool), side by side.
 
 mod common;
 
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use gfxlab_core::tessellation::{Base, SphereSpec, generate, metrics};
+use gfxlab_core::tessellation::{Base, SphereSpec, generate, metrics, split_step};
 use glam::Vec3;
 
 fn icosphere(c: &mut Criterion) {
@@ -89,5 +90,62 @@ fn metrics_pass(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, icosphere, level_8_side_by_side, metrics_pass);
+/// Every core against one, timed in alternating pairs: the ratios the
+/// "≥ 1.6× on 2 cores" targets are for (the split at levels 7 and 8, and
+/// one split step 7 → 8; the metrics at levels 6 and 7).
+fn parallel_side_by_side(c: &mut Criterion) {
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("a one-thread pool");
+    let level = |level| SphereSpec::Split {
+        base: Base::Icosahedron,
+        level,
+    };
+    for k in [7, 8] {
+        let spec = level(k);
+        common::pair(
+            c,
+            &format!("parallel_icosphere_{k}"),
+            || {
+                one.install(|| black_box(generate(&spec, 1.0).expect("fits the cap")));
+            },
+            || {
+                black_box(generate(&spec, 1.0).expect("fits the cap"));
+            },
+        );
+    }
+    let seven = generate(&level(7), 1.0).expect("fits the cap");
+    common::pair(
+        c,
+        "parallel_split_step_7",
+        || {
+            one.install(|| black_box(split_step(&seven, 1.0).expect("fits the cap")));
+        },
+        || {
+            black_box(split_step(&seven, 1.0).expect("fits the cap"));
+        },
+    );
+    for k in [6, 7] {
+        let mesh = generate(&level(k), 1.0).expect("fits the cap");
+        common::pair(
+            c,
+            &format!("parallel_metrics_{k}"),
+            || {
+                one.install(|| black_box(metrics(&mesh, 1.0)));
+            },
+            || {
+                black_box(metrics(&mesh, 1.0));
+            },
+        );
+    }
+}
+
+criterion_group!(
+    benches,
+    icosphere,
+    level_8_side_by_side,
+    metrics_pass,
+    parallel_side_by_side
+);
 criterion_main!(benches);

@@ -20,6 +20,8 @@
 //! * [`practice`] — exam-style questions drawn from the three parts, their
 //!   worked answers step by step, and grading of a student's numbers.
 //! * [`units`] — counts and byte sizes as messages write them.
+//! * [`parallel`] — how the heavy steps use every core, with the same bits
+//!   as on one.
 //!
 //! Conventions: right-handed coordinates, Y up, counter-clockwise front faces.
 
@@ -32,6 +34,7 @@
 pub mod assets;
 pub mod io;
 pub mod mesh;
+pub mod parallel;
 pub mod practice;
 pub mod ray_sphere;
 pub mod shapes;

@@ -63,7 +63,7 @@ const DEFAULT_SEED: u64 = 0x6766_786c_6162_0007;
 const MAX_SPHERE_BUDGET: u64 = 6_000;
 
 /// Most faces the monkey lets the subdivision topic build: every rule edit
-/// rebuilds on the UI thread up to 120,000 faces (about 0.35 s a frame at
+/// rebuilds on the UI thread up to 160,000 faces (about 0.35 s a frame at
 /// 74,000 faces in a debug build).
 const MAX_SUBDIVISION_FACES: u64 = 8_000;
 

@@ -24,53 +24,160 @@
 #![allow(clippy::indexing_slicing)] // indices come from the validated topology
 
 use glam::{Vec3, Vec3A};
+use rayon::prelude::*;
 
-use super::topology::{NONE, PolyMesh, quad_next, quad_prev};
+use super::topology::{NONE, PARALLEL_FACES, PolyMesh, quad_next, quad_prev, size_positions};
+use crate::parallel::{self, Scatter};
 
-/// One Catmull–Clark step of `mesh` into `out`; `ring` is work space.
-pub(crate) fn step_into(mesh: &PolyMesh, out: &mut PolyMesh, ring: &mut Vec<u32>) {
+/// One Catmull–Clark step of `mesh` into `out`; `ring` and `scatter` are
+/// work space. An all-quad mesh of at least [`PARALLEL_FACES`] faces is
+/// refined on every thread of the pool: face points, then edge points,
+/// then vertex points, each pass in parallel, every point the same sum as
+/// serially.
+pub(crate) fn step_into(
+    mesh: &PolyMesh,
+    out: &mut PolyMesh,
+    ring: &mut Vec<u32>,
+    scatter: &mut Scatter,
+) {
     let v_count = mesh.positions.len();
     let e_count = mesh.edge_count as usize;
     let f_count = mesh.face_count();
-    mesh.refine_topology_into(out);
+    let parallel = mesh.quads && parallel::worth_it(f_count, PARALLEL_FACES);
+    mesh.refine_topology_into(out, scatter);
+    size_positions(&mut out.positions, v_count + e_count + f_count, parallel);
     out.positions
         .resize(v_count + e_count + f_count, Vec3::ZERO);
     let (olds, new) = out.positions.split_at_mut(v_count);
     let (edges, faces) = new.split_at_mut(e_count);
-    if mesh.quads {
-        quad_faces_and_edges(mesh, faces, edges);
+    if parallel {
+        quad_faces_and_edges_parallel(mesh, faces, edges, scatter);
+        let faces = &*faces;
+        olds.par_iter_mut()
+            .enumerate()
+            .with_min_len(1 << 12)
+            .for_each_init(Vec::new, |ring, (p, np)| {
+                *np = vertex_point(mesh, faces, p, ring)
+            });
     } else {
-        faces_and_edges(mesh, faces, edges);
+        if mesh.quads {
+            quad_faces_and_edges(mesh, faces, edges);
+        } else {
+            faces_and_edges(mesh, faces, edges);
+        }
+        let faces = &*faces;
+        for (p, np) in olds.iter_mut().enumerate() {
+            *np = vertex_point(mesh, faces, p, ring);
+        }
     }
-    let faces = &*faces;
+}
+
+/// The vertex point of old vertex `p`, with the new face points `faces`;
+/// `ring` is work space.
+#[inline]
+fn vertex_point(mesh: &PolyMesh, faces: &[Vec3], p: usize, ring: &mut Vec<u32>) -> Vec3 {
     let pos = &mesh.positions[..];
     let at = |i: u32| Vec3A::from(pos[i as usize]);
-    for (p, np) in olds.iter_mut().enumerate() {
-        let s = at(p as u32);
-        let start = mesh.vertex_start[p];
-        *np = Vec3::from(if mesh.twin[start as usize] == NONE {
-            boundary_point(mesh, start, s)
-        } else if let Some(out) = quad_valence_4(mesh, start) {
-            // The general sum below, unrolled for four quads.
-            let mut nbr = Vec3A::ZERO;
-            let mut fsum = Vec3A::ZERO;
-            for h in out {
-                nbr += at(mesh.corner_vertex[quad_next(h) as usize]);
-                fsum += Vec3A::from(faces[(h >> 2) as usize]);
-            }
-            (fsum / 4.0 + nbr / 4.0 + 2.0 * s) / 4.0
-        } else {
-            outgoing_sorted(mesh, start, ring);
-            let mut nbr = Vec3A::ZERO;
-            let mut fsum = Vec3A::ZERO;
-            for &h in ring.iter() {
-                nbr += at(mesh.dest(h));
-                fsum += Vec3A::from(faces[mesh.face_of(h) as usize]);
-            }
-            let n = ring.len() as f32;
-            (fsum / n + nbr / n + (n - 2.0) * s) / n
-        });
+    let s = at(p as u32);
+    let start = mesh.vertex_start[p];
+    Vec3::from(if mesh.twin[start as usize] == NONE {
+        boundary_point(mesh, start, s)
+    } else if let Some(out) = quad_valence_4(mesh, start) {
+        // The general sum below, unrolled for four quads.
+        let mut nbr = Vec3A::ZERO;
+        let mut fsum = Vec3A::ZERO;
+        for h in out {
+            nbr += at(mesh.corner_vertex[quad_next(h) as usize]);
+            fsum += Vec3A::from(faces[(h >> 2) as usize]);
+        }
+        (fsum / 4.0 + nbr / 4.0 + 2.0 * s) / 4.0
+    } else {
+        outgoing_sorted(mesh, start, ring);
+        let mut nbr = Vec3A::ZERO;
+        let mut fsum = Vec3A::ZERO;
+        for &h in ring.iter() {
+            nbr += at(mesh.dest(h));
+            fsum += Vec3A::from(faces[mesh.face_of(h) as usize]);
+        }
+        let n = ring.len() as f32;
+        (fsum / n + nbr / n + (n - 2.0) * s) / n
+    })
+}
+
+/// The edge point of the edge from `c` to `d` at half-edge `h` with twin
+/// `t`, given the face point `centroid` of h's face and `faces` (which
+/// holds the twin's): the boundary midpoint, or, at the edge's second
+/// half-edge (the twin comes first), the sum in the order the
+/// representative gives it; `None` at the first half-edge of an interior
+/// edge.
+#[inline]
+fn edge_point(
+    h: u32,
+    t: u32,
+    c: Vec3A,
+    d: Vec3A,
+    centroid: Vec3A,
+    faces: &[Vec3],
+    face_of_twin: impl Fn(u32) -> u32,
+) -> Option<Vec3> {
+    if t == NONE {
+        Some(Vec3::from(0.5 * (c + d)))
+    } else if t < h {
+        let first = Vec3A::from(faces[face_of_twin(t) as usize]);
+        Some(Vec3::from(0.25 * (d + c + first + centroid)))
+    } else {
+        None
     }
+}
+
+/// [`quad_faces_and_edges`] on every thread: every face point first, then
+/// the edge points (stored through `scatter`, as the edge ids are in no
+/// particular order), from the finished face points.
+fn quad_faces_and_edges_parallel(
+    mesh: &PolyMesh,
+    faces: &mut [Vec3],
+    edges: &mut [Vec3],
+    scatter: &mut Scatter,
+) {
+    let at = |i: u32| Vec3A::from(mesh.positions[i as usize]);
+    let (cv4, _) = mesh.corner_vertex.as_chunks::<4>();
+    let (tw4, _) = mesh.twin.as_chunks::<4>();
+    let (ed4, _) = mesh.edge.as_chunks::<4>();
+    faces
+        .par_iter_mut()
+        .zip(cv4)
+        .with_min_len(1 << 12)
+        .for_each(|(face, c)| *face = Vec3::from(centroid(c.map(at))));
+    scatter.reset(3 * edges.len());
+    let faces = &*faces;
+    let scatter = &*scatter;
+    cv4.par_iter()
+        .zip(tw4.par_iter().zip(ed4))
+        .enumerate()
+        .with_min_len(1 << 12)
+        .for_each(|(f, (c, (t, ed)))| {
+            let p = c.map(at);
+            let own = Vec3A::from(faces[f]);
+            for i in 0..4 {
+                let h = 4 * f as u32 + i as u32;
+                if let Some(point) =
+                    edge_point(h, t[i], p[i], p[(i + 1) & 3], own, faces, |t| t >> 2)
+                {
+                    scatter.set_point(ed[i] as usize, point);
+                }
+            }
+        });
+    scatter.copy_points_to(edges);
+}
+
+/// The centroid of a quad's corners, summed in order.
+#[inline]
+fn centroid(p: [Vec3A; 4]) -> Vec3A {
+    let mut sum = Vec3A::ZERO;
+    for x in p {
+        sum += x;
+    }
+    sum / 4.0
 }
 
 /// Face points, and the edge points whose faces are both made: a boundary
@@ -93,15 +200,11 @@ fn faces_and_edges(mesh: &PolyMesh, faces: &mut [Vec3], edges: &mut [Vec3]) {
             let h = s + i as u32;
             let t = mesh.twin[h as usize];
             let d = corners[(i + 1) % corners.len()];
-            let point = if t == NONE {
-                0.5 * (at(c) + at(d))
-            } else if t < h {
-                let first = Vec3A::from(faces[mesh.face_of(t) as usize]);
-                0.25 * (at(d) + at(c) + first + centroid)
-            } else {
-                continue;
-            };
-            edges[mesh.edge[h as usize] as usize] = Vec3::from(point);
+            if let Some(point) =
+                edge_point(h, t, at(c), at(d), centroid, faces, |t| mesh.face_of(t))
+            {
+                edges[mesh.edge[h as usize] as usize] = point;
+            }
         }
     }
 }
@@ -115,24 +218,15 @@ fn quad_faces_and_edges(mesh: &PolyMesh, faces: &mut [Vec3], edges: &mut [Vec3])
     let (ed4, _) = mesh.edge.as_chunks::<4>();
     for (f, ((c, t), ed)) in cv4.iter().zip(tw4).zip(ed4).enumerate() {
         let p = c.map(at);
-        let mut sum = Vec3A::ZERO;
-        for &x in &p {
-            sum += x;
-        }
-        let centroid = sum / 4.0;
+        let centroid = centroid(p);
         faces[f] = Vec3::from(centroid);
         for i in 0..4 {
             let h = 4 * f as u32 + i as u32;
-            let (c, d) = (p[i], p[(i + 1) & 3]);
-            let point = if t[i] == NONE {
-                0.5 * (c + d)
-            } else if t[i] < h {
-                let first = Vec3A::from(faces[(t[i] >> 2) as usize]);
-                0.25 * (d + c + first + centroid)
-            } else {
-                continue;
-            };
-            edges[ed[i] as usize] = Vec3::from(point);
+            if let Some(point) =
+                edge_point(h, t[i], p[i], p[(i + 1) & 3], centroid, faces, |t| t >> 2)
+            {
+                edges[ed[i] as usize] = point;
+            }
         }
     }
 }
@@ -216,7 +310,8 @@ pub(crate) fn linear_split_into(mesh: &PolyMesh, out: &mut PolyMesh) {
     let v_count = mesh.positions.len();
     let e_count = mesh.edge_count as usize;
     let f_count = mesh.face_count();
-    mesh.refine_topology_into(out);
+    mesh.refine_topology_into(out, &mut Scatter::default());
+    size_positions(&mut out.positions, v_count + e_count + f_count, false);
     out.positions.extend_from_slice(&mesh.positions);
     out.positions
         .resize(v_count + e_count + f_count, Vec3::ZERO);

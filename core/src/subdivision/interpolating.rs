@@ -47,14 +47,24 @@
 //!
 //! Old positions are read in place (virtual points are values, never
 //! appended to a copy of the vertex array), and sums run in `Vec3A`.
+//!
+//! On a large mesh the faces are split into parts run on every thread
+//! (see [`crate::parallel`]): each part keeps its own table of irregular
+//! vertices (a vertex near two parts is made twice, the same bits), face
+//! points go straight to their slots, and edge points, whose ids follow no
+//! order of the faces, through a [`Scatter`].
 
 #![allow(clippy::indexing_slicing)] // indices come from the validated topology
 
+use std::collections::HashMap;
+
 use glam::{Vec3, Vec3A};
+use rayon::prelude::*;
 
 use super::rules::{RuleSet, Stencil};
-use super::topology::{NONE, PolyMesh, Ring, quad_next, quad_prev};
+use super::topology::{NONE, PARALLEL_FACES, PolyMesh, Ring, quad_next, quad_prev, size_positions};
 use super::weights::{FaceRule, FourPoint};
+use crate::parallel::{self, Scatter};
 
 /// The rule set's stencils in `f32`, looked up by valence and converted on
 /// first use (a mesh without extraordinary vertices never converts, nor
@@ -130,11 +140,26 @@ pub(crate) struct Scratch {
     /// Per vertex: where its entries start in `entries`, or [`NONE`] before
     /// it is made. Filled on the first irregular corner of a step only.
     first: Vec<u32>,
+    /// The same for one part of a parallel step, which meets few of the
+    /// vertices: only those made, by vertex (used instead of `first` when
+    /// `sparse`).
+    first_sparse: HashMap<u32, u32>,
+    sparse: bool,
     /// One entry per outgoing half-edge of each irregular vertex made so
     /// far, in ring order.
     entries: Vec<(u32, Beyond)>,
     ring: Ring,
     straight: Vec<Vec3>,
+}
+
+impl Scratch {
+    /// Work space for one part of a parallel step.
+    fn sparse() -> Scratch {
+        Scratch {
+            sparse: true,
+            ..Scratch::default()
+        }
+    }
 }
 
 /// The points beyond the corners at irregular vertices (boundary, or
@@ -153,20 +178,30 @@ impl Irregular<'_, '_, '_, '_> {
     /// registers for the regular path.
     #[cold]
     fn beyond(&mut self, p: u32, h: u32) -> Beyond {
-        if !self.started {
-            self.work.first.clear();
-            self.work.first.resize(self.mesh.positions.len(), NONE);
-            self.work.entries.clear();
-            self.started = true;
-        }
-        if self.work.first[p as usize] == NONE {
-            self.work.first[p as usize] = self.work.entries.len() as u32;
-            self.make(p);
-        }
+        let first = if self.work.sparse {
+            let next = self.work.entries.len() as u32;
+            let first = *self.work.first_sparse.entry(p).or_insert(next);
+            if first == next {
+                self.make(p);
+            }
+            first
+        } else {
+            if !self.started {
+                self.work.first.clear();
+                self.work.first.resize(self.mesh.positions.len(), NONE);
+                self.work.entries.clear();
+                self.started = true;
+            }
+            if self.work.first[p as usize] == NONE {
+                self.work.first[p as usize] = self.work.entries.len() as u32;
+                self.make(p);
+            }
+            self.work.first[p as usize]
+        };
         // The vertex's entries hold every outgoing half-edge, so this stops
         // inside them.
         let entries = &self.work.entries;
-        let mut at = self.work.first[p as usize] as usize;
+        let mut at = first as usize;
         while entries[at].0 != h {
             at += 1;
         }
@@ -262,49 +297,149 @@ fn walk_corners(twin: &[u32], h0: u32, t: &[u32; 4]) -> [Option<(u32, u32)>; 4] 
     })
 }
 
+/// Input faces per part of a parallel step.
+const FACE_CHUNK: usize = 1 << 12;
+
 /// One refinement step of the all-quad `mesh` into `out` (whose arrays are
-/// refilled), with `work` as work space, by the 4-point `rule` (its weights
-/// taken once, in `f32`).
+/// refilled), with `work` and `scatter` as work space, by the 4-point
+/// `rule` (its weights taken once, in `f32`). A mesh of at least
+/// [`PARALLEL_FACES`] faces is refined on every thread of the pool, in
+/// parts of [`FACE_CHUNK`] faces, each with its own table of irregular
+/// vertices; every point is the same sum as serially.
 pub(crate) fn step_into(
     mesh: &PolyMesh,
     rule: FourPoint,
     rules: &mut Rules32,
     work: &mut Scratch,
+    scatter: &mut Scatter,
     out: &mut PolyMesh,
 ) {
     debug_assert!(mesh.quads);
-    let (a, b) = (rule.outer as f32, rule.inner as f32);
-    // The tensor face's weights, `inner²`, `inner·outer`, `outer²`, in f32.
-    let (ab, aa, bb) = (a * b, a * a, b * b);
+    let kernel = Kernel::new(mesh, rule);
     let faces_from_edges = rules.faces() == FaceRule::FromEdgePoints;
     let v_count = mesh.positions.len();
     let e_count = mesh.edge_count as usize;
     let f_count = mesh.face_count();
     let pos = &mesh.positions[..];
-    let (cv, twin) = (&mesh.corner_vertex[..], &mesh.twin[..]);
-    let mut irregular = Irregular {
-        mesh,
-        rules,
-        work,
-        started: false,
-    };
+    let parallel = parallel::worth_it(f_count, PARALLEL_FACES);
 
-    mesh.refine_topology_into(out);
-    // Old vertices are kept; edge points are written by edge id (in no
-    // particular order), so their part is zero-filled first.
-    out.positions.extend_from_slice(pos);
-    out.positions
-        .resize(v_count + e_count + f_count, Vec3::ZERO);
-    let (_, new) = out.positions.split_at_mut(v_count);
+    mesh.refine_topology_into(out, scatter);
+    // Old vertices are kept. Serially, edge points are written by edge id
+    // (in no particular order), so their part is zero-filled first.
+    size_positions(&mut out.positions, v_count + e_count + f_count, parallel);
+    if !parallel {
+        out.positions.extend_from_slice(pos);
+        out.positions
+            .resize(v_count + e_count + f_count, Vec3::ZERO);
+    }
+    let (olds, new) = out.positions.split_at_mut(v_count);
     let (edges, faces) = new.split_at_mut(e_count);
+    let (cv4, _) = mesh.corner_vertex.as_chunks::<4>();
+    let (tw4, _) = mesh.twin.as_chunks::<4>();
 
-    // The sums run in 16-byte `Vec3A` registers (one SIMD instruction per
-    // vector operation; lane by lane the same arithmetic as `Vec3`, so the
-    // same bits) and are stored back as `Vec3`.
-    let at = |i: u32| Vec3A::from(pos[i as usize]);
-    let faces_in = cv.as_chunks::<4>().0.iter().zip(twin.as_chunks::<4>().0);
-    let edge_ids = mesh.edge.as_chunks::<4>().0;
-    for (f, (face_point, (c, t))) in faces.iter_mut().zip(faces_in).enumerate() {
+    if parallel {
+        scatter.reset(3 * e_count);
+        let set = rules.set;
+        let scatter = &*scatter;
+        let old_points = || {
+            olds.par_chunks_mut(FACE_CHUNK)
+                .zip(pos.par_chunks(FACE_CHUNK))
+                .for_each(|(o, p)| o.copy_from_slice(p));
+        };
+        let new_points = || {
+            faces
+                .par_chunks_mut(FACE_CHUNK)
+                .zip(cv4.par_chunks(FACE_CHUNK).zip(tw4.par_chunks(FACE_CHUNK)))
+                .enumerate()
+                .for_each_init(
+                    || (Rules32::new(set), Scratch::sparse()),
+                    |(rules, work), (k, (face_points, (cs, ts)))| {
+                        let mut irregular = Irregular {
+                            mesh,
+                            rules,
+                            work,
+                            started: false,
+                        };
+                        let first = k * FACE_CHUNK;
+                        let corners = face_points.iter_mut().zip(cs.iter().zip(ts));
+                        for (j, (face_point, (c, t))) in corners.enumerate() {
+                            *face_point = kernel.face(first + j, c, t, &mut irregular, |id, p| {
+                                scatter.set_point(id as usize, p);
+                            });
+                        }
+                    },
+                );
+        };
+        rayon::join(new_points, old_points);
+        scatter.copy_points_to(edges);
+    } else {
+        let mut irregular = Irregular {
+            mesh,
+            rules,
+            work,
+            started: false,
+        };
+        for (f, (face_point, (c, t))) in faces.iter_mut().zip(cv4.iter().zip(tw4)).enumerate() {
+            *face_point = kernel.face(f, c, t, &mut irregular, |id, point| {
+                edges[id as usize] = point;
+            });
+        }
+    }
+    if faces_from_edges {
+        faces_from_edge_points(mesh, rule, edges, faces, parallel);
+    }
+}
+
+/// The arithmetic of one face of the step: its face point, and the edge
+/// points of the edges it represents.
+struct Kernel<'m> {
+    pos: &'m [Vec3],
+    cv: &'m [u32],
+    twin: &'m [u32],
+    edge_ids: &'m [[u32; 4]],
+    /// The 1-D weights `a = −w`, `b = ½ + w` in f32.
+    a: f32,
+    b: f32,
+    /// The tensor face's weights, `inner·outer`, `outer²`, `inner²`, in f32.
+    ab: f32,
+    aa: f32,
+    bb: f32,
+}
+
+impl<'m> Kernel<'m> {
+    fn new(mesh: &'m PolyMesh, rule: FourPoint) -> Kernel<'m> {
+        let (a, b) = (rule.outer as f32, rule.inner as f32);
+        Kernel {
+            pos: &mesh.positions,
+            cv: &mesh.corner_vertex,
+            twin: &mesh.twin,
+            edge_ids: mesh.edge.as_chunks::<4>().0,
+            a,
+            b,
+            ab: a * b,
+            aa: a * a,
+            bb: b * b,
+        }
+    }
+
+    /// The face point of face `f` (corners `c`, twins `t`); each edge point
+    /// of an edge whose representative half-edge is in this face goes to
+    /// `edge(edge id, point)`.
+    ///
+    /// The sums run in 16-byte `Vec3A` registers (one SIMD instruction per
+    /// vector operation; lane by lane the same arithmetic as `Vec3`, so the
+    /// same bits) and are stored back as `Vec3`.
+    #[inline]
+    fn face(
+        &self,
+        f: usize,
+        c: &[u32; 4],
+        t: &[u32; 4],
+        irregular: &mut Irregular,
+        mut edge: impl FnMut(u32, Vec3),
+    ) -> Vec3 {
+        let (cv, twin) = (self.cv, self.twin);
+        let at = |i: u32| Vec3A::from(self.pos[i as usize]);
         let h0 = 4 * f as u32;
         let corner = c.map(at);
         let mut corners = Vec3A::ZERO;
@@ -332,8 +467,6 @@ pub(crate) fn step_into(
             sides += s_next + s_prev;
             diagonals += diagonal;
         }
-        *face_point = Vec3::from(bb * corners + ab * sides + aa * diagonals);
-
         // Edge i runs from corner i to corner j = i + 1: straight on beyond
         // corner i is `from_next[i]`, beyond corner j `from_prev[j]`. Each
         // edge is made once, at its representative half-edge.
@@ -342,13 +475,11 @@ pub(crate) fn step_into(
             if t[i] == NONE || h < t[i] {
                 let j = (i + 1) & 3;
                 let s = from_next[i] + from_prev[j];
-                let point = b * (corner[i] + corner[j]) + a * s;
-                edges[edge_ids[f][i] as usize] = Vec3::from(point);
+                let point = self.b * (corner[i] + corner[j]) + self.a * s;
+                edge(self.edge_ids[f][i], Vec3::from(point));
             }
         }
-    }
-    if faces_from_edges {
-        faces_from_edge_points(mesh, rule, edges, faces);
+        Vec3::from(self.bb * corners + self.ab * sides + self.aa * diagonals)
     }
 }
 
@@ -357,7 +488,13 @@ pub(crate) fn step_into(
 /// pairs of opposite edges, each continued by the edge opposite it in the
 /// face across (a boundary edge has none: the row is continued straight,
 /// `E_−1 = 2E_0 − E_1`, as the boundary rules extrapolate vertices).
-fn faces_from_edge_points(mesh: &PolyMesh, rule: FourPoint, edges: &[Vec3], faces: &mut [Vec3]) {
+fn faces_from_edge_points(
+    mesh: &PolyMesh,
+    rule: FourPoint,
+    edges: &[Vec3],
+    faces: &mut [Vec3],
+    parallel: bool,
+) {
     let w = rule.face_from_edge_points().map(|w| w as f32);
     let edge_of = |h: u32| Vec3A::from(edges[mesh.edge[h as usize] as usize]);
     // The edge point beyond half-edge h's edge, away from its own face.
@@ -375,13 +512,24 @@ fn faces_from_edge_points(mesh: &PolyMesh, rule: FourPoint, edges: &[Vec3], face
         let (e0, e1) = (edge_of(h), edge_of(o));
         [beyond(h, e0, e1), e0, e1, beyond(o, e1, e0)]
     };
-    for (f, face_point) in faces.iter_mut().enumerate() {
+    let face_point = |f: usize| {
         let h0 = 4 * f as u32;
         let (rows, columns) = (line(h0), line(h0 + 1));
         let mut point = Vec3A::ZERO;
         for ((w, row), column) in w.iter().zip(rows).zip(columns) {
             point += *w * (row + column);
         }
-        *face_point = Vec3::from(point);
+        Vec3::from(point)
+    };
+    if parallel {
+        faces
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(FACE_CHUNK)
+            .for_each(|(f, p)| *p = face_point(f));
+    } else {
+        for (f, p) in faces.iter_mut().enumerate() {
+            *p = face_point(f);
+        }
     }
 }

@@ -36,6 +36,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use crate::mesh::{Mesh, MeshError};
+use crate::parallel::Scatter;
 pub use analysis::{
     AnalysisError, LocalMatrix, RingWeights, StencilAnalysis, SweepParameter, SweepSample, analyse,
     effective_weights, local_matrix, sweep,
@@ -241,6 +242,9 @@ struct Work {
     irregular: interpolating::Scratch,
     /// Catmull–Clark's outgoing half-edges of one vertex.
     ring: Vec<u32>,
+    /// What a parallel step writes by index (edge points, edge vertices'
+    /// starts).
+    scatter: Scatter,
     /// A mesh with other faces than quads, split linearly for the
     /// interpolating scheme.
     quads: Option<PolyMesh>,
@@ -249,18 +253,34 @@ struct Work {
 /// The one implementation of a step: into `out`, with `work` as work space.
 fn step_with(mesh: &PolyMesh, params: &Params, out: &mut PolyMesh, work: &mut Work) {
     match params.scheme {
-        Scheme::CatmullClark => catmull_clark::step_into(mesh, out, &mut work.ring),
+        Scheme::CatmullClark => {
+            catmull_clark::step_into(mesh, out, &mut work.ring, &mut work.scatter);
+        }
         Scheme::Interpolating => {
             let mut rules = interpolating::Rules32::new(&params.rules);
             // The fast step computes in f32: the tension is taken to f32
             // first, the weights made from it in f64 and stored in f32.
             let rule = FourPoint::new(f64::from(params.tension as f32));
             if mesh.is_all_quads() {
-                interpolating::step_into(mesh, rule, &mut rules, &mut work.irregular, out);
+                interpolating::step_into(
+                    mesh,
+                    rule,
+                    &mut rules,
+                    &mut work.irregular,
+                    &mut work.scatter,
+                    out,
+                );
             } else {
                 let quads = work.quads.get_or_insert_with(PolyMesh::empty);
                 catmull_clark::linear_split_into(mesh, quads);
-                interpolating::step_into(quads, rule, &mut rules, &mut work.irregular, out);
+                interpolating::step_into(
+                    quads,
+                    rule,
+                    &mut rules,
+                    &mut work.irregular,
+                    &mut work.scatter,
+                    out,
+                );
             }
         }
     }

@@ -936,3 +936,108 @@ fn exam_and_opposite_only_coincide_exactly_at_valences_3_and_5() {
     let kobbelt = RuleSet::preset(Preset::Kobbelt { omega: 1.0 });
     assert!((3..=16).all(|v| v == 4 || !kobbelt.same_stencils_at(&exam, v)));
 }
+
+// ---- the parallel step ---------------------------------------------------
+
+/// Every array of `m`, positions as bits.
+fn arrays(m: &PolyMesh) -> (Vec<[u32; 3]>, [&[u32]; 6], u32, bool) {
+    (
+        m.positions
+            .iter()
+            .map(|p| p.to_array().map(f32::to_bits))
+            .collect(),
+        [
+            &m.face_start,
+            &m.corner_vertex,
+            &m.corner_face,
+            &m.twin,
+            &m.edge,
+            &m.vertex_start,
+        ],
+        m.edge_count,
+        m.quads,
+    )
+}
+
+fn pool(threads: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+}
+
+/// Inputs whose later levels are refined in parallel: regular and closed, a
+/// boundary with valence-5 and valence-3 vertices, triangles first.
+fn parallel_inputs() -> Vec<(&'static str, Mesh, u32)> {
+    vec![
+        ("torus", shapes::torus(100, 100, 1.0, 0.35).unwrap(), 2),
+        ("patch5", shapes::extraordinary_patch(5, 45).unwrap(), 2),
+        ("patch3", shapes::extraordinary_patch(3, 20).unwrap(), 3),
+        ("cube", shapes::cube(), 7),
+        (
+            "triangles",
+            crate::tessellation::generate(
+                &crate::tessellation::SphereSpec::Split {
+                    base: crate::tessellation::Base::Icosahedron,
+                    level: 3,
+                },
+                1.0,
+            )
+            .unwrap()
+            .to_mesh()
+            .unwrap(),
+            3,
+        ),
+    ]
+}
+
+#[test]
+fn parallel_steps_give_the_serial_bits() {
+    for (name, mesh, k) in parallel_inputs() {
+        for scheme in Scheme::ALL {
+            for preset in PRESETS {
+                let p = params(scheme, preset);
+                let serial = crate::parallel::serially(|| levels(&mesh, &p, k));
+                let finest = serial.last().unwrap().face_count();
+                // The step into the finest level runs in parallel.
+                assert!(
+                    serial[serial.len() - 2].face_count() >= super::topology::PARALLEL_FACES,
+                    "{name}: {finest} faces"
+                );
+                for threads in [2, 3] {
+                    let par = pool(threads).install(|| levels(&mesh, &p, k));
+                    for (level, (a, b)) in serial.iter().zip(&par).enumerate() {
+                        assert!(
+                            arrays(a) == arrays(b),
+                            "{name} {scheme:?} {preset:?} level {level} on {threads} threads"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn a_kept_refiner_in_parallel_gives_the_serial_bits_after_a_larger_mesh() {
+    let p = params(Scheme::Interpolating, Preset::Exam);
+    let big = prepare(&shapes::torus(120, 120, 1.0, 0.3).unwrap(), p.scheme)
+        .unwrap()
+        .mesh;
+    let patch = prepare(&shapes::extraordinary_patch(5, 45).unwrap(), p.scheme)
+        .unwrap()
+        .mesh;
+    let serial = crate::parallel::serially(|| arrays(&step(&step(&patch, &p), &p)).0);
+    pool(2).install(|| {
+        let mut refiner = Refiner::new();
+        for scheme in Scheme::ALL {
+            let q = params(scheme, Preset::Exam);
+            refiner.subdivide(&big, &q, 2).unwrap();
+            let got = refiner.subdivide(&patch, &p, 2).unwrap();
+            assert!(arrays(got).0 == serial, "after {scheme:?} of a larger mesh");
+            // Again with every buffer of this size kept.
+            let again = refiner.subdivide(&patch, &p, 2).unwrap();
+            assert!(arrays(again).0 == serial);
+        }
+    });
+}

@@ -25,8 +25,14 @@
 use std::collections::BTreeMap;
 
 use glam::Vec3;
+use rayon::prelude::*;
 
 use crate::mesh::{Mesh, MeshError};
+use crate::parallel::{self, Scatter};
+
+/// Faces of a mesh from which a step's passes run on every thread (below,
+/// splitting the work costs more than it saves).
+pub(crate) const PARALLEL_FACES: usize = 8192;
 
 /// Marks "no half-edge" (a boundary twin).
 pub(crate) const NONE: u32 = u32::MAX;
@@ -519,45 +525,74 @@ impl PolyMesh {
     /// arrays are cleared and refilled (their capacity is kept). Every face
     /// of `n` corners becomes `n` quads: corner, edge point, face point,
     /// edge point. Vertices of the result: the old ones, then one per edge
-    /// (by edge id), then one per face. `out`'s positions are left empty,
-    /// with room for all of them, for the scheme to fill in.
-    pub(crate) fn refine_topology_into(&self, out: &mut PolyMesh) {
+    /// (by edge id), then one per face. `out`'s positions are left as they
+    /// were, for the scheme to size with [`size_positions`] and fill in.
+    ///
+    /// An all-quad mesh of at least [`PARALLEL_FACES`] faces is refined on
+    /// every thread of the pool, with `scatter` as work space (the same
+    /// arrays as the serial passes make).
+    pub(crate) fn refine_topology_into(&self, out: &mut PolyMesh, scatter: &mut Scatter) {
         let v = self.positions.len() as u32;
         let e = self.edge_count;
         let n = self.corner_vertex.len();
         let face_count = self.face_count() as u32;
         let child_vertices = (v + e + face_count) as usize;
-        for array in [&mut out.corner_vertex, &mut out.twin, &mut out.edge] {
-            array.clear();
-            array.reserve(4 * n);
-        }
-        if self.quads {
-            self.refine_quads(out);
+        let parallel = self.quads && parallel::worth_it(face_count as usize, PARALLEL_FACES);
+        if parallel {
+            scatter.reset(e as usize);
+            self.refine_quads_parallel(out, scatter);
         } else {
-            self.refine_polygons(out);
+            for array in [&mut out.corner_vertex, &mut out.twin, &mut out.edge] {
+                array.clear();
+                array.reserve(4 * n);
+            }
+            if self.quads {
+                self.refine_quads(out);
+            } else {
+                self.refine_polygons(out);
+            }
         }
         // Vertex starts: the old vertices keep their corner (its first
         // child), an edge vertex starts at the child of its representative
         // half-edge that runs inwards (from the boundary on a boundary), a
-        // face vertex at the child of the face's first corner. Only the
-        // edge part is written out of order, so only it is zero-filled.
+        // face vertex at the child of the face's first corner.
+        // (The parallel pass stored the edge vertices' starts in `scatter`.)
         let vertex_start = &mut out.vertex_start;
-        vertex_start.clear();
-        vertex_start.reserve(child_vertices);
-        vertex_start.extend(self.vertex_start.iter().map(|&s| 4 * s));
-        vertex_start.resize((v + e) as usize, 0);
-        let edge_start = &mut vertex_start[v as usize..];
-        for (h, (&t, &eh)) in self.twin.iter().zip(&self.edge).enumerate() {
-            let h = h as u32;
-            if t == NONE {
-                edge_start[eh as usize] = 4 * self.next(h) + 3;
-            } else if h < t {
-                edge_start[eh as usize] = 4 * h + 1;
+        if parallel {
+            vertex_start.resize(child_vertices, 0);
+            let (olds, rest) = vertex_start.split_at_mut(v as usize);
+            let (edges, faces) = rest.split_at_mut(e as usize);
+            let old_starts = || {
+                olds.par_iter_mut()
+                    .zip(&self.vertex_start)
+                    .with_min_len(1 << 14)
+                    .for_each(|(o, &s)| *o = 4 * s);
+            };
+            let face_starts = || {
+                faces
+                    .par_iter_mut()
+                    .enumerate()
+                    .with_min_len(1 << 14)
+                    .for_each(|(f, o)| *o = 16 * f as u32 + 2);
+            };
+            rayon::join(old_starts, || {
+                rayon::join(|| scatter.copy_to(edges), face_starts)
+            });
+        } else {
+            // Only the edge part is written out of order, so only it is
+            // zero-filled.
+            vertex_start.clear();
+            vertex_start.reserve(child_vertices);
+            vertex_start.extend(self.vertex_start.iter().map(|&s| 4 * s));
+            vertex_start.resize((v + e) as usize, 0);
+            let edges = &mut vertex_start[v as usize..];
+            for (h, (&t, &eh)) in self.twin.iter().zip(&self.edge).enumerate() {
+                if let Some(start) = self.edge_start(h as u32, t) {
+                    edges[eh as usize] = start;
+                }
             }
+            vertex_start.extend((0..face_count as usize).map(|f| 4 * self.face_range(f).0 + 2));
         }
-        vertex_start.extend((0..face_count as usize).map(|f| 4 * self.face_range(f).0 + 2));
-        out.positions.clear();
-        out.positions.reserve(child_vertices);
         out.face_start.clear();
         out.corner_face.clear();
         out.edge_count = 2 * e + n as u32;
@@ -573,53 +608,95 @@ impl PolyMesh {
     /// checks, no zero-fill). Each array is its own pass, reading only the
     /// parent arrays it needs.
     fn refine_quads(&self, out: &mut PolyMesh) {
-        let v = self.positions.len() as u32;
-        let e = self.edge_count;
         let (cv4, _) = self.corner_vertex.as_chunks::<4>();
         let (tw4, _) = self.twin.as_chunks::<4>();
         let (ed4, _) = self.edge.as_chunks::<4>();
-        // Corner i of a face: its previous corner is i + 3 (mod 4).
-        let p = |i: usize| (i + 3) & 3;
-        out.corner_vertex
-            .extend(cv4.iter().zip(ed4).enumerate().flat_map(|(f, (c, ed))| {
-                let face_vertex = v + e + f as u32;
-                flat16(std::array::from_fn(|i| {
-                    [c[i], v + ed[i], face_vertex, v + ed[p(i)]]
-                }))
-            }));
-        out.twin.extend(tw4.iter().enumerate().flat_map(|(f, t)| {
-            let h0 = 4 * f as u32;
-            flat16(std::array::from_fn(|i| {
-                let (th, tp) = (t[i], t[p(i)]);
-                [
-                    if th == NONE {
-                        NONE
-                    } else {
-                        4 * quad_next(th) + 3
-                    },
-                    4 * (h0 + ((i as u32 + 1) & 3)) + 2,
-                    4 * (h0 + p(i) as u32) + 1,
-                    if tp == NONE { NONE } else { 4 * tp },
-                ]
-            }))
-        }));
-        out.edge
-            .extend(tw4.iter().zip(ed4).enumerate().flat_map(|(f, (t, ed))| {
-                let h0 = 4 * f as u32;
-                flat16(std::array::from_fn(|i| {
-                    let (h, pv) = (h0 + i as u32, h0 + p(i) as u32);
-                    // The half of edge `ed[i]` at h's origin: 2e for the
-                    // representative half-edge (the lower index, or the
-                    // only one), 2e + 1 otherwise. NONE is u32::MAX, so
-                    // `t < h` is false on a boundary.
-                    [
-                        2 * ed[i] + u32::from(t[i] < h),
-                        2 * e + h,
-                        2 * e + pv,
-                        2 * ed[p(i)] + u32::from(pv < t[p(i)]),
-                    ]
-                }))
-            }));
+        out.corner_vertex.extend(
+            cv4.iter()
+                .zip(ed4)
+                .enumerate()
+                .flat_map(|(f, (c, ed))| self.corner_block(f, c, ed)),
+        );
+        out.twin
+            .extend(tw4.iter().enumerate().flat_map(|(f, t)| twin_block(f, t)));
+        out.edge.extend(
+            tw4.iter()
+                .zip(ed4)
+                .enumerate()
+                .flat_map(|(f, (t, ed))| self.edge_block(f, t, ed)),
+        );
+    }
+
+    /// [`PolyMesh::refine_quads`] on every thread, the three arrays in one
+    /// pass that also stores each edge vertex's start (see
+    /// [`PolyMesh::edge_start`]) in `edge_starts`: the same blocks, written
+    /// into arrays sized first (kept at their length when a step of the
+    /// same mesh filled them before, so nothing is zero-filled then).
+    fn refine_quads_parallel(&self, out: &mut PolyMesh, edge_starts: &Scatter) {
+        let half_edges = 4 * self.corner_vertex.len();
+        let (cv4, _) = self.corner_vertex.as_chunks::<4>();
+        let (tw4, _) = self.twin.as_chunks::<4>();
+        let (ed4, _) = self.edge.as_chunks::<4>();
+        let corners = sized(&mut out.corner_vertex, half_edges);
+        let twins = sized(&mut out.twin, half_edges);
+        let edges = sized(&mut out.edge, half_edges);
+        (corners, twins, edges, cv4, tw4, ed4)
+            .into_par_iter()
+            .enumerate()
+            .with_min_len(1 << 12)
+            .for_each(|(f, (corners, twins, edges, c, t, ed))| {
+                *corners = self.corner_block(f, c, ed);
+                *twins = twin_block(f, t);
+                *edges = self.edge_block(f, t, ed);
+                for i in 0..4 {
+                    if let Some(start) = self.edge_start(4 * f as u32 + i as u32, t[i]) {
+                        edge_starts.set(ed[i] as usize, start);
+                    }
+                }
+            });
+    }
+
+    /// The start of the child vertex of half-edge `h`'s edge (`t` its
+    /// twin), given at the edge's representative half-edge: the child of
+    /// `h` that runs inwards (from the boundary on a boundary).
+    #[inline]
+    fn edge_start(&self, h: u32, t: u32) -> Option<u32> {
+        if t == NONE {
+            Some(4 * self.next(h) + 3)
+        } else {
+            (h < t).then_some(4 * h + 1)
+        }
+    }
+
+    /// The child corners' vertices of quad `f` (corners `c`, edges `ed`).
+    #[inline]
+    fn corner_block(&self, f: usize, c: &[u32; 4], ed: &[u32; 4]) -> [u32; 16] {
+        let v = self.positions.len() as u32;
+        let face_vertex = v + self.edge_count + f as u32;
+        flat16(std::array::from_fn(|i| {
+            [c[i], v + ed[i], face_vertex, v + ed[prev_corner(i)]]
+        }))
+    }
+
+    /// The child half-edges' edge ids of quad `f` (twins `t`, edges `ed`).
+    #[inline]
+    fn edge_block(&self, f: usize, t: &[u32; 4], ed: &[u32; 4]) -> [u32; 16] {
+        let e = self.edge_count;
+        let h0 = 4 * f as u32;
+        flat16(std::array::from_fn(|i| {
+            let p = prev_corner(i);
+            let (h, pv) = (h0 + i as u32, h0 + p as u32);
+            // The half of edge `ed[i]` at h's origin: 2e for the
+            // representative half-edge (the lower index, or the only one),
+            // 2e + 1 otherwise. NONE is u32::MAX, so `t < h` is false on a
+            // boundary.
+            [
+                2 * ed[i] + u32::from(t[i] < h),
+                2 * e + h,
+                2 * e + pv,
+                2 * ed[p] + u32::from(pv < t[p]),
+            ]
+        }))
     }
 
     /// The child corner, twin and edge arrays of a mesh with faces of any
@@ -662,6 +739,53 @@ impl PolyMesh {
             }
         }
     }
+}
+
+/// `array` given length `len` (kept when it has it: nothing is written
+/// then) as blocks of sixteen.
+fn sized(array: &mut Vec<u32>, len: usize) -> &mut [[u32; 16]] {
+    array.resize(len, 0);
+    array.as_chunks_mut::<16>().0
+}
+
+/// Sizes `positions` for a child mesh of `total` vertices. Serially it is
+/// emptied with room for them all (a scheme appends or fills it); for a
+/// parallel step it is given the length `total`, keeping what it held (a
+/// step of the same mesh as before writes nothing here), and the scheme
+/// then overwrites every entry.
+pub(crate) fn size_positions(positions: &mut Vec<Vec3>, total: usize, parallel: bool) {
+    if parallel {
+        positions.resize(total, Vec3::ZERO);
+    } else {
+        positions.clear();
+        positions.reserve(total);
+    }
+}
+
+/// Corner `i` of a quad: its previous corner is `i + 3` (mod 4).
+#[inline]
+fn prev_corner(i: usize) -> usize {
+    (i + 3) & 3
+}
+
+/// The child half-edges' twins of quad `f` (twins `t`).
+#[inline]
+fn twin_block(f: usize, t: &[u32; 4]) -> [u32; 16] {
+    let h0 = 4 * f as u32;
+    flat16(std::array::from_fn(|i| {
+        let p = prev_corner(i);
+        let (th, tp) = (t[i], t[p]);
+        [
+            if th == NONE {
+                NONE
+            } else {
+                4 * quad_next(th) + 3
+            },
+            4 * (h0 + ((i as u32 + 1) & 3)) + 2,
+            4 * (h0 + p as u32) + 1,
+            if tp == NONE { NONE } else { 4 * tp },
+        ]
+    }))
 }
 
 /// The sixteen child half-edges of a quad, corner by corner, as one array.

@@ -29,6 +29,9 @@
 use std::ops::Range;
 
 use glam::{DVec3, Vec3};
+use rayon::prelude::*;
+
+use crate::parallel;
 
 use super::{BYTES_PER_ELEMENT, Base, MAX_TRIANGLES, TessError, TriMesh, check_radius, platonic};
 
@@ -79,12 +82,15 @@ pub fn split_step(mesh: &TriMesh, radius: f32) -> Result<SplitStep, TessError> {
     let total = mesh.positions.len() + table.edges.len();
     let mut pushed = Vec::with_capacity(total);
     pushed.extend_from_slice(&mesh.positions);
-    let mut midpoints = Midpoints::new(f64::from(radius));
-    for &[lo, hi] in &table.edges {
-        let sum = at(&mesh.positions, lo) + at(&mesh.positions, hi);
-        midpoints.push(&mut pushed, sum);
-    }
-    midpoints.flush(&mut pushed);
+    let radius64 = f64::from(radius);
+    let parallel = parallel::worth_it(mesh.triangles.len(), PARALLEL_TRIANGLES);
+    append_midpoints(
+        &mut pushed,
+        &table.edges,
+        radius64,
+        parallel,
+        |p, _, &[lo, hi]| [at(p, lo) + at(p, hi)],
+    );
     let mut flat = Vec::with_capacity(total);
     flat.extend_from_slice(&mesh.positions);
     flat.extend(
@@ -93,7 +99,7 @@ pub fn split_step(mesh: &TriMesh, radius: f32) -> Result<SplitStep, TessError> {
             .iter()
             .map(|&[lo, hi]| ((at(&mesh.positions, lo) + at(&mesh.positions, hi)) * 0.5).as_vec3()),
     );
-    let triangles = split_triangles(&mesh.triangles, &table, vertex_count);
+    let triangles = split_triangles(&mesh.triangles, &table, vertex_count, parallel);
     let end = pushed.len() as u32;
     Ok(SplitStep {
         split: TriMesh {
@@ -133,7 +139,7 @@ pub(crate) fn split_sphere(base: Base, level: u32, radius: f32) -> TriMesh {
     // V = F/2 + 2 at the last level.
     let mut positions = Vec::with_capacity(size / 2 + 2);
     positions.extend_from_slice(&solid.positions);
-    let mut midpoints = Midpoints::new(f64::from(radius));
+    let radius = f64::from(radius);
     let mut coarse = Level {
         v: solid.positions.len() as u32,
         edge_count: table.edges.len() as u32,
@@ -141,17 +147,17 @@ pub(crate) fn split_sphere(base: Base, level: u32, radius: f32) -> TriMesh {
         tri_edges: table.tri_edges,
         edges: table.edges,
     };
-    coarse.midpoints(&mut positions, &mut midpoints);
+    coarse.midpoints(&mut positions, radius);
     // Split one level at a time up to L − 2 (or L − 1 when L = 1).
     let fused = level.min(2);
     for _ in fused..level {
         coarse = coarse.next();
-        coarse.midpoints(&mut positions, &mut midpoints);
+        coarse.midpoints(&mut positions, radius);
     }
     let triangles = if fused == 1 {
         coarse.children().into_flattened()
     } else {
-        coarse.next_midpoints(&mut positions, &mut midpoints);
+        coarse.next_midpoints(&mut positions, radius);
         // Only the count is needed from here on.
         coarse.edges = Vec::new();
         coarse.grandchildren().into_flattened().into_flattened()
@@ -178,14 +184,21 @@ struct Level {
 }
 
 impl Level {
+    /// Whether this level's work is split across threads.
+    fn parallel(&self) -> bool {
+        parallel::worth_it(self.triangles.len(), PARALLEL_TRIANGLES)
+    }
+
     /// Appends the next level's new vertices: the midpoints of this level's
     /// edges.
-    fn midpoints(&self, positions: &mut Vec<Vec3>, midpoints: &mut Midpoints) {
-        for &[lo, hi] in &self.edges {
-            let sum = at(positions, lo) + at(positions, hi);
-            midpoints.push(positions, sum);
-        }
-        midpoints.flush(positions);
+    fn midpoints(&self, positions: &mut Vec<Vec3>, radius: f64) {
+        append_midpoints(
+            positions,
+            &self.edges,
+            radius,
+            self.parallel(),
+            |p, _, &[lo, hi]| [at(p, lo) + at(p, hi)],
+        );
     }
 
     /// Appends the new vertices two levels on: the midpoints of the next
@@ -194,53 +207,99 @@ impl Level {
     /// the larger end) of every edge, then on the three inner edges
     /// `ab–bc`, `bc–ca`, `ca–ab` of every triangle. The next level's
     /// vertices must be in `positions`.
-    fn next_midpoints(&self, positions: &mut Vec<Vec3>, midpoints: &mut Midpoints) {
-        for (&[lo, hi], m) in self.edges.iter().zip(self.v..) {
-            let pm = at(positions, m);
-            let (first, second) = (at(positions, lo) + pm, at(positions, hi) + pm);
-            midpoints.push(positions, first);
-            midpoints.push(positions, second);
-        }
-        for te in &self.tri_edges {
-            let [ab, bc, ca] = te.map(|e| at(positions, self.v + e));
-            midpoints.push(positions, ab + bc);
-            midpoints.push(positions, bc + ca);
-            midpoints.push(positions, ca + ab);
-        }
-        midpoints.flush(positions);
+    fn next_midpoints(&self, positions: &mut Vec<Vec3>, radius: f64) {
+        let v = self.v;
+        let parallel = self.parallel();
+        append_midpoints(
+            positions,
+            &self.edges,
+            radius,
+            parallel,
+            |p, e, &[lo, hi]| {
+                let pm = at(p, v + e);
+                [at(p, lo) + pm, at(p, hi) + pm]
+            },
+        );
+        append_midpoints(positions, &self.tri_edges, radius, parallel, |p, _, te| {
+            let [ab, bc, ca] = te.map(|e| at(p, v + e));
+            [ab + bc, bc + ca, ca + ab]
+        });
     }
 
-    /// Each triangle with its edge numbers and the number of its first
-    /// inner edge in the next level.
-    fn each(&self) -> impl Iterator<Item = ([u32; 3], [u32; 3], u32)> + '_ {
-        let inner = 2 * self.edge_count;
-        self.triangles
-            .iter()
-            .zip(&self.tri_edges)
-            .enumerate()
-            .map(move |(t, (&tri, &te))| (tri, te, inner + 3 * t as u32))
+    /// Triangle `t` with its edge numbers and the number of its first inner
+    /// edge in the next level.
+    #[inline]
+    fn triangle(&self, t: usize, tri: [u32; 3], te: [u32; 3]) -> ([u32; 3], [u32; 3], u32) {
+        (tri, te, 2 * self.edge_count + 3 * t as u32)
+    }
+
+    /// `f` of each triangle (see [`Level::triangle`]), collected in order,
+    /// on every thread when the level is large.
+    fn map_triangles<T: Send>(
+        &self,
+        f: impl Fn(usize, [u32; 3], [u32; 3], u32) -> T + Sync,
+    ) -> Vec<T> {
+        let one = |(t, (&tri, &te)): (usize, (&[u32; 3], &[u32; 3]))| {
+            let (tri, te, inner) = self.triangle(t, tri, te);
+            f(t, tri, te, inner)
+        };
+        if self.parallel() {
+            self.triangles
+                .par_iter()
+                .zip(&self.tri_edges)
+                .enumerate()
+                .with_min_len(1 << 12)
+                .map(one)
+                .collect()
+        } else {
+            self.triangles
+                .iter()
+                .zip(&self.tri_edges)
+                .enumerate()
+                .map(one)
+                .collect()
+        }
     }
 
     /// The next finer level.
     fn next(&self) -> Level {
         let v = self.v;
-        let triangles: Vec<[[u32; 3]; 4]> = self
-            .each()
-            .map(|(tri, te, inner)| children(tri, te, v, inner).0)
-            .collect();
-        let tri_edges: Vec<[[u32; 3]; 4]> = self
-            .each()
-            .map(|(tri, te, inner)| children(tri, te, v, inner).1)
-            .collect();
-        // Its edges in number order, as in `next_midpoints`.
-        let mut edges = Vec::with_capacity(2 * self.edges.len() + 3 * self.triangles.len());
-        for (&[lo, hi], m) in self.edges.iter().zip(v..) {
-            edges.extend_from_slice(&[[lo, m], [hi, m]]);
-        }
+        let triangles = self.map_triangles(|_, tri, te, inner| children(tri, te, v, inner).0);
+        let tri_edges = self.map_triangles(|_, tri, te, inner| children(tri, te, v, inner).1);
+        // Its edges in number order, as in `next_midpoints`: two halves per
+        // edge, then three inner edges per triangle.
+        let halves = |(&[lo, hi], m): (&[u32; 2], u32)| [[lo, m], [hi, m]];
         let sorted = |x: u32, y: u32| [x.min(y), x.max(y)];
-        for te in &self.tri_edges {
+        let inner = |te: &[u32; 3]| {
             let [ab, bc, ca] = te.map(|e| v + e);
-            edges.extend_from_slice(&[sorted(ab, bc), sorted(bc, ca), sorted(ca, ab)]);
+            [sorted(ab, bc), sorted(bc, ca), sorted(ca, ab)]
+        };
+        let mut edges = Vec::with_capacity(2 * self.edges.len() + 3 * self.triangles.len());
+        if self.parallel() {
+            type Halves = Vec<[[u32; 2]; 2]>;
+            type Inner = Vec<[[u32; 2]; 3]>;
+            let (a, b): (Halves, Inner) = rayon::join(
+                || {
+                    self.edges
+                        .par_iter()
+                        .enumerate()
+                        .with_min_len(1 << 12)
+                        .map(|(e, ends)| halves((ends, v + e as u32)))
+                        .collect()
+                },
+                || {
+                    self.tri_edges
+                        .par_iter()
+                        .with_min_len(1 << 12)
+                        .map(inner)
+                        .collect()
+                },
+            );
+            edges.extend(a.into_iter().flatten());
+            edges.extend(b.into_iter().flatten());
+        } else {
+            edges.extend(self.edges.iter().zip(v..).flat_map(halves));
+            edges.extend(self.tri_edges.iter().flat_map(inner));
         }
         Level {
             v: v + self.edge_count,
@@ -254,9 +313,7 @@ impl Level {
     /// The next level's triangles, four per triangle.
     fn children(&self) -> Vec<[[u32; 3]; 4]> {
         let v = self.v;
-        self.each()
-            .map(|(tri, te, inner)| children(tri, te, v, inner).0)
-            .collect()
+        self.map_triangles(|_, tri, te, inner| children(tri, te, v, inner).0)
     }
 
     /// The triangles two levels on, sixteen per triangle.
@@ -266,22 +323,83 @@ impl Level {
         // The next level's vertex count and first inner edge (2E' = 4E + 6F).
         let v1 = v + e;
         let inner1 = 2 * (2 * e + 3 * self.triangles.len() as u32);
-        self.each()
-            .enumerate()
-            .map(|(t, (tri, te, inner))| {
-                let (kids, kid_edges) = children(tri, te, v, inner);
-                // Child j is triangle 4t + j of the next level.
-                let mut grandchildren = [[[0u32; 3]; 4]; 4];
-                let inner = (inner1 + 12 * t as u32..).step_by(3);
-                for (out, ((kid, kid_edge), inner)) in grandchildren
-                    .iter_mut()
-                    .zip(kids.into_iter().zip(kid_edges).zip(inner))
-                {
-                    *out = children(kid, kid_edge, v1, inner).0;
+        self.map_triangles(|t, tri, te, inner| {
+            let (kids, kid_edges) = children(tri, te, v, inner);
+            // Child j is triangle 4t + j of the next level.
+            let mut grandchildren = [[[0u32; 3]; 4]; 4];
+            let inner = (inner1 + 12 * t as u32..).step_by(3);
+            for (out, ((kid, kid_edge), inner)) in grandchildren
+                .iter_mut()
+                .zip(kids.into_iter().zip(kid_edges).zip(inner))
+            {
+                *out = children(kid, kid_edge, v1, inner).0;
+            }
+            grandchildren
+        })
+    }
+}
+
+/// Triangles of a level from which its split runs on every thread (the
+/// split writes more than it computes; below this, two threads gain
+/// nothing measurable over one: `scripts/bench`).
+const PARALLEL_TRIANGLES: usize = 1 << 14;
+
+/// Items per part of a parallel [`append_midpoints`] (a multiple of
+/// [`Midpoints::BATCH`]).
+const MIDPOINT_CHUNK: usize = 1 << 12;
+
+/// Appends the `K` midpoints of each item, made from the sums
+/// `sums(positions, index, item)` of their ends, in item order. In
+/// parallel, the new part is sized first and each thread fills its own
+/// slice; every midpoint is the same bits either way (see [`Midpoints`]).
+fn append_midpoints<T: Sync, const K: usize>(
+    positions: &mut Vec<Vec3>,
+    items: &[T],
+    radius: f64,
+    parallel: bool,
+    sums: impl Fn(&[Vec3], u32, &T) -> [DVec3; K] + Sync,
+) {
+    if !parallel {
+        let mut midpoints = Midpoints::new(radius);
+        for (i, item) in (0u32..).zip(items) {
+            for sum in sums(positions, i, item) {
+                midpoints.push(positions, sum);
+            }
+        }
+        midpoints.flush(positions);
+        return;
+    }
+    let old = positions.len();
+    positions.resize(old + K * items.len(), Vec3::ZERO);
+    let (known, new) = positions.split_at_mut(old);
+    let known = &*known;
+    new.par_chunks_mut(K * MIDPOINT_CHUNK)
+        .zip(items.par_chunks(MIDPOINT_CHUNK))
+        .enumerate()
+        .for_each(|(k, (out, items))| {
+            let mut sink = Slots(out.iter_mut());
+            let mut midpoints = Midpoints::new(radius);
+            let first = (k * MIDPOINT_CHUNK) as u32;
+            for (i, item) in (first..).zip(items) {
+                for sum in sums(known, i, item) {
+                    midpoints.push(&mut sink, sum);
                 }
-                grandchildren
-            })
-            .collect()
+            }
+            midpoints.flush(&mut sink);
+        });
+}
+
+/// A slice filled in order through [`Extend`] (the parallel parts of
+/// [`append_midpoints`]; each is given exactly as many points as it holds).
+struct Slots<'a>(std::slice::IterMut<'a, Vec3>);
+
+impl Extend<Vec3> for Slots<'_> {
+    fn extend<I: IntoIterator<Item = Vec3>>(&mut self, points: I) {
+        // Points first: a zip stops at the first `None`, and only the
+        // points run out (the slots are as many as the points asked for).
+        for (p, slot) in points.into_iter().zip(&mut self.0) {
+            *slot = p;
+        }
     }
 }
 
@@ -320,7 +438,7 @@ impl Midpoints {
     /// it is appended to `positions` by this call or a later one (at the
     /// latest by [`Self::flush`]), in the order asked.
     #[inline]
-    fn push(&mut self, positions: &mut Vec<Vec3>, sum: DVec3) {
+    fn push(&mut self, positions: &mut impl Extend<Vec3>, sum: DVec3) {
         let i = self.len % Self::BATCH;
         if let (Some(x), Some(y), Some(z)) =
             (self.x.get_mut(i), self.y.get_mut(i), self.z.get_mut(i))
@@ -334,7 +452,7 @@ impl Midpoints {
     }
 
     /// Appends every midpoint asked for so far.
-    fn flush(&mut self, positions: &mut Vec<Vec3>) {
+    fn flush(&mut self, positions: &mut impl Extend<Vec3>) {
         let r = self.radius;
         let [mut ox, mut oy, mut oz] = [[0f32; Self::BATCH]; 3];
         // The whole column, whatever its fill: fixed-length loops vectorise.
@@ -517,12 +635,23 @@ impl EdgeTable {
 
 /// The 1-to-4 split of `triangles`, whose midpoints are vertex
 /// `vertex_count + e` for edge `e` of `table`.
-fn split_triangles(triangles: &[[u32; 3]], table: &EdgeTable, vertex_count: u32) -> Vec<[u32; 3]> {
-    triangles
-        .iter()
-        .zip(&table.tri_edges)
-        .flat_map(|(&tri, &te)| children(tri, te, vertex_count, 0).0)
-        .collect()
+fn split_triangles(
+    triangles: &[[u32; 3]],
+    table: &EdgeTable,
+    vertex_count: u32,
+    parallel: bool,
+) -> Vec<[u32; 3]> {
+    let four = |(&tri, &te): (&[u32; 3], &[u32; 3])| children(tri, te, vertex_count, 0).0;
+    let out: Vec<[[u32; 3]; 4]> = if parallel {
+        triangles
+            .par_iter()
+            .zip(&table.tri_edges)
+            .map(four)
+            .collect()
+    } else {
+        triangles.iter().zip(&table.tri_edges).map(four).collect()
+    };
+    out.into_flattened()
 }
 
 #[cfg(test)]
@@ -610,7 +739,8 @@ mod tests {
             pushed.push(push_to_sphere(sum, sum * 0.5, r));
             flat.push((sum * 0.5).as_vec3());
         }
-        let triangles = split_triangles(&mesh.triangles, &table, mesh.positions.len() as u32);
+        let triangles =
+            split_triangles(&mesh.triangles, &table, mesh.positions.len() as u32, false);
         let new_vertices = mesh.positions.len() as u32..pushed.len() as u32;
         SplitStep {
             split: TriMesh {
@@ -634,6 +764,40 @@ mod tests {
             .map(|p| p.to_array().map(f32::to_bits))
             .collect();
         (positions, &mesh.triangles)
+    }
+
+    #[test]
+    fn parallel_splits_give_the_serial_bits() {
+        let pool = |threads| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+        };
+        for base in Base::ALL {
+            let faces = platonic(base, 1.0).triangles.len();
+            // The first level whose last two splits (made together from
+            // level L − 2) run in parallel, and one before it.
+            let parallel = (2..12)
+                .find(|&l| faces << (2 * (l - 2)) >= PARALLEL_TRIANGLES)
+                .unwrap();
+            for level in [parallel - 1, parallel] {
+                let serial = crate::parallel::serially(|| split_sphere(base, level, 1.25));
+                for threads in [2, 3] {
+                    let par = pool(threads).install(|| split_sphere(base, level, 1.25));
+                    assert!(
+                        bits(&serial) == bits(&par),
+                        "{base:?} level {level}, {threads} threads"
+                    );
+                }
+            }
+        }
+        let mesh = split_sphere(Base::Octahedron, 7, 1.0);
+        assert!(mesh.triangles.len() >= PARALLEL_TRIANGLES);
+        let serial = crate::parallel::serially(|| split_step(&mesh, 1.0).unwrap());
+        let par = pool(2).install(|| split_step(&mesh, 1.0).unwrap());
+        assert!(bits(&serial.pushed) == bits(&par.pushed));
+        assert!(bits(&serial.split) == bits(&par.split));
     }
 
     #[test]

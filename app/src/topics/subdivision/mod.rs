@@ -32,9 +32,13 @@ use crate::worker::{Checkpoint, LatestWorker};
 
 pub use stencil::mirror_index;
 
-/// Results up to this many faces are computed on the UI thread at once
-/// (a few milliseconds), so edits update the surface while dragging.
-const SYNC_FACES: u64 = 120_000;
+/// Results up to this many faces are computed on the UI thread at once, so
+/// edits update the surface while dragging: what both cores of a 2-core
+/// machine do in about 16 ms (`edit_to_surface_large` in the subdivision
+/// benchmark: prepare, refine with kept buffers, the plain mesh and its
+/// normals took 14.2 ms for the torus's 160,000 faces, 9.4 ms for the
+/// cube's 98,304).
+const SYNC_FACES: u64 = 160_000;
 /// Results above this many quads (twice as many triangles) are drawn from
 /// shared vertices: smooth, without the wireframe (see
 /// [`crate::viewport::EXPANDED_UP_TO`]).
@@ -1021,7 +1025,7 @@ impl Topic for SubdivisionTopic {
                         ui.label(note);
                     }
                     if self.compare_built.is_none() {
-                        ui.label("The comparison is drawn up to 120,000 faces; lower the level.");
+                        ui.label("The comparison is drawn up to 160,000 faces; lower the level.");
                     }
                     self.viewport_ui(ui, cx, true)
                 })

@@ -8,10 +8,12 @@
 
 use std::ops::RangeInclusive;
 
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::layout::check_valence;
 use super::{AnalysisError, local_matrix, spectrum};
+use crate::parallel;
 use crate::subdivision::Params;
 use crate::subdivision::rules::{MAX_RULE_VALENCE, Preset, RuleSet, exam_rule};
 
@@ -242,24 +244,31 @@ pub fn sweep(
     if !(1..=MAX_SAMPLES).contains(&samples) {
         return Err(SweepError::Samples(samples).into());
     }
-    (0..samples)
-        .map(|i| {
-            let t = if samples == 1 {
-                0.0
-            } else {
-                i as f64 / (samples - 1) as f64
-            };
-            let value = lo + (hi - lo) * t;
-            let p = parameter.apply(params, valence, value)?;
-            let [_, l1, l2, l3] = spectrum(&local_matrix(valence, &p)?)?.leading();
-            Ok(SweepSample {
-                value,
-                lambda1: l1.pair(),
-                lambda2: l2.pair(),
-                lambda3_modulus: l3.modulus,
-            })
+    let sample = |i: usize| {
+        let t = if samples == 1 {
+            0.0
+        } else {
+            i as f64 / (samples - 1) as f64
+        };
+        let value = lo + (hi - lo) * t;
+        let p = parameter.apply(params, valence, value)?;
+        let [_, l1, l2, l3] = spectrum(&local_matrix(valence, &p)?)?.leading();
+        Ok(SweepSample {
+            value,
+            lambda1: l1.pair(),
+            lambda2: l2.pair(),
+            lambda3_modulus: l3.modulus,
         })
-        .collect()
+    };
+    // Each sample is a whole analysis (about a millisecond): on every
+    // thread from two samples on. The first error in sample order is the
+    // one reported, as serially.
+    let results: Vec<Result<SweepSample, AnalysisError>> = if parallel::worth_it(samples, 2) {
+        (0..samples).into_par_iter().map(sample).collect()
+    } else {
+        (0..samples).map(sample).collect()
+    };
+    results.into_iter().collect()
 }
 
 #[cfg(test)]
@@ -269,6 +278,24 @@ mod tests {
     use super::*;
     use crate::subdivision::Scheme;
     use crate::subdivision::analysis::test_support::params;
+
+    #[test]
+    fn a_parallel_sweep_gives_the_serial_bits() {
+        let exam = params(Scheme::Interpolating, Preset::Exam);
+        let two = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        for (valence, parameter) in [
+            (5, SweepParameter::Tension),
+            (7, SweepParameter::ExamFarWeight),
+        ] {
+            let run = || sweep(valence, &exam, parameter, -0.5..=1.5, 33);
+            let serial = crate::parallel::serially(run);
+            let par = two.install(run);
+            assert_eq!(format!("{serial:?}"), format!("{par:?}"));
+        }
+    }
 
     #[test]
     fn sweeps_vary_the_chosen_parameter() {
