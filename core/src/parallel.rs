@@ -5,7 +5,7 @@
 //! when more than one thread is available, a parallel one on rayon. Both
 //! compute every value with the same arithmetic in the same order, so the
 //! results are the same bits; tests compare the two by running the step in
-//! a one-thread pool ([`rayon::ThreadPool::install`]), where [`worth_it`] is
+//! a one-thread pool ([`rayon::ThreadPool::install`]), where `worth_it` is
 //! false and the serial path runs.
 //!
 //! Results written by index from parallel work go through [`Scatter`]: a
