@@ -8,7 +8,7 @@
 //! a one-thread pool ([`rayon::ThreadPool::install`]), where `worth_it` is
 //! false and the serial path runs.
 //!
-//! Results written by index from parallel work go through [`Scatter`]: a
+//! Results written by index from parallel work go through `Scatter`: a
 //! step that writes each index exactly once (an edge at its representative
 //! half-edge, say) stores into atomic cells, and one parallel pass copies
 //! them out.
