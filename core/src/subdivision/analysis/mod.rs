@@ -46,7 +46,7 @@
 //! (all rows come from interior vertices, the patch's own boundary is outside
 //! the neighbourhood): old vertices kept, edge points `b(u + w) + a(s_u + s_w)`,
 //! face points the tensor product with the points beyond each corner, those
-//! beyond `p` made by the [`RuleSet`]'s straight and diagonal stencils
+//! beyond `p` made by the [`RuleSet`](crate::subdivision::RuleSet)'s straight and diagonal stencils
 //! counted from the edge or face in question; Catmull–Clark's face, edge and
 //! vertex rules. A test checks `S` against `step` itself by linearity.
 //!
