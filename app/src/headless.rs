@@ -139,6 +139,18 @@ pub fn wgpu_setup() -> egui_wgpu::WgpuSetup {
         .instance_descriptor
         .backends
         .remove(wgpu::Backends::BROWSER_WEBGPU);
+    // Debug builds name every GPU object (`InstanceFlags::DEBUG`, through
+    // vkSetDebugUtilsObjectNameEXT). The Vulkan loader of Debian 13 (1.4.309)
+    // and Fedora 42 (1.4.313) crashes in that call now and then when devices
+    // are made on several threads at once, as the parallel screenshot tests
+    // do (seen with Mesa 25.0.7's lavapipe; wgpu issue 5270). Names are only
+    // for GPU debuggers: `WGPU_DEBUG=1` asks for them.
+    if std::env::var_os("WGPU_DEBUG").is_none() {
+        setup
+            .instance_descriptor
+            .flags
+            .remove(wgpu::InstanceFlags::DEBUG);
+    }
     let choice = AdapterChoice::from_env();
     setup.native_adapter_selector = Some(std::sync::Arc::new(move |adapters, _surface| {
         choice.pick(adapters, wgpu::Adapter::get_info).cloned()

@@ -68,10 +68,20 @@ pub fn name_adapter_once(render_state: Option<&egui_wgpu::RenderState>) {
 /// [`snapshot_options`]). A mismatch fails at once and says plainly where
 /// it was rendered, how many pixels differ and where the diff image is, so
 /// a contributor can tell a rasteriser's difference from a regression.
+///
+/// A picture written anew (`UPDATE_SNAPSHOTS=1`, or a first recording) is
+/// recompressed losslessly with [`optimise_png`].
 #[track_caller]
 pub fn snapshot<S>(harness: &mut Harness<'_, S>, name: impl Into<String>) {
     let name = name.into();
-    if let Err(error) = harness.try_snapshot_options(&name, &snapshot_options()) {
+    let path = snapshot_dir().join(format!("{name}.png"));
+    let modified = |path: &std::path::Path| std::fs::metadata(path).and_then(|m| m.modified()).ok();
+    let before = modified(&path);
+    let result = harness.try_snapshot_options(&name, &snapshot_options());
+    if result.is_ok() && modified(&path) != before {
+        optimise_png(&path);
+    }
+    if let Err(error) = result {
         let (adapter, software) = ADAPTER
             .get()
             .cloned()
@@ -90,6 +100,20 @@ pub fn snapshot<S>(harness: &mut Harness<'_, S>, name: impl Into<String>) {
             "snapshot {name} differs, rendered on {adapter}: {error}\n\
              The diff image is tests/snapshots/{name}.diff.png. {hint}"
         );
+    }
+}
+
+/// Recompresses the PNG at `path` in place, losslessly (oxipng: the same
+/// pixels in about half the bytes of the image crate's files; the snapshot
+/// comparison decodes both alike). Fails the test if the file cannot be
+/// read or written.
+#[track_caller]
+pub fn optimise_png(path: &std::path::Path) {
+    let options = oxipng::Options::from_preset(2);
+    let out = oxipng::OutFile::from_path(path.to_path_buf());
+    if let Err(error) = oxipng::optimize(&oxipng::InFile::Path(path.to_path_buf()), &out, &options)
+    {
+        panic!("could not recompress {}: {error}", path.display());
     }
 }
 
