@@ -10,14 +10,12 @@ use gfxlab::{AppState, GfxApp};
 /// Size of the full-window screenshots: big enough for all three panels.
 pub const WINDOW_SIZE: egui::Vec2 = egui::vec2(1100.0, 700.0);
 
-/// Snapshot comparison used by every screenshot test.
-///
-/// - `threshold(0.0)`: rendering here is on Mesa's lavapipe (a CPU
-///   rasteriser), which gave byte-identical images across runs, serial and
-///   parallel, so no per-pixel colour tolerance is needed.
-/// - `max_failed_pixels(0)`: for the same reason no pixel may differ; any
-///   change to the UI or the viewport shows up and must be re-recorded on
-///   purpose (`UPDATE_SNAPSHOTS=1`).
+/// Snapshot comparison used by every screenshot test: exact. On the
+/// reference rasteriser ([`REFERENCE_DRIVER`]'s lavapipe, byte-identical
+/// across runs, serial and parallel) that is the whole test; any change to
+/// the UI or the viewport shows up and must be re-recorded on purpose
+/// (`UPDATE_SNAPSHOTS=1`). On another adapter [`snapshot`] measures a
+/// mismatch against [`OTHER_RASTERISER`].
 pub fn snapshot_options() -> SnapshotOptions {
     SnapshotOptions::new()
         .threshold(0.0)
@@ -43,8 +41,114 @@ pub fn app_builder(size: egui::Vec2) -> egui_kittest::HarnessBuilder<GfxApp> {
         .wgpu_setup(gfxlab::headless::wgpu_setup())
 }
 
-/// The adapter the screenshot tests of this program render on, in words.
-static ADAPTER: std::sync::OnceLock<(String, bool)> = std::sync::OnceLock::new();
+/// The rasteriser the reference pictures are recorded on: Mesa's lavapipe
+/// of Debian 12 (its adapter's `driver_info` starts with this).
+pub const REFERENCE_DRIVER: &str = "Mesa 22.3.6";
+
+/// How far a frame may be from its recorded picture (tests/README.md has
+/// the measurements behind it).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Tolerance {
+    /// On the reference rasteriser: not one pixel may differ.
+    Exact,
+    /// On any other adapter: each channel of each pixel within `levels`
+    /// (of 255) of the recorded one, and at most `per_million` of the
+    /// pixels different at all. A moved line, a changed label or a colour
+    /// changed by more than `levels` still fails.
+    Rasteriser { levels: u8, per_million: u64 },
+}
+
+/// The tolerance on an adapter other than the reference one. Mesa 25.0.7's
+/// lavapipe (Debian 13) differed from the reference in 43 of 113 pictures,
+/// by at most 2 levels, in at most 192 pixels of 700,000 (274 a million).
+pub const OTHER_RASTERISER: Tolerance = Tolerance::Rasteriser {
+    levels: 2,
+    per_million: 1_000,
+};
+
+impl Tolerance {
+    /// The tolerance for frames drawn on the adapter `info` describes.
+    pub fn for_adapter(info: &egui_wgpu::wgpu::AdapterInfo) -> Tolerance {
+        if info.device_type == egui_wgpu::wgpu::DeviceType::Cpu
+            && info.driver_info.starts_with(REFERENCE_DRIVER)
+        {
+            Tolerance::Exact
+        } else {
+            OTHER_RASTERISER
+        }
+    }
+}
+
+/// How a frame differs from its recorded picture.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Difference {
+    /// Pixels with any channel different.
+    pub pixels: u64,
+    /// Of those, pixels with a channel more than the tolerance's levels off
+    /// (all of them under [`Tolerance::Exact`]).
+    pub beyond: u64,
+    /// The largest difference of any channel, in levels of 255.
+    pub largest: u8,
+    /// Pixels in the picture.
+    pub of: u64,
+}
+
+/// Compares `frame` with `recorded` under `tolerance`: `Ok` when it is
+/// within, else how it differs. Pictures of different sizes differ in
+/// every pixel.
+pub fn compare(
+    recorded: &image::RgbaImage,
+    frame: &image::RgbaImage,
+    tolerance: Tolerance,
+) -> Result<(), Difference> {
+    let of = u64::from(recorded.width()) * u64::from(recorded.height());
+    if recorded.dimensions() != frame.dimensions() {
+        return Err(Difference {
+            pixels: of,
+            beyond: of,
+            largest: u8::MAX,
+            of,
+        });
+    }
+    let levels = match tolerance {
+        Tolerance::Exact => 0,
+        Tolerance::Rasteriser { levels, .. } => levels,
+    };
+    let mut difference = Difference {
+        pixels: 0,
+        beyond: 0,
+        largest: 0,
+        of,
+    };
+    for (a, b) in recorded.pixels().zip(frame.pixels()) {
+        let largest =
+            a.0.iter()
+                .zip(b.0)
+                .map(|(x, y)| x.abs_diff(y))
+                .max()
+                .unwrap_or(0);
+        if largest > 0 {
+            difference.pixels += 1;
+            difference.largest = difference.largest.max(largest);
+            if largest > levels {
+                difference.beyond += 1;
+            }
+        }
+    }
+    let allowed = match tolerance {
+        Tolerance::Exact => 0,
+        Tolerance::Rasteriser { per_million, .. } => of * per_million / 1_000_000,
+    };
+    if difference.beyond == 0 && difference.pixels <= allowed {
+        Ok(())
+    } else {
+        Err(difference)
+    }
+}
+
+/// The adapter the screenshot tests of this program render on, in words,
+/// and the tolerance its frames are compared with.
+static ADAPTER: std::sync::OnceLock<(String, Tolerance)> = std::sync::OnceLock::new();
 
 /// Names the adapter the screenshot tests render on, once per test
 /// program, past the test runner's capture of output.
@@ -54,12 +158,24 @@ pub fn name_adapter_once(render_state: Option<&egui_wgpu::RenderState>) {
             use std::io::Write as _;
             let info = render_state.adapter.get_info();
             let named = gfxlab::headless::describe(&info);
+            let tolerance = Tolerance::for_adapter(&info);
+            let compared = match tolerance {
+                Tolerance::Exact => "the reference rasteriser: compared exactly".to_owned(),
+                Tolerance::Rasteriser {
+                    levels,
+                    per_million,
+                } => format!(
+                    "not the reference rasteriser (lavapipe of {REFERENCE_DRIVER}): \
+                     pixels may differ by {levels} levels, {per_million} in a million"
+                ),
+            };
             let _ = writeln!(
                 std::io::stderr(),
-                "screenshot tests render on: {named} (choose another with {})",
+                "screenshot tests render on: {named} {} (choose another with {}); {compared}",
+                info.driver_info,
                 gfxlab::headless::ADAPTER_ENV
             );
-            (named, info.device_type == egui_wgpu::wgpu::DeviceType::Cpu)
+            (named, tolerance)
         });
     }
 }
@@ -81,26 +197,48 @@ pub fn snapshot<S>(harness: &mut Harness<'_, S>, name: impl Into<String>) {
     if result.is_ok() && modified(&path) != before {
         optimise_png(&path);
     }
-    if let Err(error) = result {
-        let (adapter, software) = ADAPTER
-            .get()
-            .cloned()
-            .unwrap_or_else(|| ("an adapter not named".to_owned(), false));
-        let hint = if software {
-            "The reference images are recorded on lavapipe, so this is a change to \
-             the picture: look at the diff image, and if the change is intended \
-             re-record with UPDATE_SNAPSHOTS=1."
-        } else {
-            "The reference images are recorded on Mesa's lavapipe; this adapter is \
-             not a software rasteriser, so the difference may be its rasterisation \
-             and not your change. Install lavapipe (mesa-vulkan-drivers) and run \
-             with GFXLAB_ADAPTER=cpu to tell the two apart."
-        };
-        panic!(
-            "snapshot {name} differs, rendered on {adapter}: {error}\n\
-             The diff image is tests/snapshots/{name}.diff.png. {hint}"
-        );
+    let Err(error) = result else { return };
+    let (adapter, tolerance) = ADAPTER
+        .get()
+        .cloned()
+        .unwrap_or_else(|| ("an adapter not named".to_owned(), Tolerance::Exact));
+    // Off the reference rasteriser, the frame (kittest wrote it beside the
+    // recorded picture) is measured against the tolerance.
+    let new_path = snapshot_dir().join(format!("{name}.new.png"));
+    let measured = match (image::open(&path), image::open(&new_path)) {
+        (Ok(recorded), Ok(frame)) => {
+            Some(compare(&recorded.to_rgba8(), &frame.to_rgba8(), tolerance))
+        }
+        _ => None,
+    };
+    if tolerance != Tolerance::Exact && measured == Some(Ok(())) {
+        for extra in ["new", "diff"] {
+            let _ = std::fs::remove_file(snapshot_dir().join(format!("{name}.{extra}.png")));
+        }
+        return;
     }
+    let how = match measured {
+        Some(Err(d)) => format!(
+            " {} of {} pixels differ, {} by more than the tolerance, by up to {} levels.",
+            d.pixels, d.of, d.beyond, d.largest
+        ),
+        _ => String::new(),
+    };
+    let hint = if tolerance == Tolerance::Exact {
+        "The reference images are recorded on this rasteriser, so this is a change \
+         to the picture: look at the diff image, and if the change is intended \
+         re-record with UPDATE_SNAPSHOTS=1."
+    } else {
+        "The reference images are recorded on Mesa's lavapipe of Debian 12; this \
+         adapter differs from it beyond what another lavapipe was measured to, so \
+         the difference may be its rasterisation and not your change. Install \
+         lavapipe (mesa-vulkan-drivers) and run with GFXLAB_ADAPTER=cpu to tell \
+         the two apart."
+    };
+    panic!(
+        "snapshot {name} differs, rendered on {adapter}: {error}{how}\n\
+         The diff image is tests/snapshots/{name}.diff.png. {hint}"
+    );
 }
 
 /// Recompresses the PNG at `path` in place, losslessly (oxipng: the same

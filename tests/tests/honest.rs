@@ -1,9 +1,10 @@
 //! The snapshot comparison still catches what matters: a one-pixel line
 //! moved by a pixel, a label's text changed, a colour changed. Each change
 //! is made to a recorded picture (`ray_preset_outside.png`) and compared
-//! with the picture as recorded, under the same options as every test.
+//! with the picture as recorded, under the same options as every test, and
+//! under the tolerance for other rasterisers.
 
-use gfxlab_tests::snapshot_options;
+use gfxlab_tests::{OTHER_RASTERISER, Tolerance, compare, snapshot_options};
 
 /// The reference, copied to a folder of this test's own so no recorded
 /// picture is ever written.
@@ -40,6 +41,10 @@ fn a_changed_frame_fails_the_comparison() {
         moved.put_pixel(x, 280, *image.get_pixel(x, 279));
     }
     assert!(differs(&moved, &options), "a line moved by a pixel");
+    assert!(
+        !within(&image, &moved),
+        "a line moved by a pixel, other rasteriser"
+    );
 
     // A label's text changed: the "t1 = 3" label's pixels blanked.
     let mut relabelled = image.clone();
@@ -50,6 +55,10 @@ fn a_changed_frame_fails_the_comparison() {
         }
     }
     assert!(differs(&relabelled, &options), "a label changed");
+    assert!(
+        !within(&image, &relabelled),
+        "a label changed, other rasteriser"
+    );
 
     // A colour changed slightly: the sphere's fill one step bluer.
     let mut recoloured = image.clone();
@@ -63,5 +72,66 @@ fn a_changed_frame_fails_the_comparison() {
     assert!(
         differs(&recoloured, &options),
         "a colour changed by one step"
+    );
+    // Off the reference rasteriser one step is within the tolerance for a
+    // few scattered pixels (other rasterisers round that much), but not on
+    // a whole region (1,500 pixels, three times what it allows here); three
+    // steps are beyond it anywhere.
+    assert!(
+        !within(&image, &recoloured),
+        "a region one step off, other rasteriser"
+    );
+    let mut three = image.clone();
+    for y in 250..300 {
+        for x in 230..260 {
+            let mut p = *image.get_pixel(x, y);
+            p.0[2] = p.0[2].saturating_add(3);
+            three.put_pixel(x, y, p);
+        }
+    }
+    assert!(!within(&image, &three), "a colour changed by three steps");
+}
+
+fn within(recorded: &image::RgbaImage, frame: &image::RgbaImage) -> bool {
+    compare(recorded, frame, OTHER_RASTERISER).is_ok()
+}
+
+#[test]
+fn the_other_rasteriser_tolerance_is_what_was_measured() {
+    let (image, _) = reference();
+    assert_eq!(compare(&image, &image, Tolerance::Exact), Ok(()));
+    // What Mesa 25.0.7's lavapipe did to the reference pictures at most:
+    // 192 pixels of 700,000 off by one level (here in an 880 × 560 frame,
+    // the same share), passes; twice the pixels allowed does not.
+    let (w, h) = image.dimensions();
+    let of = u64::from(w) * u64::from(h);
+    let scatter = |count: u64, by: u8| {
+        let mut changed = image.clone();
+        for k in 0..count {
+            let i = (k * 7919) % of;
+            let p = changed.get_pixel_mut((i % u64::from(w)) as u32, (i / u64::from(w)) as u32);
+            p.0[1] = if p.0[1] >= by {
+                p.0[1] - by
+            } else {
+                p.0[1] + by
+            };
+        }
+        changed
+    };
+    let measured = of * 192 / 700_000;
+    assert!(within(&image, &scatter(measured, 1)));
+    assert!(within(&image, &scatter(measured, 2)));
+    assert!(
+        !within(&image, &scatter(2 * of / 1_000, 1)),
+        "beyond 1,000 a million"
+    );
+    assert_eq!(
+        compare(&image, &scatter(10, 5), OTHER_RASTERISER),
+        Err(gfxlab_tests::Difference {
+            pixels: 10,
+            beyond: 10,
+            largest: 5,
+            of,
+        })
     );
 }

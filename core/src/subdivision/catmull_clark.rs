@@ -57,7 +57,7 @@ pub(crate) fn step_into(
             .enumerate()
             .with_min_len(1 << 12)
             .for_each_init(Vec::new, |ring, (p, np)| {
-                *np = vertex_point(mesh, faces, p, ring)
+                *np = vertex_point(mesh, faces, p, ring);
             });
     } else {
         if mesh.quads {
