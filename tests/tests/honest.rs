@@ -75,7 +75,7 @@ fn a_changed_frame_fails_the_comparison() {
     );
     // Off the reference rasteriser one step is within the tolerance for a
     // few scattered pixels (other rasterisers round that much), but not on
-    // a whole region (1,500 pixels, three times what it allows here); three
+    // a whole region (1,500 pixels, twice the 770 it allows here); three
     // steps are beyond it anywhere.
     assert!(
         !within(&image, &recoloured),
@@ -101,7 +101,7 @@ fn the_other_rasteriser_tolerance_is_what_was_measured() {
     let (image, _) = reference();
     assert_eq!(compare(&image, &image, Tolerance::Exact), Ok(()));
     // What Mesa 25.0.7's lavapipe did to the reference pictures at most:
-    // 192 pixels of 700,000 off by one level (here in an 880 × 560 frame,
+    // 192 pixels of 700,000 off by one level (here in a 1100 × 700 frame,
     // the same share), passes; twice the pixels allowed does not.
     let (w, h) = image.dimensions();
     let of = u64::from(w) * u64::from(h);
