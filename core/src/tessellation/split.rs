@@ -339,10 +339,12 @@ impl Level {
     }
 }
 
-/// Triangles of a level from which its split runs on every thread (the
-/// split writes more than it computes; below this, two threads gain
-/// nothing measurable over one: `scripts/bench`).
-const PARALLEL_TRIANGLES: usize = 1 << 14;
+/// Triangles of a level from which its split runs on every thread. The
+/// split writes far more than it computes, so two threads gain little: the
+/// level-8 icosphere's last two splits (from 81,920 triangles) 1.2–1.3×;
+/// from 20,480 (level 7's) they were slower than one thread (0.91–0.95×),
+/// so those stay serial (`scripts/bench`).
+const PARALLEL_TRIANGLES: usize = 1 << 16;
 
 /// Items per part of a parallel [`append_midpoints`] (a multiple of
 /// [`Midpoints::BATCH`]).
