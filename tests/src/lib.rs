@@ -185,38 +185,40 @@ pub fn name_adapter_once(render_state: Option<&egui_wgpu::RenderState>) {
 /// it was rendered, how many pixels differ and where the diff image is, so
 /// a contributor can tell a rasteriser's difference from a regression.
 ///
-/// A picture written anew (`UPDATE_SNAPSHOTS=1`, or a first recording) is
-/// recompressed losslessly with [`optimise_png`].
+/// On an adapter other than the reference rasteriser a frame within
+/// [`OTHER_RASTERISER`] of its picture passes, and is not written even when
+/// recording, so the pictures stay the reference rasteriser's. A picture
+/// written anew (`UPDATE_SNAPSHOTS=1`, or a first recording) is recompressed
+/// losslessly with [`optimise_png`].
 #[track_caller]
 pub fn snapshot<S>(harness: &mut Harness<'_, S>, name: impl Into<String>) {
     let name = name.into();
     let path = snapshot_dir().join(format!("{name}.png"));
-    let modified = |path: &std::path::Path| std::fs::metadata(path).and_then(|m| m.modified()).ok();
-    let before = modified(&path);
-    let result = harness.try_snapshot_options(&name, &snapshot_options());
-    if result.is_ok() && modified(&path) != before {
-        optimise_png(&path);
-    }
-    let Err(error) = result else { return };
+    let frame = harness.render().unwrap_or_else(|error| {
+        panic!("snapshot {name}: the frame could not be rendered: {error}")
+    });
     let (adapter, tolerance) = ADAPTER
         .get()
         .cloned()
         .unwrap_or_else(|| ("an adapter not named".to_owned(), Tolerance::Exact));
-    // Off the reference rasteriser, the frame (kittest wrote it beside the
-    // recorded picture) is measured against the tolerance.
-    let new_path = snapshot_dir().join(format!("{name}.new.png"));
-    let measured = match (image::open(&path), image::open(&new_path)) {
-        (Ok(recorded), Ok(frame)) => {
-            Some(compare(&recorded.to_rgba8(), &frame.to_rgba8(), tolerance))
-        }
-        _ => None,
-    };
+    // Off the reference rasteriser a frame within the tolerance passes and,
+    // when recording, is not written: the references stay the reference
+    // rasteriser's.
+    let recorded = image::open(&path).ok().map(|image| image.to_rgba8());
+    let measured = recorded
+        .as_ref()
+        .map(|recorded| compare(recorded, &frame, tolerance));
     if tolerance != Tolerance::Exact && measured == Some(Ok(())) {
-        for extra in ["new", "diff"] {
-            let _ = std::fs::remove_file(snapshot_dir().join(format!("{name}.{extra}.png")));
-        }
         return;
     }
+    let modified = |path: &std::path::Path| std::fs::metadata(path).and_then(|m| m.modified()).ok();
+    let before = modified(&path);
+    let result =
+        egui_kittest::try_image_snapshot_options(&frame, name.clone(), &snapshot_options());
+    if result.is_ok() && modified(&path) != before {
+        optimise_png(&path);
+    }
+    let Err(error) = result else { return };
     let how = match measured {
         Some(Err(d)) => format!(
             " {} of {} pixels differ, {} by more than the tolerance, by up to {} levels.",
