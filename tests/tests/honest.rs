@@ -61,14 +61,7 @@ fn a_changed_frame_fails_the_comparison() {
     );
 
     // A colour changed slightly: the sphere's fill one step bluer.
-    let mut recoloured = image.clone();
-    for y in 250..300 {
-        for x in 230..260 {
-            let mut p = *image.get_pixel(x, y);
-            p.0[2] = p.0[2].saturating_add(1);
-            recoloured.put_pixel(x, y, p);
-        }
-    }
+    let recoloured = bluer(&image, 1);
     assert!(
         differs(&recoloured, &options),
         "a colour changed by one step"
@@ -81,15 +74,22 @@ fn a_changed_frame_fails_the_comparison() {
         !within(&image, &recoloured),
         "a region one step off, other rasteriser"
     );
-    let mut three = image.clone();
+    assert!(
+        !within(&image, &bluer(&image, 3)),
+        "a colour changed by three steps"
+    );
+}
+
+/// `image` with a 30 × 50 region of the sphere's fill `steps` bluer.
+fn bluer(image: &image::RgbaImage, steps: u8) -> image::RgbaImage {
+    let mut changed = image.clone();
     for y in 250..300 {
         for x in 230..260 {
-            let mut p = *image.get_pixel(x, y);
-            p.0[2] = p.0[2].saturating_add(3);
-            three.put_pixel(x, y, p);
+            let p = changed.get_pixel_mut(x, y);
+            p.0[2] = p.0[2].saturating_add(steps);
         }
     }
-    assert!(!within(&image, &three), "a colour changed by three steps");
+    changed
 }
 
 fn within(recorded: &image::RgbaImage, frame: &image::RgbaImage) -> bool {

@@ -26,12 +26,12 @@
 use glam::{Vec3, Vec3A};
 use rayon::prelude::*;
 
-use super::topology::{NONE, PARALLEL_FACES, PolyMesh, quad_next, quad_prev, size_positions};
-use crate::parallel::{self, Scatter};
+use super::topology::{NONE, PolyMesh, quad_next, quad_prev, size_positions};
+use crate::parallel::Scatter;
 
 /// One Catmull–Clark step of `mesh` into `out`; `ring` and `scatter` are
-/// work space. An all-quad mesh of at least [`PARALLEL_FACES`] faces is
-/// refined on every thread of the pool: face points, then edge points,
+/// work space. A mesh that [`PolyMesh::refines_in_parallel`] is refined
+/// on every thread of the pool: face points, then edge points,
 /// then vertex points, each pass in parallel, every point the same sum as
 /// serially.
 pub(crate) fn step_into(
@@ -43,7 +43,7 @@ pub(crate) fn step_into(
     let v_count = mesh.positions.len();
     let e_count = mesh.edge_count as usize;
     let f_count = mesh.face_count();
-    let parallel = mesh.quads && parallel::worth_it(f_count, PARALLEL_FACES);
+    let parallel = mesh.refines_in_parallel();
     mesh.refine_topology_into(out, scatter);
     size_positions(&mut out.positions, v_count + e_count + f_count, parallel);
     out.positions

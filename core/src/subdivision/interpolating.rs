@@ -62,9 +62,9 @@ use glam::{Vec3, Vec3A};
 use rayon::prelude::*;
 
 use super::rules::{RuleSet, Stencil};
-use super::topology::{NONE, PARALLEL_FACES, PolyMesh, Ring, quad_next, quad_prev, size_positions};
+use super::topology::{NONE, PolyMesh, Ring, quad_next, quad_prev, size_positions};
 use super::weights::{FaceRule, FourPoint};
-use crate::parallel::{self, Scatter};
+use crate::parallel::Scatter;
 
 /// The rule set's stencils in `f32`, looked up by valence and converted on
 /// first use (a mesh without extraordinary vertices never converts, nor
@@ -302,8 +302,8 @@ const FACE_CHUNK: usize = 1 << 12;
 
 /// One refinement step of the all-quad `mesh` into `out` (whose arrays are
 /// refilled), with `work` and `scatter` as work space, by the 4-point
-/// `rule` (its weights taken once, in `f32`). A mesh of at least
-/// [`PARALLEL_FACES`] faces is refined on every thread of the pool, in
+/// `rule` (its weights taken once, in `f32`). A mesh that
+/// [`PolyMesh::refines_in_parallel`] is refined on every thread of the pool, in
 /// parts of [`FACE_CHUNK`] faces, each with its own table of irregular
 /// vertices; every point is the same sum as serially.
 pub(crate) fn step_into(
@@ -321,7 +321,7 @@ pub(crate) fn step_into(
     let e_count = mesh.edge_count as usize;
     let f_count = mesh.face_count();
     let pos = &mesh.positions[..];
-    let parallel = parallel::worth_it(f_count, PARALLEL_FACES);
+    let parallel = mesh.refines_in_parallel();
 
     mesh.refine_topology_into(out, scatter);
     // Old vertices are kept. Serially, edge points are written by edge id

@@ -537,7 +537,7 @@ impl PolyMesh {
         let n = self.corner_vertex.len();
         let face_count = self.face_count() as u32;
         let child_vertices = (v + e + face_count) as usize;
-        let parallel = self.quads && parallel::worth_it(face_count as usize, PARALLEL_FACES);
+        let parallel = self.refines_in_parallel();
         if parallel {
             scatter.reset(e as usize);
             self.refine_quads_parallel(out, scatter);
@@ -654,6 +654,13 @@ impl PolyMesh {
                     }
                 }
             });
+    }
+
+    /// Whether a step of this mesh runs on every thread of the pool: an
+    /// all-quad mesh of at least [`PARALLEL_FACES`] faces, and more than one
+    /// thread. The connectivity and the schemes' points decide alike.
+    pub(crate) fn refines_in_parallel(&self) -> bool {
+        self.quads && parallel::worth_it(self.face_count(), PARALLEL_FACES)
     }
 
     /// The start of the child vertex of half-edge `h`'s edge (`t` its
