@@ -569,12 +569,16 @@ impl Monkey {
     fn act(&mut self) {
         // A file dialog (opened by a click that reached a "…" button after
         // all, as the layout moved) is closed unanswered: a run must not
-        // write files where the tests run.
-        if let Some(cancel) = self
-            .harness
-            .query_by_label("File name")
-            .and_then(|_| self.harness.query_by_label("Cancel"))
-        {
+        // write files where the tests run. Its Cancel is the one on the row
+        // of its "File name" (a loading file or a background build has a
+        // Cancel of its own).
+        if let Some(cancel) = self.harness.query_by_label("File name").and_then(|name| {
+            let row = name.rect().center().y;
+            self.harness.query_all_by_label("Cancel").min_by(|a, b| {
+                let off = |node: &egui_kittest::Node<'_>| (node.rect().center().y - row).abs();
+                off(a).total_cmp(&off(b))
+            })
+        }) {
             cancel.click();
             self.log("close the file dialog");
             self.step();
