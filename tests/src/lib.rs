@@ -10,6 +10,11 @@ use gfxlab::{AppState, GfxApp};
 /// Size of the full-window screenshots: big enough for all three panels.
 pub const WINDOW_SIZE: egui::Vec2 = egui::vec2(1100.0, 700.0);
 
+/// Size of a smaller window, so the pictures stay small: for tests pictured
+/// by their view alone ([`view_region`]), a view of about 370 × 370 points,
+/// and for whole-window pictures that do not need the room (the theme).
+pub const SMALL_WINDOW: egui::Vec2 = egui::vec2(860.0, 640.0);
+
 /// Snapshot comparison used by every screenshot test: exact. On the
 /// reference rasteriser ([`REFERENCE_DRIVER`]'s lavapipe, byte-identical
 /// across runs, serial and parallel) that is the whole test; any change to
@@ -193,10 +198,154 @@ pub fn name_adapter_once(render_state: Option<&egui_wgpu::RenderState>) {
 #[track_caller]
 pub fn snapshot<S>(harness: &mut Harness<'_, S>, name: impl Into<String>) {
     let name = name.into();
+    let frame = render(harness, &name);
+    compare_with_recorded(&name, &frame);
+}
+
+/// [`snapshot`] of the part `region` of the frame (in points, clipped to
+/// the window): for a test about one part of the window (a panel, the
+/// view), so the recorded picture holds only what the test is about.
+#[track_caller]
+pub fn snapshot_region<S>(
+    harness: &mut Harness<'_, S>,
+    name: impl Into<String>,
+    region: egui::Rect,
+) {
+    snapshot_regions(harness, name, &[region]);
+}
+
+/// [`snapshot`] of the parts `regions` of the frame (in points, each
+/// clipped to the window), one under the other from the left edge on the
+/// window's background colour of the first: for a test about parts that
+/// are not side by side (a bar across the top and the view under it).
+#[track_caller]
+pub fn snapshot_regions<S>(
+    harness: &mut Harness<'_, S>,
+    name: impl Into<String>,
+    regions: &[egui::Rect],
+) {
+    let name = name.into();
+    let frame = render(harness, &name);
+    let scale = harness.ctx.pixels_per_point();
+    let parts: Vec<image::RgbaImage> = regions
+        .iter()
+        .map(|&region| crop(&frame, region, scale, &name))
+        .collect();
+    let width = parts.iter().map(image::RgbaImage::width).max().unwrap_or(0);
+    let height = parts.iter().map(image::RgbaImage::height).sum();
+    assert!(width > 0, "snapshot {name}: no region to picture");
+    let background = *frame.get_pixel(0, frame.height() - 1);
+    let mut picture = image::RgbaImage::from_pixel(width, height, background);
+    let mut top = 0;
+    for part in &parts {
+        image::imageops::replace(&mut picture, part, 0, i64::from(top));
+        top += part.height();
+    }
+    compare_with_recorded(&name, &picture);
+}
+
+/// The pixels of `region` (points, `scale` pixels a point) in `frame`.
+#[track_caller]
+fn crop(frame: &image::RgbaImage, region: egui::Rect, scale: f32, name: &str) -> image::RgbaImage {
+    let window = egui::Rect::from_min_size(
+        egui::Pos2::ZERO,
+        egui::vec2(frame.width() as f32, frame.height() as f32),
+    );
+    let pixels = egui::Rect::from_min_max(
+        (region.min.to_vec2() * scale).round().to_pos2(),
+        (region.max.to_vec2() * scale).round().to_pos2(),
+    )
+    .intersect(window);
+    assert!(
+        pixels.is_positive(),
+        "snapshot {name}: the region {region:?} is outside the {window:?} pixels of the window"
+    );
+    // Whole pixels within the frame: the casts are exact.
+    image::imageops::crop_imm(
+        frame,
+        pixels.min.x as u32,
+        pixels.min.y as u32,
+        pixels.width() as u32,
+        pixels.height() as u32,
+    )
+    .to_image()
+}
+
+/// The topic's central area in the last frame: its view bar, its view and
+/// whatever sits under the view (the sphere's comparison, the stencil
+/// editor), without the side panels.
+pub fn central_region(harness: &Harness<'_, GfxApp>) -> egui::Rect {
+    harness.state().view_rect()
+}
+
+/// The view bar and the 3D view (both, side by side, when comparing): the
+/// central area down to the 3D view's bottom edge.
+#[track_caller]
+pub fn view_region(harness: &mut Harness<'_, GfxApp>) -> egui::Rect {
+    let central = central_region(harness);
+    let view = viewport_rect(harness);
+    egui::Rect::from_min_max(central.min, egui::pos2(central.max.x, view.max.y))
+}
+
+/// The central area under the 3D view: the stencil editor, or the sphere's
+/// comparison of every method.
+#[track_caller]
+pub fn under_view_region(harness: &mut Harness<'_, GfxApp>) -> egui::Rect {
+    let central = central_region(harness);
+    let view = viewport_rect(harness);
+    egui::Rect::from_min_max(egui::pos2(central.min.x, view.max.y), central.max)
+}
+
+/// The central area and the practice panel beside it: the question, the
+/// grading and what the view draws of the student's answer.
+#[track_caller]
+pub fn practice_region(harness: &Harness<'_, GfxApp>) -> egui::Rect {
+    let practice = harness
+        .state()
+        .practice_rect()
+        .expect("the practice panel is open");
+    central_region(harness).union(practice)
+}
+
+/// The controls panel: right of the central area, to the window's edge
+/// (with the practice panel closed).
+pub fn controls_region(harness: &Harness<'_, GfxApp>) -> egui::Rect {
+    let central = central_region(harness);
+    egui::Rect::from_min_max(
+        egui::pos2(central.max.x, central.min.y),
+        harness.ctx.content_rect().max,
+    )
+}
+
+/// The walkthrough bar: the step's title, text and working.
+#[track_caller]
+pub fn walkthrough_bar_region(harness: &Harness<'_, GfxApp>) -> egui::Rect {
+    harness
+        .state()
+        .walkthrough_bar_rect()
+        .expect("a walkthrough is on")
+}
+
+#[track_caller]
+fn viewport_rect(harness: &mut Harness<'_, GfxApp>) -> egui::Rect {
+    let ctx = harness.ctx.clone();
+    harness
+        .state_mut()
+        .viewport_rect(&ctx)
+        .expect("the topic drew its 3D view in the last frame")
+}
+
+#[track_caller]
+fn render<S>(harness: &mut Harness<'_, S>, name: &str) -> image::RgbaImage {
+    harness
+        .render()
+        .unwrap_or_else(|error| panic!("snapshot {name}: the frame could not be rendered: {error}"))
+}
+
+/// The comparison of [`snapshot`] and [`snapshot_region`].
+#[track_caller]
+fn compare_with_recorded(name: &str, frame: &image::RgbaImage) {
     let path = snapshot_dir().join(format!("{name}.png"));
-    let frame = harness.render().unwrap_or_else(|error| {
-        panic!("snapshot {name}: the frame could not be rendered: {error}")
-    });
     let (adapter, tolerance) = ADAPTER
         .get()
         .cloned()
@@ -207,14 +356,13 @@ pub fn snapshot<S>(harness: &mut Harness<'_, S>, name: impl Into<String>) {
     let recorded = image::open(&path).ok().map(|image| image.to_rgba8());
     let measured = recorded
         .as_ref()
-        .map(|recorded| compare(recorded, &frame, tolerance));
+        .map(|recorded| compare(recorded, frame, tolerance));
     if tolerance != Tolerance::Exact && measured == Some(Ok(())) {
         return;
     }
     let modified = |path: &std::path::Path| std::fs::metadata(path).and_then(|m| m.modified()).ok();
     let before = modified(&path);
-    let result =
-        egui_kittest::try_image_snapshot_options(&frame, name.clone(), &snapshot_options());
+    let result = egui_kittest::try_image_snapshot_options(frame, name, &snapshot_options());
     if result.is_ok() && modified(&path) != before {
         optimise_png(&path);
     }
@@ -249,7 +397,7 @@ pub fn snapshot<S>(harness: &mut Harness<'_, S>, name: impl Into<String>) {
 /// read or written.
 #[track_caller]
 pub fn optimise_png(path: &std::path::Path) {
-    let options = oxipng::Options::from_preset(2);
+    let options = oxipng::Options::from_preset(4);
     let out = oxipng::OutFile::from_path(path.to_path_buf());
     if let Err(error) = oxipng::optimize(&oxipng::InFile::Path(path.to_path_buf()), &out, &options)
     {

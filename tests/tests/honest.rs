@@ -1,8 +1,10 @@
 //! The snapshot comparison still catches what matters: a one-pixel line
 //! moved by a pixel, a label's text changed, a colour changed. Each change
-//! is made to a recorded picture (`ray_preset_outside.png`) and compared
+//! is made to a recorded picture (`ray_preset_outside.png`: the ray topic's
+//! central area, 610 × 675 pixels) and compared
 //! with the picture as recorded, under the same options as every test, and
-//! under the tolerance for other rasterisers.
+//! under the tolerance for other rasterisers. And the recorded pictures
+//! stay small enough to keep in the repository.
 
 use gfxlab_tests::{OTHER_RASTERISER, Tolerance, compare, snapshot_options};
 
@@ -32,13 +34,18 @@ fn a_changed_frame_fails_the_comparison() {
     let (image, options) = reference();
     assert!(!differs(&image, &options), "the same picture passes");
 
-    // The ray's line in the cross-section (the row at y = 280 across the
+    // The ray's line in the cross-section (the row at y = 255 across the
     // view, orange) moved down one pixel.
     let mut moved = image.clone();
-    for x in 172..470 {
-        let above = *image.get_pixel(x, 280);
-        moved.put_pixel(x, 281, above);
-        moved.put_pixel(x, 280, *image.get_pixel(x, 279));
+    assert_eq!(
+        image.get_pixel(50, 255).0,
+        [255, 170, 60, 255],
+        "the ray's line"
+    );
+    for x in 2..300 {
+        let above = *image.get_pixel(x, 255);
+        moved.put_pixel(x, 256, above);
+        moved.put_pixel(x, 255, *image.get_pixel(x, 254));
     }
     assert!(differs(&moved, &options), "a line moved by a pixel");
     assert!(
@@ -48,9 +55,9 @@ fn a_changed_frame_fails_the_comparison() {
 
     // A label's text changed: the "t1 = 3" label's pixels blanked.
     let mut relabelled = image.clone();
-    let background = *image.get_pixel(175, 60);
-    for y in 258..272 {
-        for x in 322..360 {
+    let background = *image.get_pixel(5, 35);
+    for y in 233..247 {
+        for x in 152..190 {
             relabelled.put_pixel(x, y, background);
         }
     }
@@ -68,7 +75,8 @@ fn a_changed_frame_fails_the_comparison() {
     );
     // Off the reference rasteriser one step is within the tolerance for a
     // few scattered pixels (other rasterisers round that much), but not on
-    // a whole region (1,500 pixels, twice the 770 it allows here); three
+    // a whole region (1,500 pixels, over three times the 411 it allows
+    // here); three
     // steps are beyond it anywhere.
     assert!(
         !within(&image, &recoloured),
@@ -83,8 +91,8 @@ fn a_changed_frame_fails_the_comparison() {
 /// `image` with a 30 × 50 region of the sphere's fill `steps` bluer.
 fn bluer(image: &image::RgbaImage, steps: u8) -> image::RgbaImage {
     let mut changed = image.clone();
-    for y in 250..300 {
-        for x in 230..260 {
+    for y in 225..275 {
+        for x in 60..90 {
             let p = changed.get_pixel_mut(x, y);
             p.0[2] = p.0[2].saturating_add(steps);
         }
@@ -101,8 +109,8 @@ fn the_other_rasteriser_tolerance_is_what_was_measured() {
     let (image, _) = reference();
     assert_eq!(compare(&image, &image, Tolerance::Exact), Ok(()));
     // What Mesa 25.0.7's lavapipe did to the reference pictures at most:
-    // 192 pixels of 700,000 off by one level (here in a 1100 × 700 frame,
-    // the same share), passes; twice the pixels allowed does not.
+    // 192 pixels of 700,000 off by one level (here in a 610 × 675
+    // picture, the same share), passes; twice the pixels allowed does not.
     let (w, h) = image.dimensions();
     let of = u64::from(w) * u64::from(h);
     let scatter = |count: u64, by: u8| {
@@ -133,5 +141,38 @@ fn the_other_rasteriser_tolerance_is_what_was_measured() {
             largest: 5,
             of,
         })
+    );
+}
+
+/// The recorded pictures together stay under 10 MB (tests/README.md says
+/// how: each test pictures what it is about, in a window no larger than it
+/// needs). Only the pictures count, not a failed run's diff images.
+#[test]
+fn the_recorded_pictures_stay_under_10_mb() {
+    const LIMIT: u64 = 10_000_000;
+    let mut total = 0;
+    let mut count = 0;
+    for entry in std::fs::read_dir(gfxlab_tests::snapshot_dir()).expect("tests/snapshots") {
+        let path = entry.expect("a folder entry").path();
+        let name = path
+            .file_name()
+            .and_then(|n| n.to_str())
+            .unwrap_or_default();
+        let written_by_a_run = [".diff.png", ".new.png", ".old.png"]
+            .iter()
+            .any(|end| name.ends_with(end));
+        let picture = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+        if picture && !written_by_a_run {
+            total += std::fs::metadata(&path).expect("its size").len();
+            count += 1;
+        }
+    }
+    assert!(count > 50, "only {count} pictures found");
+    assert!(
+        total < LIMIT,
+        "the {count} recorded pictures take {total} bytes, over {LIMIT}: crop the new \
+         ones to what their test is about (gfxlab_tests::snapshot_region)"
     );
 }

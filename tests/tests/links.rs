@@ -123,7 +123,8 @@ fn starting_with_a_bad_link_opens_the_usual_scene_and_says_why() {
         harness.get_by_label_contains(reason);
         harness.get_by_label_contains("This link could not be opened");
         if text.starts_with("v7") {
-            gfxlab_tests::snapshot(&mut harness, "links_future_version_notice");
+            let central = gfxlab_tests::central_region(&harness);
+            gfxlab_tests::snapshot_region(&mut harness, "links_future_version_notice", central);
         }
     }
 }

@@ -13,8 +13,9 @@ use gfxlab_core::practice::{Kind, Value};
 use gfxlab_tests::app_harness;
 
 /// Wide enough for the topic list, the controls, the practice panel and a
-/// view between them.
-const SIZE: egui::Vec2 = egui::vec2(1400.0, 820.0);
+/// view of about 450 points between them (the pictures are of the view and
+/// the practice panel).
+const SIZE: egui::Vec2 = egui::vec2(1240.0, 780.0);
 
 fn harness_on(topic: &str) -> Harness<'static, GfxApp> {
     let mut state = AppState {
@@ -86,7 +87,8 @@ fn three_snapshots(
 ) -> Harness<'static, GfxApp> {
     let mut harness = harness_on(topic);
     pose(&mut harness, kind, seed);
-    gfxlab_tests::snapshot(&mut harness, format!("practice_{topic}_question"));
+    let region = gfxlab_tests::practice_region(&harness);
+    gfxlab_tests::snapshot_region(&mut harness, format!("practice_{topic}_question"), region);
 
     let mut answers = typed_answers(&mut harness);
     wrong_text.clone_into(&mut answers[wrong]);
@@ -103,11 +105,13 @@ fn three_snapshots(
             .is_some(),
         "the panel names the step: {first_wrong}"
     );
-    gfxlab_tests::snapshot(&mut harness, format!("practice_{topic}_wrong"));
+    let region = gfxlab_tests::practice_region(&harness);
+    gfxlab_tests::snapshot_region(&mut harness, format!("practice_{topic}_wrong"), region);
 
     harness.get_by_label("Show working").click();
     harness.run();
-    gfxlab_tests::snapshot(&mut harness, format!("practice_{topic}_working"));
+    let region = gfxlab_tests::practice_region(&harness);
+    gfxlab_tests::snapshot_region(&mut harness, format!("practice_{topic}_working"), region);
     harness
 }
 
@@ -280,13 +284,15 @@ fn a_face_point_question_shows_its_net_then_the_new_point_beside_the_students() 
             .topic::<SubdivisionTopic>()
             .shows_practice_points()
     );
-    gfxlab_tests::snapshot(&mut harness, "practice_subdivision_net_question");
+    let region = gfxlab_tests::practice_region(&harness);
+    gfxlab_tests::snapshot_region(&mut harness, "practice_subdivision_net_question", region);
     // The midpoint of the face, a common slip: the heights are left out.
     type_in(&mut harness, &["1.5, 0, 1.5".to_owned()]);
     check(&mut harness);
     harness.get_by_label("Show working").click();
     harness.run();
-    gfxlab_tests::snapshot(&mut harness, "practice_subdivision_net_working");
+    let region = gfxlab_tests::practice_region(&harness);
+    gfxlab_tests::snapshot_region(&mut harness, "practice_subdivision_net_working", region);
     // Closing the panel brings the mesh back.
     harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::P);
     harness.run();
@@ -358,5 +364,6 @@ fn a_uv_question_hides_the_sphere_then_draws_the_students_beside_it() {
         }
     );
     assert!(attempt.mesh.is_some());
-    gfxlab_tests::snapshot(&mut harness, "practice_sphere_uv_working");
+    let region = gfxlab_tests::practice_region(&harness);
+    gfxlab_tests::snapshot_region(&mut harness, "practice_sphere_uv_working", region);
 }

@@ -28,7 +28,8 @@ fn preset_snapshot(preset: Preset) {
         .intersection()
         .expect("a valid preset");
     assert_eq!(result.case, preset.expected_case(), "{preset:?}");
-    gfxlab_tests::snapshot(&mut harness, format!("ray_preset_{}", preset.id()));
+    let central = gfxlab_tests::central_region(&harness);
+    gfxlab_tests::snapshot_region(&mut harness, format!("ray_preset_{}", preset.id()), central);
 }
 
 #[test]
@@ -63,7 +64,8 @@ fn preset_tangent() {
             .expect("valid")
             .tangent
     );
-    gfxlab_tests::snapshot(&mut harness, "ray_preset_tangent");
+    let central = gfxlab_tests::central_region(&harness);
+    gfxlab_tests::snapshot_region(&mut harness, "ray_preset_tangent", central);
 }
 
 #[test]
@@ -88,7 +90,11 @@ fn precision_explorer() {
     harness.run();
     harness.get_by_label("Precision explorer").click();
     harness.run();
-    gfxlab_tests::snapshot(&mut harness, "ray_precision_explorer");
+    // The explorer: the controls panel from its heading down.
+    let heading = harness.get_by_label("Precision explorer").rect();
+    let mut explorer = gfxlab_tests::controls_region(&harness);
+    explorer.min.y = heading.min.y - 8.0;
+    gfxlab_tests::snapshot_region(&mut harness, "ray_precision_explorer", explorer);
 }
 
 #[test]
@@ -132,7 +138,8 @@ fn dragging_the_eye_into_the_sphere_flips_the_case_to_inside() {
     let hit = result.hit.expect("an inside hit");
     // Inward normal: it points back against the ray.
     assert!(hit.normal.dot(app.topic::<RayTopic>().query().direction) < 0.0);
-    gfxlab_tests::snapshot(&mut harness, "ray_eye_dragged_inside");
+    let central = gfxlab_tests::central_region(&harness);
+    gfxlab_tests::snapshot_region(&mut harness, "ray_eye_dragged_inside", central);
 
     // One undo step takes the whole drag back.
     harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);

@@ -4,7 +4,7 @@ use gfxlab::AppState;
 use gfxlab::state::sphere::{SphereState, Stage};
 use gfxlab::topics::sphere::SphereTopic;
 use gfxlab_core::tessellation::{Base, Method, SphereSpec};
-use gfxlab_tests::{WINDOW_SIZE, app_harness};
+use gfxlab_tests::{SMALL_WINDOW, app_harness};
 
 fn sphere_state(method: Method, budget: u64) -> AppState {
     AppState {
@@ -19,7 +19,7 @@ fn sphere_state(method: Method, budget: u64) -> AppState {
 }
 
 fn method_snapshot(method: Method) {
-    let mut harness = app_harness(sphere_state(method, 2000), WINDOW_SIZE);
+    let mut harness = app_harness(sphere_state(method, 2000), SMALL_WINDOW);
     harness.run();
     let topic = harness.state().topic::<SphereTopic>();
     let spec = topic.current_spec().expect("2000 fits every method");
@@ -27,7 +27,8 @@ fn method_snapshot(method: Method) {
     let shown = topic.shown.as_ref().expect("a mesh is shown");
     assert_eq!(shown.metrics.faces, spec.triangle_count());
     assert_eq!(shown.metrics.euler, 2);
-    gfxlab_tests::snapshot(&mut harness, format!("sphere_{}", method.id()));
+    let view = gfxlab_tests::view_region(&mut harness);
+    gfxlab_tests::snapshot_region(&mut harness, format!("sphere_{}", method.id()), view);
 }
 
 macro_rules! method_tests {
@@ -63,7 +64,7 @@ method_tests!(
 fn stepping_back_shows_the_split_before_the_push() {
     let mut harness = app_harness(
         sphere_state(Method::Split(Base::Icosahedron), 400),
-        WINDOW_SIZE,
+        SMALL_WINDOW,
     );
     harness.run();
     assert_eq!(
@@ -104,7 +105,8 @@ fn stepping_back_shows_the_split_before_the_push() {
         shown.metrics.max_deviation
     );
     assert!(level1 > level2 * 3.0, "{level1} vs {level2}");
-    gfxlab_tests::snapshot(&mut harness, "sphere_step_split_substep");
+    let view = gfxlab_tests::view_region(&mut harness);
+    gfxlab_tests::snapshot_region(&mut harness, "sphere_step_split_substep", view);
 
     // Twice more: back to level 1, fully pushed.
     harness.key_press(egui::Key::ArrowLeft);
@@ -131,7 +133,7 @@ fn stepping_back_shows_the_split_before_the_push() {
 fn a_budget_too_small_is_explained_and_nothing_is_drawn() {
     let mut harness = app_harness(
         sphere_state(Method::Split(Base::Icosahedron), 10),
-        WINDOW_SIZE,
+        SMALL_WINDOW,
     );
     harness.run();
     let topic = harness.state().topic::<SphereTopic>();
@@ -148,7 +150,7 @@ fn uv_sphere_coloured_by_triangle_area() {
     let mut state = sphere_state(Method::Uv, 800);
     state.sphere.coloring = gfxlab::state::sphere::Coloring::Area;
     state.sphere.reference_sphere = false;
-    let mut harness = app_harness(state, WINDOW_SIZE);
+    let mut harness = app_harness(state, SMALL_WINDOW);
     harness.run();
     let shown = harness
         .state()
@@ -174,5 +176,6 @@ fn uv_sphere_coloured_by_triangle_area() {
         shown.metrics.area_ratio,
         geodesic.area_ratio
     );
-    gfxlab_tests::snapshot(&mut harness, "sphere_uv_area_colouring");
+    let view = gfxlab_tests::view_region(&mut harness);
+    gfxlab_tests::snapshot_region(&mut harness, "sphere_uv_area_colouring", view);
 }

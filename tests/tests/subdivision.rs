@@ -6,7 +6,7 @@ use gfxlab::meshes::{Input, MeshSource};
 use gfxlab::state::subdivision::{Compare, Part, SavedParams, SubdivisionState, View};
 use gfxlab::topics::subdivision::SubdivisionTopic;
 use gfxlab_core::subdivision::{Preset, RuleSet, Scheme};
-use gfxlab_tests::{WINDOW_SIZE, app_harness, step_while_busy};
+use gfxlab_tests::{SMALL_WINDOW, WINDOW_SIZE, app_harness, step_while_busy};
 
 /// Smaller frames for the many preset-by-level figures.
 const SMALL: egui::Vec2 = egui::vec2(900.0, 560.0);
@@ -27,8 +27,11 @@ fn state(asset: &str, level: u32, preset: Preset) -> AppState {
     }
 }
 
+/// The cube at levels 0 to 3 under `preset`. Level 0 is the control mesh,
+/// the same under every preset, so it is pictured once (with the exam's).
 fn cube_levels(preset: Preset) {
-    for level in 0..=3 {
+    let first = u32::from(preset != Preset::Exam);
+    for level in first..=3 {
         let mut harness = app_harness(state("cube", level, preset), SMALL);
         harness.run();
         let built = harness
@@ -41,9 +44,11 @@ fn cube_levels(preset: Preset) {
         assert_eq!(built.faces, 6 * 4usize.pow(level));
         assert_eq!(built.extraordinary.len(), 8);
         assert!(built.extraordinary.iter().all(|&(_, n)| n == 3));
-        gfxlab_tests::snapshot(
+        let view = gfxlab_tests::view_region(&mut harness);
+        gfxlab_tests::snapshot_region(
             &mut harness,
             format!("subdivision_cube_{}_level{level}", preset.id()),
+            view,
         );
     }
 }
@@ -58,9 +63,40 @@ fn cube_levels_kobbelt() {
     cube_levels(Preset::Kobbelt { omega: 1.0 });
 }
 
+/// At valence 3 the exam's rule is the opposite-only rule (the two other
+/// neighbours half each, straight on and diagonally), so on the cube, all of
+/// whose vertices have valence 3, the opposite preset builds exactly the
+/// exam's surface: checked here, with no pictures of its own.
 #[test]
-fn cube_levels_opposite() {
-    cube_levels(Preset::Opposite);
+fn cube_levels_opposite_are_the_exams() {
+    assert_eq!(
+        RuleSet::preset(Preset::Opposite).rule(3),
+        RuleSet::preset(Preset::Exam).rule(3)
+    );
+    for level in 1..=3 {
+        let surface = |preset| {
+            let mut harness = app_harness(state("cube", level, preset), SMALL);
+            harness.run();
+            let built = harness
+                .state()
+                .topic::<SubdivisionTopic>()
+                .built
+                .as_ref()
+                .expect("the surface is built")
+                .mesh
+                .clone()
+                .expect("a mesh to draw");
+            built.positions().to_vec()
+        };
+        let (exam, opposite) = (surface(Preset::Exam), surface(Preset::Opposite));
+        assert_eq!(exam.len(), opposite.len());
+        assert!(
+            exam.iter()
+                .zip(&opposite)
+                .all(|(a, b)| a.to_array().map(f32::to_bits) == b.to_array().map(f32::to_bits)),
+            "level {level}: the opposite preset moved a point"
+        );
+    }
 }
 
 fn editor_state(asset: &str, valence: usize, part: Part) -> AppState {
@@ -79,7 +115,8 @@ fn stencil_editor_valence_3() {
     // The exam's valence-3 stencil: the two other neighbours share it.
     harness.get_by_label("weight q1");
     assert!(harness.query_by_label_contains("Sum = 1").is_some());
-    gfxlab_tests::snapshot(&mut harness, "subdivision_stencil_v3");
+    let editor = gfxlab_tests::under_view_region(&mut harness);
+    gfxlab_tests::snapshot_region(&mut harness, "subdivision_stencil_v3", editor);
 }
 
 #[test]
@@ -87,7 +124,8 @@ fn stencil_editor_valence_5_diagonal() {
     let mut harness = app_harness(editor_state("patch_v5", 5, Part::Diagonal), WINDOW_SIZE);
     harness.run();
     harness.get_by_label("weight r4");
-    gfxlab_tests::snapshot(&mut harness, "subdivision_stencil_v5_diagonal");
+    let editor = gfxlab_tests::under_view_region(&mut harness);
+    gfxlab_tests::snapshot_region(&mut harness, "subdivision_stencil_v5_diagonal", editor);
 }
 
 #[test]
@@ -95,9 +133,10 @@ fn zebra_view() {
     let mut s = state("patch_v5", 3, Preset::Exam);
     s.subdivision.view = View::Zebra;
     s.subdivision.control_net = false;
-    let mut harness = app_harness(s, WINDOW_SIZE);
+    let mut harness = app_harness(s, SMALL_WINDOW);
     harness.run();
-    gfxlab_tests::snapshot(&mut harness, "subdivision_zebra_v5");
+    let view = gfxlab_tests::view_region(&mut harness);
+    gfxlab_tests::snapshot_region(&mut harness, "subdivision_zebra_v5", view);
 }
 
 #[test]
@@ -105,9 +144,10 @@ fn curvature_view() {
     let mut s = state("icosa_quads", 3, Preset::Kobbelt { omega: 1.0 });
     s.subdivision.view = View::Curvature;
     s.subdivision.control_net = false;
-    let mut harness = app_harness(s, WINDOW_SIZE);
+    let mut harness = app_harness(s, SMALL_WINDOW);
     harness.run();
-    gfxlab_tests::snapshot(&mut harness, "subdivision_curvature_icosa");
+    let view = gfxlab_tests::view_region(&mut harness);
+    gfxlab_tests::snapshot_region(&mut harness, "subdivision_curvature_icosa", view);
 }
 
 #[test]
@@ -125,7 +165,8 @@ fn side_by_side_against_catmull_clark() {
     assert_eq!(b.faces, 96);
     // Linked camera.
     assert_eq!(topic.viewport.camera(), topic.viewport_b.camera());
-    gfxlab_tests::snapshot(&mut harness, "subdivision_compare_catmull_clark");
+    let view = gfxlab_tests::view_region(&mut harness);
+    gfxlab_tests::snapshot_region(&mut harness, "subdivision_compare_catmull_clark", view);
 }
 
 #[test]
@@ -170,7 +211,8 @@ fn dragging_a_weight_updates_the_surface_and_undo_restores_it() {
             .query_by_label_contains("not 1: the surface")
             .is_some()
     );
-    gfxlab_tests::snapshot(&mut harness, "subdivision_stencil_edited");
+    let central = gfxlab_tests::central_region(&harness);
+    gfxlab_tests::snapshot_region(&mut harness, "subdivision_stencil_edited", central);
 
     harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     harness.run();
@@ -306,31 +348,51 @@ fn spectrum_snapshot(asset: &str, valence: usize, preset: Preset) {
     .expect("analysis");
     // The verdict on screen is the analysis of the rules in use.
     harness.get_by_label(&expected.verdict.to_string());
-    gfxlab_tests::snapshot(
+    let editor = gfxlab_tests::under_view_region(&mut harness);
+    gfxlab_tests::snapshot_region(
         &mut harness,
         format!("subdivision_spectrum_v{valence}_{}", preset.id()),
+        editor,
     );
 }
 
+/// Each preset's spectrum at valence 3; the opposite preset's rule is the
+/// exam's here, so it has the exam's picture (see the valence-6 test).
 #[test]
 fn spectrum_panel_valence_3_each_preset() {
-    for preset in [
-        Preset::Exam,
-        Preset::Kobbelt { omega: 1.0 },
-        Preset::Opposite,
-    ] {
+    assert_eq!(
+        RuleSet::preset(Preset::Opposite).rule(3),
+        RuleSet::preset(Preset::Exam).rule(3)
+    );
+    for preset in [Preset::Exam, Preset::Kobbelt { omega: 1.0 }] {
         spectrum_snapshot("patch_v3", 3, preset);
     }
 }
 
+/// Each preset's spectrum at valence 5; the opposite preset's rule is the
+/// exam's here, so it has the exam's picture (see the valence-6 test).
 #[test]
 fn spectrum_panel_valence_5_each_preset() {
-    for preset in [
-        Preset::Exam,
-        Preset::Kobbelt { omega: 1.0 },
-        Preset::Opposite,
-    ] {
+    assert_eq!(
+        RuleSet::preset(Preset::Opposite).rule(5),
+        RuleSet::preset(Preset::Exam).rule(5)
+    );
+    for preset in [Preset::Exam, Preset::Kobbelt { omega: 1.0 }] {
         spectrum_snapshot("patch_v5", 5, preset);
+    }
+}
+
+/// Valence 6, where the exam's rule (the three neighbours past the two next
+/// to the edge, a third each) and the opposite-only rule (the one opposite
+/// neighbour) differ.
+#[test]
+fn spectrum_panel_valence_6_exam_and_opposite() {
+    assert_ne!(
+        RuleSet::preset(Preset::Opposite).rule(6),
+        RuleSet::preset(Preset::Exam).rule(6)
+    );
+    for preset in [Preset::Exam, Preset::Opposite] {
+        spectrum_snapshot("patch_v6", 6, preset);
     }
 }
 

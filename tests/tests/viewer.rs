@@ -6,7 +6,7 @@ use gfxlab::meshes::MeshSource;
 use gfxlab::state::viewer::{ViewerOptions, ViewerState};
 use gfxlab::topics::viewer::MeshViewer;
 use gfxlab::viewport::Shading;
-use gfxlab_tests::{WINDOW_SIZE, app_harness, data_path};
+use gfxlab_tests::{SMALL_WINDOW, WINDOW_SIZE, app_harness, data_path};
 
 /// A file dropped on the window, as the windowing integration hands it over.
 #[derive(Debug)]
@@ -39,7 +39,7 @@ fn state_for(source: MeshSource) -> AppState {
 
 /// One screenshot of each built-in asset, smooth shaded with the wireframe.
 fn asset_snapshot(id: &str) {
-    let mut harness = app_harness(state_for(MeshSource::Asset(id.to_owned())), WINDOW_SIZE);
+    let mut harness = app_harness(state_for(MeshSource::Asset(id.to_owned())), SMALL_WINDOW);
     harness.run();
     let app = harness.state();
     assert!(
@@ -51,7 +51,8 @@ fn asset_snapshot(id: &str) {
         app.topic::<MeshViewer>().source(),
         &MeshSource::Asset(id.to_owned())
     );
-    gfxlab_tests::snapshot(&mut harness, format!("viewer_{id}"));
+    let view = gfxlab_tests::view_region(&mut harness);
+    gfxlab_tests::snapshot_region(&mut harness, format!("viewer_{id}"), view);
 }
 
 macro_rules! asset_tests {
@@ -84,16 +85,17 @@ fn flat_shading_with_points_and_normals() {
         face_normals: true,
         ground_grid: true,
     };
-    let mut harness = app_harness(state, WINDOW_SIZE);
+    let mut harness = app_harness(state, SMALL_WINDOW);
     harness.run();
-    gfxlab_tests::snapshot(&mut harness, "viewer_torus_flat_points_normals");
+    let view = gfxlab_tests::view_region(&mut harness);
+    gfxlab_tests::snapshot_region(&mut harness, "viewer_torus_flat_points_normals", view);
 }
 
 #[test]
 fn light_theme() {
     let mut state = state_for(MeshSource::Asset("cube".to_owned()));
     state.theme = gfxlab::ThemeChoice::Light;
-    let mut harness = app_harness(state, WINDOW_SIZE);
+    let mut harness = app_harness(state, SMALL_WINDOW);
     harness.run();
     gfxlab_tests::snapshot(&mut harness, "viewer_cube_light");
 }
@@ -130,7 +132,7 @@ fn surface_pixels(harness: &egui_kittest::Harness<'_, gfxlab::GfxApp>) -> Vec<(u
 fn switching_the_theme_recolours_the_surface() {
     let mut harness = app_harness(
         state_for(MeshSource::Asset("torus".to_owned())),
-        WINDOW_SIZE,
+        SMALL_WINDOW,
     );
     harness.run();
     let dark = harness.render().expect("render in the dark theme");
@@ -201,12 +203,16 @@ fn dragging_in_the_viewport_rotates_the_camera() {
         changed > 5_000,
         "the view should change visibly; {changed} pixels changed"
     );
-    gfxlab_tests::snapshot(&mut harness, "viewer_cube_after_drag");
+    let view = gfxlab_tests::view_region(&mut harness);
+    gfxlab_tests::snapshot_region(&mut harness, "viewer_cube_after_drag", view);
 }
 
 #[test]
 fn opening_a_file_shows_it_with_its_quads() {
-    let mut harness = app_harness(state_for(MeshSource::Asset("cube".to_owned())), WINDOW_SIZE);
+    let mut harness = app_harness(
+        state_for(MeshSource::Asset("cube".to_owned())),
+        SMALL_WINDOW,
+    );
     harness.run();
     let path = data_path("quad_pyramid.obj");
     harness.state_mut().open_path(path.clone());
@@ -222,7 +228,8 @@ fn opening_a_file_shows_it_with_its_quads() {
     assert_eq!((stats.vertices, stats.edges, stats.faces), (5, 8, 5));
     assert_eq!((stats.triangles, stats.quads), (4, 1));
     assert_eq!(stats.euler_characteristic, 2);
-    gfxlab_tests::snapshot(&mut harness, "viewer_opened_obj");
+    let central = gfxlab_tests::central_region(&harness);
+    gfxlab_tests::snapshot_region(&mut harness, "viewer_opened_obj", central);
 }
 
 #[test]
@@ -246,7 +253,7 @@ fn dropping_a_file_on_the_window_opens_it() {
 fn a_malformed_file_is_refused_with_a_notice_and_the_mesh_stays() {
     let mut harness = app_harness(
         state_for(MeshSource::Asset("torus".to_owned())),
-        WINDOW_SIZE,
+        SMALL_WINDOW,
     );
     harness.run();
     let faces_before = harness.state().topic::<MeshViewer>().stats().faces;
@@ -265,7 +272,8 @@ fn a_malformed_file_is_refused_with_a_notice_and_the_mesh_stays() {
         "the message names the file: {}",
         notices[0].text
     );
-    gfxlab_tests::snapshot(&mut harness, "viewer_malformed_file_notice");
+    let central = gfxlab_tests::central_region(&harness);
+    gfxlab_tests::snapshot_region(&mut harness, "viewer_malformed_file_notice", central);
 
     // Dismissing the notice leaves the mesh as it was.
     harness.get_by_label("Dismiss").click();

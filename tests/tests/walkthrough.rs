@@ -1,5 +1,6 @@
 //! Walkthroughs in the app: a screenshot of every step of every part (the
-//! text beside what the view shows), the keys, Try it, Esc keeping the
+//! walkthrough bar over the view: the text beside what the view shows), the
+//! keys, Try it, Esc keeping the
 //! step's scene, and the place saved with the app.
 
 use egui_kittest::Harness;
@@ -32,9 +33,23 @@ fn every_step_of(part: Part) {
         harness.get_by_label(&step.title);
         harness.get_by_label_contains(&format!("step {} of {}", i + 1, walkthrough.steps.len()));
         assert_eq!(harness.state().topic_id(), part.topic());
-        gfxlab_tests::snapshot(
+        // The step's control is ringed (the ring is in the pictures of the
+        // steps whose control is in the view; the side panels are left out).
+        assert_eq!(
+            gfxlab::walkthrough::highlight::current(&harness.ctx),
+            step.highlight,
+            "step {}",
+            i + 1
+        );
+        // The text beside what the view shows: the bar over the view.
+        let regions = [
+            gfxlab_tests::walkthrough_bar_region(&harness),
+            gfxlab_tests::central_region(&harness),
+        ];
+        gfxlab_tests::snapshot_regions(
             &mut harness,
             format!("walkthrough_{}_{:02}", part.id(), i + 1),
+            &regions,
         );
     }
 }

@@ -217,6 +217,7 @@ impl GfxApp {
     /// The walkthrough bar across the top, and the step's highlight.
     pub(super) fn walkthrough_bar(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
+        self.bar_drawn = None;
         let Some(walkthrough) = self.walkthrough.part.and_then(|p| p.walkthrough().ok()) else {
             walkthrough::highlight::set(&ctx, None);
             return;
@@ -228,12 +229,11 @@ impl GfxApp {
             .filter(|_| !self.walkthrough.trying);
         walkthrough::highlight::set(&ctx, highlighted);
         let live = self.state();
-        let action = egui::Panel::top("walkthrough")
-            .show(ui, |ui| {
-                walkthrough::player::bar_ui(ui, walkthrough, &self.walkthrough, &live)
-            })
-            .inner;
-        if let Some(action) = action {
+        let bar = egui::Panel::top("walkthrough").show(ui, |ui| {
+            walkthrough::player::bar_ui(ui, walkthrough, &self.walkthrough, &live)
+        });
+        self.bar_drawn = Some(bar.response.rect);
+        if let Some(action) = bar.inner {
             self.walkthrough_act(&ctx, action);
         }
     }

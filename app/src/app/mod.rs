@@ -88,6 +88,10 @@ pub struct GfxApp {
     walkthrough: WalkthroughState,
     /// Where the topic's view was drawn last frame (figures of the view alone).
     central: egui::Rect,
+    /// Where the practice panel was drawn last frame, if it was.
+    practice_panel: Option<egui::Rect>,
+    /// Where the walkthrough bar was drawn last frame, if it was.
+    bar_drawn: Option<egui::Rect>,
     /// Projector mode and the side panels shown (saved).
     display: DisplayState,
     /// File > Export figure: its window and the figure being written.
@@ -287,6 +291,8 @@ impl GfxApp {
             practice_open,
             walkthrough,
             central: egui::Rect::NOTHING,
+            practice_panel: None,
+            bar_drawn: None,
             display,
             #[cfg(not(target_arch = "wasm32"))]
             figure_export: crate::figure_export::FigureExport::default(),
@@ -540,6 +546,18 @@ impl GfxApp {
         self.central
     }
 
+    /// Where the practice panel was drawn in the last frame; `None` when it
+    /// was not shown.
+    pub fn practice_rect(&self) -> Option<egui::Rect> {
+        self.practice_panel
+    }
+
+    /// Where the walkthrough bar was drawn in the last frame; `None` when no
+    /// walkthrough is on.
+    pub fn walkthrough_bar_rect(&self) -> Option<egui::Rect> {
+        self.bar_drawn
+    }
+
     /// Carries out what the walkthrough bar (or a key) asked for.
     pub fn walkthrough_act(&mut self, ctx: &egui::Context, action: walkthrough::player::Action) {
         use walkthrough::player::Action;
@@ -605,6 +623,7 @@ impl GfxApp {
         let walkthrough_part = self.walkthrough.part;
         let show_controls = self.display.controls;
         let mut start = None;
+        let mut practice_panel = None;
         {
             let practice_open = self.practice_open;
             let practice = &mut self.practice;
@@ -641,7 +660,7 @@ impl GfxApp {
             if practice_open && let Some(view) = topic.practises() {
                 let which = view.practice_topic();
                 if let Some(panel) = practice.iter_mut().find(|p| p.topic() == which) {
-                    egui::Panel::right("practice")
+                    let shown = egui::Panel::right("practice")
                         .resizable(true)
                         .default_size(300.0)
                         .min_size(240.0)
@@ -650,6 +669,7 @@ impl GfxApp {
                                 .id_salt("practice scroll")
                                 .show(ui, |ui| panel.ui(ui, view));
                         });
+                    practice_panel = Some(shown.response.rect);
                 }
             }
             central = egui::CentralPanel::no_frame()
@@ -660,6 +680,7 @@ impl GfxApp {
                 .rect;
         }
         self.central = central;
+        self.practice_panel = practice_panel;
         if let Some(part) = start {
             self.start_walkthrough(&ctx, part);
         }

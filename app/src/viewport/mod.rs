@@ -122,11 +122,20 @@ pub struct Viewport {
     grab: Option<Grab>,
     /// Frame the scene on the next draw (after a new mesh was opened).
     frame_pending: bool,
+    /// The last automatic framing, while the camera is as it left it.
+    auto_framed: Option<AutoFrame>,
     /// Whether the last [`Viewport::ui`] call moved the camera by a gesture.
     camera_changed_by_user: bool,
     /// Where the last [`Viewport::ui`] call drew the view, and in which
     /// frame (egui's frame count), for figures of the 3D view alone.
     drawn: Option<(u64, Rect)>,
+}
+
+/// An automatic framing: the view's aspect then, and the camera it gave.
+#[derive(Clone, Copy, Debug)]
+struct AutoFrame {
+    aspect: f32,
+    camera: OrbitCamera,
 }
 
 impl Default for Viewport {
@@ -143,6 +152,7 @@ impl Viewport {
             renderer: None,
             grab: None,
             frame_pending: false,
+            auto_framed: None,
             camera_changed_by_user: false,
             drawn: None,
         }
@@ -167,6 +177,7 @@ impl Viewport {
     pub fn set_camera(&mut self, camera: OrbitCamera) {
         self.camera = camera.sanitized();
         self.frame_pending = false;
+        self.auto_framed = None;
     }
 
     /// Whether the last [`Viewport::ui`] call changed the camera by a user
@@ -210,11 +221,31 @@ impl Viewport {
 
         // Framed once there is something to frame: a mesh built in the
         // background is framed when it arrives, as one built at once is.
+        // Until the camera is moved, the framing follows the view's shape
+        // (the side panels settling in the first frames, a window resized),
+        // any change of it: a mesh framed at the start is not cut off by a
+        // narrower view, and the framing is the one of the view as drawn.
         if self.frame_pending
             && let Some((centre, radius)) = scene.bounding_sphere()
         {
             self.frame_pending = false;
             self.camera.frame_sphere(centre, radius, aspect);
+            self.auto_framed = Some(AutoFrame {
+                aspect,
+                camera: self.camera,
+            });
+        } else if let Some(framed) = self.auto_framed {
+            if framed.camera != self.camera {
+                self.auto_framed = None;
+            } else if framed.aspect.to_bits() != aspect.to_bits()
+                && let Some((centre, radius)) = scene.bounding_sphere()
+            {
+                self.camera.frame_sphere(centre, radius, aspect);
+                self.auto_framed = Some(AutoFrame {
+                    aspect,
+                    camera: self.camera,
+                });
+            }
         }
 
         // Camera gestures.
@@ -445,6 +476,68 @@ fn draw_axes_gizmo(painter: &egui::Painter, rect: Rect, camera: &OrbitCamera) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Draws `scene` in a view `width` points wide (no GPU) and returns the
+    /// camera after it.
+    fn draw(
+        viewport: &mut Viewport,
+        ctx: &egui::Context,
+        scene: &Scene,
+        width: f32,
+    ) -> OrbitCamera {
+        let input = egui::RawInput {
+            screen_rect: Some(Rect::from_min_size(
+                egui::Pos2::ZERO,
+                egui::vec2(width, 300.0),
+            )),
+            ..Default::default()
+        };
+        let mut output = ctx.run_ui(input, |ui| {
+            egui::CentralPanel::no_frame().show(ui, |ui| viewport.ui(ui, None, scene, &[]));
+        });
+        output.textures_delta.clear();
+        viewport.camera()
+    }
+
+    fn ball() -> Scene {
+        let mut points = PointSet::new(
+            vec![Vec3::new(-1.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0)],
+            Color32::WHITE,
+            3.0,
+        );
+        points.framing = Framing::Include;
+        Scene {
+            points: vec![points],
+            ..Scene::default()
+        }
+    }
+
+    #[test]
+    fn an_automatic_framing_follows_the_view_until_the_camera_is_moved() {
+        let ctx = egui::Context::default();
+        let scene = ball();
+        let mut viewport = Viewport::default();
+        viewport.request_frame();
+        let wide = draw(&mut viewport, &ctx, &scene, 600.0);
+        // The side panels take more room in the next frame: a narrower view
+        // (taller than wide) backs off to keep the ball in it.
+        let narrow = draw(&mut viewport, &ctx, &scene, 200.0);
+        assert!(
+            narrow.distance > wide.distance * 1.2,
+            "{narrow:?} vs {wide:?}"
+        );
+        let mut expected = wide;
+        expected.frame_sphere(Vec3::ZERO, 1.0, 200.0 / 300.0);
+        assert_eq!(narrow, expected);
+        // Once the camera is moved (or set) it stays where it was put.
+        let mut moved = narrow;
+        moved.yaw += 0.5;
+        viewport.set_camera(moved);
+        assert_eq!(draw(&mut viewport, &ctx, &scene, 600.0), moved);
+        // A restored camera (no framing asked for) is never reframed.
+        let mut restored = Viewport::new(moved);
+        assert_eq!(draw(&mut restored, &ctx, &scene, 200.0), moved);
+    }
 
     #[test]
     fn nearest_handle_within_the_pick_radius() {
