@@ -117,6 +117,7 @@ impl OrbitCamera {
         let world_per_px = 2.0 * self.distance * (self.fov_y * 0.5).tan() / height_px;
         let (right, up) = self.right_up();
         self.target += (-delta.x * right + delta.y * up) * world_per_px;
+        self.distance = self.distance.max(Self::distance_floor(self.target));
     }
 
     /// Zoom by `factor` (< 1 moves closer), keeping `toward` (a point on the
@@ -151,7 +152,9 @@ impl OrbitCamera {
         let half_horizontal = (half_vertical.tan() * aspect.clamp(1e-3, 1e3)).atan();
         let half = half_vertical.min(half_horizontal);
         self.target = centre;
-        self.distance = (radius / half.sin() * 1.1).clamp(MIN_DISTANCE, MAX_DISTANCE);
+        self.distance = (radius / half.sin() * 1.1)
+            .clamp(MIN_DISTANCE, MAX_DISTANCE)
+            .max(Self::distance_floor(centre));
     }
 
     /// The default orientation, framed on the ball (centre, radius).
@@ -297,6 +300,34 @@ mod tests {
         let half_horizontal = ((camera.fov_y * 0.5).tan() * 0.5).atan();
         assert!(camera.distance > wide);
         assert!(camera.distance * half_horizontal.sin() >= radius);
+    }
+
+    #[test]
+    fn a_tiny_ball_or_a_pan_far_from_the_origin_keeps_the_view_finite() {
+        // A mesh collapsed to a point far out (radius 0) is framed with the
+        // eye still apart from the target in f32.
+        let far = Vec3::new(10_504.871, 49.442_825, 322.391_5);
+        let mut camera = OrbitCamera {
+            pitch: -1.55,
+            yaw: 4.721_289,
+            ..OrbitCamera::default()
+        };
+        camera.frame_sphere(far, 0.0, 0.4);
+        for aspect in [0.5, 1.0, 2.0] {
+            assert!(camera.clip_from_world(aspect).is_finite(), "{camera:?}");
+        }
+        // Zoomed right in near the origin, looking almost straight down,
+        // then panned far out.
+        let mut camera = OrbitCamera {
+            distance: 1e-3,
+            pitch: -1.55,
+            ..OrbitCamera::default()
+        };
+        for _ in 0..200 {
+            camera.pan(Vec2::new(1e6, 0.0), 100.0);
+        }
+        assert!(camera.target.length() > 1e3, "{camera:?}");
+        assert!(camera.clip_from_world(1.0).is_finite(), "{camera:?}");
     }
 
     #[test]
