@@ -128,3 +128,46 @@ fn starting_with_a_bad_link_opens_the_usual_scene_and_says_why() {
         }
     }
 }
+
+/// Opening a link puts a new topic on screen in place of the old one; the
+/// old view's texture is let go by egui's renderer (it was kept, a texture
+/// the size of the view for every link and walkthrough step, until the app
+/// quit).
+#[test]
+fn a_replaced_view_lets_go_of_its_texture() {
+    let render_state = std::sync::Arc::new(std::sync::Mutex::new(None));
+    let kept = render_state.clone();
+    let mut harness = gfxlab_tests::app_builder(WINDOW_SIZE).build_eframe(move |cc| {
+        gfxlab_tests::name_adapter_once(cc.wgpu_render_state.as_ref());
+        *kept.lock().expect("not poisoned") = cc.wgpu_render_state.clone();
+        gfxlab::GfxApp::from_state(&cc.egui_ctx, cc.wgpu_render_state.clone(), ray_scene())
+    });
+    harness.run();
+    let render_state = render_state
+        .lock()
+        .expect("not poisoned")
+        .clone()
+        .expect("the tests render on wgpu");
+    let texture = |harness: &mut egui_kittest::Harness<'_, gfxlab::GfxApp>| {
+        harness
+            .state_mut()
+            .current_viewport_mut()
+            .and_then(|viewport| viewport.texture_id())
+            .expect("the ray topic drew its 3D view")
+    };
+    let old = texture(&mut harness);
+    assert!(render_state.renderer.read().texture(&old).is_some());
+    let ctx = harness.ctx.clone();
+    let mut state = ray_scene();
+    state.ray.query = Preset::Miss.query();
+    let link = Link::of(state).fragment();
+    harness.state_mut().open_link(&ctx, &link);
+    harness.run();
+    let new = texture(&mut harness);
+    assert_ne!(new, old, "the link's topic has a view of its own");
+    assert!(render_state.renderer.read().texture(&new).is_some());
+    assert!(
+        render_state.renderer.read().texture(&old).is_none(),
+        "the replaced view's texture is still held"
+    );
+}

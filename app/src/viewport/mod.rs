@@ -165,6 +165,12 @@ impl Viewport {
         (frame + 1 == ctx.cumulative_frame_nr()).then_some(rect)
     }
 
+    /// The egui texture the view is shown with; `None` before its first
+    /// draw on a GPU.
+    pub fn texture_id(&self) -> Option<egui::TextureId> {
+        self.renderer.as_ref()?.texture_id()
+    }
+
     /// The camera (a copy; the camera state is plain data).
     pub fn camera(&self) -> OrbitCamera {
         self.camera

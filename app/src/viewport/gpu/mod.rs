@@ -490,6 +490,9 @@ pub struct ViewportRenderer {
     pipelines: Arc<Pipelines>,
     target: Option<Target>,
     texture_id: Option<egui::TextureId>,
+    /// egui's renderer, which holds the target registered as `texture_id`
+    /// until it is freed (on drop).
+    egui_renderer: Arc<egui::mutex::RwLock<egui_wgpu::Renderer>>,
     globals: wgpu::Buffer,
     globals_bind_group: wgpu::BindGroup,
     meshes: HashMap<MeshKey, GpuMesh>,
@@ -534,6 +537,7 @@ impl ViewportRenderer {
             pipelines,
             target: None,
             texture_id: None,
+            egui_renderer: render_state.renderer.clone(),
             globals,
             globals_bind_group,
             meshes: HashMap::new(),
@@ -541,6 +545,11 @@ impl ViewportRenderer {
             points: InstanceBuffer::new("viewport points"),
             last_frame: None,
         }
+    }
+
+    /// The egui texture the view is shown with, once drawn.
+    pub fn texture_id(&self) -> Option<egui::TextureId> {
+        self.texture_id
     }
 
     /// Render `scene` and return the egui texture that shows the result.
@@ -819,11 +828,15 @@ impl ViewportRenderer {
             bind_group,
         }
     }
+}
 
-    /// Free the egui texture this viewport registered.
-    pub fn free(&mut self, render_state: &egui_wgpu::RenderState) {
+impl Drop for ViewportRenderer {
+    /// egui's renderer lets go of the target registered for this view: a
+    /// view dropped (its topic replaced by a link or a walkthrough step)
+    /// would otherwise keep its last target, a texture the size of the view.
+    fn drop(&mut self) {
         if let Some(id) = self.texture_id.take() {
-            render_state.renderer.write().free_texture(&id);
+            self.egui_renderer.write().free_texture(&id);
         }
     }
 }
