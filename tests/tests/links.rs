@@ -123,8 +123,9 @@ fn starting_with_a_bad_link_opens_the_usual_scene_and_says_why() {
         harness.get_by_label_contains(reason);
         harness.get_by_label_contains("This link could not be opened");
         if text.starts_with("v7") {
-            let central = gfxlab_tests::central_region(&harness);
-            gfxlab_tests::snapshot_region(&mut harness, "links_future_version_notice", central);
+            // The whole window: the browser test (scripts/browser_test.py)
+            // compares the page's frame for this link with this picture.
+            gfxlab_tests::snapshot(&mut harness, "links_future_version_notice");
         }
     }
 }
