@@ -27,19 +27,32 @@ fn state(asset: &str, level: u32, preset: Preset) -> AppState {
     }
 }
 
+/// The app on the cube subdivided `level` times under `preset`.
+fn cube_at(level: u32, preset: Preset) -> egui_kittest::Harness<'static, gfxlab::GfxApp> {
+    let mut harness = app_harness(state("cube", level, preset), SMALL);
+    harness.run();
+    harness
+}
+
+/// The surface the subdivision topic built.
+fn built<'h>(
+    harness: &'h egui_kittest::Harness<'_, gfxlab::GfxApp>,
+) -> &'h gfxlab::topics::subdivision::Built {
+    harness
+        .state()
+        .topic::<SubdivisionTopic>()
+        .built
+        .as_ref()
+        .expect("the surface is built")
+}
+
 /// The cube at levels 0 to 3 under `preset`. Level 0 is the control mesh,
 /// the same under every preset, so it is pictured once (with the exam's).
 fn cube_levels(preset: Preset) {
     let first = u32::from(preset != Preset::Exam);
     for level in first..=3 {
-        let mut harness = app_harness(state("cube", level, preset), SMALL);
-        harness.run();
-        let built = harness
-            .state()
-            .topic::<SubdivisionTopic>()
-            .built
-            .as_ref()
-            .expect("the surface is built");
+        let mut harness = cube_at(level, preset);
+        let built = built(&harness);
         // 6 · 4^k faces, 8 valence-3 vertices at every level.
         assert_eq!(built.faces, 6 * 4usize.pow(level));
         assert_eq!(built.extraordinary.len(), 8);
@@ -75,18 +88,9 @@ fn cube_levels_opposite_are_the_exams() {
     );
     for level in 1..=3 {
         let surface = |preset| {
-            let mut harness = app_harness(state("cube", level, preset), SMALL);
-            harness.run();
-            let built = harness
-                .state()
-                .topic::<SubdivisionTopic>()
-                .built
-                .as_ref()
-                .expect("the surface is built")
-                .mesh
-                .clone()
-                .expect("a mesh to draw");
-            built.positions().to_vec()
+            let harness = cube_at(level, preset);
+            let mesh = built(&harness).mesh.clone().expect("a mesh to draw");
+            mesh.positions().to_vec()
         };
         let (exam, opposite) = (surface(Preset::Exam), surface(Preset::Opposite));
         assert_eq!(exam.len(), opposite.len());
