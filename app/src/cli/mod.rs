@@ -16,6 +16,7 @@ mod screenshot;
 mod sphere;
 mod stencil;
 mod subdivide;
+mod tune;
 mod walkthrough;
 
 pub use choice::{Choice, choice};
@@ -29,6 +30,7 @@ pub use screenshot::{
 pub use sphere::{SphereArgs, SphereRequest, SphereSpecArgs, sphere_request, sphere_state};
 pub use stencil::StencilArgs;
 pub use subdivide::{SchemeArgs, SubdivideArgs, SubdivisionViewArgs};
+pub use tune::TuneArgs;
 pub use walkthrough::WalkthroughArgs;
 
 #[derive(Parser, Debug)]
@@ -69,6 +71,10 @@ pub enum Command {
     /// Analyse an extraordinary vertex: the local subdivision matrix, its
     /// eigenvalues and Reif's C1 conditions (exam part c).
     Stencil(StencilArgs),
+    /// Find extraordinary-vertex weights by optimisation against a target
+    /// (the regular spectrum, bounded curvature, a chosen λ), C1 kept.
+    /// Exit 0 when reached, 1 when the best found misses it, 2 on bad input.
+    Tune(TuneArgs),
     /// Exam-style questions from a seed, as a worksheet or JSON; `practice
     /// grade` checks a student's answers step by step.
     Practice(Box<PracticeArgs>),
@@ -127,6 +133,7 @@ pub fn run(command: Command) -> ExitCode {
         Command::Sphere(args) => sphere::sphere(&args),
         Command::Subdivide(args) => subdivide::subdivide(&args),
         Command::Stencil(args) => stencil::stencil(&args),
+        Command::Tune(args) => tune::tune_command(&args),
         Command::Practice(args) => practice::practice(&args),
         Command::Walkthrough(args) => walkthrough::walkthrough(&args),
         Command::SelfCheck => {

@@ -82,6 +82,13 @@ fn to_json(r: &StencilAnalysis) -> serde_json::Value {
         "explanations": r.verdict.explanations(),
         "c1": r.c1(),
         "verdict": r.verdict.to_string(),
+        "curvature": {
+            "mu": r.curvature.mu,
+            "lambda_squared": r.curvature.lambda_squared,
+            "verdict": r.curvature.verdict.id(),
+            "ratio": r.curvature.ratio,
+            "mu_modes": r.curvature.mu_modes,
+        },
     })
 }
 
@@ -188,5 +195,22 @@ fn print_table(r: &StencilAnalysis, params: &Params) {
     println!();
     for line in wrap(&r.verdict.to_string(), 78) {
         println!("{line}");
+    }
+    println!();
+    let c = &r.curvature;
+    println!("Curvature (Peters & Reif 2008, ch. 7)");
+    println!(
+        "  μ = {:.6} (the largest |λ| after 1 and the subdominant pair, modes {}), λ² = {:.6}, μ/λ² = {:.6}",
+        c.mu,
+        c.mu_modes
+            .iter()
+            .map(ToString::to_string)
+            .collect::<Vec<_>>()
+            .join(", "),
+        c.lambda_squared,
+        c.ratio
+    );
+    for line in wrap(c.verdict.sentence(), 76) {
+        println!("  {line}");
     }
 }

@@ -20,9 +20,9 @@ pub struct SchemeArgs {
     /// Subdivision scheme.
     #[arg(long, value_parser = choice::<Scheme>())]
     pub scheme: Option<Scheme>,
-    /// Extraordinary-vertex rules: exam, kobbelt, opposite, or a rule-set
-    /// file saved by gfxlab (JSON).
-    #[arg(long, value_name = "exam|kobbelt|opposite|FILE")]
+    /// Extraordinary-vertex rules: exam, kobbelt, opposite, li-ma-bao, or a
+    /// rule-set file saved by gfxlab (JSON).
+    #[arg(long, value_name = "exam|kobbelt|opposite|li-ma-bao|FILE")]
     pub rules: Option<String>,
     /// 4-point tension w (0 … 0.25; 1/16 = 0.0625 standard).
     #[arg(long, allow_hyphen_values = true)]
@@ -57,8 +57,9 @@ impl SchemeArgs {
                 let path = Path::new(rules);
                 if !path.exists() && !rules.contains(['/', '\\', '.']) {
                     return Err(Failure::input(format!(
-                        "there are no rules called \u{201c}{rules}\u{201d}; choose exam, \
-                         kobbelt or opposite, or give a rule-set file"
+                        "there are no rules called \u{201c}{rules}\u{201d}; choose {}, \
+                         or give a rule-set file",
+                        Preset::ids()
                     )));
                 }
                 files::read_rules(path).map_err(Failure::input)?

@@ -126,11 +126,12 @@ pub enum Compare {
 
 impl Compare {
     /// The comparisons offered: Catmull–Clark and each preset (Kobbelt's at ω = 1).
-    pub const ALL: [Compare; 4] = [
+    pub const ALL: [Compare; 5] = [
         Compare::CatmullClark,
         Compare::Preset(Preset::Exam),
         Compare::Preset(Preset::Kobbelt { omega: 1.0 }),
         Compare::Preset(Preset::Opposite),
+        Compare::Preset(Preset::LiMaBao),
     ];
 
     /// The id used on the command line (`--compare`): `catmull-clark` or the preset's id.

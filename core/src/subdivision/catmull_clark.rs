@@ -29,6 +29,26 @@ use rayon::prelude::*;
 use super::topology::{NONE, PolyMesh, quad_next, quad_prev, size_positions};
 use crate::parallel::Scatter;
 
+/// Tuned vertex rules by valence, in `f32` (empty for Catmull–Clark's own).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct VertexRules32(Vec<(usize, [f32; 3])>);
+
+impl VertexRules32 {
+    pub(crate) fn new(rules: &super::RuleSet) -> VertexRules32 {
+        VertexRules32(
+            rules
+                .vertex_rules
+                .iter()
+                .map(|(&v, r)| (v, [r.centre as f32, r.neighbour as f32, r.face as f32]))
+                .collect(),
+        )
+    }
+
+    fn get(&self, v: usize) -> Option<[f32; 3]> {
+        self.0.iter().find(|(n, _)| *n == v).map(|(_, w)| *w)
+    }
+}
+
 /// One Catmull–Clark step of `mesh` into `out`; `ring` and `scatter` are
 /// work space. A mesh that [`PolyMesh::refines_in_parallel`] is refined
 /// on every thread of the pool: face points, then edge points,
@@ -36,6 +56,7 @@ use crate::parallel::Scatter;
 /// serially.
 pub(crate) fn step_into(
     mesh: &PolyMesh,
+    vertex: &VertexRules32,
     out: &mut PolyMesh,
     ring: &mut Vec<u32>,
     scatter: &mut Scatter,
@@ -57,7 +78,7 @@ pub(crate) fn step_into(
             .enumerate()
             .with_min_len(1 << 12)
             .for_each_init(Vec::new, |ring, (p, np)| {
-                *np = vertex_point(mesh, faces, p, ring);
+                *np = vertex_point(mesh, vertex, faces, p, ring);
             });
     } else {
         if mesh.quads {
@@ -67,7 +88,7 @@ pub(crate) fn step_into(
         }
         let faces = &*faces;
         for (p, np) in olds.iter_mut().enumerate() {
-            *np = vertex_point(mesh, faces, p, ring);
+            *np = vertex_point(mesh, vertex, faces, p, ring);
         }
     }
 }
@@ -75,7 +96,13 @@ pub(crate) fn step_into(
 /// The vertex point of old vertex `p`, with the new face points `faces`;
 /// `ring` is work space.
 #[inline]
-fn vertex_point(mesh: &PolyMesh, faces: &[Vec3], p: usize, ring: &mut Vec<u32>) -> Vec3 {
+fn vertex_point(
+    mesh: &PolyMesh,
+    vertex: &VertexRules32,
+    faces: &[Vec3],
+    p: usize,
+    ring: &mut Vec<u32>,
+) -> Vec3 {
     let pos = &mesh.positions[..];
     let at = |i: u32| Vec3A::from(pos[i as usize]);
     let s = at(p as u32);
@@ -98,6 +125,9 @@ fn vertex_point(mesh: &PolyMesh, faces: &[Vec3], p: usize, ring: &mut Vec<u32>) 
         for &h in ring.iter() {
             nbr += at(mesh.dest(h));
             fsum += Vec3A::from(faces[mesh.face_of(h) as usize]);
+        }
+        if let Some([centre, neighbour, face]) = vertex.get(ring.len()) {
+            return Vec3::from(centre * s + neighbour * nbr + face * fsum);
         }
         let n = ring.len() as f32;
         (fsum / n + nbr / n + (n - 2.0) * s) / n

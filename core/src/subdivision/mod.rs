@@ -41,7 +41,9 @@ pub use analysis::{
     AnalysisError, LocalMatrix, RingWeights, StencilAnalysis, SweepParameter, SweepSample, analyse,
     effective_weights, local_matrix, sweep,
 };
-pub use rules::{Preset, RuleFileError, RuleSet, RulesError, Stencil, TABLE_VALENCES, ValenceRule};
+pub use rules::{
+    Preset, RuleFileError, RuleSet, RulesError, Stencil, TABLE_VALENCES, ValenceRule, VertexRule,
+};
 pub use topology::{PolyMesh, Ring, TopologyError};
 pub use weights::{FaceRule, FourPoint};
 
@@ -254,7 +256,8 @@ struct Work {
 fn step_with(mesh: &PolyMesh, params: &Params, out: &mut PolyMesh, work: &mut Work) {
     match params.scheme {
         Scheme::CatmullClark => {
-            catmull_clark::step_into(mesh, out, &mut work.ring, &mut work.scatter);
+            let vertex = catmull_clark::VertexRules32::new(&params.rules);
+            catmull_clark::step_into(mesh, &vertex, out, &mut work.ring, &mut work.scatter);
         }
         Scheme::Interpolating => {
             let mut rules = interpolating::Rules32::new(&params.rules);

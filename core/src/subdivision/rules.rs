@@ -36,6 +36,13 @@
 //!   rules are two numbers, and they agree at the defaults (`ω = 1`,
 //!   `w = 1/16`): any other pair is a hybrid ([`RuleSet::kobbelt_tension`]
 //!   says which `w` the paper's scheme would use).
+//! * **Li, Ma & Bao 2005** ("A new interpolatory subdivision for
+//!   quadrilateral meshes", CGF 24(1)): each new point is the mean of
+//!   estimates made from the old vertices around it, each vertex's estimate
+//!   a quadratic fit over its own ring ([`li_ma_bao`]). Written in this
+//!   module's terms it is a virtual point straight on and one diagonally
+//!   beyond, both exact (the same surface as the paper's rules, not an
+//!   approximation of it), with the tensor-product face rule.
 //! * **Opposite only**: the single opposite neighbour `q_{v/2}` for even `v`,
 //!   the two most opposite averaged for odd `v`; the diagonal likewise from
 //!   the `r`s opposite the face.
@@ -178,6 +185,38 @@ pub struct ValenceRule {
     pub diagonal: Stencil,
 }
 
+/// Catmull–Clark's vertex rule at one valence `n`:
+/// `S' = centre·S + neighbour·Σ q_i + face·Σ F_i` (`F_i` the new face points
+/// around `S`). Standard: `((n − 2)/n, 1/n², 1/n²)`
+/// ([`catmull_clark_vertex`](super::weights::catmull_clark_vertex)); the
+/// tuner may change it, keeping `centre + n·neighbour + n·face = 1`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct VertexRule {
+    /// Weight on the vertex itself.
+    pub centre: f64,
+    /// Weight on each edge neighbour.
+    pub neighbour: f64,
+    /// Weight on each adjacent face point.
+    pub face: f64,
+}
+
+impl VertexRule {
+    /// Catmull–Clark's own rule at valence `n`.
+    pub fn standard(n: usize) -> VertexRule {
+        let (centre, neighbour, face) = super::weights::catmull_clark_vertex(n);
+        VertexRule {
+            centre,
+            neighbour,
+            face,
+        }
+    }
+
+    /// `centre + n·neighbour + n·face` (1 for an affine rule).
+    pub fn sum(&self, n: usize) -> f64 {
+        self.centre + n as f64 * (self.neighbour + self.face)
+    }
+}
+
 /// A built-in family of rules, defined for every valence by a formula.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "preset", rename_all = "kebab-case")]
@@ -191,15 +230,26 @@ pub enum Preset {
     },
     /// The opposite neighbour(s) only.
     Opposite,
+    /// Li, Ma & Bao's (2005) rules.
+    LiMaBao,
 }
 
 impl Preset {
+    /// Every preset, in the order the app offers them (Kobbelt's at ω = 1).
+    pub const ALL: [Preset; 4] = [
+        Preset::Exam,
+        Preset::Kobbelt { omega: 1.0 },
+        Preset::Opposite,
+        Preset::LiMaBao,
+    ];
+
     /// The id used on the command line and in files.
     pub fn id(self) -> &'static str {
         match self {
             Preset::Exam => "exam",
             Preset::Kobbelt { .. } => "kobbelt",
             Preset::Opposite => "opposite",
+            Preset::LiMaBao => "li-ma-bao",
         }
     }
 
@@ -209,24 +259,26 @@ impl Preset {
             Preset::Exam => "Exam proposal",
             Preset::Kobbelt { .. } => "Kobbelt 1996",
             Preset::Opposite => "Opposite only",
+            Preset::LiMaBao => "Li–Ma–Bao 2005",
         }
     }
 
-    /// Parses `exam`, `kobbelt` (ω = 1) or `opposite`.
+    /// Parses `exam`, `kobbelt` (ω = 1), `opposite` or `li-ma-bao`.
     pub fn from_id(id: &str) -> Option<Preset> {
-        match id {
-            "exam" => Some(Preset::Exam),
-            "kobbelt" => Some(Preset::Kobbelt { omega: 1.0 }),
-            "opposite" => Some(Preset::Opposite),
-            _ => None,
-        }
+        Preset::ALL.into_iter().find(|p| p.id() == id)
+    }
+
+    /// The ids [`Preset::from_id`] reads, for messages: `exam, kobbelt, …`.
+    pub fn ids() -> String {
+        let ids: Vec<&str> = Preset::ALL.iter().map(|p| p.id()).collect();
+        ids.join(", ")
     }
 
     /// How the preset makes face points: the exam's and the opposite rule
     /// by the tensor product, Kobbelt's from the edge points.
     pub fn face_rule(self) -> FaceRule {
         match self {
-            Preset::Exam | Preset::Opposite => FaceRule::TensorProduct,
+            Preset::Exam | Preset::Opposite | Preset::LiMaBao => FaceRule::TensorProduct,
             Preset::Kobbelt { .. } => FaceRule::FromEdgePoints,
         }
     }
@@ -242,6 +294,7 @@ impl Preset {
             Preset::Exam => exam_rule(v, 1.0),
             Preset::Kobbelt { omega } => kobbelt(v, omega),
             Preset::Opposite => opposite(v),
+            Preset::LiMaBao => li_ma_bao(v),
         }
     }
 }
@@ -368,6 +421,91 @@ fn kobbelt(v: usize, omega: f64) -> ValenceRule {
     ValenceRule { straight, diagonal }
 }
 
+/// Li, Ma & Bao's (2005) rules at valence `n ≥ 3`, as the two virtual
+/// points of this module.
+///
+/// # Equation
+///
+/// The paper reads the regular 4-point rule as the mean of two quadratic
+/// estimates, one from each end: `½(α0 P_{−1} + α1 P_0 + α2 P_1) + ½(α2 P_0
+/// + α1 P_1 + α0 P_2)` with `α = (−1/8, 6/8, 3/8)`, and a face point as the
+/// mean of four such tensor-product estimates, one from each corner. At a
+/// vertex `p` of valence `n` (`θ = 2π/n`) the estimates from `p` are
+///
+/// ```text
+/// edge p q_0:             E = ¾ p + ¼ q_0 + (1/2n) Σ_j cos(jθ) q_j
+/// face (p, q_0, r_0, q_1): F = α1² p + Σ_j β_j q_j + Σ_j γ_j r_j   (mirrored about the face)
+///   β_j (before the mirror) = (2/n) α1 ((1 + cos jθ + sin jθ) α2 + (1 − cos jθ − sin jθ) α0)
+///   γ_0 = α2² − 2(1 − 4/n) α0 α2 + (1 − 4/n) α0²,  γ_j = (4/n) α0 (α2 + (α2 − α0) cos jθ)  (j ≥ 1)
+/// ```
+///
+/// The edge point `b(p + q_0) + a(s + …)` takes the estimate from `p` exactly
+/// when the point straight on is
+///
+/// ```text
+/// s = q_0 − (4/n) Σ_j cos(jθ) q_j
+/// ```
+///
+/// and the tensor-product face point takes the estimate from `p` (with the
+/// regular corners' estimates from their own rings) when the diagonal point is
+///
+/// ```text
+/// d = 64 F + 9 (s_0 + s_1) − 36 p − 18 (q_0 + q_1) − 9 r_0 − 3 (q_2 + q_{n−1}) + 3 (r_1 + r_{n−1})
+/// ```
+///
+/// (`s_0`, `s_1` the straight points counted from `q_0` and `q_1`): the
+/// difference between the two face rules is then the same at `p` as at a
+/// regular vertex, where it is zero. Both sums are 1; at `n = 4` they are
+/// the real `q_2` and `r_2`.
+pub fn li_ma_bao(n: usize) -> ValenceRule {
+    use std::f64::consts::TAU;
+    let nf = n as f64;
+    let (a0, a1, a2) = (-1.0 / 8.0, 6.0 / 8.0, 3.0 / 8.0);
+    let angle = |j: usize| TAU * j as f64 / nf;
+    let hits = |at: &[usize], i: usize| at.iter().filter(|&&a| a % n == i).count() as f64;
+    let straight = Stencil {
+        centre: 0.0,
+        q: weights(n, |j| {
+            let own = if j == 0 { 1.0 } else { 0.0 };
+            own - 4.0 / nf * angle(j).cos()
+        }),
+        r: vec![0.0; n],
+    };
+    // The face estimate from p before the mirror: on q_j and on r_j.
+    let beta = |j: usize| {
+        let (c, s) = (angle(j).cos(), angle(j).sin());
+        2.0 / nf * a1 * ((1.0 + c + s) * a2 + (1.0 - c - s) * a0)
+    };
+    let gamma = |j: usize| {
+        if j == 0 {
+            a2 * a2 - 2.0 * (1.0 - 4.0 / nf) * a0 * a2 + (1.0 - 4.0 / nf) * a0 * a0
+        } else {
+            4.0 / nf * a0 * (a2 + (a2 - a0) * angle(j).cos())
+        }
+    };
+    // The mirror about the face's bisector takes q_j to q_{1−j} and r_j to r_{−j}.
+    let face = Stencil {
+        centre: a1 * a1,
+        q: weights(n, |j| 0.5 * (beta(j) + beta((n + 1 - j) % n))),
+        r: weights(n, |j| 0.5 * (gamma(j) + gamma((n - j) % n))),
+    };
+    let mut diagonal = Stencil::zero(n)
+        .plus(&face, 64.0)
+        .plus(&straight, 9.0)
+        .plus(&straight.rotated(1), 9.0);
+    diagonal.centre -= 36.0;
+    // q_2 and q_{n−1} are one vertex at n = 3: its weights add.
+    let near_q = |i: usize| -18.0 * hits(&[0, 1], i) - 3.0 * hits(&[2, n - 1], i);
+    let near_r = |i: usize| -9.0 * hits(&[0], i) + 3.0 * hits(&[1, n - 1], i);
+    for (i, w) in diagonal.q.iter_mut().enumerate() {
+        *w += near_q(i);
+    }
+    for (i, w) in diagonal.r.iter_mut().enumerate() {
+        *w += near_r(i);
+    }
+    ValenceRule { straight, diagonal }
+}
+
 /// Why a rule set was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RulesError {
@@ -457,6 +595,9 @@ pub struct RuleSet {
     pub faces: FaceRule,
     /// Explicit rules by valence.
     pub entries: BTreeMap<usize, ValenceRule>,
+    /// Catmull–Clark vertex rules other than the standard one, by valence
+    /// (a tuned rule; empty otherwise).
+    pub vertex_rules: BTreeMap<usize, VertexRule>,
 }
 
 impl Default for RuleSet {
@@ -478,6 +619,9 @@ struct RuleFile {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     faces: Option<FaceRule>,
     valences: BTreeMap<String, ValenceRule>,
+    /// Catmull–Clark vertex rules by valence; missing when there are none.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    catmull_clark_vertex: BTreeMap<String, VertexRule>,
 }
 
 const FORMAT: &str = "gfxlab-rules";
@@ -495,6 +639,11 @@ impl From<RuleSet> for RuleFile {
                 .into_iter()
                 .map(|(v, r)| (v.to_string(), r))
                 .collect(),
+            catmull_clark_vertex: set
+                .vertex_rules
+                .into_iter()
+                .map(|(v, r)| (v.to_string(), r))
+                .collect(),
         }
     }
 }
@@ -509,17 +658,24 @@ impl TryFrom<RuleFile> for RuleSet {
                 version: file.version,
             });
         }
+        let valence = |key: &str| -> Result<usize, RulesError> {
+            key.parse().map_err(|_| {
+                RulesError::Parse(format!("{key:?} is not a valence (a whole number)"))
+            })
+        };
         let mut entries = BTreeMap::new();
         for (key, rule) in file.valences {
-            let v: usize = key.parse().map_err(|_| {
-                RulesError::Parse(format!("{key:?} is not a valence (a whole number)"))
-            })?;
-            entries.insert(v, rule);
+            entries.insert(valence(&key)?, rule);
+        }
+        let mut vertex_rules = BTreeMap::new();
+        for (key, rule) in file.catmull_clark_vertex {
+            vertex_rules.insert(valence(&key)?, rule);
         }
         let set = RuleSet {
             base: file.base,
             faces: file.faces.unwrap_or(file.base.face_rule()),
             entries,
+            vertex_rules,
         };
         set.validate()?;
         Ok(set)
@@ -533,7 +689,17 @@ impl RuleSet {
             base,
             faces: base.face_rule(),
             entries: TABLE_VALENCES.iter().map(|&v| (v, base.rule(v))).collect(),
+            vertex_rules: BTreeMap::new(),
         }
+    }
+
+    /// Catmull–Clark's vertex rule at valence `v`: the table's, else the
+    /// standard one.
+    pub fn catmull_clark_vertex(&self, v: usize) -> VertexRule {
+        self.vertex_rules
+            .get(&v)
+            .copied()
+            .unwrap_or_else(|| VertexRule::standard(v))
     }
 
     /// The rule used at valence `v`.
@@ -554,7 +720,8 @@ impl RuleSet {
 
     /// True when the table and the face rule are exactly the base preset's.
     pub fn is_preset(&self) -> bool {
-        self.faces == self.base.face_rule()
+        self.vertex_rules.is_empty()
+            && self.faces == self.base.face_rule()
             && self.entries.iter().all(|(&v, r)| *r == self.base.rule(v))
     }
 
@@ -581,7 +748,7 @@ impl RuleSet {
     pub fn kobbelt_tension(&self) -> Option<f64> {
         match self.base {
             Preset::Kobbelt { omega } => Some(omega / 16.0),
-            Preset::Exam | Preset::Opposite => None,
+            Preset::Exam | Preset::Opposite | Preset::LiMaBao => None,
         }
     }
 
@@ -598,6 +765,20 @@ impl RuleSet {
             }
             rule.straight.check(v, "straight")?;
             rule.diagonal.check(v, "diagonal")?;
+        }
+        for (&v, rule) in &self.vertex_rules {
+            if v < 3 || v == 4 || v > MAX_RULE_VALENCE {
+                return Err(RulesError::BadValence(v));
+            }
+            for w in [rule.centre, rule.neighbour, rule.face] {
+                if !w.is_finite() || w.abs() > MAX_WEIGHT {
+                    return Err(RulesError::WeightOutOfRange {
+                        valence: v,
+                        what: "Catmull–Clark vertex".to_owned(),
+                        weight: w,
+                    });
+                }
+            }
         }
         Ok(())
     }

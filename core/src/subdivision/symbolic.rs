@@ -26,9 +26,10 @@
 
 use std::collections::BTreeMap;
 
+use super::rules::VertexRule;
 use super::rules::{Stencil, ValenceRule};
 use super::topology::{PolyMesh, Ring};
-use super::weights::{CATMULL_CLARK_EDGE, FaceRule, FourPoint, catmull_clark_vertex};
+use super::weights::{CATMULL_CLARK_EDGE, FaceRule, FourPoint};
 use super::{Params, Scheme};
 
 /// Why a point could not be evaluated on the mesh given.
@@ -70,6 +71,7 @@ pub(crate) struct Evaluator {
     rule: FourPoint,
     faces: FaceRule,
     rules: BTreeMap<usize, ValenceRule>,
+    vertex_rules: BTreeMap<usize, VertexRule>,
 }
 
 impl Evaluator {
@@ -88,6 +90,7 @@ impl Evaluator {
             rule: params.four_point(),
             faces: params.rules.faces,
             rules,
+            vertex_rules: params.rules.vertex_rules.clone(),
         }
     }
 
@@ -146,7 +149,15 @@ impl Evaluator {
             Scheme::CatmullClark => {
                 let ring = self.interior(u)?;
                 let v = ring.q.len();
-                let (centre, neighbour, face) = catmull_clark_vertex(v);
+                let VertexRule {
+                    centre,
+                    neighbour,
+                    face,
+                } = self
+                    .vertex_rules
+                    .get(&v)
+                    .copied()
+                    .unwrap_or_else(|| VertexRule::standard(v));
                 row[u] += scale * centre;
                 for k in 0..v {
                     row[ring.q[k] as usize] += scale * neighbour;

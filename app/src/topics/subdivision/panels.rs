@@ -305,12 +305,8 @@ fn rules_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
     let current = topic.state.params.rules.base;
     let custom = !topic.state.params.rules.is_preset();
     let mut picked = None;
-    ui.horizontal(|ui| {
-        for preset in [
-            Preset::Exam,
-            Preset::Kobbelt { omega: 1.0 },
-            Preset::Opposite,
-        ] {
+    ui.horizontal_wrapped(|ui| {
+        for preset in Preset::ALL {
             let selected = std::mem::discriminant(&current) == std::mem::discriminant(&preset);
             if ui
                 .selectable_label(selected && !custom, preset.title())

@@ -162,6 +162,7 @@ pub fn spectrum_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
         sub.lambda1.re, sub.lambda2.re, sub.lambda3.modulus
     ))
     .on_hover_text(SUBDOMINANT);
+    curvature_ui(ui, &analysis, good, bad);
     ui.add_space(4.0);
     ui.columns(2, |columns| {
         let [left, right] = columns else { return };
@@ -174,6 +175,44 @@ pub fn spectrum_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
     ui.add_space(4.0);
     sweep_ui(topic, ui, valence, &params);
 }
+
+/// The curvature verdict: μ against λ², with what each means on hover.
+fn curvature_ui(ui: &mut egui::Ui, a: &StencilAnalysis, good: Color32, bad: Color32) {
+    use gfxlab_core::subdivision::analysis::CurvatureVerdict;
+    let c = &a.curvature;
+    let colour = match c.verdict {
+        CurvatureVerdict::Bounded => good,
+        CurvatureVerdict::Unbounded | CurvatureVerdict::Zero => bad,
+    };
+    ui.horizontal_wrapped(|ui| {
+        ui.label(
+            RichText::new(format!("Curvature {}", c.verdict.id()))
+                .strong()
+                .color(colour),
+        )
+        .on_hover_text(CURVATURE);
+        ui.label(format!(
+            "\u{3bc} = {:.6}, \u{3bb}\u{b2} = {:.6}, \u{3bc}/\u{3bb}\u{b2} = {:.4}",
+            c.mu, c.lambda_squared, c.ratio
+        ))
+        .on_hover_text(MU);
+    });
+    ui.label(c.verdict.sentence());
+}
+
+/// What the curvature verdicts mean.
+const CURVATURE: &str = "How the surface bends near the vertex (Peters & Reif, Subdivision \
+    Surfaces, 2008, ch. 7). Each level shrinks the tangent part of the surface by \u{3bb} and \
+    the next part by \u{3bc}, so its curvature changes by \u{3bc}/\u{3bb}\u{b2} a level. \
+    unbounded: \u{3bc} > \u{3bb}\u{b2}, it grows without limit towards the vertex. bounded: \
+    \u{3bc} = \u{3bb}\u{b2} (within 1e-6), as at a regular vertex. zero: \u{3bc} < \
+    \u{3bb}\u{b2}, every surface is flat at the vertex.";
+
+/// What μ and λ² are.
+const MU: &str = "\u{3bc}: the largest |eigenvalue| of S after 1 and the subdominant pair \
+    (here |\u{3bb}3|). \u{3bb}\u{b2}: the subdominant eigenvalue squared. Bounded curvature \
+    needs \u{3bc} = \u{3bb}\u{b2}, with \u{3bc}'s eigenvectors the quadratics of the \
+    characteristic map (rotational modes 0, 2 and n \u{2212} 2).";
 
 /// What the subdominant eigenvalues are.
 const SUBDOMINANT: &str = "The eigenvalues of S by size: \u{3bb}0 = 1 (affine rules), then \

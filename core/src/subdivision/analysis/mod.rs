@@ -104,11 +104,15 @@
 //! * `characteristic_map.rs` — the [`CharacteristicMap`] and its [`MapCheck`];
 //! * `conditions.rs` — Reif's conditions, each a typed verdict with its
 //!   numbers ([`Verdict`]), the sentences their `Display`;
-//! * `sweep.rs` — [`sweep`]: the spectrum against one parameter.
+//! * `curvature.rs` — [`Curvature`]: `μ` against `λ²`, bounded curvature;
+//! * `sweep.rs` — [`sweep`]: the spectrum against one parameter;
+//! * `tune.rs` — [`tune::tune`]: weights found by optimisation against a
+//!   spectral target (regular, bounded curvature, a chosen λ).
 
 mod assembly;
 mod characteristic_map;
 mod conditions;
+mod curvature;
 mod effective;
 mod eigen;
 mod error;
@@ -117,6 +121,7 @@ mod spectrum;
 mod sweep;
 #[cfg(test)]
 mod test_support;
+pub mod tune;
 
 pub use assembly::{LocalMatrix, MAX_RINGS, local_matrix, local_matrix_with_rings};
 pub use characteristic_map::{CharacteristicMap, MapCheck};
@@ -125,6 +130,7 @@ pub use conditions::{
     DominantGap, Explanations, FoldedQuad, MapFault, SubdominantFault, SubdominantRealDouble,
     Verdict,
 };
+pub use curvature::{CURVATURE_TOLERANCE, Curvature, CurvatureVerdict};
 pub use effective::{RingWeights, effective_weights};
 pub use eigen::Subdominant;
 pub use error::{AnalysisError, InternalError};
@@ -171,6 +177,8 @@ pub struct StencilAnalysis {
     /// verdict in words.
     #[serde(flatten)]
     pub verdict: Verdict,
+    /// `μ` against `λ²`: the curvature near the vertex.
+    pub curvature: Curvature,
 }
 
 impl StencilAnalysis {
@@ -194,6 +202,7 @@ pub fn analyse_matrix(m: &LocalMatrix, params: &Params) -> Result<StencilAnalysi
     let (subdominant, map) = subdominant_and_map(m, &blocks, &spectrum)?;
     let row_sum_error = m.row_sum_error();
     let verdict = Verdict::of(m.valence, row_sum_error, &spectrum, &subdominant, &map);
+    let curvature = Curvature::of(&spectrum, &subdominant);
     Ok(StencilAnalysis {
         valence: m.valence,
         scheme: m.scheme,
@@ -206,6 +215,7 @@ pub fn analyse_matrix(m: &LocalMatrix, params: &Params) -> Result<StencilAnalysi
         subdominant,
         characteristic_map: map,
         verdict,
+        curvature,
     })
 }
 

@@ -4,11 +4,7 @@ use std::f64::consts::TAU;
 
 use crate::subdivision::{DEFAULT_TENSION, Params, Preset, RuleSet, Scheme};
 
-pub(super) const PRESETS: [Preset; 3] = [
-    Preset::Exam,
-    Preset::Kobbelt { omega: 1.0 },
-    Preset::Opposite,
-];
+pub(super) const PRESETS: [Preset; 4] = Preset::ALL;
 
 pub(super) fn params(scheme: Scheme, base: Preset) -> Params {
     Params {
@@ -18,7 +14,7 @@ pub(super) fn params(scheme: Scheme, base: Preset) -> Params {
     }
 }
 
-/// The three presets of the interpolating scheme, and Catmull–Clark.
+/// The presets of the interpolating scheme, and Catmull–Clark.
 pub(super) fn every_params() -> Vec<Params> {
     let mut out: Vec<Params> = PRESETS
         .into_iter()

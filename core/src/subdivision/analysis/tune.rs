@@ -1,0 +1,892 @@
+//! The tuner: extraordinary-vertex weights found by optimisation against
+//! the eigenvalue targets of the literature.
+//!
+//! Barthe & Kobbelt ("Subdivision scheme tuning around extraordinary
+//! vertices", CAGD 2004) and Augsdörfer, Dodgson & Sabin (Eurographics 2006)
+//! choose a scheme's free weights at one valence by minimising the distance
+//! of its local subdivision matrix's spectrum from a target. Here:
+//!
+//! * **Free weights** ([`FreeWeights`]): for the interpolating scheme the
+//!   two stencils the stencil editor edits at that valence (straight on and,
+//!   when the tensor-product face rule uses it, diagonal), each kept affine
+//!   (the weight on `p` is `1 −` the rest) and, by default, mirror-symmetric
+//!   like the editor. The exam's, Kobbelt's and Li–Ma–Bao's rules are
+//!   points of this space. For Catmull–Clark the vertex rule
+//!   `α p + β Σ q_i + γ Σ r_i` with `α + nβ + nγ = 1` (the face and edge
+//!   rules have no free weight).
+//! * **Targets** ([`Target`]): `regular` (`λ = ½` double, every other
+//!   eigenvalue but 1 of modulus at most `¼`: the regular 4-point
+//!   spectrum), `bounded-curvature` (`μ = λ²`,
+//!   [`curvature`](super::Curvature)), `lambda=X` (`λ = X` double). C1 by
+//!   Reif's conditions is a constraint of all of them: a result that breaks
+//!   it is never reported as reached.
+//! * **The optimiser**: argmin's Nelder–Mead (eigenvalues are not smooth
+//!   functions of the weights where they cross, and there are at most a few
+//!   dozen weights), started from a simplex around the start, restarted
+//!   from its best point until a restart gains nothing. Nothing is random:
+//!   the same start and target give the same bits.
+//!
+//! The objective is a sum of squares of what is off, mode by mode: the
+//! eigenvalues of mode `k` depend only on the stencils' mode-`k` part, so
+//! each mode's largest remaining eigenvalue `μ_k` (after 1 and the
+//! subdominant pair) is held to the target separately. For
+//! `bounded-curvature` the quadratic modes `0, 2, n − 2` should meet `λ²`
+//! and the others stay at or below it. What the free weights cannot move
+//! is reported ([`Miss::unmoved`]): Catmull–Clark's vertex rule moves mode 0
+//! alone, so at valence 5 its saddle eigenvalue `0.340107 > λ²` (mode 2)
+//! stays where it was.
+
+use std::cell::{Cell, RefCell};
+
+use argmin::core::{CostFunction, Error as ArgminError, Executor, State, TerminationReason};
+use argmin::solver::neldermead::NelderMead;
+use serde::Serialize;
+
+use super::{AnalysisError, MAX_VALENCE, MIN_VALENCE, StencilAnalysis, analyse};
+use crate::subdivision::rules::{Stencil, ValenceRule};
+use crate::subdivision::{FaceRule, Params, Scheme};
+
+/// How close the subdominant eigenvalue must come to its target.
+pub const LAMBDA_TOLERANCE: f64 = 1e-6;
+
+/// How far above its bound another eigenvalue may be.
+pub const BOUND_TOLERANCE: f64 = 1e-5;
+
+/// An objective at or below this meets every term: each is then below
+/// `1e-7`, inside every tolerance, and C1 holds (its penalty is 1).
+pub const GOOD_ENOUGH: f64 = 1e-14;
+
+/// The most Nelder–Mead iterations a tune runs, over all its restarts.
+pub const MAX_ITERATIONS: u64 = 60_000;
+
+/// What the tuner aims at.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Target {
+    /// `λ = ½` double and every other eigenvalue but 1 at most `¼`.
+    Regular,
+    /// `μ = λ²`: bounded curvature.
+    BoundedCurvature,
+    /// `λ = X` double.
+    Lambda(f64),
+}
+
+impl Target {
+    /// The id: `regular`, `bounded-curvature` or `lambda=X`.
+    pub fn id(self) -> String {
+        match self {
+            Target::Regular => "regular".to_owned(),
+            Target::BoundedCurvature => "bounded-curvature".to_owned(),
+            Target::Lambda(x) => format!("lambda={x}"),
+        }
+    }
+
+    /// Reads an id; `lambda=X` wants `0 < X < 1`.
+    pub fn parse(text: &str) -> Result<Target, TuneError> {
+        match text {
+            "regular" => Ok(Target::Regular),
+            "bounded-curvature" => Ok(Target::BoundedCurvature),
+            _ => {
+                let Some(x) = text.strip_prefix("lambda=") else {
+                    return Err(TuneError::UnknownTarget(text.to_owned()));
+                };
+                let x: f64 = x
+                    .trim()
+                    .parse()
+                    .map_err(|_| TuneError::UnknownTarget(text.to_owned()))?;
+                if x.is_finite() && x > 0.0 && x < 1.0 {
+                    Ok(Target::Lambda(x))
+                } else {
+                    Err(TuneError::LambdaOutOfRange(x))
+                }
+            }
+        }
+    }
+}
+
+/// Whether the free weights are kept mirror-symmetric.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Symmetry {
+    /// Symmetric about the edge (straight) or the face (diagonal), as the
+    /// stencil editor keeps them by default.
+    Mirror,
+    /// Every weight free.
+    Free,
+}
+
+/// Why a tune could not start.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TuneError {
+    /// Not a target the tuner knows.
+    #[error(
+        "there is no target called \u{201c}{0}\u{201d}; choose regular, bounded-curvature or lambda=X"
+    )]
+    UnknownTarget(String),
+    /// `lambda=X` outside `(0, 1)`.
+    #[error("lambda={0} is not a subdominant eigenvalue a C1 scheme can have; choose 0 < X < 1")]
+    LambdaOutOfRange(f64),
+    /// A valence outside the analysis's range, or 4 (no rule to tune).
+    #[error(
+        "valence {0} has no extraordinary-vertex rule to tune; choose {MIN_VALENCE} or {five} to {MAX_VALENCE}",
+        five = MIN_VALENCE + 2
+    )]
+    Valence(usize),
+    /// The starting weights cannot be analysed.
+    #[error("the starting weights cannot be analysed: {0}")]
+    Start(AnalysisError),
+    /// The user stopped it.
+    #[error("the tune was cancelled")]
+    Cancelled,
+}
+
+/// The weights a tune may change, as one vector of numbers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FreeWeights {
+    valence: usize,
+    scheme: Scheme,
+    /// Interpolating: which stencils are free.
+    diagonal_free: bool,
+    /// Each free number and the slots it fills.
+    classes: Vec<Vec<Slot>>,
+}
+
+/// One weight of a stencil pair (or of Catmull–Clark's vertex rule).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Slot {
+    /// Weight on `q_i` of the straight (false) or diagonal (true) stencil.
+    Q(bool, usize),
+    /// Weight on `r_i`.
+    R(bool, usize),
+    /// Catmull–Clark: the weight on each neighbour.
+    Neighbour,
+    /// Catmull–Clark: the weight on each diagonal.
+    Diagonal,
+}
+
+impl FreeWeights {
+    /// The free weights of `params` at valence `n`.
+    pub fn new(n: usize, params: &Params, symmetry: Symmetry) -> FreeWeights {
+        let mut classes = Vec::new();
+        let diagonal_free =
+            params.scheme == Scheme::Interpolating && params.rules.faces == FaceRule::TensorProduct;
+        match params.scheme {
+            Scheme::CatmullClark => {
+                classes.push(vec![Slot::Neighbour]);
+                classes.push(vec![Slot::Diagonal]);
+            }
+            Scheme::Interpolating => {
+                let stencils: &[bool] = if diagonal_free {
+                    &[false, true]
+                } else {
+                    &[false]
+                };
+                for &diagonal in stencils {
+                    // The mirror: about q_0 (straight) or the face's bisector (diagonal).
+                    let q_mirror = |i: usize| {
+                        if diagonal {
+                            (n + 1 - i) % n
+                        } else {
+                            (n - i) % n
+                        }
+                    };
+                    let r_mirror = |i: usize| {
+                        if diagonal {
+                            (n - i) % n
+                        } else {
+                            (2 * n - 1 - i) % n
+                        }
+                    };
+                    for (make, mirror) in [
+                        (
+                            Slot::Q as fn(bool, usize) -> Slot,
+                            &q_mirror as &dyn Fn(usize) -> usize,
+                        ),
+                        (Slot::R, &r_mirror),
+                    ] {
+                        for i in 0..n {
+                            let j = mirror(i);
+                            match symmetry {
+                                Symmetry::Free => classes.push(vec![make(diagonal, i)]),
+                                Symmetry::Mirror if j == i => classes.push(vec![make(diagonal, i)]),
+                                Symmetry::Mirror if j > i => {
+                                    classes.push(vec![make(diagonal, i), make(diagonal, j)]);
+                                }
+                                Symmetry::Mirror => {}
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        FreeWeights {
+            valence: n,
+            scheme: params.scheme,
+            diagonal_free,
+            classes,
+        }
+    }
+
+    /// How many numbers are free.
+    pub fn len(&self) -> usize {
+        self.classes.len()
+    }
+
+    /// True when nothing is free.
+    pub fn is_empty(&self) -> bool {
+        self.classes.is_empty()
+    }
+
+    /// The numbers of `params`' rule at this valence (each class's mean,
+    /// so a rule that breaks the symmetry is read symmetrised).
+    pub fn read(&self, params: &Params) -> Vec<f64> {
+        let rule = params.rules.rule(self.valence);
+        let vertex = params.rules.catmull_clark_vertex(self.valence);
+        self.classes
+            .iter()
+            .map(|class| {
+                let sum: f64 = class
+                    .iter()
+                    .map(|&slot| match slot {
+                        Slot::Q(d, i) => stencil(&rule, d).q.get(i).copied().unwrap_or(0.0),
+                        Slot::R(d, i) => stencil(&rule, d).r.get(i).copied().unwrap_or(0.0),
+                        Slot::Neighbour => vertex.neighbour,
+                        Slot::Diagonal => vertex.face,
+                    })
+                    .sum();
+                sum / class.len() as f64
+            })
+            .collect()
+    }
+
+    /// `params` with its rule at this valence made from `x`, each stencil's
+    /// weight on `p` set so it sums to 1.
+    pub fn write(&self, params: &Params, x: &[f64]) -> Params {
+        let n = self.valence;
+        let mut out = params.clone();
+        match self.scheme {
+            Scheme::CatmullClark => {
+                let mut vertex = crate::subdivision::rules::VertexRule::standard(n);
+                for (class, &value) in self.classes.iter().zip(x) {
+                    for &slot in class {
+                        match slot {
+                            Slot::Neighbour => vertex.neighbour = value,
+                            Slot::Diagonal => vertex.face = value,
+                            Slot::Q(..) | Slot::R(..) => {}
+                        }
+                    }
+                }
+                vertex.centre = 1.0 - n as f64 * (vertex.neighbour + vertex.face);
+                out.rules.vertex_rules.insert(n, vertex);
+            }
+            Scheme::Interpolating => {
+                let mut rule = params.rules.rule(n);
+                let mut straight = Stencil::zero(n);
+                let mut diagonal = if self.diagonal_free {
+                    Stencil::zero(n)
+                } else {
+                    rule.diagonal.clone()
+                };
+                for (class, &value) in self.classes.iter().zip(x) {
+                    for &slot in class {
+                        let (st, list, i) = match slot {
+                            Slot::Q(d, i) => (d, true, i),
+                            Slot::R(d, i) => (d, false, i),
+                            Slot::Neighbour | Slot::Diagonal => continue,
+                        };
+                        let target = if st { &mut diagonal } else { &mut straight };
+                        let weights = if list { &mut target.q } else { &mut target.r };
+                        if let Some(w) = weights.get_mut(i) {
+                            *w = value;
+                        }
+                    }
+                }
+                straight.centre = 1.0 - (straight.sum() - straight.centre);
+                if self.diagonal_free {
+                    diagonal.centre = 1.0 - (diagonal.sum() - diagonal.centre);
+                }
+                rule.straight = straight;
+                rule.diagonal = diagonal;
+                out.rules.entries.insert(n, rule);
+            }
+        }
+        out
+    }
+}
+
+fn stencil(rule: &ValenceRule, diagonal: bool) -> &Stencil {
+    if diagonal {
+        &rule.diagonal
+    } else {
+        &rule.straight
+    }
+}
+
+/// Each rotational mode's largest eigenvalue modulus after 1 and the
+/// subdominant pair (`0` for a mode with none left).
+pub fn mode_maxima(a: &StencilAnalysis) -> Vec<f64> {
+    let mut out = vec![0.0_f64; a.valence];
+    for e in a.spectrum.eigenvalues.iter().skip(3) {
+        if let Some(m) = out.get_mut(e.frequency) {
+            *m = m.max(e.modulus);
+        }
+    }
+    out
+}
+
+/// The modes a quadratic's eigenvectors live in: `0, 2, n − 2`.
+fn quadratic_mode(n: usize, k: usize) -> bool {
+    k == 0 || k == 2 % n || k == (n - 2) % n
+}
+
+/// What is off in `a` for `target`, term by term (each term a distance,
+/// zero when met).
+fn misses(a: &StencilAnalysis, target: Target) -> Vec<(Term, f64)> {
+    let s = &a.subdominant;
+    let mut out = Vec::new();
+    let lambda_to = |x: f64, out: &mut Vec<(Term, f64)>| {
+        let d1 = (s.lambda1.re - x).hypot(s.lambda1.im);
+        let d2 = (s.lambda2.re - x).hypot(s.lambda2.im);
+        out.push((Term::Lambda(x), d1.max(d2)));
+    };
+    let maxima = mode_maxima(a);
+    match target {
+        Target::Regular => {
+            lambda_to(0.5, &mut out);
+            for (k, &m) in maxima.iter().enumerate() {
+                out.push((Term::AtMost(k, 0.25), (m - 0.25).max(0.0)));
+            }
+        }
+        Target::Lambda(x) => lambda_to(x, &mut out),
+        Target::BoundedCurvature => {
+            let l2 = s.lambda1.modulus * s.lambda1.modulus;
+            for (k, &m) in maxima.iter().enumerate() {
+                if quadratic_mode(a.valence, k) {
+                    out.push((Term::Equal(k, l2), (m - l2).abs()));
+                } else {
+                    out.push((Term::AtMost(k, l2), (m - l2).max(0.0)));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// One term of the objective.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Term {
+    /// `λ1 = λ2 = x`.
+    Lambda(f64),
+    /// Mode `k`'s `μ_k ≤ bound`.
+    AtMost(usize, f64),
+    /// Mode `k`'s `μ_k = value`.
+    Equal(usize, f64),
+}
+
+impl Term {
+    fn tolerance(self) -> f64 {
+        match self {
+            Term::Lambda(_) => LAMBDA_TOLERANCE,
+            Term::AtMost(..) => BOUND_TOLERANCE,
+            Term::Equal(..) => super::CURVATURE_TOLERANCE,
+        }
+    }
+}
+
+/// The objective: the sum of squared misses, and 1 more when C1 fails.
+fn objective(a: &StencilAnalysis, target: Target) -> f64 {
+    let off: f64 = misses(a, target).iter().map(|(_, d)| d * d).sum();
+    if a.c1() { off } else { off + 1.0 }
+}
+
+/// A target the result misses.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Miss {
+    /// What should hold, in words.
+    pub what: String,
+    /// By how much it is off.
+    pub by: f64,
+    /// The free weights did not move it at all during the tune: it is out
+    /// of their reach, not a matter of more iterations.
+    pub unmoved: bool,
+}
+
+/// Where a tune is.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Progress {
+    /// Nelder–Mead iterations so far.
+    pub iteration: u64,
+    /// The objective at the best weights so far.
+    pub objective: f64,
+    /// `λ1` there, `[re, im]`.
+    pub lambda: [f64; 2],
+    /// `μ` there.
+    pub mu: f64,
+}
+
+/// Whether the tune goes on after a progress report.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Control {
+    /// Go on.
+    Continue,
+    /// Stop: the tune ends with [`TuneError::Cancelled`].
+    Cancel,
+}
+
+/// One tune: what is free and what it aims at.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tuning {
+    /// The valence tuned.
+    pub valence: usize,
+    /// Scheme, tension and the starting rules (the weights at `valence`
+    /// are the start; the rest is kept).
+    pub start: Params,
+    /// The target.
+    pub target: Target,
+    /// Mirror-symmetric weights or all free.
+    pub symmetry: Symmetry,
+}
+
+/// The result of a tune.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tuned {
+    /// The start's rules with the tuned weights at the valence.
+    pub params: Params,
+    /// The analysis of the tuned weights.
+    pub analysis: StencilAnalysis,
+    /// The analysis of the start.
+    pub start: StencilAnalysis,
+    /// Every target term met within its tolerance, and C1.
+    pub reached: bool,
+    /// The objective at the result.
+    pub objective: f64,
+    /// Nelder–Mead iterations, over all restarts.
+    pub iterations: u64,
+    /// Analyses made.
+    pub evaluations: u64,
+    /// What is missed (empty when reached).
+    pub misses: Vec<Miss>,
+}
+
+struct Problem<'a> {
+    free: &'a FreeWeights,
+    tuning: &'a Tuning,
+    evaluations: Cell<u64>,
+    best: RefCell<Option<(f64, Progress)>>,
+    iteration: Cell<u64>,
+    report: RefCell<&'a mut dyn FnMut(&Progress) -> Control>,
+    cancelled: Cell<bool>,
+}
+
+impl Problem<'_> {
+    fn evaluate(&self, x: &[f64]) -> Option<StencilAnalysis> {
+        self.evaluations.set(self.evaluations.get() + 1);
+        let params = self.free.write(&self.tuning.start, x);
+        if params.rules.validate().is_err() {
+            return None;
+        }
+        analyse(self.tuning.valence, &params).ok()
+    }
+}
+
+/// The objective of weights the analysis refuses (out of range, no
+/// spectrum): worse than any it accepts.
+const REFUSED: f64 = 1e6;
+
+/// How many evaluations pass between progress reports.
+const REPORT_EVERY: u64 = 50;
+
+impl CostFunction for &Problem<'_> {
+    type Param = Vec<f64>;
+    type Output = f64;
+
+    fn cost(&self, x: &Self::Param) -> Result<f64, ArgminError> {
+        if self.cancelled.get() {
+            return Err(argmin::core::Error::msg("cancelled"));
+        }
+        let Some(a) = self.evaluate(x) else {
+            return Ok(REFUSED);
+        };
+        let value = objective(&a, self.tuning.target);
+        let mut best = self.best.borrow_mut();
+        if best.as_ref().is_none_or(|(b, _)| value < *b) {
+            *best = Some((
+                value,
+                Progress {
+                    iteration: self.iteration.get(),
+                    objective: value,
+                    lambda: a.subdominant.lambda1.pair(),
+                    mu: a.curvature.mu,
+                },
+            ));
+        }
+        if self.evaluations.get() % REPORT_EVERY == 0
+            && let Some((_, progress)) = best.as_ref()
+        {
+            let mut p = progress.clone();
+            p.iteration = self.iteration.get();
+            if (self.report.borrow_mut())(&p) == Control::Cancel {
+                self.cancelled.set(true);
+            }
+        }
+        Ok(value)
+    }
+}
+
+/// The simplex around `x`: `x` and one step along each axis.
+fn simplex(x: &[f64], step: f64) -> Vec<Vec<f64>> {
+    let mut out = vec![x.to_vec()];
+    for i in 0..x.len() {
+        let mut v = x.to_vec();
+        if let Some(w) = v.get_mut(i) {
+            *w += step;
+        }
+        out.push(v);
+    }
+    out
+}
+
+/// Tunes the weights of `tuning` against its target, reporting progress
+/// to `report` now and then (which may cancel).
+pub fn tune(
+    tuning: &Tuning,
+    report: &mut dyn FnMut(&Progress) -> Control,
+) -> Result<Tuned, TuneError> {
+    let n = tuning.valence;
+    if !(MIN_VALENCE..=MAX_VALENCE).contains(&n) || n == 4 {
+        return Err(TuneError::Valence(n));
+    }
+    let start = analyse(n, &tuning.start).map_err(TuneError::Start)?;
+    let free = FreeWeights::new(n, &tuning.start, tuning.symmetry);
+    let problem = Problem {
+        free: &free,
+        tuning,
+        evaluations: Cell::new(0),
+        best: RefCell::new(None),
+        iteration: Cell::new(0),
+        report: RefCell::new(report),
+        cancelled: Cell::new(false),
+    };
+    let mut x = free.read(&tuning.start);
+    let mut best = objective(&start, tuning.target);
+    let mut iterations = 0_u64;
+    // Restarts from the best point, with a simplex shrinking as it closes in.
+    let mut step = 0.05;
+    for _ in 0..40 {
+        if best <= GOOD_ENOUGH || iterations >= MAX_ITERATIONS {
+            break;
+        }
+        let solver = NelderMead::new(simplex(&x, step))
+            .with_sd_tolerance(1e-24)
+            .map_err(|_| TuneError::Cancelled)?;
+        let budget = (MAX_ITERATIONS - iterations).min(200 * (free.len() as u64 + 1));
+        let run = Executor::new(&problem, solver)
+            .configure(|state| {
+                state
+                    .param(x.clone())
+                    .max_iters(budget)
+                    .target_cost(GOOD_ENOUGH)
+            })
+            .run();
+        let Ok(result) = run else {
+            return Err(TuneError::Cancelled);
+        };
+        let state = result.state();
+        iterations += state.get_iter();
+        problem.iteration.set(iterations);
+        if problem.cancelled.get() {
+            return Err(TuneError::Cancelled);
+        }
+        let found = state.get_best_cost();
+        let gained = best - found;
+        if found < best
+            && let Some(p) = state.get_best_param()
+        {
+            x.clone_from(p);
+            best = found;
+        }
+        let stalled = matches!(
+            state.get_termination_reason(),
+            Some(TerminationReason::SolverConverged)
+        );
+        if gained <= best * 1e-6 {
+            if step < 1e-7 {
+                break;
+            }
+            step *= 0.1;
+        } else if stalled {
+            step = (step * 0.5).max(1e-7);
+        }
+    }
+    let params = free.write(&tuning.start, &x);
+    let analysis = analyse(n, &params).map_err(TuneError::Start)?;
+    let objective = objective(&analysis, tuning.target);
+    let before = misses(&start, tuning.target);
+    let mut missed: Vec<Miss> = misses(&analysis, tuning.target)
+        .into_iter()
+        .zip(before)
+        .filter(|((term, d), _)| *d > term.tolerance())
+        .map(|((term, d), (_, was))| Miss {
+            what: describe(term, &analysis),
+            by: d,
+            unmoved: (d - was).abs() < 1e-12,
+        })
+        .collect();
+    if !analysis.c1() {
+        missed.push(Miss {
+            what: format!("C1 by Reif's conditions ({})", analysis.verdict),
+            by: 1.0,
+            unmoved: !start.c1(),
+        });
+    }
+    Ok(Tuned {
+        params,
+        reached: missed.is_empty(),
+        analysis,
+        start,
+        objective,
+        iterations,
+        evaluations: problem.evaluations.get(),
+        misses: missed,
+    })
+}
+
+fn describe(term: Term, a: &StencilAnalysis) -> String {
+    let maxima = mode_maxima(a);
+    let mu = |k: usize| maxima.get(k).copied().unwrap_or(0.0);
+    match term {
+        Term::Lambda(x) => format!(
+            "λ1 = λ2 = {x} (they are {:.9} and {:.9})",
+            a.subdominant.lambda1.re, a.subdominant.lambda2.re
+        ),
+        Term::AtMost(k, bound) => {
+            format!("the mode-{k} eigenvalue {:.6} at most {bound:.6}", mu(k))
+        }
+        Term::Equal(k, value) => format!(
+            "the mode-{k} eigenvalue {:.6} equal to λ² = {value:.6}",
+            mu(k)
+        ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::subdivision::analysis::test_support::params;
+    use crate::subdivision::rules::Preset;
+
+    fn run(n: usize, scheme: Scheme, start: Preset, target: Target) -> Tuned {
+        let tuning = Tuning {
+            valence: n,
+            start: params(scheme, start),
+            target,
+            symmetry: Symmetry::Mirror,
+        };
+        tune(&tuning, &mut |_| Control::Continue).unwrap()
+    }
+
+    /// Every non-unit eigenvalue but the subdominant pair, by modulus.
+    fn rest(a: &StencilAnalysis) -> f64 {
+        a.spectrum
+            .eigenvalues
+            .iter()
+            .skip(3)
+            .map(|e| e.modulus)
+            .fold(0.0, f64::max)
+    }
+
+    /// From the exam's proposal, the regular spectrum at valences 3, 5, 6
+    /// and 8: λ = ½ within 1e-6, every other non-unit eigenvalue at most
+    /// ¼ + 1e-5, C1. (Li–Ma–Bao show that such weights exist.)
+    #[test]
+    fn the_exams_weights_tune_to_the_regular_spectrum() {
+        for n in [3, 5, 6, 8] {
+            let t = run(n, Scheme::Interpolating, Preset::Exam, Target::Regular);
+            let s = &t.analysis.subdominant;
+            assert!(t.reached, "n={n}: {:?}", t.misses);
+            for l in [s.lambda1, s.lambda2] {
+                assert!((l.re - 0.5).abs() <= 1e-6 && l.im == 0.0, "n={n}: {l:?}");
+            }
+            assert!(
+                rest(&t.analysis) <= 0.25 + 1e-5,
+                "n={n}: {}",
+                rest(&t.analysis)
+            );
+            assert!(t.analysis.c1(), "n={n}: {}", t.analysis.verdict);
+            assert!(t.iterations > 0 && t.evaluations > t.iterations);
+            // Only the valence tuned changed.
+            for v in [3, 5, 6, 7, 8, 9] {
+                if v != n {
+                    assert_eq!(t.params.rules.rule(v), Preset::Exam.rule(v), "n={n}, v={v}");
+                }
+            }
+        }
+    }
+
+    /// From Kobbelt's weights, λ = ½ at valence 5 (his is 0.527861), C1.
+    #[test]
+    fn kobbelts_weights_tune_to_lambda_one_half() {
+        let t = run(
+            5,
+            Scheme::Interpolating,
+            Preset::Kobbelt { omega: 1.0 },
+            Target::Lambda(0.5),
+        );
+        assert!(t.reached, "{:?}", t.misses);
+        assert!((t.start.subdominant.lambda1.re - 0.527861).abs() < 1e-6);
+        assert!((t.analysis.subdominant.lambda1.re - 0.5).abs() <= 1e-6);
+        assert!((t.analysis.subdominant.lambda2.re - 0.5).abs() <= 1e-6);
+        assert!(t.analysis.c1());
+        // Kobbelt's face rule reads no diagonal stencil, so it is not free.
+        let free = FreeWeights::new(
+            5,
+            &params(Scheme::Interpolating, Preset::Kobbelt { omega: 1.0 }),
+            Symmetry::Mirror,
+        );
+        assert!(!free.diagonal_free);
+    }
+
+    /// Catmull–Clark with only its vertex rule free: the rule moves mode 0
+    /// alone, which meets λ² to 1e-9, and the saddle eigenvalue of mode 2
+    /// (0.340107 at valence 5) stays above λ², so the target is missed and
+    /// the result says the free weights cannot move it.
+    #[test]
+    fn catmull_clarks_vertex_rule_cannot_bound_the_curvature_at_valence_five() {
+        let t = run(
+            5,
+            Scheme::CatmullClark,
+            Preset::Exam,
+            Target::BoundedCurvature,
+        );
+        assert!(!t.reached);
+        let a = &t.analysis;
+        let l2 = a.subdominant.lambda1.modulus.powi(2);
+        let maxima = mode_maxima(a);
+        assert!((maxima[0] - l2).abs() <= 1e-9, "{} vs {l2}", maxima[0]);
+        // λ itself is mode 1's, which the vertex rule does not touch.
+        assert!((a.subdominant.lambda1.re - t.start.subdominant.lambda1.re).abs() < 1e-12);
+        let saddle: Vec<&Miss> = t
+            .misses
+            .iter()
+            .filter(|m| m.what.contains("mode-2"))
+            .collect();
+        assert_eq!(saddle.len(), 1, "{:?}", t.misses);
+        assert!(saddle[0].unmoved, "{:?}", saddle[0]);
+        assert!(saddle[0].what.contains("0.340107"), "{}", saddle[0].what);
+        assert!(
+            (saddle[0].by - (0.340107 - 0.302487)).abs() < 1e-5,
+            "{}",
+            saddle[0].by
+        );
+        let v = t.params.rules.catmull_clark_vertex(5);
+        assert!((v.sum(5) - 1.0).abs() < 1e-12);
+        assert_ne!(v, crate::subdivision::VertexRule::standard(5));
+    }
+
+    /// The free space holds the exam's, Kobbelt's and Li–Ma–Bao's rules
+    /// as points: reading a preset's weights and writing them back gives
+    /// the preset.
+    #[test]
+    fn the_space_holds_the_presets() {
+        for preset in Preset::ALL {
+            for n in [3, 5, 6, 7, 8, 12] {
+                let p = params(Scheme::Interpolating, preset);
+                let free = FreeWeights::new(n, &p, Symmetry::Mirror);
+                let back = free.write(&p, &free.read(&p));
+                let (a, b) = (p.rules.rule(n), back.rules.rule(n));
+                let pairs = [(&a.straight, &b.straight), (&a.diagonal, &b.diagonal)];
+                for (x, y) in pairs {
+                    assert!((x.centre - y.centre).abs() < 1e-12, "{preset:?} n={n}");
+                    for (u, w) in x.q.iter().chain(&x.r).zip(y.q.iter().chain(&y.r)) {
+                        assert!((u - w).abs() < 1e-12, "{preset:?} n={n}: {u} vs {w}");
+                    }
+                }
+            }
+        }
+    }
+
+    /// The same start and target give the same bits.
+    #[test]
+    fn a_tune_is_deterministic() {
+        let a = run(
+            5,
+            Scheme::Interpolating,
+            Preset::Opposite,
+            Target::Lambda(0.55),
+        );
+        let b = run(
+            5,
+            Scheme::Interpolating,
+            Preset::Opposite,
+            Target::Lambda(0.55),
+        );
+        assert_eq!(a.params, b.params);
+        assert_eq!(a.iterations, b.iterations);
+        assert_eq!(a.objective.to_bits(), b.objective.to_bits());
+    }
+
+    #[test]
+    fn bad_requests_are_refused() {
+        for n in [0, 2, 4, 17] {
+            let tuning = Tuning {
+                valence: n,
+                start: params(Scheme::Interpolating, Preset::Exam),
+                target: Target::Regular,
+                symmetry: Symmetry::Mirror,
+            };
+            assert_eq!(
+                tune(&tuning, &mut |_| Control::Continue).err(),
+                Some(TuneError::Valence(n))
+            );
+        }
+        assert_eq!(Target::parse("regular"), Ok(Target::Regular));
+        assert_eq!(Target::parse("lambda=0.5"), Ok(Target::Lambda(0.5)));
+        assert_eq!(
+            Target::parse("bounded-curvature"),
+            Ok(Target::BoundedCurvature)
+        );
+        assert!(matches!(
+            Target::parse("smooth"),
+            Err(TuneError::UnknownTarget(_))
+        ));
+        assert!(matches!(
+            Target::parse("lambda=x"),
+            Err(TuneError::UnknownTarget(_))
+        ));
+        for bad in [
+            "lambda=0",
+            "lambda=1",
+            "lambda=-0.2",
+            "lambda=NaN",
+            "lambda=inf",
+        ] {
+            assert!(
+                matches!(Target::parse(bad), Err(TuneError::LambdaOutOfRange(_))),
+                "{bad}"
+            );
+        }
+    }
+
+    /// Progress is reported on the way, and a cancel stops the tune.
+    #[test]
+    fn progress_and_cancel() {
+        let tuning = Tuning {
+            valence: 5,
+            start: params(Scheme::Interpolating, Preset::Exam),
+            target: Target::Regular,
+            symmetry: Symmetry::Mirror,
+        };
+        let mut seen = Vec::new();
+        let result = tune(&tuning, &mut |p| {
+            seen.push(p.clone());
+            if seen.len() == 3 {
+                Control::Cancel
+            } else {
+                Control::Continue
+            }
+        });
+        assert_eq!(result.err(), Some(TuneError::Cancelled));
+        assert_eq!(seen.len(), 3);
+        assert!(seen[2].objective <= seen[0].objective);
+    }
+}
