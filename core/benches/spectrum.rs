@@ -16,6 +16,10 @@
 //!   samples on every core against the serial path (the same code in a
 //!   one-thread pool), timed in alternating pairs.
 //!
+//! * `tune`: one tune to the regular spectrum (`analysis::tune`) from the
+//!   exam's and from Kobbelt's weights at valences 5 and 8. Targets: at
+//!   most 1 s at valence ≤ 8 (5 s at valence ≤ 16), on one core.
+//!
 //! The machine is shared and noisy: compare numbers from the same run only.
 
 mod common;
@@ -89,5 +93,32 @@ fn parallel_sweep(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, update, parts, parallel_sweep);
+fn tune(c: &mut Criterion) {
+    use gfxlab_core::subdivision::analysis::tune::{Control, Symmetry, Target, Tuning, tune};
+    use gfxlab_core::subdivision::{Preset, RuleSet};
+    let mut group = c.benchmark_group("tune");
+    group.sample_size(10);
+    for (name, preset) in [
+        ("exam", Preset::Exam),
+        ("kobbelt", Preset::Kobbelt { omega: 1.0 }),
+    ] {
+        for n in [5usize, 8] {
+            let tuning = Tuning {
+                valence: n,
+                start: Params {
+                    rules: RuleSet::preset(preset),
+                    ..Params::default()
+                },
+                target: Target::Regular,
+                symmetry: Symmetry::Mirror,
+            };
+            group.bench_with_input(BenchmarkId::new(name, n), &n, |b, _| {
+                b.iter(|| black_box(tune(&tuning, &mut |_| Control::Continue).expect("tunes")));
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, update, parts, parallel_sweep, tune);
 criterion_main!(benches);

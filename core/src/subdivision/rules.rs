@@ -427,8 +427,13 @@ fn kobbelt(v: usize, omega: f64) -> ValenceRule {
 /// # Equation
 ///
 /// The paper reads the regular 4-point rule as the mean of two quadratic
-/// estimates, one from each end: `½(α0 P_{−1} + α1 P_0 + α2 P_1) + ½(α2 P_0
-/// + α1 P_1 + α0 P_2)` with `α = (−1/8, 6/8, 3/8)`, and a face point as the
+/// estimates, one from each end, with `α = (−1/8, 6/8, 3/8)`:
+///
+/// ```text
+/// ½(α0 P_{−1} + α1 P_0 + α2 P_1) + ½(α2 P_0 + α1 P_1 + α0 P_2)
+/// ```
+///
+/// and a face point as the
 /// mean of four such tensor-product estimates, one from each corner. At a
 /// vertex `p` of valence `n` (`θ = 2π/n`) the estimates from `p` are
 ///

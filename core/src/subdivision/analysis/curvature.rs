@@ -122,6 +122,9 @@ impl Curvature {
 
 #[cfg(test)]
 mod tests {
+    // Published numbers are written as the papers print them.
+    #![allow(clippy::unreadable_literal)]
+
     use super::*;
     use crate::subdivision::analysis::test_support::{catmull_clark_lambda, params};
     use crate::subdivision::analysis::{analyse, local_matrix, spectrum};
@@ -182,11 +185,15 @@ mod tests {
         assert_eq!(regular.curvature.verdict, CurvatureVerdict::Bounded);
     }
 
-    /// OpenSubdiv 3's limit-tangent table (`efTable` in
+    /// `OpenSubdiv` 3's limit-tangent table (`efTable` in
     /// `opensubdiv/far/catmarkPatchBuilder.cpp`) stores `1/(nλ)` for
     /// Catmull–Clark; our λ(n) from `S` meets it and the closed form.
     #[test]
     fn catmull_clark_lambda_meets_opensubdiv_table() {
+        #[allow(
+            clippy::excessive_precision,
+            reason = "the table's digits as OpenSubdiv prints them"
+        )]
         const EF_TABLE: [f64; 17] = [
             0.0,
             0.0,
@@ -207,13 +214,13 @@ mod tests {
             9.715_001_909_072_483_5e-2,
         ];
         let p = params(Scheme::CatmullClark, Preset::Exam);
-        for n in 3..=16 {
+        for (n, ef) in EF_TABLE.iter().enumerate().skip(3) {
             let s = spectrum(&local_matrix(n, &p).unwrap()).unwrap();
             let lambda = s.lambda(1).unwrap().re;
             close(
                 &format!("n={n}: OpenSubdiv"),
                 lambda,
-                1.0 / (n as f64 * EF_TABLE[n]),
+                1.0 / (n as f64 * ef),
                 1e-12,
             );
             close(

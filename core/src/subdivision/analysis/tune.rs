@@ -520,7 +520,7 @@ impl CostFunction for &Problem<'_> {
                 },
             ));
         }
-        if self.evaluations.get() % REPORT_EVERY == 0
+        if self.evaluations.get().is_multiple_of(REPORT_EVERY)
             && let Some((_, progress)) = best.as_ref()
         {
             let mut p = progress.clone();
@@ -671,6 +671,9 @@ fn describe(term: Term, a: &StencilAnalysis) -> String {
 
 #[cfg(test)]
 mod tests {
+    // Published numbers are written as the papers print them.
+    #![allow(clippy::unreadable_literal)]
+
     use super::*;
     use crate::subdivision::analysis::test_support::params;
     use crate::subdivision::rules::Preset;
