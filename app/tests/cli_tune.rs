@@ -14,6 +14,17 @@ fn run(command: &str, args: &[&str]) -> Output {
         .expect("run gfxlab")
 }
 
+/// Runs `command` with `args` and checks that it succeeded.
+fn ok(command: &str, args: &[&str]) -> Output {
+    let output = run(command, args);
+    assert!(
+        output.status.success(),
+        "{command} {args:?}: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    output
+}
+
 fn json_of(output: &Output) -> serde_json::Value {
     serde_json::from_slice(&output.stdout).unwrap_or_else(|e| {
         panic!(
@@ -35,7 +46,7 @@ fn number(v: &serde_json::Value) -> f64 {
 fn the_regular_target_is_reached_and_its_file_reproduces_it() {
     let out = temp_path("tuned-5.json");
     let path = out.to_str().expect("utf-8 path");
-    let output = run(
+    let output = ok(
         "tune",
         &[
             "--valence",
@@ -48,11 +59,6 @@ fn the_regular_target_is_reached_and_its_file_reproduces_it() {
             path,
             "--json",
         ],
-    );
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
     );
     let j = json_of(&output);
     for key in [
@@ -77,12 +83,7 @@ fn the_regular_target_is_reached_and_its_file_reproduces_it() {
         j["weights"]["straight"]["q"].as_array().expect("q").len(),
         5
     );
-    let stencil = run("stencil", &["--valence", "5", "--rules", path, "--json"]);
-    assert!(
-        stencil.status.success(),
-        "{}",
-        String::from_utf8_lossy(&stencil.stderr)
-    );
+    let stencil = ok("stencil", &["--valence", "5", "--rules", path, "--json"]);
     let s = json_of(&stencil);
     assert_eq!(s["rules"], "custom");
     assert_eq!(s["c1"], true);
@@ -99,14 +100,9 @@ fn the_regular_target_is_reached_and_its_file_reproduces_it() {
     // And subdivide uses it.
     let patch = asset_path("patch_v5.glb");
     let patch = patch.to_str().expect("utf-8 path");
-    let sub = run(
+    let sub = ok(
         "subdivide",
         &["--in", patch, "--levels", "1", "--rules", path, "--json"],
-    );
-    assert!(
-        sub.status.success(),
-        "{}",
-        String::from_utf8_lossy(&sub.stderr)
     );
     assert_eq!(json_of(&sub)["rules"], "custom");
 }
@@ -141,7 +137,7 @@ fn catmull_clark_misses_bounded_curvature_and_says_why() {
 
 #[test]
 fn kobbelt_tunes_to_lambda_one_half_at_valence_five() {
-    let output = run(
+    let output = ok(
         "tune",
         &[
             "--valence",
@@ -152,11 +148,6 @@ fn kobbelt_tunes_to_lambda_one_half_at_valence_five() {
             "lambda=0.5",
         ],
     );
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
     let text = String::from_utf8_lossy(&output.stdout);
     assert!(text.contains("target lambda=0.5: reached"), "{text}");
     assert!(text.contains("C1 holds"), "{text}");
@@ -165,37 +156,16 @@ fn kobbelt_tunes_to_lambda_one_half_at_valence_five() {
 #[test]
 fn bad_input_is_exit_two_with_a_message() {
     for args in [
-        &["--valence", "2", "--target", "regular"][..],
-        &["--valence", "4", "--target", "regular"],
-        &["--valence", "17", "--target", "regular"],
-        &["--valence", "5", "--target", "smooth"],
-        &["--valence", "5", "--target", "lambda=1.5"],
-        &[
-            "--valence",
-            "5",
-            "--target",
-            "regular",
-            "--start",
-            "nonsense",
-        ],
-        &[
-            "--valence",
-            "5",
-            "--target",
-            "regular",
-            "--start",
-            "missing/rules.json",
-        ],
-        &[
-            "--valence",
-            "5",
-            "--target",
-            "regular",
-            "--symmetry",
-            "sideways",
-        ],
+        "--valence 2 --target regular",
+        "--valence 4 --target regular",
+        "--valence 17 --target regular",
+        "--valence 5 --target smooth",
+        "--valence 5 --target lambda=1.5",
+        "--valence 5 --target regular --start nonsense",
+        "--valence 5 --target regular --start missing/rules.json",
+        "--valence 5 --target regular --symmetry sideways",
     ] {
-        let output = run("tune", args);
+        let output = run("tune", &args.split(' ').collect::<Vec<_>>());
         assert_eq!(output.status.code(), Some(2), "{args:?}");
         let stderr = String::from_utf8_lossy(&output.stderr);
         assert!(stderr.starts_with("gfxlab: "), "{args:?}: {stderr}");
@@ -206,14 +176,9 @@ fn bad_input_is_exit_two_with_a_message() {
 /// regular spectrum with bounded curvature.
 #[test]
 fn li_ma_bao_is_a_preset_of_the_command_line() {
-    let output = run(
+    let output = ok(
         "stencil",
         &["--valence", "5", "--rules", "li-ma-bao", "--json"],
-    );
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
     );
     let j = json_of(&output);
     assert_eq!(j["rules"], "li-ma-bao");
@@ -221,7 +186,7 @@ fn li_ma_bao_is_a_preset_of_the_command_line() {
     assert_eq!(j["curvature"]["verdict"], "bounded");
     let patch = asset_path("patch_v5.glb");
     let patch = patch.to_str().expect("utf-8 path");
-    let sub = run(
+    let sub = ok(
         "subdivide",
         &[
             "--in",
@@ -233,9 +198,5 @@ fn li_ma_bao_is_a_preset_of_the_command_line() {
             "--json",
         ],
     );
-    assert!(
-        sub.status.success(),
-        "{}",
-        String::from_utf8_lossy(&sub.stderr)
-    );
+    assert_eq!(json_of(&sub)["rules"], "li-ma-bao");
 }

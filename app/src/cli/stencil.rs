@@ -82,13 +82,7 @@ fn to_json(r: &StencilAnalysis) -> serde_json::Value {
         "explanations": r.verdict.explanations(),
         "c1": r.c1(),
         "verdict": r.verdict.to_string(),
-        "curvature": {
-            "mu": r.curvature.mu,
-            "lambda_squared": r.curvature.lambda_squared,
-            "verdict": r.curvature.verdict.id(),
-            "ratio": r.curvature.ratio,
-            "mu_modes": r.curvature.mu_modes,
-        },
+        "curvature": r.curvature,
     })
 }
 

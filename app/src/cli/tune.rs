@@ -59,7 +59,7 @@ fn start_rules(start: Option<&str>) -> Result<RuleSet, Failure> {
 }
 
 /// The tuning the arguments ask for; bad values are input errors.
-pub fn tuning(args: &TuneArgs) -> Result<Tuning, Failure> {
+fn tuning(args: &TuneArgs) -> Result<Tuning, Failure> {
     let n = args.valence;
     if !(MIN_VALENCE..=MAX_VALENCE).contains(&n) || n == 4 {
         return Err(Failure::input(TuneError::Valence(n).to_string()));
@@ -98,7 +98,7 @@ pub fn tune_command(args: &TuneArgs) -> Result<(), Failure> {
         | TuneError::LambdaOutOfRange(_)
         | TuneError::Valence(_)
         | TuneError::Start(_) => Failure::input(e.to_string()),
-        TuneError::Cancelled => Failure::other(e.to_string()),
+        TuneError::Cancelled | TuneError::Optimiser(_) => Failure::other(e.to_string()),
     })?;
     let seconds = clock.elapsed().as_secs_f64();
     if let Some(path) = &args.out {
@@ -156,14 +156,6 @@ fn weights_json(tuning: &Tuning, t: &Tuned) -> serde_json::Value {
     }
 }
 
-fn curvature_json(a: &StencilAnalysis) -> serde_json::Value {
-    serde_json::json!({
-        "mu": a.curvature.mu,
-        "lambda_squared": a.curvature.lambda_squared,
-        "verdict": a.curvature.verdict.id(),
-    })
-}
-
 fn to_json(tuning: &Tuning, t: &Tuned, seconds: f64) -> serde_json::Value {
     let a = &t.analysis;
     serde_json::json!({
@@ -175,7 +167,7 @@ fn to_json(tuning: &Tuning, t: &Tuned, seconds: f64) -> serde_json::Value {
         "lambda2": a.subdominant.lambda2.pair(),
         "mu": a.curvature.mu,
         "c1": a.c1(),
-        "curvature": curvature_json(a),
+        "curvature": a.curvature,
         "iterations": t.iterations,
         "evaluations": t.evaluations,
         "objective": t.objective,
@@ -185,7 +177,7 @@ fn to_json(tuning: &Tuning, t: &Tuned, seconds: f64) -> serde_json::Value {
             "lambda": t.start.subdominant.lambda1.pair(),
             "mu": t.start.curvature.mu,
             "c1": t.start.c1(),
-            "curvature": curvature_json(&t.start),
+            "curvature": t.start.curvature,
         },
         "time_s": seconds,
     })

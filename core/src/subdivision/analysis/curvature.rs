@@ -293,14 +293,13 @@ mod tests {
         p.rules = RuleSet::preset(Preset::Exam);
         let exam = analyse(5, &p).unwrap();
         let c = &exam.curvature;
-        let want = if c.mu > c.lambda_squared + CURVATURE_TOLERANCE {
-            CurvatureVerdict::Unbounded
-        } else if c.mu < c.lambda_squared - CURVATURE_TOLERANCE {
-            CurvatureVerdict::Zero
-        } else {
-            CurvatureVerdict::Bounded
-        };
-        assert_eq!(c.verdict, want, "{c:?}");
+        // The exam's proposal at valence 5: μ = 0.377720 > λ² = 0.234165.
+        close("μ", c.mu, 0.377720, 5e-7);
+        close("λ²", c.lambda_squared, 0.234165, 5e-7);
+        assert_eq!(c.verdict, CurvatureVerdict::Unbounded);
+        // The regular grid: μ = ¼ = λ².
+        let grid = analyse(4, &p).unwrap();
+        assert_eq!(grid.curvature.verdict, CurvatureVerdict::Bounded);
         let json = serde_json::to_value(&exam).unwrap();
         assert_eq!(json["curvature"]["mu"], c.mu);
         assert_eq!(json["curvature"]["lambda_squared"], c.lambda_squared);

@@ -56,6 +56,12 @@ pub const BOUND_TOLERANCE: f64 = 1e-5;
 /// `1e-7`, inside every tolerance, and C1 holds (its penalty is 1).
 pub const GOOD_ENOUGH: f64 = 1e-14;
 
+/// Nelder–Mead stops when its simplex's objectives spread less than this:
+/// far below the squares of the tolerances, so that a term that can still
+/// move keeps moving under one that cannot (Catmull–Clark's vertex rule
+/// takes mode 0 to `λ²` within 1e-9 beside the stuck saddle term).
+const SD_TOLERANCE: f64 = 1e-24;
+
 /// The most Nelder–Mead iterations a tune runs, over all its restarts.
 pub const MAX_ITERATIONS: u64 = 60_000;
 
@@ -138,6 +144,9 @@ pub enum TuneError {
     /// The user stopped it.
     #[error("the tune was cancelled")]
     Cancelled,
+    /// The optimiser refused its set-up (a bug, not the user's input).
+    #[error("the optimiser stopped: {0}")]
+    Optimiser(String),
 }
 
 /// The weights a tune may change, as one vector of numbers.
@@ -577,8 +586,8 @@ pub fn tune(
             break;
         }
         let solver = NelderMead::new(simplex(&x, step))
-            .with_sd_tolerance(1e-24)
-            .map_err(|_| TuneError::Cancelled)?;
+            .with_sd_tolerance(SD_TOLERANCE)
+            .map_err(|e| TuneError::Optimiser(e.to_string()))?;
         let budget = (MAX_ITERATIONS - iterations).min(200 * (free.len() as u64 + 1));
         let run = Executor::new(&problem, solver)
             .configure(|state| {
@@ -588,8 +597,11 @@ pub fn tune(
                     .target_cost(GOOD_ENOUGH)
             })
             .run();
-        let Ok(result) = run else {
-            return Err(TuneError::Cancelled);
+        let result = match run {
+            Ok(result) => result,
+            // The cost function fails only to stop a cancelled tune.
+            Err(_) if problem.cancelled.get() => return Err(TuneError::Cancelled),
+            Err(e) => return Err(TuneError::Optimiser(e.to_string())),
         };
         let state = result.state();
         iterations += state.get_iter();
@@ -619,7 +631,12 @@ pub fn tune(
         }
     }
     let params = free.write(&tuning.start, &x);
-    let analysis = analyse(n, &params).map_err(TuneError::Start)?;
+    #[expect(
+        clippy::expect_used,
+        reason = "x is the start, which was analysed above, or weights whose objective beat it, \
+                  which the search analysed (refused weights score REFUSED, never better)"
+    )]
+    let analysis = analyse(n, &params).expect("the best weights were analysed during the search");
     let objective = objective(&analysis, tuning.target);
     let before = misses(&start, tuning.target);
     let mut missed: Vec<Miss> = misses(&analysis, tuning.target)
