@@ -38,7 +38,10 @@
 
 use std::cell::{Cell, RefCell};
 
-use argmin::core::{CostFunction, Error as ArgminError, Executor, State, TerminationReason};
+use argmin::core::{
+    CostFunction, Error as ArgminError, Executor, IterState, State, TerminationReason,
+    TerminationStatus,
+};
 use argmin::solver::neldermead::NelderMead;
 use serde::Serialize;
 
@@ -477,17 +480,16 @@ pub struct Tuned {
     pub misses: Vec<Miss>,
 }
 
-struct Problem<'a> {
-    free: &'a FreeWeights,
-    tuning: &'a Tuning,
+/// The objective as argmin sees it: weights in, a number out. It counts
+/// its evaluations and keeps the best analysis it saw (for progress).
+struct Problem {
+    free: FreeWeights,
+    tuning: Tuning,
     evaluations: Cell<u64>,
     best: RefCell<Option<(f64, Progress)>>,
-    iteration: Cell<u64>,
-    report: RefCell<&'a mut dyn FnMut(&Progress) -> Control>,
-    cancelled: Cell<bool>,
 }
 
-impl Problem<'_> {
+impl Problem {
     fn evaluate(&self, x: &[f64]) -> Option<StencilAnalysis> {
         self.evaluations.set(self.evaluations.get() + 1);
         let params = self.free.write(&self.tuning.start, x);
@@ -502,17 +504,11 @@ impl Problem<'_> {
 /// spectrum): worse than any it accepts.
 const REFUSED: f64 = 1e6;
 
-/// How many evaluations pass between progress reports.
-const REPORT_EVERY: u64 = 50;
-
-impl CostFunction for &Problem<'_> {
+impl CostFunction for &Problem {
     type Param = Vec<f64>;
     type Output = f64;
 
     fn cost(&self, x: &Self::Param) -> Result<f64, ArgminError> {
-        if self.cancelled.get() {
-            return Err(argmin::core::Error::msg("cancelled"));
-        }
         let Some(a) = self.evaluate(x) else {
             return Ok(REFUSED);
         };
@@ -522,21 +518,12 @@ impl CostFunction for &Problem<'_> {
             *best = Some((
                 value,
                 Progress {
-                    iteration: self.iteration.get(),
+                    iteration: 0,
                     objective: value,
                     lambda: a.subdominant.lambda1.pair(),
                     mu: a.curvature.mu,
                 },
             ));
-        }
-        if self.evaluations.get().is_multiple_of(REPORT_EVERY)
-            && let Some((_, progress)) = best.as_ref()
-        {
-            let mut p = progress.clone();
-            p.iteration = self.iteration.get();
-            if (self.report.borrow_mut())(&p) == Control::Cancel {
-                self.cancelled.set(true);
-            }
         }
         Ok(value)
     }
@@ -555,117 +542,246 @@ fn simplex(x: &[f64], step: f64) -> Vec<Vec<f64>> {
     out
 }
 
+type Simplex = NelderMead<Vec<f64>, f64>;
+type SimplexState = IterState<Vec<f64>, (), (), (), (), f64>;
+
+/// One Nelder–Mead run in progress: its solver, its state and the
+/// iteration at which it must end.
+struct Run {
+    solver: Simplex,
+    state: SimplexState,
+    limit: u64,
+}
+
+/// A tune that runs a slice at a time ([`Tuner::step`]), so that a caller
+/// can report progress, cancel by not calling again, or (in the browser)
+/// give the frame back between slices. Slices change nothing: a tune cut
+/// into slices of any size gives the same bits as one run.
+pub struct Tuner {
+    problem: Problem,
+    start: StencilAnalysis,
+    x: Vec<f64>,
+    best: f64,
+    /// Nelder–Mead iterations of the runs that ended.
+    done: u64,
+    /// The restart simplex's size.
+    step: f64,
+    restarts: u32,
+    run: Option<Run>,
+    finished: bool,
+}
+
+/// What one slice of a tune ended with.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Step {
+    /// Still going; where it is.
+    Running(Progress),
+    /// Finished.
+    Done(Box<Tuned>),
+}
+
+/// The most restarts of Nelder–Mead a tune makes.
+const MAX_RESTARTS: u32 = 40;
+
+impl Tuner {
+    /// A tune of `tuning`, not yet started.
+    pub fn new(tuning: &Tuning) -> Result<Tuner, TuneError> {
+        let n = tuning.valence;
+        if !(MIN_VALENCE..=MAX_VALENCE).contains(&n) || n == 4 {
+            return Err(TuneError::Valence(n));
+        }
+        let start = analyse(n, &tuning.start).map_err(TuneError::Start)?;
+        let free = FreeWeights::new(n, &tuning.start, tuning.symmetry);
+        let x = free.read(&tuning.start);
+        let best = objective(&start, tuning.target);
+        Ok(Tuner {
+            problem: Problem {
+                free,
+                tuning: tuning.clone(),
+                evaluations: Cell::new(0),
+                best: RefCell::new(None),
+            },
+            start,
+            x,
+            best,
+            done: 0,
+            step: 0.05,
+            restarts: 0,
+            run: None,
+            finished: false,
+        })
+    }
+
+    /// Nelder–Mead iterations so far.
+    pub fn iterations(&self) -> u64 {
+        self.done + self.run.as_ref().map_or(0, |r| r.state.get_iter())
+    }
+
+    /// Runs at most `iterations` more Nelder–Mead iterations.
+    pub fn step(&mut self, iterations: u64) -> Result<Step, TuneError> {
+        let mut left = iterations.max(1);
+        while left > 0 && !self.finished {
+            let mut run = match self.run.take() {
+                Some(run) => run,
+                None => match self.begin_run()? {
+                    Some(run) => run,
+                    None => {
+                        self.finished = true;
+                        break;
+                    }
+                },
+            };
+            let before = run.state.get_iter();
+            let mut state = std::mem::take(&mut run.state);
+            state.termination_status = TerminationStatus::NotTerminated;
+            let until = (before + left).min(run.limit);
+            let result = Executor::new(&self.problem, run.solver)
+                .configure(|_| state.max_iters(until).target_cost(GOOD_ENOUGH))
+                .run()
+                .map_err(|e| TuneError::Optimiser(e.to_string()))?;
+            let (solver, state) = (result.solver, result.state);
+            left = left.saturating_sub(state.get_iter() - before);
+            let sliced = state.get_termination_reason() == Some(&TerminationReason::MaxItersReached)
+                && state.get_iter() < run.limit;
+            if sliced {
+                self.run = Some(Run {
+                    solver,
+                    state,
+                    limit: run.limit,
+                });
+            } else {
+                self.end_run(&state);
+            }
+        }
+        if self.finished {
+            return Ok(Step::Done(Box::new(self.result())));
+        }
+        let mut progress = self
+            .problem
+            .best
+            .borrow()
+            .as_ref()
+            .map_or_else(|| self.progress_at_start(), |(_, p)| p.clone());
+        progress.iteration = self.iterations();
+        Ok(Step::Running(progress))
+    }
+
+    fn progress_at_start(&self) -> Progress {
+        Progress {
+            iteration: 0,
+            objective: self.best,
+            lambda: self.start.subdominant.lambda1.pair(),
+            mu: self.start.curvature.mu,
+        }
+    }
+
+    /// The next restart from the best point, or `None` when the tune is over.
+    fn begin_run(&mut self) -> Result<Option<Run>, TuneError> {
+        let budget_left = MAX_ITERATIONS.saturating_sub(self.done);
+        if self.best <= GOOD_ENOUGH
+            || budget_left == 0
+            || self.restarts >= MAX_RESTARTS
+            || self.step < 1e-7
+        {
+            return Ok(None);
+        }
+        self.restarts += 1;
+        let solver = NelderMead::new(simplex(&self.x, self.step))
+            .with_sd_tolerance(SD_TOLERANCE)
+            .map_err(|e| TuneError::Optimiser(e.to_string()))?;
+        let dimension = self.problem.free.len() as u64;
+        Ok(Some(Run {
+            solver,
+            state: IterState::new().param(self.x.clone()),
+            limit: budget_left.min(200 * (dimension + 1)),
+        }))
+    }
+
+    /// Takes a finished run's best point and sizes the next restart: a run
+    /// that gained next to nothing shrinks the simplex tenfold (and below
+    /// 1e-7 ends the tune), one that converged halves it.
+    fn end_run(&mut self, state: &SimplexState) {
+        self.done += state.get_iter();
+        let found = state.get_best_cost();
+        let gained = self.best - found;
+        if found < self.best
+            && let Some(p) = state.get_best_param()
+        {
+            self.x.clone_from(p);
+            self.best = found;
+        }
+        let converged = state.get_termination_reason() == Some(&TerminationReason::SolverConverged);
+        if gained <= self.best * 1e-6 {
+            self.step *= 0.1;
+        } else if converged {
+            self.step = (self.step * 0.5).max(1e-7);
+        }
+    }
+
+    /// The result at the best point found.
+    fn result(&self) -> Tuned {
+        let tuning = &self.problem.tuning;
+        let params = self.problem.free.write(&tuning.start, &self.x);
+        #[expect(
+            clippy::expect_used,
+            reason = "x is the start, which was analysed in `new`, or weights whose objective \
+                      beat it, which the search analysed (refused weights score REFUSED, never \
+                      better)"
+        )]
+        let analysis = analyse(tuning.valence, &params)
+            .expect("the best weights were analysed during the search");
+        let objective = objective(&analysis, tuning.target);
+        let before = misses(&self.start, tuning.target);
+        let mut missed: Vec<Miss> = misses(&analysis, tuning.target)
+            .into_iter()
+            .zip(before)
+            .filter(|((term, d), _)| *d > term.tolerance())
+            .map(|((term, d), (_, was))| Miss {
+                what: describe(term, &analysis),
+                by: d,
+                unmoved: (d - was).abs() < 1e-12,
+            })
+            .collect();
+        if !analysis.c1() {
+            missed.push(Miss {
+                what: format!("C1 by Reif's conditions ({})", analysis.verdict),
+                by: 1.0,
+                unmoved: !self.start.c1(),
+            });
+        }
+        Tuned {
+            params,
+            reached: missed.is_empty(),
+            analysis,
+            start: self.start.clone(),
+            objective,
+            iterations: self.done,
+            evaluations: self.problem.evaluations.get(),
+            misses: missed,
+        }
+    }
+}
+
+/// Iterations of a slice of [`tune`] between progress reports.
+pub const SLICE: u64 = 25;
+
 /// Tunes the weights of `tuning` against its target, reporting progress
-/// to `report` now and then (which may cancel).
+/// to `report` after every [`SLICE`] iterations (which may cancel).
 pub fn tune(
     tuning: &Tuning,
     report: &mut dyn FnMut(&Progress) -> Control,
 ) -> Result<Tuned, TuneError> {
-    let n = tuning.valence;
-    if !(MIN_VALENCE..=MAX_VALENCE).contains(&n) || n == 4 {
-        return Err(TuneError::Valence(n));
-    }
-    let start = analyse(n, &tuning.start).map_err(TuneError::Start)?;
-    let free = FreeWeights::new(n, &tuning.start, tuning.symmetry);
-    let problem = Problem {
-        free: &free,
-        tuning,
-        evaluations: Cell::new(0),
-        best: RefCell::new(None),
-        iteration: Cell::new(0),
-        report: RefCell::new(report),
-        cancelled: Cell::new(false),
-    };
-    let mut x = free.read(&tuning.start);
-    let mut best = objective(&start, tuning.target);
-    let mut iterations = 0_u64;
-    // Restarts from the best point, with a simplex shrinking as it closes in.
-    let mut step = 0.05;
-    for _ in 0..40 {
-        if best <= GOOD_ENOUGH || iterations >= MAX_ITERATIONS {
-            break;
-        }
-        let solver = NelderMead::new(simplex(&x, step))
-            .with_sd_tolerance(SD_TOLERANCE)
-            .map_err(|e| TuneError::Optimiser(e.to_string()))?;
-        let budget = (MAX_ITERATIONS - iterations).min(200 * (free.len() as u64 + 1));
-        let run = Executor::new(&problem, solver)
-            .configure(|state| {
-                state
-                    .param(x.clone())
-                    .max_iters(budget)
-                    .target_cost(GOOD_ENOUGH)
-            })
-            .run();
-        let result = match run {
-            Ok(result) => result,
-            // The cost function fails only to stop a cancelled tune.
-            Err(_) if problem.cancelled.get() => return Err(TuneError::Cancelled),
-            Err(e) => return Err(TuneError::Optimiser(e.to_string())),
-        };
-        let state = result.state();
-        iterations += state.get_iter();
-        problem.iteration.set(iterations);
-        if problem.cancelled.get() {
-            return Err(TuneError::Cancelled);
-        }
-        let found = state.get_best_cost();
-        let gained = best - found;
-        if found < best
-            && let Some(p) = state.get_best_param()
-        {
-            x.clone_from(p);
-            best = found;
-        }
-        let stalled = matches!(
-            state.get_termination_reason(),
-            Some(TerminationReason::SolverConverged)
-        );
-        if gained <= best * 1e-6 {
-            if step < 1e-7 {
-                break;
+    let mut tuner = Tuner::new(tuning)?;
+    loop {
+        match tuner.step(SLICE)? {
+            Step::Done(tuned) => return Ok(*tuned),
+            Step::Running(progress) => {
+                if report(&progress) == Control::Cancel {
+                    return Err(TuneError::Cancelled);
+                }
             }
-            step *= 0.1;
-        } else if stalled {
-            step = (step * 0.5).max(1e-7);
         }
     }
-    let params = free.write(&tuning.start, &x);
-    #[expect(
-        clippy::expect_used,
-        reason = "x is the start, which was analysed above, or weights whose objective beat it, \
-                  which the search analysed (refused weights score REFUSED, never better)"
-    )]
-    let analysis = analyse(n, &params).expect("the best weights were analysed during the search");
-    let objective = objective(&analysis, tuning.target);
-    let before = misses(&start, tuning.target);
-    let mut missed: Vec<Miss> = misses(&analysis, tuning.target)
-        .into_iter()
-        .zip(before)
-        .filter(|((term, d), _)| *d > term.tolerance())
-        .map(|((term, d), (_, was))| Miss {
-            what: describe(term, &analysis),
-            by: d,
-            unmoved: (d - was).abs() < 1e-12,
-        })
-        .collect();
-    if !analysis.c1() {
-        missed.push(Miss {
-            what: format!("C1 by Reif's conditions ({})", analysis.verdict),
-            by: 1.0,
-            unmoved: !start.c1(),
-        });
-    }
-    Ok(Tuned {
-        params,
-        reached: missed.is_empty(),
-        analysis,
-        start,
-        objective,
-        iterations,
-        evaluations: problem.evaluations.get(),
-        misses: missed,
-    })
 }
 
 fn describe(term: Term, a: &StencilAnalysis) -> String {
@@ -843,6 +959,35 @@ mod tests {
         assert_eq!(a.params, b.params);
         assert_eq!(a.iterations, b.iterations);
         assert_eq!(a.objective.to_bits(), b.objective.to_bits());
+    }
+
+    /// A tune cut into slices of one iteration ends where one cut into the
+    /// default slices ends, bit for bit.
+    #[test]
+    fn slices_change_nothing() {
+        let tuning = Tuning {
+            valence: 5,
+            start: params(Scheme::Interpolating, Preset::Exam),
+            target: Target::Regular,
+            symmetry: Symmetry::Mirror,
+        };
+        let whole = tune(&tuning, &mut |_| Control::Continue).unwrap();
+        let mut tuner = Tuner::new(&tuning).unwrap();
+        let mut slices = 0;
+        let sliced = loop {
+            match tuner.step(1).unwrap() {
+                Step::Done(t) => break *t,
+                Step::Running(p) => {
+                    slices += 1;
+                    assert_eq!(p.iteration, tuner.iterations());
+                }
+            }
+        };
+        assert!(slices as u64 >= whole.iterations / 2, "{slices} slices");
+        assert_eq!(sliced.params, whole.params);
+        assert_eq!(sliced.iterations, whole.iterations);
+        assert_eq!(sliced.evaluations, whole.evaluations);
+        assert_eq!(sliced.objective.to_bits(), whole.objective.to_bits());
     }
 
     #[test]
