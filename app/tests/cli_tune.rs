@@ -200,3 +200,42 @@ fn li_ma_bao_is_a_preset_of_the_command_line() {
     );
     assert_eq!(json_of(&sub)["rules"], "li-ma-bao");
 }
+
+/// `screenshot --tune`: the figure waits for the tune and shows the Tune
+/// tab with the tuned weights, unlike the editor alone; a bad target, or
+/// `--tune` without `--stencil`, is exit 2.
+#[test]
+fn screenshot_waits_for_a_tune() {
+    let (tuned, plain) = (temp_path("tuned.png"), temp_path("plain.png"));
+    let base = "screenshot --topic subdivision --asset patch_v5 --size 960x640 --stencil 5";
+    for (out, extra) in [(&tuned, " --tune regular"), (&plain, "")] {
+        let line = format!("{base}{extra}");
+        let mut args: Vec<&str> = line.split(' ').collect();
+        args.push("--out");
+        args.push(out.to_str().expect("utf-8 path"));
+        let output = gfxlab().args(&args).output().expect("run gfxlab");
+        assert!(
+            output.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+    }
+    let (a, b) = (
+        image::open(&tuned).expect("a PNG").to_rgba8(),
+        image::open(&plain).expect("a PNG").to_rgba8(),
+    );
+    assert_eq!(a.dimensions(), (960, 640));
+    assert_ne!(a.as_raw(), b.as_raw(), "the tune changed nothing on screen");
+    for bad in [
+        format!("{base} --tune smooth"),
+        "screenshot --topic subdivision --tune regular".to_owned(),
+    ] {
+        let mut args: Vec<&str> = bad.split(' ').collect();
+        let out = temp_path("refused.png");
+        args.push("--out");
+        args.push(out.to_str().expect("utf-8 path"));
+        let output = gfxlab().args(&args).output().expect("run gfxlab");
+        assert_eq!(output.status.code(), Some(2), "{bad}");
+        assert!(!out.exists(), "{bad}: a picture was written");
+    }
+}

@@ -3,7 +3,7 @@
 use egui_kittest::kittest::Queryable as _;
 use gfxlab::AppState;
 use gfxlab::meshes::{Input, MeshSource};
-use gfxlab::state::subdivision::{Compare, Part, SavedParams, SubdivisionState, View};
+use gfxlab::state::subdivision::{Compare, DetailsTab, Part, SavedParams, SubdivisionState, View};
 use gfxlab::topics::subdivision::SubdivisionTopic;
 use gfxlab_core::subdivision::{Preset, RuleSet, Scheme};
 use gfxlab_tests::{SMALL_WINDOW, WINDOW_SIZE, app_harness, step_while_busy};
@@ -336,6 +336,50 @@ fn clicking_an_extraordinary_vertex_opens_its_stencil() {
     let topic = harness.state().topic::<SubdivisionTopic>();
     assert!(topic.state.editor_open);
     assert_eq!(topic.state.editor_valence, 5);
+}
+
+/// The Tune tab: Tune the weights runs the tuner on its worker, the
+/// result (the regular spectrum at valence 5, from the exam's proposal)
+/// becomes the rules in one edit, and Ctrl+Z gives the exam's back.
+#[test]
+fn tuning_in_the_editor_is_one_undoable_edit() {
+    let mut s = editor_state("patch_v5", 5, Part::Straight);
+    s.subdivision.details_tab = DetailsTab::Tune;
+    // Tall enough for the result's table under the settings.
+    let mut harness = app_harness(s, egui::vec2(1280.0, 1000.0));
+    harness.run();
+    harness.get_by_label("Tune the weights").click();
+    harness.step();
+    assert!(harness.state().topic::<SubdivisionTopic>().is_tuning());
+    step_while_busy(
+        &mut harness,
+        |app| app.topic::<SubdivisionTopic>().is_tuning(),
+        "the tune",
+    );
+    harness.run();
+    let topic = harness.state().topic::<SubdivisionTopic>();
+    assert_eq!(topic.state.params.rules.id(), "custom");
+    let a = gfxlab_core::subdivision::analyse(5, &topic.params()).expect("analysis");
+    assert!(
+        (a.subdominant.lambda1.re - 0.5).abs() <= 1e-6,
+        "{:?}",
+        a.subdominant
+    );
+    assert!(a.c1());
+    assert!(harness.query_by_label("Target regular reached").is_some());
+    harness.hover_at(egui::pos2(5.0, 995.0));
+    harness.run();
+    let editor = gfxlab_tests::under_view_region(&mut harness);
+    gfxlab_tests::snapshot_region(&mut harness, "subdivision_tune_v5_regular", editor);
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    harness.run();
+    let rules = &harness
+        .state()
+        .topic::<SubdivisionTopic>()
+        .state
+        .params
+        .rules;
+    assert_eq!(*rules, RuleSet::preset(Preset::Exam));
 }
 
 fn spectrum_snapshot(asset: &str, valence: usize, preset: Preset) {

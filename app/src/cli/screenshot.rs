@@ -87,6 +87,7 @@ pub(super) const SCENE_OPTIONS: &[&str] = &[
     "stencil",
     "stencil_part",
     "spectrum",
+    "tune",
 ];
 
 #[derive(clap::Args, Debug)]

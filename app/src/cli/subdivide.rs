@@ -206,6 +206,11 @@ pub struct SubdivisionViewArgs {
     /// (with --stencil VALENCE).
     #[arg(long, requires = "stencil")]
     pub spectrum: bool,
+    /// Subdivision topic: tune the weights at the --stencil valence towards
+    /// regular, bounded-curvature or lambda=X and show the editor's Tune tab
+    /// with the result (the figure waits for the tune).
+    #[arg(long, requires = "stencil", value_name = "TARGET")]
+    pub tune: Option<String>,
 }
 
 /// The subdivision topic's state for a screenshot.
@@ -261,6 +266,13 @@ pub fn subdivision_state(args: &SceneArgs) -> Result<SubdivisionState, Failure> 
     }
     if view.spectrum {
         state.details_tab = DetailsTab::Spectrum;
+    }
+    if let Some(target) = &view.tune {
+        state.tune_on_open = Some(
+            gfxlab_core::subdivision::analysis::tune::Target::parse(target)
+                .map_err(|e| Failure::input(e.to_string()))?,
+        );
+        state.details_tab = DetailsTab::Tune;
     }
     if let Some(part) = view.stencil_part {
         state.editor_part = part;

@@ -12,6 +12,8 @@ pub enum DetailsTab {
     Weights,
     /// The local subdivision matrix's spectrum and Reif's conditions.
     Spectrum,
+    /// The tuner: weights found against a spectral target.
+    Tune,
 }
 
 /// The mesh shown when nothing else was chosen.
@@ -190,6 +192,11 @@ pub struct SubdivisionState {
     /// Edits apply to mirror-image weights too.
     pub mirror: bool,
     pub camera: Option<OrbitCamera>,
+    /// Start a tune towards this target when the topic is next shown
+    /// (`gfxlab screenshot --tune`, or a link made with `gfxlab state
+    /// --tune`); taken when the tune starts, so never saved after it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tune_on_open: Option<gfxlab_core::subdivision::analysis::tune::Target>,
 }
 
 /// The scheme parameters in saved form.
@@ -241,6 +248,7 @@ impl Default for SubdivisionState {
             sweep: SweepChoice::Tension,
             mirror: true,
             camera: None,
+            tune_on_open: None,
         }
     }
 }

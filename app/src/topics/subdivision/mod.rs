@@ -5,6 +5,7 @@ mod panels;
 pub mod practice_view;
 mod spectrum;
 mod stencil;
+mod tune;
 
 use std::path::Path;
 use std::sync::Arc;
@@ -126,6 +127,8 @@ pub struct SubdivisionTopic {
     /// A practice question on the weights at one valence: the exam rule's
     /// surface on a patch around such a vertex, and the student's beside it.
     pub practice_rules: Option<practice_view::PracticeRules>,
+    /// The stencil editor's Tune tab: the tuner's worker and its result.
+    pub(crate) tune: tune::TuneJob,
 }
 
 /// What the work after a file dialog gives back.
@@ -298,6 +301,7 @@ impl SubdivisionTopic {
                 markers_on_screen: Vec::new(),
                 dialogs: None,
                 refiner: Refiner::new(),
+                tune: tune::TuneJob::default(),
                 practice_scene: None,
             },
             problem,
@@ -434,6 +438,15 @@ impl SubdivisionTopic {
             level: self.state.level,
         };
         self.poll_job(ctx);
+        self.poll_tune(ctx);
+        if let Some(target) = self.state.tune_on_open.take() {
+            self.state.details_tab = DetailsTab::Tune;
+            self.tune.target = tune::TargetChoice::of(target);
+            if let gfxlab_core::subdivision::analysis::tune::Target::Lambda(x) = target {
+                self.tune.lambda = x;
+            }
+            self.start_tune(ctx, target);
+        }
         if self.built_for.as_ref() == Some(&key) {
             if self.building.take().is_some() {
                 // Back to what is on screen: the build in progress is not wanted.
@@ -920,6 +933,7 @@ impl Topic for SubdivisionTopic {
     fn busy(&self) -> Option<String> {
         self.progress()
             .map(|(done, level)| format!("subdividing to level {level} ({done} done)"))
+            .or_else(|| self.tune_busy())
     }
 
     fn save(&self, state: &mut AppState) {

@@ -123,7 +123,9 @@ pub fn editor_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
             selectors_ui(topic, ui, v);
             let v = topic.state.editor_valence.max(3);
             let part = topic.state.editor_part;
-            let rule = topic.state.params.rules.rule(v);
+            let rule = topic
+                .tune_preview(v)
+                .unwrap_or_else(|| topic.state.params.rules.rule(v));
             let size = Vec2::new(
                 ui.available_width().min(320.0),
                 ui.available_height().clamp(200.0, 300.0),
@@ -146,6 +148,7 @@ pub fn editor_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
                             super::DetailsTab::Spectrum,
                             "Spectrum (C1 check)",
                         );
+                        ui.selectable_value(tab, super::DetailsTab::Tune, "Tune");
                     });
                     match topic.state.details_tab {
                         super::DetailsTab::Weights => details_ui(topic, ui),
@@ -154,6 +157,7 @@ pub fn editor_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
                             crate::walkthrough::highlight::SUBDIVISION_SPECTRUM,
                             |ui| super::spectrum::spectrum_ui(topic, ui),
                         ),
+                        super::DetailsTab::Tune => super::tune::tune_ui(topic, ui),
                     }
                 });
         });

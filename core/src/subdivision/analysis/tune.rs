@@ -47,7 +47,7 @@ use serde::Serialize;
 
 use super::{AnalysisError, MAX_VALENCE, MIN_VALENCE, StencilAnalysis, analyse};
 use crate::subdivision::rules::{Stencil, ValenceRule};
-use crate::subdivision::{FaceRule, Params, Scheme};
+use crate::subdivision::{FaceRule, Params, RuleSet, Scheme};
 
 /// How close the subdominant eigenvalue must come to its target.
 pub const LAMBDA_TOLERANCE: f64 = 1e-6;
@@ -69,7 +69,7 @@ const SD_TOLERANCE: f64 = 1e-24;
 pub const MAX_ITERATIONS: u64 = 60_000;
 
 /// What the tuner aims at.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Target {
     /// `λ = ½` double and every other eigenvalue but 1 at most `¼`.
@@ -434,6 +434,9 @@ pub struct Progress {
     pub lambda: [f64; 2],
     /// `μ` there.
     pub mu: f64,
+    /// The rules with the best weights so far (the stencil editor draws them
+    /// while it tunes).
+    pub rules: RuleSet,
 }
 
 /// Whether the tune goes on after a progress report.
@@ -490,13 +493,14 @@ struct Problem {
 }
 
 impl Problem {
-    fn evaluate(&self, x: &[f64]) -> Option<StencilAnalysis> {
+    fn evaluate(&self, x: &[f64]) -> Option<(Params, StencilAnalysis)> {
         self.evaluations.set(self.evaluations.get() + 1);
         let params = self.free.write(&self.tuning.start, x);
         if params.rules.validate().is_err() {
             return None;
         }
-        analyse(self.tuning.valence, &params).ok()
+        let a = analyse(self.tuning.valence, &params).ok()?;
+        Some((params, a))
     }
 }
 
@@ -509,7 +513,7 @@ impl CostFunction for &Problem {
     type Output = f64;
 
     fn cost(&self, x: &Self::Param) -> Result<f64, ArgminError> {
-        let Some(a) = self.evaluate(x) else {
+        let Some((params, a)) = self.evaluate(x) else {
             return Ok(REFUSED);
         };
         let value = objective(&a, self.tuning.target);
@@ -522,6 +526,7 @@ impl CostFunction for &Problem {
                     objective: value,
                     lambda: a.subdominant.lambda1.pair(),
                     mu: a.curvature.mu,
+                    rules: params.rules,
                 },
             ));
         }
@@ -621,15 +626,13 @@ impl Tuner {
     pub fn step(&mut self, iterations: u64) -> Result<Step, TuneError> {
         let mut left = iterations.max(1);
         while left > 0 && !self.finished {
-            let mut run = match self.run.take() {
-                Some(run) => run,
-                None => match self.begin_run()? {
-                    Some(run) => run,
-                    None => {
-                        self.finished = true;
-                        break;
-                    }
-                },
+            let next = match self.run.take() {
+                Some(run) => Some(run),
+                None => self.begin_run()?,
+            };
+            let Some(mut run) = next else {
+                self.finished = true;
+                break;
             };
             let before = run.state.get_iter();
             let mut state = std::mem::take(&mut run.state);
@@ -641,7 +644,8 @@ impl Tuner {
                 .map_err(|e| TuneError::Optimiser(e.to_string()))?;
             let (solver, state) = (result.solver, result.state);
             left = left.saturating_sub(state.get_iter() - before);
-            let sliced = state.get_termination_reason() == Some(&TerminationReason::MaxItersReached)
+            let sliced = state.get_termination_reason()
+                == Some(&TerminationReason::MaxItersReached)
                 && state.get_iter() < run.limit;
             if sliced {
                 self.run = Some(Run {
@@ -672,6 +676,7 @@ impl Tuner {
             objective: self.best,
             lambda: self.start.subdominant.lambda1.pair(),
             mu: self.start.curvature.mu,
+            rules: self.problem.tuning.start.rules.clone(),
         }
     }
 
