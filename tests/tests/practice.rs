@@ -367,3 +367,42 @@ fn a_uv_question_hides_the_sphere_then_draws_the_students_beside_it() {
     let region = gfxlab_tests::practice_region(&harness);
     gfxlab_tests::snapshot_region(&mut harness, "practice_sphere_uv_working", region);
 }
+
+/// `subdivision.spectrum`: the right names grade right; "no" where the
+/// spectrum says C1 is marked at the C1 step; the working lists Reif's
+/// conditions and μ against λ1².
+#[test]
+fn subdivision_spectrum_practice() {
+    let mut harness = harness_on("subdivision");
+    // Seed 6: Kobbelt's rules at valence 6, C1 with unbounded curvature.
+    pose(&mut harness, Kind::Spectrum, 6);
+    let answers = typed_answers(&mut harness);
+    assert_eq!(answers, ["yes", "unbounded"]);
+    type_in(&mut harness, &answers);
+    check(&mut harness);
+    let grade = |harness: &mut Harness<'static, GfxApp>| {
+        harness
+            .state_mut()
+            .with_practice(|panel, _| panel.last_grade().cloned())
+            .expect("practice")
+            .expect("graded")
+    };
+    assert!(grade(&mut harness).correct);
+    type_in(&mut harness, &["no".to_owned(), "unbounded".to_owned()]);
+    check(&mut harness);
+    let g = grade(&mut harness);
+    assert!(!g.correct);
+    let step = g.first_wrong_step.expect("the wrong field's step");
+    assert!(
+        step.starts_with("C1 when all three hold (with a regular characteristic map): you have no"),
+        "{step}"
+    );
+    harness.get_by_label("Show working").click();
+    harness.run();
+    let region = gfxlab_tests::practice_region(&harness);
+    gfxlab_tests::snapshot_region(
+        &mut harness,
+        "practice_subdivision_spectrum_working",
+        region,
+    );
+}

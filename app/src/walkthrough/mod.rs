@@ -365,6 +365,22 @@ pub fn given_from_scene(kind: Kind, state: &AppState) -> Option<Given> {
         Kind::EvWeights => Some(Given::EvWeights {
             valence: state.subdivision.editor_valence,
         }),
+        Kind::Spectrum => {
+            let valence = state.subdivision.editor_valence;
+            let a =
+                gfxlab_core::subdivision::analyse(valence, &state.subdivision.params.to_params())
+                    .ok()?;
+            Some(Given::Spectrum {
+                valence,
+                eigenvalues: a
+                    .spectrum
+                    .eigenvalues
+                    .iter()
+                    .take(5)
+                    .map(|e| e.pair())
+                    .collect(),
+            })
+        }
         Kind::EdgePoint | Kind::FacePoint => None,
     }
 }

@@ -129,11 +129,13 @@ pub enum Kind {
     FacePoint,
     /// `subdivision.ev_weights`: the exam's weights at an extraordinary vertex.
     EvWeights,
+    /// `subdivision.spectrum`: C1 and the curvature from the leading eigenvalues.
+    Spectrum,
 }
 
 impl Kind {
     /// Every kind, topic by topic.
-    pub const ALL: [Kind; 7] = [
+    pub const ALL: [Kind; 8] = [
         Kind::RaySolve,
         Kind::SphereLevel,
         Kind::SphereUv,
@@ -141,6 +143,7 @@ impl Kind {
         Kind::EdgePoint,
         Kind::FacePoint,
         Kind::EvWeights,
+        Kind::Spectrum,
     ];
 
     /// The id used on the command line and in files, such as `"ray.solve"`.
@@ -153,6 +156,7 @@ impl Kind {
             Kind::EdgePoint => "subdivision.edge_point",
             Kind::FacePoint => "subdivision.face_point",
             Kind::EvWeights => "subdivision.ev_weights",
+            Kind::Spectrum => "subdivision.spectrum",
         }
     }
 
@@ -171,6 +175,7 @@ impl Kind {
             Kind::EdgePoint => "Edge point by the 4-point rule",
             Kind::FacePoint => "Face point by the tensor product",
             Kind::EvWeights => "Weights at an extraordinary vertex",
+            Kind::Spectrum => "Smoothness from the spectrum",
         }
     }
 
@@ -179,7 +184,9 @@ impl Kind {
         match self {
             Kind::RaySolve => Topic::Ray,
             Kind::SphereLevel | Kind::SphereUv | Kind::SphereCounts => Topic::Sphere,
-            Kind::EdgePoint | Kind::FacePoint | Kind::EvWeights => Topic::Subdivision,
+            Kind::EdgePoint | Kind::FacePoint | Kind::EvWeights | Kind::Spectrum => {
+                Topic::Subdivision
+            }
         }
     }
 
@@ -192,6 +199,7 @@ impl Kind {
             Kind::SphereCounts => crate::tessellation::practice::COUNT_FIELDS,
             Kind::EdgePoint | Kind::FacePoint => crate::subdivision::practice::POINT_FIELDS,
             Kind::EvWeights => crate::subdivision::practice::WEIGHT_FIELDS,
+            Kind::Spectrum => crate::subdivision::practice::SPECTRUM_FIELDS,
         }
     }
 
@@ -236,6 +244,14 @@ pub enum Given {
         /// The valence `v`.
         valence: usize,
     },
+    /// `subdivision.spectrum`: the valence and the leading eigenvalues of
+    /// the local subdivision matrix, `[re, im]`, by modulus.
+    Spectrum {
+        /// The valence `v`.
+        valence: usize,
+        /// `λ0, λ1, λ2, λ3, …` (at least four).
+        eigenvalues: Vec<[f64; 2]>,
+    },
 }
 
 impl Given {
@@ -249,6 +265,7 @@ impl Given {
             Given::EdgePoint(_) => Kind::EdgePoint,
             Given::FacePoint(_) => Kind::FacePoint,
             Given::EvWeights { .. } => Kind::EvWeights,
+            Given::Spectrum { .. } => Kind::Spectrum,
         }
     }
 
@@ -267,6 +284,10 @@ impl Given {
             Given::EdgePoint(points) => json!({ "points": points.map(v) }),
             Given::FacePoint(grid) => json!({ "grid": grid.map(|row| row.map(v)) }),
             Given::EvWeights { valence } => json!({ "valence": valence }),
+            Given::Spectrum {
+                valence,
+                eigenvalues,
+            } => json!({ "valence": valence, "eigenvalues": eigenvalues }),
         }
     }
 
@@ -359,6 +380,19 @@ impl Given {
                     valence: read::<Valence>(json)?.valence,
                 }
             }
+            Kind::Spectrum => {
+                #[derive(Deserialize)]
+                #[serde(deny_unknown_fields)]
+                struct Spectrum {
+                    valence: usize,
+                    eigenvalues: Vec<[f64; 2]>,
+                }
+                let s: Spectrum = read(json)?;
+                Given::Spectrum {
+                    valence: s.valence,
+                    eigenvalues: s.eigenvalues,
+                }
+            }
         };
         given.validate()?;
         Ok(given)
@@ -377,6 +411,10 @@ impl Given {
             Given::EdgePoint(points) => finite_points("given.points", points),
             Given::FacePoint(grid) => finite_points("given.grid", grid.as_flattened()),
             Given::EvWeights { valence } => crate::subdivision::practice::validate(*valence),
+            Given::Spectrum {
+                valence,
+                eigenvalues,
+            } => crate::subdivision::practice::validate_spectrum(*valence, eigenvalues),
         }
     }
 }
@@ -510,6 +548,10 @@ impl Question {
             Given::EdgePoint(points) => crate::subdivision::practice::edge_prompt(points),
             Given::FacePoint(grid) => crate::subdivision::practice::face_prompt(grid),
             Given::EvWeights { valence } => crate::subdivision::practice::weights_prompt(*valence),
+            Given::Spectrum {
+                valence,
+                eigenvalues,
+            } => crate::subdivision::practice::spectrum_prompt(*valence, eigenvalues),
         }
     }
 
@@ -530,6 +572,9 @@ impl Question {
             Given::FacePoint(grid) => Ok(crate::subdivision::practice::solve_face(grid)),
             Given::EvWeights { valence } => {
                 Ok(crate::subdivision::practice::solve_weights(*valence))
+            }
+            Given::Spectrum { eigenvalues, .. } => {
+                Ok(crate::subdivision::practice::solve_spectrum(eigenvalues))
             }
         }
     }
@@ -861,6 +906,13 @@ fn draw_given(kind: Kind, difficulty: Difficulty, draw: &mut Draw) -> Given {
         Kind::EvWeights => Given::EvWeights {
             valence: sub::draw_valence(draw),
         },
+        Kind::Spectrum => {
+            let (valence, eigenvalues) = sub::draw_spectrum(difficulty, draw);
+            Given::Spectrum {
+                valence,
+                eigenvalues,
+            }
+        }
     }
 }
 

@@ -1,5 +1,7 @@
 //! Practice questions of part (c): `subdivision.edge_point`,
-//! `subdivision.face_point` and `subdivision.ev_weights`.
+//! `subdivision.face_point`, `subdivision.ev_weights` and
+//! `subdivision.spectrum` (C1 and the curvature read from the leading
+//! eigenvalues of a rule's local subdivision matrix).
 //!
 //! The working uses the exam's weights as [`FourPoint`] defines them (the
 //! 4-point rule with `w = 1/16` and its tensor-product face) and the exam's
@@ -338,4 +340,335 @@ pub fn draw_valence(draw: &mut Draw) -> usize {
     *DRAWN_VALENCES
         .get(draw.random_range(0..DRAWN_VALENCES.len()))
         .unwrap_or(&5)
+}
+
+/// The fields of `subdivision.spectrum`.
+pub const SPECTRUM_FIELDS: &[Field] = &[
+    Field {
+        name: "c1",
+        shape: Shape::Name(&["yes", "no"]),
+        label: "C1 by the spectrum (yes or no)",
+    },
+    Field {
+        name: "curvature",
+        shape: Shape::Name(&["bounded", "unbounded", "zero"]),
+        label: "curvature (bounded, unbounded or zero)",
+    },
+];
+
+/// Two numbers of a `subdivision.spectrum` question count as equal when
+/// they agree to this: the questions give four decimals (six when harder),
+/// so λ² worked from a rounded λ can be off by about 1e-4.
+pub const SPECTRUM_TOLERANCE: f64 = 1e-4;
+
+/// Refuses a valence outside 3 to 16 (4 included: the regular case is a
+/// fair question), fewer than four eigenvalues or more than 32, numbers
+/// that are not finite, or eigenvalues out of order by modulus.
+pub fn validate_spectrum(valence: usize, eigenvalues: &[[f64; 2]]) -> Result<(), PracticeError> {
+    if !(3..=16).contains(&valence) {
+        return Err(PracticeError::new(
+            "given.valence",
+            format!("the valence must be 3 to 16 (got {valence})"),
+        ));
+    }
+    if !(4..=32).contains(&eigenvalues.len()) {
+        return Err(PracticeError::new(
+            "given.eigenvalues",
+            format!(
+                "give 4 to 32 eigenvalues [re, im], λ0 first (got {})",
+                eigenvalues.len()
+            ),
+        ));
+    }
+    if eigenvalues.iter().flatten().any(|x| !x.is_finite()) {
+        return Err(PracticeError::new(
+            "given.eigenvalues",
+            "every eigenvalue must be two finite numbers [re, im]",
+        ));
+    }
+    let modulus = |[re, im]: [f64; 2]| re.hypot(im);
+    if eigenvalues
+        .iter()
+        .zip(eigenvalues.iter().skip(1))
+        .any(|(a, b)| modulus(*a) + SPECTRUM_TOLERANCE < modulus(*b))
+    {
+        return Err(PracticeError::new(
+            "given.eigenvalues",
+            "list the eigenvalues by modulus, largest first",
+        ));
+    }
+    Ok(())
+}
+
+/// `a`, or `a ± bi`.
+fn complex([re, im]: [f64; 2]) -> String {
+    if im == 0.0 {
+        format_number(re)
+    } else {
+        let sign = if im < 0.0 { "−" } else { "+" };
+        format!("{} {sign} {}i", format_number(re), format_number(im.abs()))
+    }
+}
+
+/// The `subdivision.spectrum` question in words.
+pub fn spectrum_prompt(valence: usize, eigenvalues: &[[f64; 2]]) -> String {
+    let listed: Vec<String> = eigenvalues
+        .iter()
+        .enumerate()
+        .map(|(i, e)| format!("λ{i} = {}", complex(*e)))
+        .collect();
+    format!(
+        "The local subdivision matrix S of a rule at an extraordinary vertex of valence \
+         {valence} has these eigenvalues, largest modulus first: {}; the rest are smaller. \
+         Assume its characteristic map is regular. Is the limit surface C1 at the vertex (by \
+         Reif's conditions on the spectrum)? Is its curvature near the vertex bounded, \
+         unbounded, or zero? (Numbers equal to four decimals count as equal.)",
+        listed.join(", ")
+    )
+}
+
+/// The worked answer of `subdivision.spectrum`: Reif's spectral conditions
+/// one by one, then `μ = |λ3|` against `λ1²` (Peters & Reif 2008, ch. 7).
+pub fn solve_spectrum(eigenvalues: &[[f64; 2]]) -> Solution {
+    use super::analysis::CurvatureVerdict;
+    let at = |i: usize| eigenvalues.get(i).copied().unwrap_or([0.0, 0.0]);
+    let modulus = |[re, im]: [f64; 2]| re.hypot(im);
+    let (l0, l1, l2, l3) = (at(0), at(1), at(2), at(3));
+    let close = |a: f64, b: f64| (a - b).abs() <= SPECTRUM_TOLERANCE;
+    let ([l0_re, l0_im], [l1_re, l1_im], [l2_re, l2_im]) = (l0, l1, l2);
+    let dominant = close(l0_re, 1.0) && close(l0_im, 0.0) && modulus(l1) < 1.0 - SPECTRUM_TOLERANCE;
+    let real_double =
+        close(l1_im, 0.0) && close(l2_im, 0.0) && close(l1_re, l2_re) && l1_re > SPECTRUM_TOLERANCE;
+    let mu = modulus(l3);
+    let gap = modulus(l2) > mu + SPECTRUM_TOLERANCE;
+    let c1 = dominant && real_double && gap;
+    let yes = |b: bool| if b { "yes" } else { "no" };
+    let lambda_squared = modulus(l1) * modulus(l1);
+    let verdict = CurvatureVerdict::of(mu, lambda_squared, SPECTRUM_TOLERANCE);
+    let steps = vec![
+        Step::new(
+            "λ0 = 1, simple and dominant",
+            format!(
+                "λ0 = {} and |λ1| = {}: {}.",
+                complex(l0),
+                format_number(modulus(l1)),
+                if dominant {
+                    "1 is the single largest eigenvalue (the rules are affine)"
+                } else {
+                    "1 is not the single largest eigenvalue, so the rules are not affine or the scheme diverges"
+                }
+            ),
+            Value::Name(yes(dominant).to_owned()),
+            &[],
+        ),
+        Step::new(
+            "λ1 = λ2, real and positive",
+            format!(
+                "λ1 = {}, λ2 = {}: {}.",
+                complex(l1),
+                complex(l2),
+                if real_double {
+                    "a real, positive double subdominant eigenvalue"
+                } else {
+                    "not a real positive pair, so the tangent directions turn or shrink unevenly"
+                }
+            ),
+            Value::Name(yes(real_double).to_owned()),
+            &[],
+        ),
+        Step::new(
+            "λ2 > |λ3|",
+            format!(
+                "|λ2| = {} and μ = |λ3| = {}: {}.",
+                format_number(modulus(l2)),
+                format_number(mu),
+                if gap {
+                    "the pair dominates the rest"
+                } else {
+                    "no gap, so the tangent plane is not the leading part"
+                }
+            ),
+            Value::Name(yes(gap).to_owned()),
+            &[],
+        ),
+        Step::new(
+            "C1 when all three hold (with a regular characteristic map)",
+            format!("C1: {}.", yes(c1)),
+            Value::Name(yes(c1).to_owned()),
+            &["c1"],
+        ),
+        Step::new(
+            "μ against λ1²",
+            format!(
+                "λ1² = {}² = {} and μ = {}: {}.",
+                format_number(modulus(l1)),
+                format_number(lambda_squared),
+                format_number(mu),
+                match verdict {
+                    CurvatureVerdict::Unbounded =>
+                        "μ > λ1², the curvature grows without bound towards the vertex",
+                    CurvatureVerdict::Bounded => "μ = λ1², the curvature stays bounded",
+                    CurvatureVerdict::Zero => "μ < λ1², the curvature tends to zero (a flat spot)",
+                }
+            ),
+            Value::Name(verdict.id().to_owned()),
+            &["curvature"],
+        ),
+    ];
+    Solution {
+        steps,
+        answer: SPECTRUM_FIELDS
+            .iter()
+            .copied()
+            .zip([
+                Value::Name(yes(c1).to_owned()),
+                Value::Name(verdict.id().to_owned()),
+            ])
+            .collect(),
+    }
+}
+
+/// A `subdivision.spectrum` question: the leading eigenvalues of a real
+/// rule (the exam's proposal, Kobbelt's, Li–Ma–Bao's or Catmull–Clark at
+/// valence 3, 5, 6 or 8), rounded to four decimals (six when harder), and
+/// in half the questions changed so that a condition fails: the pair made
+/// complex, split, or overtaken by the next eigenvalue.
+pub fn draw_spectrum(difficulty: Difficulty, draw: &mut Draw) -> (usize, Vec<[f64; 2]>) {
+    use super::rules::{Preset, RuleSet};
+    use super::{Params, Scheme};
+    const VALENCES: [usize; 4] = [3, 5, 6, 8];
+    let schemes = [
+        (Scheme::Interpolating, Preset::Exam),
+        (Scheme::Interpolating, Preset::Kobbelt { omega: 1.0 }),
+        (Scheme::Interpolating, Preset::LiMaBao),
+        (Scheme::CatmullClark, Preset::Exam),
+    ];
+    let pick = |draw: &mut Draw, n: usize| draw.random_range(0..n);
+    let (scheme, preset) = schemes
+        .get(pick(draw, schemes.len()))
+        .copied()
+        .unwrap_or((Scheme::Interpolating, Preset::Exam));
+    let valence = VALENCES
+        .get(pick(draw, VALENCES.len()))
+        .copied()
+        .unwrap_or(5);
+    let params = Params {
+        scheme,
+        rules: RuleSet::preset(preset),
+        ..Params::default()
+    };
+    let scale = match difficulty {
+        Difficulty::Exam => 1e4,
+        Difficulty::Harder => 1e6,
+    };
+    let round = |x: f64| (x * scale).round() / scale;
+    #[expect(
+        clippy::expect_used,
+        reason = "every preset's rules analyse at valences 3, 5, 6 and 8 (the analysis tests \
+                  hold each of them there)"
+    )]
+    let analysis = super::analysis::analyse(valence, &params).expect("a preset analyses");
+    let mut eigenvalues: Vec<[f64; 2]> = analysis
+        .spectrum
+        .eigenvalues
+        .iter()
+        .take(5)
+        .map(|e| [round(e.re), round(e.im)])
+        .collect();
+    let change = pick(draw, 6);
+    // The pair made complex: λ1,2 = λ ± 0.1i.
+    if change == 3 {
+        for (i, im) in [(1, 0.1), (2, -0.1)] {
+            if let Some(e) = eigenvalues.get_mut(i) {
+                e[1] = im;
+            }
+        }
+    }
+    // The pair split: λ2 halfway down to the next one, so the order holds.
+    if change == 4
+        && let Some(&[re, im]) = eigenvalues.get(3)
+        && let Some(e) = eigenvalues.get_mut(2)
+    {
+        e[0] = round(f64::midpoint(e[0], re.hypot(im)));
+    }
+    // The next eigenvalue as large as the pair.
+    if change == 5
+        && let Some(&pair) = eigenvalues.get(2)
+        && let Some(next) = eigenvalues.get_mut(3)
+    {
+        *next = pair;
+    }
+    (valence, eigenvalues)
+}
+
+#[cfg(test)]
+mod spectrum_tests {
+    use super::*;
+
+    fn answer(eigenvalues: &[[f64; 2]]) -> (String, String) {
+        let s = solve_spectrum(eigenvalues);
+        let name = |i: usize| match s.answer.get(i) {
+            Some((_, Value::Name(n))) => n.clone(),
+            other => panic!("not a name: {other:?}"),
+        };
+        (name(0), name(1))
+    }
+
+    /// Li–Ma–Bao's spectrum (½ double, ¼ next) is C1 with bounded curvature;
+    /// Kobbelt's at valence 5 (0.527861 double, μ = 0.375063) is C1 with
+    /// unbounded curvature; the conditions that fail say no.
+    #[test]
+    fn the_worked_answers_read_the_conditions() {
+        let lmb = [[1.0, 0.0], [0.5, 0.0], [0.5, 0.0], [0.25, 0.0]];
+        assert_eq!(answer(&lmb), ("yes".into(), "bounded".into()));
+        let kobbelt = [[1.0, 0.0], [0.5279, 0.0], [0.5279, 0.0], [0.3751, 0.0]];
+        assert_eq!(answer(&kobbelt), ("yes".into(), "unbounded".into()));
+        let complex = [[1.0, 0.0], [0.5, 0.1], [0.5, -0.1], [0.25, 0.0]];
+        assert_eq!(answer(&complex).0, "no");
+        let split = [[1.0, 0.0], [0.5, 0.0], [0.45, 0.0], [0.25, 0.0]];
+        assert_eq!(answer(&split).0, "no");
+        let no_gap = [[1.0, 0.0], [0.5, 0.0], [0.5, 0.0], [0.5, 0.0]];
+        assert_eq!(answer(&no_gap), ("no".into(), "unbounded".into()));
+        let flat = [[1.0, 0.0], [0.5, 0.0], [0.5, 0.0], [0.2, 0.0]];
+        assert_eq!(answer(&flat), ("yes".into(), "zero".into()));
+        let not_affine = [[1.1, 0.0], [0.5, 0.0], [0.5, 0.0], [0.25, 0.0]];
+        assert_eq!(answer(&not_affine).0, "no");
+    }
+
+    #[test]
+    fn bad_givens_are_refused() {
+        let ok = [[1.0, 0.0], [0.5, 0.0], [0.5, 0.0], [0.25, 0.0]];
+        assert!(validate_spectrum(5, &ok).is_ok());
+        assert!(validate_spectrum(2, &ok).is_err());
+        assert!(validate_spectrum(17, &ok).is_err());
+        assert!(validate_spectrum(5, &ok[..3]).is_err());
+        assert!(
+            validate_spectrum(5, &[[1.0, 0.0], [f64::NAN, 0.0], [0.5, 0.0], [0.2, 0.0]]).is_err()
+        );
+        assert!(validate_spectrum(5, &[[0.25, 0.0], [0.5, 0.0], [0.5, 0.0], [1.0, 0.0]]).is_err());
+    }
+
+    /// Drawn questions mix C1 and not, and every curvature verdict of a
+    /// real rule comes up: bounded (Li–Ma–Bao) and unbounded.
+    #[test]
+    fn drawn_questions_cover_the_answers() {
+        use rand::SeedableRng as _;
+        let mut seen = std::collections::BTreeSet::new();
+        let mut draw = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        for _ in 0..60 {
+            let (valence, e) = draw_spectrum(Difficulty::Exam, &mut draw);
+            validate_spectrum(valence, &e).unwrap();
+            seen.insert(answer(&e));
+        }
+        for want in [
+            ("yes", "bounded"),
+            ("yes", "unbounded"),
+            ("no", "unbounded"),
+        ] {
+            assert!(
+                seen.contains(&(want.0.into(), want.1.into())),
+                "{want:?} never drawn: {seen:?}"
+            );
+        }
+    }
 }

@@ -46,6 +46,17 @@ pub enum CurvatureVerdict {
 }
 
 impl CurvatureVerdict {
+    /// `μ` against `λ²`, equal within `tolerance`.
+    pub fn of(mu: f64, lambda_squared: f64, tolerance: f64) -> CurvatureVerdict {
+        if (mu - lambda_squared).abs() <= tolerance {
+            CurvatureVerdict::Bounded
+        } else if mu > lambda_squared {
+            CurvatureVerdict::Unbounded
+        } else {
+            CurvatureVerdict::Zero
+        }
+    }
+
     /// The id used in JSON and on the command line.
     pub fn id(self) -> &'static str {
         match self {
@@ -92,13 +103,7 @@ impl Curvature {
         let lambda = subdominant.lambda1.modulus;
         let mu = subdominant.lambda3.modulus;
         let lambda_squared = lambda * lambda;
-        let verdict = if (mu - lambda_squared).abs() <= CURVATURE_TOLERANCE {
-            CurvatureVerdict::Bounded
-        } else if mu > lambda_squared {
-            CurvatureVerdict::Unbounded
-        } else {
-            CurvatureVerdict::Zero
-        };
+        let verdict = CurvatureVerdict::of(mu, lambda_squared, CURVATURE_TOLERANCE);
         let mut mu_modes: Vec<usize> = spectrum
             .eigenvalues
             .iter()
