@@ -21,6 +21,18 @@
 //! * `μ < λ²` — it tends to **zero** at the vertex: a flat spot, whatever
 //!   the mesh.
 //!
+//! The theory also asks that the `μ` eigenvalue not be defective: a Jordan
+//! block of size 2 at `μ = λ²` makes the second derivatives grow like the
+//! level `m`, i.e. like the logarithm of the distance to the vertex. The
+//! regular interpolating grid has exactly that (its `¼` in mode 0 is such a
+//! block: the 4-point scheme is `C^{2−ε}`, not C2, and reproduces only the
+//! quadrics, which miss the block's second vector), and so do Li–Ma–Bao's
+//! rules in modes 0, 2 and `n − 2`: their curvature is bounded in the sense
+//! of the regular scheme's, no better. The test
+//! `li_ma_bao_s_quarter_is_defective_as_the_regular_grids` checks it; the
+//! verdict does not, and the plot of the ring's Gaussian curvature against
+//! the level ([`curvature_by_level`](super::curvature_by_level)) shows it.
+//!
 //! `μ = λ²` is decided within [`CURVATURE_TOLERANCE`]: the schemes built
 //! for it meet it to rounding (Li–Ma–Bao's `¼` is a cluster of nearly
 //! defective eigenvalues, which the spectrum reports as their mean, see
@@ -135,6 +147,46 @@ mod tests {
     use crate::subdivision::analysis::{analyse, local_matrix, spectrum};
     use crate::subdivision::rules::{Preset, li_ma_bao};
     use crate::subdivision::{Params, RuleSet, Scheme};
+
+    /// How many independent vectors `(B − ¼)^power` sends to zero, for
+    /// mode `k`'s block of `S`: the smallest singular values below 1e-10
+    /// (the others are above 1e-3 in every case tested).
+    fn nullity(n: usize, preset: Preset, k: usize, power: u32) -> usize {
+        use nalgebra::{Complex, DMatrix};
+        let m = local_matrix(n, &params(Scheme::Interpolating, preset)).unwrap();
+        let block = &super::super::spectrum::fourier_blocks(&m)[k];
+        let size = block.nrows();
+        let shifted =
+            block - DMatrix::<Complex<f64>>::identity(size, size) * Complex::new(0.25, 0.0);
+        let mut power_of = shifted.clone();
+        for _ in 1..power {
+            power_of = &power_of * &shifted;
+        }
+        let values = power_of.svd(false, false).singular_values;
+        assert!(
+            values.iter().all(|&v| !(1e-10..=1e-3).contains(&v)),
+            "{values}"
+        );
+        values.iter().filter(|&&v| v < 1e-10).count()
+    }
+
+    /// The `¼` of mode 0 is a Jordan block of size 2 at the regular grid
+    /// and for Li–Ma–Bao (and in mode 2 for Li–Ma–Bao at 5 and 8): one
+    /// eigenvector, two generalised ones.
+    #[test]
+    fn li_ma_bao_s_quarter_is_defective_as_the_regular_grids() {
+        for (n, preset, k) in [
+            (4, Preset::Exam, 0),
+            (3, Preset::LiMaBao, 0),
+            (5, Preset::LiMaBao, 0),
+            (5, Preset::LiMaBao, 2),
+            (8, Preset::LiMaBao, 0),
+            (8, Preset::LiMaBao, 2),
+        ] {
+            assert_eq!(nullity(n, preset, k, 1), 1, "valence {n} mode {k}");
+            assert_eq!(nullity(n, preset, k, 2), 2, "valence {n} mode {k}");
+        }
+    }
 
     fn close(what: &str, got: f64, want: f64, tol: f64) {
         assert!(

@@ -116,6 +116,7 @@ mod curvature;
 mod effective;
 mod eigen;
 mod error;
+mod gaussian;
 mod layout;
 mod spectrum;
 mod sweep;
@@ -134,6 +135,9 @@ pub use curvature::{CURVATURE_TOLERANCE, Curvature, CurvatureVerdict};
 pub use effective::{RingWeights, effective_weights};
 pub use eigen::Subdominant;
 pub use error::{AnalysisError, InternalError};
+pub use gaussian::{
+    CurvatureByLevel, LEVELS, RingCurvature, SETTLED, Trend, by_level, curvature_by_level, height,
+};
 pub use layout::{MAX_VALENCE, MIN_VALENCE, Site, minimal_rings, neighbourhood_rings};
 pub use spectrum::{CLUSTER, EigenGroup, Eigenvalue, Spectrum, TOLERANCE, spectrum};
 pub use sweep::{
