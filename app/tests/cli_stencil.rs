@@ -239,3 +239,44 @@ fn kobbelt_face_points_come_from_the_edge_points_unless_asked_otherwise() {
     assert!(err.contains("no face rule called"), "{err}");
     assert!(err.contains("tensor-product or from-edge-points"), "{err}");
 }
+
+/// The ring's Gaussian curvature beside the verdict: it grows for
+/// Catmull–Clark at valence 5 (μ > λ²) and settles for Li–Ma–Bao
+/// (μ = λ²), six levels each, in the JSON and the table.
+#[test]
+fn the_ring_curvature_follows_the_verdict() {
+    for (args, verdict, trend) in [
+        (
+            &["--valence", "5", "--scheme", "catmull-clark"][..],
+            "unbounded",
+            "grows",
+        ),
+        (
+            &["--valence", "5", "--rules", "li-ma-bao"][..],
+            "bounded",
+            "settles",
+        ),
+    ] {
+        let j = json(args);
+        assert_eq!(j["curvature"]["verdict"], verdict, "{args:?}");
+        let ring = &j["ring_curvature"];
+        assert_eq!(ring["trend"], trend, "{args:?}");
+        let levels = ring["levels"].as_array().expect("levels");
+        assert_eq!(levels.len(), 6, "{args:?}");
+        for (i, l) in levels.iter().enumerate() {
+            assert_eq!(l["level"], i + 1);
+            let (min, max, largest) = (
+                l["min"].as_f64().expect("min"),
+                l["max"].as_f64().expect("max"),
+                l["max_abs"].as_f64().expect("max_abs"),
+            );
+            assert!(min <= max && largest >= max.abs().max(min.abs()) - 1e-15);
+        }
+        let table = run(args);
+        let text = String::from_utf8_lossy(&table.stdout);
+        assert!(
+            text.contains(&format!("{trend} (×")) && text.contains("as the verdict says"),
+            "{text}"
+        );
+    }
+}

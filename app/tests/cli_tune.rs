@@ -153,6 +153,33 @@ fn kobbelt_tunes_to_lambda_one_half_at_valence_five() {
     assert!(text.contains("C1 holds"), "{text}");
 }
 
+/// `--target curvature-variation` from Kobbelt's weights at valence 3:
+/// exit 0, C1, the variation before and after in the JSON (a tenth of the
+/// start's or less) and in the text.
+#[test]
+fn the_curvature_variation_target_settles_with_c1() {
+    let args = [
+        "--valence",
+        "3",
+        "--start",
+        "kobbelt",
+        "--target",
+        "curvature-variation",
+    ];
+    let j = json_of(&ok("tune", &[&args[..], &["--json"]].concat()));
+    assert_eq!(j["target"], "curvature-variation");
+    assert_eq!(j["reached"], true, "{j}");
+    assert_eq!(j["c1"], true);
+    let (start, tuned) = (number(&j["start"]["variation"]), number(&j["variation"]));
+    assert!(tuned < start / 10.0, "{start} to {tuned}");
+    let text = String::from_utf8_lossy(&ok("tune", &args).stdout).into_owned();
+    assert!(
+        text.contains("target curvature-variation: reached")
+            && text.contains("curvature variation over 6 levels"),
+        "{text}"
+    );
+}
+
 #[test]
 fn bad_input_is_exit_two_with_a_message() {
     for args in [

@@ -37,14 +37,23 @@ pub fn stencil(args: &StencilArgs) -> Result<(), Failure> {
         }
         _ => Failure::other(e.to_string()),
     })?;
+    let levels = analysis::curvature_by_level(args.valence, &params)
+        .map_err(|e| Failure::other(e.to_string()))?;
     if args.json {
-        let json = to_json(&report);
+        let mut json = to_json(&report);
+        if let Some(object) = json.as_object_mut() {
+            object.insert(
+                "ring_curvature".to_owned(),
+                serde_json::to_value(&levels).map_err(|e| Failure::other(e.to_string()))?,
+            );
+        }
         println!(
             "{}",
             serde_json::to_string_pretty(&json).map_err(|e| Failure::other(e.to_string()))?
         );
     } else {
         print_table(&report, &params);
+        print_levels(&report, &levels);
     }
     Ok(())
 }
@@ -84,6 +93,31 @@ fn to_json(r: &StencilAnalysis) -> serde_json::Value {
         "verdict": r.verdict.to_string(),
         "curvature": r.curvature,
     })
+}
+
+/// The ring's Gaussian curvature level by level, after the table.
+fn print_levels(r: &StencilAnalysis, levels: &analysis::CurvatureByLevel) {
+    println!();
+    println!(
+        "Gaussian curvature of the net around the vertex (ring 1), starting on y = 0.3x² + 0.2z²"
+    );
+    println!("  level   largest |K|   min K        max K");
+    for l in &levels.levels {
+        println!(
+            "  {:>5}   {:>11.6}   {:>+10.6}   {:>+10.6}",
+            l.level, l.max_abs, l.min, l.max
+        );
+    }
+    println!(
+        "  {} (×{:.4} a level over levels 3–6), {}",
+        levels.trend.id(),
+        levels.last_ratio,
+        if levels.trend.agrees_with(r.curvature.verdict) {
+            "as the verdict says"
+        } else {
+            "not yet what the verdict says"
+        }
+    );
 }
 
 fn complex(re: f64, im: f64) -> String {

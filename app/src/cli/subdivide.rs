@@ -207,7 +207,7 @@ pub struct SubdivisionViewArgs {
     #[arg(long, requires = "stencil")]
     pub spectrum: bool,
     /// Subdivision topic: tune the weights at the --stencil valence towards
-    /// regular, bounded-curvature or lambda=X and show the editor's Tune tab
+    /// regular, bounded-curvature, lambda=X or curvature-variation and show the editor's Tune tab
     /// with the result (the figure waits for the tune).
     #[arg(long, requires = "stencil", value_name = "TARGET")]
     pub tune: Option<String>,

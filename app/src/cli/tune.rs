@@ -25,8 +25,13 @@ pub struct TuneArgs {
     #[arg(long, value_name = "exam|kobbelt|opposite|li-ma-bao|FILE")]
     pub start: Option<String>,
     /// What to aim at: regular (λ = ½ double, the rest at most ¼),
-    /// bounded-curvature (μ = λ²) or lambda=X (λ = X double); C1 always.
-    #[arg(long, value_name = "regular|bounded-curvature|lambda=X")]
+    /// bounded-curvature (μ = λ²), lambda=X (λ = X double) or
+    /// curvature-variation (the least spread of Gaussian curvature around
+    /// the vertex over six levels); C1 always.
+    #[arg(
+        long,
+        value_name = "regular|bounded-curvature|lambda=X|curvature-variation"
+    )]
     pub target: String,
     /// Keep the weights mirror-symmetric (as the stencil editor does) or let every one move.
     #[arg(long, value_name = "mirror|free", default_value = "mirror")]
@@ -173,7 +178,9 @@ fn to_json(tuning: &Tuning, t: &Tuned, seconds: f64) -> serde_json::Value {
         "objective": t.objective,
         "weights": weights_json(tuning, t),
         "misses": t.misses,
+        "variation": t.variation,
         "start": {
+            "variation": t.start_variation,
             "lambda": t.start.subdominant.lambda1.pair(),
             "mu": t.start.curvature.mu,
             "c1": t.start.c1(),
@@ -234,6 +241,14 @@ fn print_text(tuning: &Tuning, t: &Tuned, seconds: f64, out: Option<&Path>) {
     };
     row("start", &t.start);
     row("tuned", a);
+    if tuning.target == Target::CurvatureVariation {
+        println!(
+            "  curvature variation over {} levels: {:.6e} at the start, {:.6e} tuned",
+            gfxlab_core::subdivision::analysis::VARIATION_LEVELS,
+            t.start_variation,
+            t.variation
+        );
+    }
     println!(
         "  {} iterations, {} analyses, objective {:.3e}, {seconds:.2} s",
         t.iterations, t.evaluations, t.objective

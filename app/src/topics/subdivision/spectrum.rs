@@ -5,7 +5,8 @@
 use egui::{Color32, RichText};
 use egui_plot::{Legend, Line, Plot, PlotPoints, Points, VLine};
 use gfxlab_core::subdivision::analysis::{
-    StencilAnalysis, StencilPart, SweepParameter, SweepSample, WeightSlot, analyse, sweep,
+    CurvatureByLevel, StencilAnalysis, StencilPart, SweepParameter, SweepSample, Trend, WeightSlot,
+    analyse, curvature_by_level, sweep,
 };
 use gfxlab_core::subdivision::{Params, Preset};
 
@@ -21,6 +22,8 @@ const SWEEP_SAMPLES: usize = 33;
 pub struct SpectrumCache {
     key: Option<(usize, Params)>,
     analysis: Option<Result<StencilAnalysis, String>>,
+    /// The ring's Gaussian curvature level by level, for the same key.
+    levels: Option<Result<CurvatureByLevel, String>>,
     sweep_key: Option<(usize, Params, SweepParameter, (u64, u64))>,
     sweep: Option<Result<Vec<SweepSample>, String>>,
 }
@@ -35,10 +38,16 @@ impl SpectrumCache {
         let key = (valence, params.clone());
         if self.key.as_ref() != Some(&key) || self.analysis.is_none() {
             self.analysis = Some(analyse(valence, params).map_err(|e| e.to_string()));
+            self.levels = Some(curvature_by_level(valence, params).map_err(|e| e.to_string()));
             self.key = Some(key);
         }
         self.analysis
             .get_or_insert_with(|| Err("not computed".to_owned()))
+    }
+
+    /// The ring's curvature by level for the last [`analysis`](Self::analysis).
+    pub fn levels(&self) -> Option<&Result<CurvatureByLevel, String>> {
+        self.levels.as_ref()
     }
 }
 
@@ -163,6 +172,13 @@ pub fn spectrum_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
     ))
     .on_hover_text(SUBDOMINANT);
     curvature_ui(ui, &analysis, good, bad);
+    match topic.spectrum.levels() {
+        Some(Ok(levels)) => levels_ui(ui, &analysis, levels, bad),
+        Some(Err(e)) => {
+            ui.colored_label(ui.visuals().error_fg_color, e.clone());
+        }
+        None => {}
+    }
     ui.add_space(4.0);
     ui.columns(2, |columns| {
         let [left, right] = columns else { return };
@@ -199,6 +215,92 @@ fn curvature_ui(ui: &mut egui::Ui, a: &StencilAnalysis, good: Color32, bad: Colo
     });
     ui.label(c.verdict.sentence());
 }
+
+/// The geometric evidence: the ring's Gaussian curvature against the level,
+/// its largest |K| as a line and its range as bars, and whether its trend
+/// is what the verdict says.
+fn levels_ui(ui: &mut egui::Ui, a: &StencilAnalysis, levels: &CurvatureByLevel, bad: Color32) {
+    let agrees = levels.trend.agrees_with(a.curvature.verdict);
+    ui.horizontal_wrapped(|ui| {
+        ui.strong("Gaussian curvature around the vertex, levels 1\u{2013}6:")
+            .on_hover_text(RING_CURVATURE);
+        let trend = match levels.trend {
+            Trend::Grows => "grows",
+            Trend::Settles => "settles",
+            Trend::Fades => "fades",
+        };
+        ui.label(
+            RichText::new(format!(
+                "{trend} (\u{d7}{:.3} a level over levels 3\u{2013}6), {}",
+                levels.last_ratio,
+                if agrees {
+                    "as the verdict says"
+                } else {
+                    "not yet what the verdict says"
+                }
+            ))
+            .color(if agrees {
+                ui.visuals().text_color()
+            } else {
+                bad
+            }),
+        );
+    });
+    let largest: PlotPoints = levels
+        .levels
+        .iter()
+        .map(|l| [f64::from(l.level), l.max_abs])
+        .collect();
+    let range = Color32::from_rgb(120, 170, 255);
+    let plot = Plot::new("ring curvature by level")
+        .height(120.0)
+        .allow_scroll(false)
+        .allow_drag(false)
+        .allow_zoom(false)
+        .include_x(0.5)
+        .include_x(f64::from(gfxlab_core::subdivision::analysis::LEVELS) + 0.5)
+        .include_y(0.0)
+        .x_axis_label("level")
+        .y_axis_label("K")
+        .legend(Legend::default().position(egui_plot::Corner::LeftBottom))
+        .show(ui, |plot| {
+            for l in &levels.levels {
+                let x = f64::from(l.level);
+                plot.line(
+                    Line::new("range of K", PlotPoints::from(vec![[x, l.min], [x, l.max]]))
+                        .color(range)
+                        .width(4.0),
+                );
+            }
+            plot.line(
+                Line::new("largest |K|", largest)
+                    .color(Color32::from_rgb(255, 170, 60))
+                    .width(2.0),
+            );
+        });
+    for l in &levels.levels {
+        crate::widgets::accessible_part(
+            ui,
+            plot.response.id.with(l.level),
+            egui::accesskit::Role::ListItem,
+            &format!(
+                "level {}: largest |K| {:.4}, K from {:.4} to {:.4}",
+                l.level, l.max_abs, l.min, l.max
+            ),
+            plot.response.rect,
+        );
+    }
+}
+
+/// What the ring-curvature plot shows.
+const RING_CURVATURE: &str = "The net around the vertex starts on the quadric \
+    y = 0.3x\u{b2} + 0.2z\u{b2} (Gaussian curvature 0.24 at the vertex) and is subdivided \
+    level by level with these rules. At each level the Gaussian curvature of the net is \
+    estimated at the vertices of the first ring around the vertex (angle defect over a \
+    quarter of the area of the quads there). It grows when \u{3bc} > \u{3bb}\u{b2}, \
+    settles when \u{3bc} = \u{3bb}\u{b2} and fades when \u{3bc} < \u{3bb}\u{b2}; \
+    the trend is judged on the larger of the largest |K| and the range's width, \
+    settled within 2 % a level.";
 
 /// What the curvature verdicts mean.
 const CURVATURE: &str = "How the surface bends near the vertex (Peters & Reif, Subdivision \

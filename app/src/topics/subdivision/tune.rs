@@ -23,6 +23,7 @@ pub enum TargetChoice {
     Regular,
     BoundedCurvature,
     Lambda,
+    CurvatureVariation,
 }
 
 impl TargetChoice {
@@ -32,6 +33,7 @@ impl TargetChoice {
             Target::Regular => TargetChoice::Regular,
             Target::BoundedCurvature => TargetChoice::BoundedCurvature,
             Target::Lambda(_) => TargetChoice::Lambda,
+            Target::CurvatureVariation => TargetChoice::CurvatureVariation,
         }
     }
 }
@@ -114,6 +116,7 @@ impl TuneJob {
             TargetChoice::Regular => Target::Regular,
             TargetChoice::BoundedCurvature => Target::BoundedCurvature,
             TargetChoice::Lambda => Target::Lambda(self.lambda),
+            TargetChoice::CurvatureVariation => Target::CurvatureVariation,
         }
     }
 
@@ -263,6 +266,17 @@ pub fn tune_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
                     .max_decimals(4),
             )
             .on_hover_text("The subdominant eigenvalue to aim at (0 < \u{3bb} < 1).");
+            ui.selectable_value(
+                &mut topic.tune.target,
+                TargetChoice::CurvatureVariation,
+                "Even curvature",
+            )
+            .on_hover_text(
+                "The least spread of the Gaussian curvature around the vertex over levels \
+                     1\u{2013}6 of the plot in the Spectrum tab (after Augsd\u{f6}rfer, Dodgson & \
+                     Sabin 2006), C1 kept: reached when the search settles on a minimum, which \
+                     depends on the start.",
+            );
         });
         ui.horizontal_wrapped(|ui| {
             ui.label("Start from:");

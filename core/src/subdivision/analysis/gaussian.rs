@@ -38,7 +38,7 @@ use std::f64::consts::TAU;
 use glam::DVec3;
 use serde::Serialize;
 
-use super::{AnalysisError, LocalMatrix, local_matrix};
+use super::{AnalysisError, CurvatureVerdict, LocalMatrix, local_matrix};
 use crate::subdivision::Params;
 
 /// Levels reported: 1 to this.
@@ -63,6 +63,28 @@ pub const SETTLED: f64 = 0.02;
 /// `y = 0.3 x² + 0.2 z² + 0.1 x z`
 pub fn height(x: f64, z: f64) -> f64 {
     0.3 * x * x + 0.2 * z * z
+}
+
+/// The Gaussian curvature of [`height`] at the origin, `y_xx · y_zz`.
+pub const QUADRIC_CURVATURE: f64 = 0.24;
+
+/// Levels the curvature-variation measure looks at: those of the plot.
+pub const VARIATION_LEVELS: u32 = LEVELS;
+
+/// How unevenly the net bends near the vertex: the sum over levels 1 to
+/// `levels` of the ring's spread `max K − min K`, squared, each over the
+/// quadric's own curvature [`QUADRIC_CURVATURE`] (zero for a net that
+/// keeps the quadric's curvature even around the vertex at every level).
+///
+/// # Equation
+///
+/// `V = Σ_{m=1}^{levels} ((max_m K − min_m K) / 0.24)²`
+pub fn variation(m: &LocalMatrix, levels: u32) -> Result<f64, AnalysisError> {
+    Ok(by_level(m, levels)?
+        .levels
+        .iter()
+        .map(|l| ((l.max - l.min) / QUADRIC_CURVATURE).powi(2))
+        .sum())
 }
 
 /// The ring's Gaussian curvature at one level.
@@ -101,6 +123,17 @@ pub enum Trend {
 }
 
 impl Trend {
+    /// Whether this trend is what `verdict` predicts: unbounded grows,
+    /// bounded settles, zero does not grow (it may fade too slowly to see:
+    /// Catmull–Clark at valence 3 has `μ/λ² = 0.991`).
+    pub fn agrees_with(self, verdict: CurvatureVerdict) -> bool {
+        match verdict {
+            CurvatureVerdict::Unbounded => self == Trend::Grows,
+            CurvatureVerdict::Bounded => self == Trend::Settles,
+            CurvatureVerdict::Zero => self != Trend::Grows,
+        }
+    }
+
     /// The id used in JSON.
     pub fn id(self) -> &'static str {
         match self {
@@ -309,11 +342,10 @@ mod tests {
     }
 
     /// The trend agrees with the spectrum's verdict for every preset at
-    /// 3, 5, 6 and 8: unbounded grows, bounded settles, zero does not grow
-    /// (Catmull–Clark at 3, μ/λ² = 0.991, fades slowly).
+    /// 3, 5, 6 and 8.
     #[test]
     fn the_trend_agrees_with_the_verdict() {
-        use super::super::{CurvatureVerdict, analyse};
+        use super::super::analyse;
         for (scheme, preset) in [
             (Scheme::Interpolating, Preset::Exam),
             (Scheme::Interpolating, Preset::Kobbelt { omega: 1.0 }),

@@ -136,7 +136,8 @@ pub use effective::{RingWeights, effective_weights};
 pub use eigen::Subdominant;
 pub use error::{AnalysisError, InternalError};
 pub use gaussian::{
-    CurvatureByLevel, LEVELS, RingCurvature, SETTLED, Trend, by_level, curvature_by_level, height,
+    CurvatureByLevel, LEVELS, QUADRIC_CURVATURE, RingCurvature, SETTLED, Trend, VARIATION_LEVELS,
+    by_level, curvature_by_level, height, variation,
 };
 pub use layout::{MAX_VALENCE, MIN_VALENCE, Site, minimal_rings, neighbourhood_rings};
 pub use spectrum::{CLUSTER, EigenGroup, Eigenvalue, Spectrum, TOLERANCE, spectrum};

@@ -17,9 +17,12 @@
 //! * **Targets** ([`Target`]): `regular` (`λ = ½` double, every other
 //!   eigenvalue but 1 of modulus at most `¼`: the regular 4-point
 //!   spectrum), `bounded-curvature` (`μ = λ²`,
-//!   [`curvature`](super::Curvature)), `lambda=X` (`λ = X` double). C1 by
-//!   Reif's conditions is a constraint of all of them: a result that breaks
-//!   it is never reported as reached.
+//!   [`curvature`](super::Curvature)), `lambda=X` (`λ = X` double),
+//!   `curvature-variation` (the least spread of the Gaussian curvature of
+//!   the net around the vertex over its first levels,
+//!   [`variation`](super::variation), after Augsdörfer, Dodgson & Sabin).
+//!   C1 by Reif's conditions is a constraint of all of them: a result that
+//!   breaks it is never reported as reached.
 //! * **The optimiser**: argmin's Nelder–Mead (eigenvalues are not smooth
 //!   functions of the weights where they cross, and there are at most a few
 //!   dozen weights), started from a simplex around the start, restarted
@@ -45,7 +48,10 @@ use argmin::core::{
 use argmin::solver::neldermead::NelderMead;
 use serde::Serialize;
 
-use super::{AnalysisError, MAX_VALENCE, MIN_VALENCE, StencilAnalysis, analyse};
+use super::{
+    AnalysisError, MAX_VALENCE, MIN_VALENCE, StencilAnalysis, VARIATION_LEVELS, analyse_matrix,
+    local_matrix, variation,
+};
 use crate::subdivision::rules::{Stencil, ValenceRule};
 use crate::subdivision::{FaceRule, Params, RuleSet, Scheme};
 
@@ -78,6 +84,11 @@ pub enum Target {
     BoundedCurvature,
     /// `λ = X` double.
     Lambda(f64),
+    /// The least spread of Gaussian curvature around the vertex over the
+    /// first [`VARIATION_LEVELS`] levels ([`variation`]), as Augsdörfer,
+    /// Dodgson & Sabin tune by; reached when the search has settled on a
+    /// minimum with C1.
+    CurvatureVariation,
 }
 
 impl Target {
@@ -87,6 +98,7 @@ impl Target {
             Target::Regular => "regular".to_owned(),
             Target::BoundedCurvature => "bounded-curvature".to_owned(),
             Target::Lambda(x) => format!("lambda={x}"),
+            Target::CurvatureVariation => "curvature-variation".to_owned(),
         }
     }
 
@@ -95,6 +107,7 @@ impl Target {
         match text {
             "regular" => Ok(Target::Regular),
             "bounded-curvature" => Ok(Target::BoundedCurvature),
+            "curvature-variation" => Ok(Target::CurvatureVariation),
             _ => {
                 let Some(x) = text.strip_prefix("lambda=") else {
                     return Err(TuneError::UnknownTarget(text.to_owned()));
@@ -129,7 +142,7 @@ pub enum Symmetry {
 pub enum TuneError {
     /// Not a target the tuner knows.
     #[error(
-        "there is no target called \u{201c}{0}\u{201d}; choose regular, bounded-curvature or lambda=X"
+        "there is no target called \u{201c}{0}\u{201d}; choose regular, bounded-curvature, lambda=X or curvature-variation"
     )]
     UnknownTarget(String),
     /// `lambda=X` outside `(0, 1)`.
@@ -351,9 +364,27 @@ fn quadratic_mode(n: usize, k: usize) -> bool {
     k == 0 || k == 2 % n || k == (n - 2) % n
 }
 
-/// What is off in `a` for `target`, term by term (each term a distance,
-/// zero when met).
-fn misses(a: &StencilAnalysis, target: Target) -> Vec<(Term, f64)> {
+/// The analysis of a choice of weights and its curvature variation.
+#[derive(Clone, Debug, PartialEq)]
+struct Scored {
+    analysis: StencilAnalysis,
+    /// [`variation`] over [`VARIATION_LEVELS`] levels.
+    variation: f64,
+}
+
+/// Analyses `params` at `valence`, with its curvature variation.
+fn score(valence: usize, params: &Params) -> Result<Scored, AnalysisError> {
+    let m = local_matrix(valence, params)?;
+    Ok(Scored {
+        analysis: analyse_matrix(&m, params)?,
+        variation: variation(&m, VARIATION_LEVELS)?,
+    })
+}
+
+/// What is off in `scored` for `target`, term by term (each term a
+/// distance, zero when met).
+fn misses(scored: &Scored, target: Target) -> Vec<(Term, f64)> {
+    let a = &scored.analysis;
     let s = &a.subdominant;
     let mut out = Vec::new();
     let lambda_to = |x: f64, out: &mut Vec<(Term, f64)>| {
@@ -380,6 +411,7 @@ fn misses(a: &StencilAnalysis, target: Target) -> Vec<(Term, f64)> {
                 }
             }
         }
+        Target::CurvatureVariation => out.push((Term::Variation, scored.variation.sqrt())),
     }
     out
 }
@@ -393,6 +425,9 @@ enum Term {
     AtMost(usize, f64),
     /// Mode `k`'s `μ_k = value`.
     Equal(usize, f64),
+    /// The curvature variation, as small as the search can make it: no
+    /// tolerance, met by a settled search.
+    Variation,
 }
 
 impl Term {
@@ -401,14 +436,15 @@ impl Term {
             Term::Lambda(_) => LAMBDA_TOLERANCE,
             Term::AtMost(..) => BOUND_TOLERANCE,
             Term::Equal(..) => super::CURVATURE_TOLERANCE,
+            Term::Variation => f64::INFINITY,
         }
     }
 }
 
 /// The objective: the sum of squared misses, and 1 more when C1 fails.
-fn objective(a: &StencilAnalysis, target: Target) -> f64 {
-    let off: f64 = misses(a, target).iter().map(|(_, d)| d * d).sum();
-    if a.c1() { off } else { off + 1.0 }
+fn objective(scored: &Scored, target: Target) -> f64 {
+    let off: f64 = misses(scored, target).iter().map(|(_, d)| d * d).sum();
+    if scored.analysis.c1() { off } else { off + 1.0 }
 }
 
 /// A target the result misses.
@@ -481,6 +517,10 @@ pub struct Tuned {
     pub evaluations: u64,
     /// What is missed (empty when reached).
     pub misses: Vec<Miss>,
+    /// The curvature variation ([`variation`]) of the result.
+    pub variation: f64,
+    /// The curvature variation of the start.
+    pub start_variation: f64,
 }
 
 /// The objective as argmin sees it: weights in, a number out. It counts
@@ -493,14 +533,14 @@ struct Problem {
 }
 
 impl Problem {
-    fn evaluate(&self, x: &[f64]) -> Option<(Params, StencilAnalysis)> {
+    fn evaluate(&self, x: &[f64]) -> Option<(Params, Scored)> {
         self.evaluations.set(self.evaluations.get() + 1);
         let params = self.free.write(&self.tuning.start, x);
         if params.rules.validate().is_err() {
             return None;
         }
-        let a = analyse(self.tuning.valence, &params).ok()?;
-        Some((params, a))
+        let scored = score(self.tuning.valence, &params).ok()?;
+        Some((params, scored))
     }
 }
 
@@ -513,10 +553,11 @@ impl CostFunction for &Problem {
     type Output = f64;
 
     fn cost(&self, x: &Self::Param) -> Result<f64, ArgminError> {
-        let Some((params, a)) = self.evaluate(x) else {
+        let Some((params, scored)) = self.evaluate(x) else {
             return Ok(REFUSED);
         };
-        let value = objective(&a, self.tuning.target);
+        let value = objective(&scored, self.tuning.target);
+        let a = &scored.analysis;
         let mut best = self.best.borrow_mut();
         if best.as_ref().is_none_or(|(b, _)| value < *b) {
             *best = Some((
@@ -564,7 +605,7 @@ struct Run {
 /// into slices of any size gives the same bits as one run.
 pub struct Tuner {
     problem: Problem,
-    start: StencilAnalysis,
+    start: Scored,
     x: Vec<f64>,
     best: f64,
     /// Nelder–Mead iterations of the runs that ended.
@@ -574,6 +615,9 @@ pub struct Tuner {
     restarts: u32,
     run: Option<Run>,
     finished: bool,
+    /// The search ended because restarts stopped gaining (or every term
+    /// was met), not because its budget ran out.
+    settled: bool,
 }
 
 /// What one slice of a tune ended with.
@@ -595,7 +639,7 @@ impl Tuner {
         if !(MIN_VALENCE..=MAX_VALENCE).contains(&n) || n == 4 {
             return Err(TuneError::Valence(n));
         }
-        let start = analyse(n, &tuning.start).map_err(TuneError::Start)?;
+        let start = score(n, &tuning.start).map_err(TuneError::Start)?;
         let free = FreeWeights::new(n, &tuning.start, tuning.symmetry);
         let x = free.read(&tuning.start);
         let best = objective(&start, tuning.target);
@@ -614,6 +658,7 @@ impl Tuner {
             restarts: 0,
             run: None,
             finished: false,
+            settled: false,
         })
     }
 
@@ -674,8 +719,8 @@ impl Tuner {
         Progress {
             iteration: 0,
             objective: self.best,
-            lambda: self.start.subdominant.lambda1.pair(),
-            mu: self.start.curvature.mu,
+            lambda: self.start.analysis.subdominant.lambda1.pair(),
+            mu: self.start.analysis.curvature.mu,
             rules: self.problem.tuning.start.rules.clone(),
         }
     }
@@ -683,16 +728,22 @@ impl Tuner {
     /// The next restart from the best point, or `None` when the tune is over.
     fn begin_run(&mut self) -> Result<Option<Run>, TuneError> {
         let budget_left = MAX_ITERATIONS.saturating_sub(self.done);
-        if self.best <= GOOD_ENOUGH
-            || budget_left == 0
-            || self.restarts >= MAX_RESTARTS
-            || self.step < 1e-7
-        {
+        if self.best <= GOOD_ENOUGH || self.step < 1e-7 {
+            self.settled = true;
+            return Ok(None);
+        }
+        if budget_left == 0 || self.restarts >= MAX_RESTARTS {
             return Ok(None);
         }
         self.restarts += 1;
+        // The curvature variation has no zero to aim at: a run has
+        // converged when its simplex agrees to a billionth of the best.
+        let sd = match self.problem.tuning.target {
+            Target::CurvatureVariation => (self.best * 1e-9).max(SD_TOLERANCE),
+            Target::Regular | Target::BoundedCurvature | Target::Lambda(_) => SD_TOLERANCE,
+        };
         let solver = NelderMead::new(simplex(&self.x, self.step))
-            .with_sd_tolerance(SD_TOLERANCE)
+            .with_sd_tolerance(sd)
             .map_err(|e| TuneError::Optimiser(e.to_string()))?;
         let dimension = self.problem.free.len() as u64;
         Ok(Some(Run {
@@ -729,39 +780,54 @@ impl Tuner {
         let params = self.problem.free.write(&tuning.start, &self.x);
         #[expect(
             clippy::expect_used,
-            reason = "x is the start, which was analysed in `new`, or weights whose objective \
-                      beat it, which the search analysed (refused weights score REFUSED, never \
+            reason = "x is the start, which was scored in `new`, or weights whose objective \
+                      beat it, which the search scored (refused weights score REFUSED, never \
                       better)"
         )]
-        let analysis = analyse(tuning.valence, &params)
+        let scored = score(tuning.valence, &params)
             .expect("the best weights were analysed during the search");
-        let objective = objective(&analysis, tuning.target);
+        let objective = objective(&scored, tuning.target);
         let before = misses(&self.start, tuning.target);
-        let mut missed: Vec<Miss> = misses(&analysis, tuning.target)
+        let mut missed: Vec<Miss> = misses(&scored, tuning.target)
             .into_iter()
             .zip(before)
             .filter(|((term, d), _)| *d > term.tolerance())
             .map(|((term, d), (_, was))| Miss {
-                what: describe(term, &analysis),
+                what: describe(term, &scored),
                 by: d,
                 unmoved: (d - was).abs() < 1e-12,
             })
             .collect();
+        let analysis = scored.analysis;
         if !analysis.c1() {
             missed.push(Miss {
                 what: format!("C1 by Reif's conditions ({})", analysis.verdict),
                 by: 1.0,
-                unmoved: !self.start.c1(),
+                unmoved: !self.start.analysis.c1(),
+            });
+        }
+        if tuning.target == Target::CurvatureVariation && !self.settled {
+            missed.push(Miss {
+                what: format!(
+                    "a settled minimum of the curvature variation (the search used its \
+                     {MAX_ITERATIONS} iterations or {MAX_RESTARTS} restarts while still gaining; \
+                     V = {:.6e})",
+                    scored.variation
+                ),
+                by: scored.variation,
+                unmoved: false,
             });
         }
         Tuned {
             params,
             reached: missed.is_empty(),
             analysis,
-            start: self.start.clone(),
+            start: self.start.analysis.clone(),
             objective,
             iterations: self.done,
             evaluations: self.problem.evaluations.get(),
+            variation: scored.variation,
+            start_variation: self.start.variation,
             misses: missed,
         }
     }
@@ -789,7 +855,8 @@ pub fn tune(
     }
 }
 
-fn describe(term: Term, a: &StencilAnalysis) -> String {
+fn describe(term: Term, scored: &Scored) -> String {
+    let a = &scored.analysis;
     let maxima = mode_maxima(a);
     let mu = |k: usize| maxima.get(k).copied().unwrap_or(0.0);
     match term {
@@ -803,6 +870,10 @@ fn describe(term: Term, a: &StencilAnalysis) -> String {
         Term::Equal(k, value) => format!(
             "the mode-{k} eigenvalue {:.6} equal to λ² = {value:.6}",
             mu(k)
+        ),
+        Term::Variation => format!(
+            "the curvature variation over {VARIATION_LEVELS} levels as small as it goes (V = {:.6e})",
+            scored.variation
         ),
     }
 }
@@ -993,6 +1064,36 @@ mod tests {
         assert_eq!(sliced.iterations, whole.iterations);
         assert_eq!(sliced.evaluations, whole.evaluations);
         assert_eq!(sliced.objective.to_bits(), whole.objective.to_bits());
+    }
+
+    /// The curvature variation from Kobbelt's rules at valence 5 and 3:
+    /// the search settles with C1 on weights whose variation is under a
+    /// tenth of the start's (2.83 to 0.173 at 5, 8.28 to 0.144 at 3, each a
+    /// local minimum: Nelder–Mead from the exam's weights settles elsewhere).
+    #[test]
+    fn the_curvature_variation_falls_with_c1() {
+        for (n, start, end) in [(5, 2.8289, 0.17321), (3, 8.2751, 0.14397)] {
+            let t = run(
+                n,
+                Scheme::Interpolating,
+                Preset::Kobbelt { omega: 1.0 },
+                Target::CurvatureVariation,
+            );
+            assert!(t.reached, "n={n}: {:?}", t.misses);
+            assert!(t.analysis.c1(), "n={n}");
+            assert!(
+                (t.start_variation - start).abs() < 1e-4,
+                "n={n}: {}",
+                t.start_variation
+            );
+            assert!((t.variation - end).abs() < 1e-4, "n={n}: {}", t.variation);
+            assert!(t.variation < t.start_variation / 10.0);
+        }
+        assert_eq!(
+            Target::parse("curvature-variation"),
+            Ok(Target::CurvatureVariation)
+        );
+        assert_eq!(Target::CurvatureVariation.id(), "curvature-variation");
     }
 
     #[test]
