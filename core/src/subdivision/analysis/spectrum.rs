@@ -126,34 +126,42 @@ impl Spectrum {
 
 /// The Fourier blocks of `S`, for modes `0 ..= n/2` (block 0 has `p` first).
 pub(super) fn fourier_blocks(m: &LocalMatrix) -> Vec<DMatrix<C64>> {
+    (0..=m.layout.n / 2).map(|k| fourier_block(m, k)).collect()
+}
+
+/// The Fourier block of `S` for mode `k` (`0 ≤ k ≤ n/2`; block 0 has `p`
+/// first).
+pub(super) fn fourier_block(m: &LocalMatrix, k: usize) -> DMatrix<C64> {
     let layout = m.layout;
     let (n, ps) = (layout.n, layout.per_sector());
-    let mut out = Vec::with_capacity(n / 2 + 1);
     let turn = |k: usize, s: usize| C64::from_polar(1.0, TAU * ((k * s) % n) as f64 / n as f64);
-    for k in 0..=n / 2 {
-        let extra = usize::from(k == 0);
-        let mut b = DMatrix::<C64>::zeros(ps + extra, ps + extra);
-        for a in 0..ps {
-            let row = layout.offset(0, a);
-            for c in 0..ps {
-                let mut sum = C64::new(0.0, 0.0);
-                for s in 0..n {
-                    sum += turn(k, s) * m.at(row, layout.offset(s, c));
-                }
-                b[(a + extra, c + extra)] = sum;
+    let extra = usize::from(k == 0);
+    let mut b = DMatrix::<C64>::zeros(ps + extra, ps + extra);
+    for a in 0..ps {
+        let row = layout.offset(0, a);
+        for c in 0..ps {
+            let mut sum = C64::new(0.0, 0.0);
+            for s in 0..n {
+                sum += turn(k, s) * m.at(row, layout.offset(s, c));
             }
+            b[(a + extra, c + extra)] = sum;
         }
-        if k == 0 {
-            b[(0, 0)] = C64::new(m.at(0, 0), 0.0);
-            for a in 0..ps {
-                b[(a + 1, 0)] = C64::new(m.at(layout.offset(0, a), 0), 0.0);
-                let to_centre: f64 = (0..n).map(|s| m.at(0, layout.offset(s, a))).sum();
-                b[(0, a + 1)] = C64::new(to_centre, 0.0);
-            }
-        }
-        out.push(b);
     }
-    out
+    if k == 0 {
+        b[(0, 0)] = C64::new(m.at(0, 0), 0.0);
+        for a in 0..ps {
+            b[(a + 1, 0)] = C64::new(m.at(layout.offset(0, a), 0), 0.0);
+            let to_centre: f64 = (0..n).map(|s| m.at(0, layout.offset(s, a))).sum();
+            b[(0, a + 1)] = C64::new(to_centre, 0.0);
+        }
+    }
+    b
+}
+
+/// The eigenvalues of mode `k`'s block alone (`0 ≤ k ≤ n/2`), clustered as
+/// in the spectrum: what the tuner's mode-by-mode search looks at.
+pub(super) fn mode_eigenvalues(m: &LocalMatrix, k: usize) -> Result<Vec<C64>, AnalysisError> {
+    block_eigenvalues(&fourier_block(m, k), k)
 }
 
 /// Eigenvalues of a complex matrix (the block of mode `mode`) from its

@@ -48,6 +48,7 @@ use argmin::core::{
 use argmin::solver::neldermead::NelderMead;
 use serde::Serialize;
 
+use super::spectrum::{C64, mode_eigenvalues};
 use super::{
     AnalysisError, MAX_VALENCE, MIN_VALENCE, StencilAnalysis, VARIATION_LEVELS, analyse_matrix,
     local_matrix, variation,
@@ -339,6 +340,54 @@ impl FreeWeights {
     }
 }
 
+impl FreeWeights {
+    /// The directions in these numbers that change the stencils' mode-`k`
+    /// part alone (`0 ≤ k ≤ n/2`), one a stencil list: a cosine of
+    /// frequency `k` about the list's mirror (`q` straight on: `q_0`; `r`
+    /// straight on: between `r_{n−1}` and `r_0`; `q` diagonal: between `q_0`
+    /// and `q_1`; `r` diagonal: `r_0`). A weight pattern `cos(2πk(i − c)/n)`
+    /// has Fourier parts `±k` only, so it moves the eigenvalues of blocks
+    /// `k` and `n − k` and no other (for `k > 0` it sums to zero, so the
+    /// weight on `p` stays). `None` unless the weights are the interpolating
+    /// scheme's, mirror-symmetric.
+    fn mode_directions(&self, k: usize, symmetry: Symmetry) -> Option<Vec<Vec<f64>>> {
+        if self.scheme != Scheme::Interpolating || symmetry != Symmetry::Mirror {
+            return None;
+        }
+        let n = self.valence as f64;
+        let mut out = Vec::new();
+        for diagonal in [false, true] {
+            for list_q in [true, false] {
+                let centre = match (diagonal, list_q) {
+                    (false, true) | (true, false) => 0.0,
+                    (false, false) => -0.5,
+                    (true, true) => 0.5,
+                };
+                let direction: Vec<f64> = self
+                    .classes
+                    .iter()
+                    .map(|class| match class.first() {
+                        Some(&Slot::Q(d, i)) if d == diagonal && list_q => i as f64,
+                        Some(&Slot::R(d, i)) if d == diagonal && !list_q => i as f64,
+                        _ => f64::NAN,
+                    })
+                    .map(|i| {
+                        if i.is_nan() {
+                            0.0
+                        } else {
+                            (std::f64::consts::TAU * k as f64 * (i - centre) / n).cos()
+                        }
+                    })
+                    .collect();
+                if direction.iter().any(|v| v.abs() > 1e-9) {
+                    out.push(direction);
+                }
+            }
+        }
+        Some(out)
+    }
+}
+
 fn stencil(rule: &ValenceRule, diagonal: bool) -> &Stencil {
     if diagonal {
         &rule.diagonal
@@ -597,6 +646,148 @@ struct Run {
     solver: Simplex,
     state: SimplexState,
     limit: u64,
+    /// A search of one mode's directions (the first phase), or of every
+    /// free weight.
+    mode: Option<ModeSearch>,
+}
+
+/// One mode's search: its directions from a base point, and `λ²` for the
+/// bounded-curvature target (the mode-1 search sets it).
+#[derive(Clone, Debug)]
+struct ModeSearch {
+    k: usize,
+    base: Vec<f64>,
+    directions: Vec<Vec<f64>>,
+    lambda_squared: f64,
+}
+
+impl ModeSearch {
+    /// The free weights at amplitudes `a` of the directions.
+    fn point(&self, a: &[f64]) -> Vec<f64> {
+        let mut x = self.base.clone();
+        for (direction, &amount) in self.directions.iter().zip(a) {
+            for (xi, di) in x.iter_mut().zip(direction) {
+                *xi += amount * di;
+            }
+        }
+        x
+    }
+}
+
+/// A mode's part of the objective as argmin sees it: amplitudes in, the
+/// terms of that mode out, from its block's eigenvalues alone.
+struct ModeCost<'a> {
+    problem: &'a Problem,
+    search: &'a ModeSearch,
+}
+
+impl CostFunction for ModeCost<'_> {
+    type Param = Vec<f64>;
+    type Output = f64;
+
+    fn cost(&self, a: &Self::Param) -> Result<f64, ArgminError> {
+        let problem = self.problem;
+        problem.evaluations.set(problem.evaluations.get() + 1);
+        let params = problem
+            .free
+            .write(&problem.tuning.start, &self.search.point(a));
+        if params.rules.validate().is_err() {
+            return Ok(REFUSED);
+        }
+        let Ok(m) = local_matrix(problem.tuning.valence, &params) else {
+            return Ok(REFUSED);
+        };
+        let Ok(values) = mode_eigenvalues(&m, self.search.k) else {
+            return Ok(REFUSED);
+        };
+        Ok(mode_objective(
+            problem.tuning.target,
+            problem.tuning.valence,
+            self.search.k,
+            values,
+            self.search.lambda_squared,
+        ))
+    }
+}
+
+/// Mode `k`'s terms of the objective from its block's eigenvalues (block
+/// `k` holds mode `n − k`'s too, conjugated): the affine 1 of mode 0 set
+/// aside, mode 1's largest taken as `λ`, the largest of the rest held to
+/// the target as [`misses`] holds each mode's.
+fn mode_objective(
+    target: Target,
+    n: usize,
+    k: usize,
+    mut values: Vec<C64>,
+    lambda_squared: f64,
+) -> f64 {
+    values.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
+    if k == 0
+        && let Some(one) = values
+            .iter()
+            .position(|z| (z - C64::new(1.0, 0.0)).norm() < 1e-9)
+    {
+        values.remove(one);
+    }
+    let (lambda, rest) = match values.split_first() {
+        Some((first, rest)) if k == 1 => (Some(*first), rest),
+        _ => (None, values.as_slice()),
+    };
+    let top = rest.iter().map(|z| z.norm()).fold(0.0, f64::max);
+    let to = |x: f64| lambda.map_or(0.0, |l| (l.re - x).hypot(l.im).powi(2));
+    match target {
+        Target::Regular => to(0.5) + (top - 0.25).max(0.0).powi(2),
+        Target::Lambda(x) => to(x),
+        Target::BoundedCurvature => {
+            let l2 = lambda.map_or(lambda_squared, |l| l.norm_sqr());
+            if quadratic_mode(n, k) {
+                (top - l2).powi(2)
+            } else {
+                (top - l2).max(0.0).powi(2)
+            }
+        }
+        Target::CurvatureVariation => 0.0,
+    }
+}
+
+/// Modes the first phase searches, in order: mode 1 (the subdominant
+/// pair) first, then the rest. The curvature variation is not a sum over
+/// modes, and `lambda=X` asks nothing of the other modes.
+fn mode_order(n: usize, target: Target) -> Vec<usize> {
+    match target {
+        Target::CurvatureVariation => Vec::new(),
+        Target::Lambda(_) => vec![1],
+        Target::Regular | Target::BoundedCurvature => std::iter::once(1)
+            .chain((0..=n / 2).filter(|&k| k != 1))
+            .collect(),
+    }
+}
+
+/// Runs of Nelder–Mead per mode in the first phase (each from the last's
+/// best with a simplex a tenth the size).
+const MODE_RUNS: u32 = 3;
+
+/// A mode's terms at or below this count as met (a share of
+/// [`GOOD_ENOUGH`], so that all modes together stay below it).
+const MODE_GOOD_ENOUGH: f64 = GOOD_ENOUGH / 32.0;
+
+/// Runs Nelder–Mead on `cost` from `state` until iteration `until` or a
+/// cost at most `good`.
+fn advance<C>(
+    cost: C,
+    solver: Simplex,
+    state: SimplexState,
+    until: u64,
+    good: f64,
+) -> Result<(Simplex, SimplexState), TuneError>
+where
+    C: CostFunction<Param = Vec<f64>, Output = f64>,
+{
+    let result = Executor::new(cost, solver)
+        .configure(|_| state.max_iters(until).target_cost(good))
+        .run()
+        .map_err(|e| TuneError::Optimiser(e.to_string()))?;
+    Ok((result.solver, result.state))
 }
 
 /// A tune that runs a slice at a time ([`Tuner::step`]), so that a caller
@@ -618,6 +809,15 @@ pub struct Tuner {
     /// The search ended because restarts stopped gaining (or every term
     /// was met), not because its budget ran out.
     settled: bool,
+    /// The first phase's modes still to search, and the runs made of the
+    /// first of them.
+    modes: Vec<usize>,
+    mode_runs: u32,
+    /// `λ²` after the mode-1 search.
+    lambda_squared: f64,
+    /// The weights and objective before the first phase: kept if the
+    /// phase ends worse (it sees one mode at a time, never C1's map).
+    before_modes: Option<(Vec<f64>, f64)>,
 }
 
 /// What one slice of a tune ended with.
@@ -643,6 +843,13 @@ impl Tuner {
         let free = FreeWeights::new(n, &tuning.start, tuning.symmetry);
         let x = free.read(&tuning.start);
         let best = objective(&start, tuning.target);
+        let modes = if free.mode_directions(1, tuning.symmetry).is_some() {
+            mode_order(n, tuning.target)
+        } else {
+            Vec::new()
+        };
+        let lambda_squared = start.analysis.curvature.lambda_squared;
+        let before_modes = (!modes.is_empty()).then(|| (x.clone(), best));
         Ok(Tuner {
             problem: Problem {
                 free,
@@ -659,6 +866,10 @@ impl Tuner {
             run: None,
             finished: false,
             settled: false,
+            before_modes,
+            modes,
+            mode_runs: 0,
+            lambda_squared,
         })
     }
 
@@ -683,11 +894,19 @@ impl Tuner {
             let mut state = std::mem::take(&mut run.state);
             state.termination_status = TerminationStatus::NotTerminated;
             let until = (before + left).min(run.limit);
-            let result = Executor::new(&self.problem, run.solver)
-                .configure(|_| state.max_iters(until).target_cost(GOOD_ENOUGH))
-                .run()
-                .map_err(|e| TuneError::Optimiser(e.to_string()))?;
-            let (solver, state) = (result.solver, result.state);
+            let (solver, state) = match &run.mode {
+                Some(search) => advance(
+                    ModeCost {
+                        problem: &self.problem,
+                        search,
+                    },
+                    run.solver,
+                    state,
+                    until,
+                    MODE_GOOD_ENOUGH,
+                )?,
+                None => advance(&self.problem, run.solver, state, until, GOOD_ENOUGH)?,
+            };
             left = left.saturating_sub(state.get_iter() - before);
             let sliced = state.get_termination_reason()
                 == Some(&TerminationReason::MaxItersReached)
@@ -696,8 +915,10 @@ impl Tuner {
                 self.run = Some(Run {
                     solver,
                     state,
-                    limit: run.limit,
+                    ..run
                 });
+            } else if let Some(search) = run.mode {
+                self.end_mode_run(&search, &state);
             } else {
                 self.end_run(&state);
             }
@@ -728,6 +949,16 @@ impl Tuner {
     /// The next restart from the best point, or `None` when the tune is over.
     fn begin_run(&mut self) -> Result<Option<Run>, TuneError> {
         let budget_left = MAX_ITERATIONS.saturating_sub(self.done);
+        while let Some(&k) = self.modes.first() {
+            if budget_left == 0 || self.best <= GOOD_ENOUGH {
+                self.modes.clear();
+                break;
+            }
+            if let Some(run) = self.begin_mode_run(k, budget_left)? {
+                return Ok(Some(run));
+            }
+        }
+        self.close_phase();
         if self.best <= GOOD_ENOUGH || self.step < 1e-7 {
             self.settled = true;
             return Ok(None);
@@ -750,7 +981,97 @@ impl Tuner {
             solver,
             state: IterState::new().param(self.x.clone()),
             limit: budget_left.min(200 * (dimension + 1)),
+            mode: None,
         }))
+    }
+
+    /// A run of the first phase over mode `k`'s directions from the weights
+    /// so far (`None`, and the mode dropped, when it has none).
+    fn begin_mode_run(&mut self, k: usize, budget_left: u64) -> Result<Option<Run>, TuneError> {
+        let directions = self
+            .problem
+            .free
+            .mode_directions(k, self.problem.tuning.symmetry)
+            .unwrap_or_default();
+        if directions.is_empty() {
+            self.next_mode();
+            return Ok(None);
+        }
+        let d = directions.len();
+        let step = 0.05 * 0.1_f64.powi(self.mode_runs.cast_signed());
+        let zero = vec![0.0; d];
+        let solver = NelderMead::new(simplex(&zero, step))
+            .with_sd_tolerance(SD_TOLERANCE)
+            .map_err(|e| TuneError::Optimiser(e.to_string()))?;
+        Ok(Some(Run {
+            solver,
+            state: IterState::new().param(zero),
+            limit: budget_left.min(200 * (d as u64 + 1)),
+            mode: Some(ModeSearch {
+                k,
+                base: self.x.clone(),
+                directions,
+                lambda_squared: self.lambda_squared,
+            }),
+        }))
+    }
+
+    fn next_mode(&mut self) {
+        if !self.modes.is_empty() {
+            self.modes.remove(0);
+        }
+        self.mode_runs = 0;
+    }
+
+    /// Takes a mode run's best point; the mode is done when its terms are
+    /// met or after [`MODE_RUNS`] runs. After mode 1, `λ²` is read again
+    /// (the bounded-curvature target holds the other modes to it).
+    fn end_mode_run(&mut self, search: &ModeSearch, state: &SimplexState) {
+        self.done += state.get_iter();
+        if let Some(a) = state.get_best_param() {
+            self.x = search.point(a);
+        }
+        self.mode_runs += 1;
+        if state.get_best_cost() <= MODE_GOOD_ENOUGH || self.mode_runs >= MODE_RUNS {
+            if search.k == 1
+                && let Some(l2) = self.mode_one_lambda_squared()
+            {
+                self.lambda_squared = l2;
+            }
+            self.next_mode();
+        }
+        // The whole objective at the new weights, for the progress report.
+        let _ = (&self.problem).cost(&self.x);
+    }
+
+    /// `|λ|²` of mode 1's largest eigenvalue at the weights so far.
+    fn mode_one_lambda_squared(&self) -> Option<f64> {
+        let p = &self.problem;
+        let params = p.free.write(&p.tuning.start, &self.x);
+        let m = local_matrix(p.tuning.valence, &params).ok()?;
+        let values = mode_eigenvalues(&m, 1).ok()?;
+        values.iter().map(|z| z.norm_sqr()).reduce(f64::max)
+    }
+
+    /// Ends the first phase: its weights are kept when their whole
+    /// objective beats the start's, else the start's are.
+    fn close_phase(&mut self) {
+        let Some((x, best)) = self.before_modes.take() else {
+            return;
+        };
+        let p = &self.problem;
+        let params = p.free.write(&p.tuning.start, &self.x);
+        let found = if params.rules.validate().is_ok() {
+            score(p.tuning.valence, &params).map_or(REFUSED, |s| objective(&s, p.tuning.target))
+        } else {
+            REFUSED
+        };
+        if found < best {
+            self.best = found;
+        } else {
+            self.x = x;
+            self.best = best;
+        }
     }
 
     /// Takes a finished run's best point and sizes the next restart: a run
