@@ -16,9 +16,10 @@
 //!   samples on every core against the serial path (the same code in a
 //!   one-thread pool), timed in alternating pairs.
 //!
-//! * `tune`: one tune to the regular spectrum (`analysis::tune`) from the
-//!   exam's and from Kobbelt's weights at valences 5 and 8. Targets: at
-//!   most 1 s at valence ≤ 8 (5 s at valence ≤ 16), on one core.
+//! * `tune`: one tune to the regular spectrum (`analysis::tune`) from five
+//!   starts (the exam's, Kobbelt's at ω = 1, ½ and 2, opposite only) at
+//!   valences 3, 5, 6, 8, 12 and 16. Targets: the median of the five at
+//!   most 1 s at valence ≤ 8 and 5 s at valence ≤ 16, on one core.
 //!
 //! The machine is shared and noisy: compare numbers from the same run only.
 
@@ -28,7 +29,7 @@ use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use gfxlab_core::subdivision::analysis::{SweepParameter, analyse, local_matrix, spectrum, sweep};
-use gfxlab_core::subdivision::{Params, Scheme};
+use gfxlab_core::subdivision::{Params, Preset, Scheme};
 
 fn schemes() -> [(&'static str, Params); 2] {
     [
@@ -94,15 +95,12 @@ fn parallel_sweep(c: &mut Criterion) {
 }
 
 fn tune(c: &mut Criterion) {
+    use gfxlab_core::subdivision::RuleSet;
     use gfxlab_core::subdivision::analysis::tune::{Control, Symmetry, Target, Tuning, tune};
-    use gfxlab_core::subdivision::{Preset, RuleSet};
     let mut group = c.benchmark_group("tune");
     group.sample_size(10);
-    for (name, preset) in [
-        ("exam", Preset::Exam),
-        ("kobbelt", Preset::Kobbelt { omega: 1.0 }),
-    ] {
-        for n in [5usize, 8] {
+    for (name, preset) in TUNE_STARTS {
+        for n in [3usize, 5, 6, 8, 12, 16] {
             let tuning = Tuning {
                 valence: n,
                 start: Params {
@@ -119,6 +117,17 @@ fn tune(c: &mut Criterion) {
     }
     group.finish();
 }
+
+/// The five starts of the tune benchmark: every preset whose weights are
+/// not already at the regular spectrum (Li–Ma–Bao's are), Kobbelt's at
+/// three tensions of his virtual point.
+const TUNE_STARTS: [(&str, Preset); 5] = [
+    ("exam", Preset::Exam),
+    ("kobbelt", Preset::Kobbelt { omega: 1.0 }),
+    ("kobbelt_w0.5", Preset::Kobbelt { omega: 0.5 }),
+    ("kobbelt_w2", Preset::Kobbelt { omega: 2.0 }),
+    ("opposite", Preset::Opposite),
+];
 
 criterion_group!(benches, update, parts, parallel_sweep, tune);
 criterion_main!(benches);

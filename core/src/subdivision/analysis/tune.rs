@@ -25,9 +25,18 @@
 //!   breaks it is never reported as reached.
 //! * **The optimiser**: argmin's Nelder–Mead (eigenvalues are not smooth
 //!   functions of the weights where they cross, and there are at most a few
-//!   dozen weights), started from a simplex around the start, restarted
-//!   from its best point until a restart gains nothing. Nothing is random:
-//!   the same start and target give the same bits.
+//!   dozen weights), in two phases. First mode by mode: a weight pattern
+//!   `cos(2πk(i − c)/n)` about a stencil's mirror `c` has Fourier parts
+//!   `±k` only, so it moves the block of rotational mode `k` and no other;
+//!   each mode's terms are searched over its (at most four) patterns,
+//!   evaluating that block's eigenvalues alone, mode 1 (the subdominant
+//!   pair) first. The phase's weights are kept only if the whole objective
+//!   beats the start's (it never sees C1's characteristic map). Then the
+//!   whole search over every free weight, from a simplex around the best
+//!   point, restarted until a restart gains nothing (for the curvature
+//!   variation, which is not a sum over modes, and for free weights, only
+//!   this). Nothing is random: the same start and target give the same
+//!   bits.
 //!
 //! The objective is a sum of squares of what is off, mode by mode: the
 //! eigenvalues of mode `k` depend only on the stencils' mode-`k` part, so
