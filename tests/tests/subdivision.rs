@@ -634,3 +634,58 @@ fn comparing_presets_that_coincide_says_so() {
         Some("This mesh has no extraordinary vertices, so every rule set gives the same surface.")
     );
 }
+
+/// The app's own work per frame (one `step`: the UI, the topic, the
+/// worker's checkpoint) with the Tune tab open, idle and then while the
+/// curvature-variation tune from the exam's weights at valence 5 runs on
+/// its worker (a tune of seconds): the median and the longest of each.
+/// A measurement, not a check: `scripts/tune-frames` runs it in release and
+/// BENCHMARKS.md keeps the figures.
+#[test]
+#[ignore = "a measurement: scripts/tune-frames"]
+fn frame_times_during_a_tune() {
+    fn summary(mut frames: Vec<f64>) -> (f64, f64, usize) {
+        frames.sort_by(f64::total_cmp);
+        let median = frames.get(frames.len() / 2).copied().unwrap_or(f64::NAN);
+        (
+            median,
+            frames.last().copied().unwrap_or(f64::NAN),
+            frames.len(),
+        )
+    }
+    let mut s = editor_state("patch_v5", 5, Part::Straight);
+    s.subdivision.details_tab = DetailsTab::Tune;
+    let mut harness = app_harness(s, egui::vec2(1280.0, 1000.0));
+    harness.run();
+    // The start: the current weights, the exam's.
+    harness.get_by_label("Even curvature").click();
+    harness.run();
+    let frame = |harness: &mut egui_kittest::Harness<'_, gfxlab::GfxApp>| {
+        let start = std::time::Instant::now();
+        harness.step();
+        start.elapsed().as_secs_f64() * 1000.0
+    };
+    let idle: Vec<f64> = (0..120).map(|_| frame(&mut harness)).collect();
+    harness.get_by_label("Tune the weights").click();
+    harness.step();
+    let mut tuning = Vec::new();
+    let started = std::time::Instant::now();
+    while harness.state().topic::<SubdivisionTopic>().is_tuning() {
+        assert!(
+            started.elapsed() < std::time::Duration::from_mins(5),
+            "the tune never ended"
+        );
+        // About 60 frames a second, as a desktop draws.
+        std::thread::sleep(std::time::Duration::from_millis(16));
+        tuning.push(frame(&mut harness));
+    }
+    let (idle_median, idle_longest, idle_n) = summary(idle);
+    let (median, longest, n) = summary(tuning);
+    println!(
+        "tune frames: idle median {idle_median:.3} ms, longest {idle_longest:.3} ms ({idle_n} frames); \
+         tuning median {median:.3} ms, longest {longest:.3} ms ({n} frames over {:.2} s); \
+         ratio of medians {:.2}",
+        started.elapsed().as_secs_f64(),
+        median / idle_median
+    );
+}

@@ -65,8 +65,11 @@ pub const TABLE_VALENCES: [usize; 9] = [3, 5, 6, 7, 8, 9, 10, 11, 12];
 /// Largest valence a rule file may give an entry for.
 pub const MAX_RULE_VALENCE: usize = 64;
 
-/// Largest magnitude a single weight in a rule file may have.
-pub const MAX_WEIGHT: f64 = 8.0;
+/// Largest magnitude a single weight in a rule file may have: room for
+/// every preset (Li–Ma–Bao's diagonal stencil has a weight of −8.37 at
+/// valence 16 and tends to −9), far below weights that only a broken file
+/// would hold.
+pub const MAX_WEIGHT: f64 = 16.0;
 
 /// The range of Kobbelt's tension `ω` accepted.
 pub const OMEGA_RANGE: (f64, f64) = (0.0, 8.0);

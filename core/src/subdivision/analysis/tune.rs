@@ -63,7 +63,7 @@ use super::{
     local_matrix, variation,
 };
 use crate::subdivision::rules::{Stencil, ValenceRule};
-use crate::subdivision::{FaceRule, Params, RuleSet, Scheme};
+use crate::subdivision::{FaceRule, Params, RuleSet, Scheme, SubdivisionError};
 
 /// How close the subdominant eigenvalue must come to its target.
 pub const LAMBDA_TOLERANCE: f64 = 1e-6;
@@ -848,9 +848,17 @@ impl Tuner {
         if !(MIN_VALENCE..=MAX_VALENCE).contains(&n) || n == 4 {
             return Err(TuneError::Valence(n));
         }
-        let start = score(n, &tuning.start).map_err(TuneError::Start)?;
         let free = FreeWeights::new(n, &tuning.start, tuning.symmetry);
         let x = free.read(&tuning.start);
+        // The start as the search writes weights (symmetrised, an editable
+        // entry of the rule set), so that the result is always a point the
+        // search scored.
+        let written = free.write(&tuning.start, &x);
+        written
+            .rules
+            .validate()
+            .map_err(|e| TuneError::Start(AnalysisError::Params(SubdivisionError::Rules(e))))?;
+        let start = score(n, &written).map_err(TuneError::Start)?;
         let best = objective(&start, tuning.target);
         let modes = if free.mode_directions(1, tuning.symmetry).is_some() {
             mode_order(n, tuning.target)
@@ -1059,7 +1067,7 @@ impl Tuner {
         let params = p.free.write(&p.tuning.start, &self.x);
         let m = local_matrix(p.tuning.valence, &params).ok()?;
         let values = mode_eigenvalues(&m, 1).ok()?;
-        values.iter().map(|z| z.norm_sqr()).reduce(f64::max)
+        values.iter().map(C64::norm_sqr).reduce(f64::max)
     }
 
     /// Ends the first phase: its weights are kept when their whole
@@ -1424,6 +1432,31 @@ mod tests {
             Ok(Target::CurvatureVariation)
         );
         assert_eq!(Target::CurvatureVariation.id(), "curvature-variation");
+    }
+
+    /// Every preset starts a tune at every valence the tuner takes, and
+    /// Li–Ma–Bao's rules are already at the regular spectrum up to 16
+    /// (their diagonal weight reaches −8.37 there: inside the rule files'
+    /// bound, so an editable entry).
+    #[test]
+    fn every_preset_starts_a_tune() {
+        for n in (MIN_VALENCE..=MAX_VALENCE).filter(|&n| n != 4) {
+            for preset in Preset::ALL {
+                for scheme in [Scheme::Interpolating, Scheme::CatmullClark] {
+                    let tuning = Tuning {
+                        valence: n,
+                        start: params(scheme, preset),
+                        target: Target::Regular,
+                        symmetry: Symmetry::Mirror,
+                    };
+                    assert!(Tuner::new(&tuning).is_ok(), "{preset:?} {scheme:?} at {n}");
+                }
+            }
+        }
+        for n in [12, 16] {
+            let t = run(n, Scheme::Interpolating, Preset::LiMaBao, Target::Regular);
+            assert!(t.reached && t.iterations == 0, "n={n}: {:?}", t.misses);
+        }
     }
 
     #[test]
