@@ -47,10 +47,28 @@ pub enum StartChoice {
     Preset(Preset),
 }
 
-/// What the worker shares while it runs: each slice's progress.
+/// What the worker shares while it runs: where λ and μ have been (one
+/// point a slice) and the last slice's progress. Only the last keeps its
+/// rules: a frame copies the points, never a rule set a slice.
 #[derive(Default)]
 struct Live {
-    path: Vec<Progress>,
+    lambda: Vec<[f64; 2]>,
+    mu: Vec<[f64; 2]>,
+    last: Option<Progress>,
+}
+
+impl Live {
+    fn push(&mut self, progress: Progress) {
+        self.lambda.push(progress.lambda);
+        self.mu.push([progress.mu, 0.0]);
+        self.last = Some(progress);
+    }
+
+    fn clear(&mut self) {
+        self.lambda.clear();
+        self.mu.clear();
+        self.last = None;
+    }
 }
 
 /// A tune finished, with what it started from.
@@ -88,7 +106,6 @@ impl Default for TuneJob {
                             Step::Running(progress) => {
                                 live.lock()
                                     .unwrap_or_else(PoisonError::into_inner)
-                                    .path
                                     .push(progress);
                                 if checkpoint.pause().await {
                                     return Err("cancelled".to_owned());
@@ -125,13 +142,16 @@ impl TuneJob {
         self.running.is_some()
     }
 
-    /// The progress so far of the running tune (empty when none runs).
-    fn path(&self) -> Vec<Progress> {
-        self.live
-            .lock()
-            .unwrap_or_else(PoisonError::into_inner)
-            .path
-            .clone()
+    /// The running tune's last progress, and the way λ and μ went.
+    fn path(&self) -> (Option<Progress>, Vec<[f64; 2]>, Vec<[f64; 2]>) {
+        let live = self.live.lock().unwrap_or_else(PoisonError::into_inner);
+        (live.last.clone(), live.lambda.clone(), live.mu.clone())
+    }
+
+    /// The running tune's iterations so far.
+    fn iteration(&self) -> u64 {
+        let live = self.live.lock().unwrap_or_else(PoisonError::into_inner);
+        live.last.as_ref().map_or(0, |p| p.iteration)
     }
 
     fn cancel(&mut self) {
@@ -163,7 +183,6 @@ impl SubdivisionTopic {
             .live
             .lock()
             .unwrap_or_else(PoisonError::into_inner)
-            .path
             .clear();
         self.tune.error = None;
         match self.tune.worker.submit(tuning, Some(ctx)) {
@@ -209,7 +228,7 @@ impl SubdivisionTopic {
             .live
             .lock()
             .unwrap_or_else(PoisonError::into_inner);
-        live.path.last().map(|p| p.rules.rule(v))
+        live.last.as_ref().map(|p| p.rules.rule(v))
     }
 
     /// True while the Tune tab's tune runs.
@@ -220,7 +239,7 @@ impl SubdivisionTopic {
     /// What the tuner is doing, for figures that wait for it.
     pub fn tune_busy(&self) -> Option<String> {
         self.tune.running.map(|(target, _)| {
-            let iteration = self.tune.path().last().map_or(0, |p| p.iteration);
+            let iteration = self.tune.iteration();
             format!("tuning towards {} (iteration {iteration})", target.id())
         })
     }
@@ -306,23 +325,22 @@ pub fn tune_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
         ui.colored_label(ui.visuals().warn_fg_color, error.as_str());
     }
     if running {
-        let path = topic.tune.path();
-        if let Some(p) = path.last() {
+        let (last, lambda, mu) = topic.tune.path();
+        if let Some(p) = last {
             ui.label(format!(
                 "Iteration {} \u{b7} objective {:.3e} \u{b7} \u{3bb} = {:.6} \u{b7} \u{3bc} = {:.6}",
                 p.iteration, p.objective, p.lambda[0], p.mu
             ));
         }
-        path_plot(ui, &path);
+        path_plot(ui, lambda, mu);
         return;
     }
     finished_ui(topic, ui);
 }
 
 /// The way λ and μ went during the tune, in the eigenvalue plane.
-fn path_plot(ui: &mut egui::Ui, path: &[Progress]) {
-    let lambda: PlotPoints = path.iter().map(|p| p.lambda).collect();
-    let mu: PlotPoints = path.iter().map(|p| [p.mu, 0.0]).collect();
+fn path_plot(ui: &mut egui::Ui, lambda: Vec<[f64; 2]>, mu: Vec<[f64; 2]>) {
+    let (lambda, mu) = (PlotPoints::from(lambda), PlotPoints::from(mu));
     Plot::new("tune path")
         .height(140.0)
         .data_aspect(1.0)
