@@ -57,3 +57,66 @@ pub fn accessible_part(
         });
     });
 }
+
+/// A plot at least this wide and tall (points) keeps its legend inside;
+/// a smaller one folds it into a [`plot_key`] beside its title, so the
+/// legend (about 125 × 110 for five entries) never covers most of the
+/// curve: Practice open on a 1366×768 screen leaves the ray topic's f(t)
+/// plot about 570 × 170, where it covered the left third; at 1280×720
+/// without Practice the plot is about 800 wide and keeps its legend.
+pub const LEGEND_ROOM: egui::Vec2 = egui::vec2(640.0, 140.0);
+
+/// Whether a plot filling `size` has room for a legend inside it.
+pub fn legend_fits(size: egui::Vec2) -> bool {
+    size.x >= LEGEND_ROOM.x && size.y >= LEGEND_ROOM.y
+}
+
+/// How a key entry is drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum KeyMark {
+    /// A solid line.
+    Line,
+    /// A dashed line.
+    Dashed,
+    /// A dot (points).
+    Dot,
+}
+
+impl KeyMark {
+    /// The mark as text (glyphs every UI font has).
+    fn glyph(self) -> &'static str {
+        match self {
+            KeyMark::Line => "\u{2014}",
+            KeyMark::Dashed => "- -",
+            KeyMark::Dot => "\u{2022}",
+        }
+    }
+}
+
+/// A plot's legend folded into one wrapped row of marks and names after
+/// the plot's `title` (so the key costs the plot no height where the row
+/// has room). Each entry is one label, the mark in its colour, so an
+/// entry moves to the next line whole and a screen reader reads it.
+pub fn plot_key(ui: &mut egui::Ui, title: egui::RichText, entries: &[(Color32, KeyMark, &str)]) {
+    ui.horizontal_wrapped(|ui| {
+        ui.label(title);
+        ui.add_space(8.0);
+        let font = egui::TextStyle::Body.resolve(ui.style());
+        let text = ui.visuals().text_color();
+        for &(color, mark, name) in entries {
+            let mut job = egui::text::LayoutJob::default();
+            job.append(
+                mark.glyph(),
+                0.0,
+                egui::TextFormat::simple(font.clone(), color),
+            );
+            job.append(
+                &format!(" {name}"),
+                0.0,
+                egui::TextFormat::simple(font.clone(), text),
+            );
+            ui.add(egui::Label::new(job).wrap_mode(egui::TextWrapMode::Extend));
+            ui.add_space(6.0);
+        }
+    });
+}

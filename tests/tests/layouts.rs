@@ -5,7 +5,7 @@
 
 use egui::accesskit::Role;
 use egui_kittest::Harness;
-use egui_kittest::kittest::NodeT as _;
+use egui_kittest::kittest::{NodeT as _, Queryable as _};
 use gfxlab::state::subdivision::SubdivisionState;
 use gfxlab::{AppState, GfxApp};
 use gfxlab_tests::app_builder;
@@ -173,4 +173,43 @@ fn every_topic_at_2x_on_a_1080p_laptop() {
         let mut harness = on(topic, egui::vec2(960.0, 540.0), 2.0);
         gfxlab_tests::snapshot(&mut harness, format!("layout_{topic}_960x540_2x"));
     }
+}
+
+/// With Practice open on a 1366×768 screen the ray topic's f(t) plot is
+/// small, and its legend folds into a key above it instead of covering
+/// the curve: the key's entries are labels outside the plot.
+#[test]
+fn a_small_plot_folds_its_legend() {
+    let size = egui::vec2(1366.0, 768.0);
+    let state = AppState {
+        topic: "ray".to_owned(),
+        practice: gfxlab::state::practice::PracticeState {
+            open: true,
+            ..Default::default()
+        },
+        ..AppState::default()
+    };
+    let mut harness = app_builder(size).build_eframe(move |cc| {
+        gfxlab_tests::name_adapter_once(cc.wgpu_render_state.as_ref());
+        GfxApp::from_state(&cc.egui_ctx, cc.wgpu_render_state.clone(), state)
+    });
+    harness.run();
+    for entry in [
+        "\u{2014} f(t)",
+        "\u{2014} f = 0",
+        "- - t = 0 (the eye)",
+        "\u{2022} roots t1, t2",
+        "\u{2022} vertex \u{2212}b/2a",
+    ] {
+        use egui_kittest::kittest::Queryable as _;
+        assert!(
+            harness.query_by_label(entry).is_some(),
+            "no key entry {entry:?}"
+        );
+    }
+    gfxlab_tests::snapshot(&mut harness, "layout_ray_practice_1366x768");
+    // At 1280×720 without Practice the plot keeps its legend inside.
+    let mut wide = on("ray", egui::vec2(1280.0, 720.0), 1.0);
+    assert!(wide.query_by_label("\u{2022} roots t1, t2").is_none());
+    wide.run();
 }

@@ -372,8 +372,10 @@ pub fn plot_ui(topic: &RayTopic, ui: &mut egui::Ui) {
         marks.extend([t1, t2]);
     }
     let f = |t: f64| q.a * t * t + q.b * t + q.c;
-    ui.label(RichText::new("f(t) = a t\u{b2} + b t + c").strong());
+    let legend_inside = crate::widgets::legend_fits(ui.available_size());
+    let title = RichText::new("f(t) = a t\u{b2} + b t + c").strong();
     let Some(window) = plot_window(&marks, f) else {
+        ui.label(title);
         ui.label(
             "The numbers of this quadratic are too far apart to plot \
              (the curve's values overflow or its range rounds to a point).",
@@ -386,9 +388,24 @@ pub fn plot_ui(topic: &RayTopic, ui: &mut egui::Ui) {
             [t, f(t)]
         })
         .collect();
-    Plot::new("ray quadratic plot")
-        .legend(Legend::default().position(egui_plot::Corner::LeftTop))
-        .allow_scroll(false)
+    let mut plot = Plot::new("ray quadratic plot");
+    if legend_inside {
+        ui.label(title);
+        plot = plot.legend(Legend::default().position(egui_plot::Corner::LeftTop));
+    } else {
+        use crate::widgets::KeyMark;
+        let mut key = vec![
+            (palette::RAY, KeyMark::Line, "f(t)"),
+            (Color32::from_gray(120), KeyMark::Line, "f = 0"),
+            (palette::EYE, KeyMark::Dashed, "t = 0 (the eye)"),
+        ];
+        if result.roots.is_some() {
+            key.push((palette::ROOT, KeyMark::Dot, "roots t1, t2"));
+        }
+        key.push((palette::PERPENDICULAR, KeyMark::Dot, "vertex \u{2212}b/2a"));
+        crate::widgets::plot_key(ui, title, &key);
+    }
+    plot.allow_scroll(false)
         .allow_zoom(false)
         .allow_drag(false)
         .x_axis_label("t")
