@@ -371,6 +371,14 @@ fn tuning_in_the_editor_is_one_undoable_edit() {
     harness.run();
     let editor = gfxlab_tests::under_view_region(&mut harness);
     gfxlab_tests::snapshot_region(&mut harness, "subdivision_tune_v5_regular", editor);
+    // The start was the current weights, the exam's: the A/B view can
+    // show them beside the tuned surface.
+    harness.get_by_label("Compare with Exam proposal").click();
+    harness.run();
+    assert_eq!(
+        harness.state().topic::<SubdivisionTopic>().state.compare,
+        Some(Compare::Preset(Preset::Exam))
+    );
     harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     harness.run();
     let rules = &harness

@@ -75,15 +75,17 @@ impl Live {
 pub struct Finished {
     pub tuned: Tuned,
     pub target: Target,
-    pub start: StartChoice,
+    /// The preset the start's rules were, if they were one (a start from
+    /// the current weights included): what the A/B view can show.
+    pub start_preset: Option<Preset>,
 }
 
 /// The tab's state (presentation only: not saved, not in links).
 pub struct TuneJob {
     worker: LatestWorker<Tuning, Result<Tuned, String>>,
     live: Arc<Mutex<Live>>,
-    /// The running tune's target and start.
-    running: Option<(Target, StartChoice)>,
+    /// The running tune's target, and the preset its start's rules were.
+    running: Option<(Target, Option<Preset>)>,
     pub finished: Option<Finished>,
     pub error: Option<String>,
     pub target: TargetChoice,
@@ -185,9 +187,14 @@ impl SubdivisionTopic {
             .unwrap_or_else(PoisonError::into_inner)
             .clear();
         self.tune.error = None;
+        let start_preset = tuning
+            .start
+            .rules
+            .is_preset()
+            .then_some(tuning.start.rules.base);
         match self.tune.worker.submit(tuning, Some(ctx)) {
             Ok(()) => {
-                self.tune.running = Some((target, self.tune.start));
+                self.tune.running = Some((target, start_preset));
             }
             Err(e) => self.tune.error = Some(e),
         }
@@ -196,7 +203,7 @@ impl SubdivisionTopic {
     /// Takes a finished tune: its rules become the topic's in one undoable
     /// edit.
     pub fn poll_tune(&mut self, ctx: &egui::Context) {
-        let Some((target, start)) = self.tune.running else {
+        let Some((target, start_preset)) = self.tune.running else {
             return;
         };
         match self.tune.worker.poll() {
@@ -210,7 +217,7 @@ impl SubdivisionTopic {
                         self.tune.finished = Some(Finished {
                             tuned,
                             target,
-                            start,
+                            start_preset,
                         });
                     }
                     Err(e) => self.tune.error = Some(format!("The tune stopped: {e}.")),
@@ -414,11 +421,10 @@ fn finished_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
             format!("Missed: {} (off by {:.3e}; {why}).", miss.what, miss.by),
         );
     }
-    let compare = match done.start {
-        StartChoice::Preset(p) => Some(p),
-        StartChoice::Current => None,
-    }
-    .filter(|_| topic.state.params.scheme == Scheme::Interpolating);
+    // The A/B view shows presets: a start from custom weights has none.
+    let compare = done
+        .start_preset
+        .filter(|_| topic.state.params.scheme == Scheme::Interpolating);
     ui.horizontal_wrapped(|ui| {
         if let Some(preset) = compare
             && ui
