@@ -258,6 +258,14 @@ class Browser:
     def open(self, url):
         self.call("POST", f"/session/{self.session}/url", {"url": url})
 
+    def cdp(self, command, params):
+        """A Chrome DevTools Protocol command, through chromedriver."""
+        return self.call(
+            "POST",
+            f"/session/{self.session}/goog/cdp/execute",
+            {"cmd": command, "params": params},
+        )
+
     def screenshot(self):
         return base64.b64decode(self.call("GET", f"/session/{self.session}/screenshot"))
 
@@ -479,6 +487,25 @@ def main():
                             d <= MAX_DIFFERENT,
                             f"{backend}: after the click it is the miss preset's frame ({d:.2%} differ)",
                         )
+                        # The address follows the scene: after the click it
+                        # is a link to the frame on screen.
+                        address = browser.script("return location.hash;").lstrip("#")
+                        check(
+                            bool(address) and address != fragment,
+                            f"{backend}: the address changed with the scene ({address[:40]}…)",
+                        )
+                        if address and address != fragment:
+                            path = os.path.join(args.out, f"native-{backend}-address.png")
+                            gfxlab(
+                                "screenshot", "--state", address,
+                                "--size", f"{SIZE[0]}x{SIZE[1]}", "--out", path,
+                            )
+                            d = difference(read_png(open(path, "rb").read()), clicked)
+                            check(
+                                d <= MAX_DIFFERENT,
+                                f"{backend}: the address is a link to the frame on screen "
+                                f"({d:.2%} of pixels differ)",
+                            )
                 finally:
                     browser.close()
             # File > Open from the viewer on a mesh whose panel is as wide as
@@ -493,6 +520,12 @@ def main():
                 browser.close()
             browser = Browser(driver_port, flags)
             try:
+                # Nothing saved and no link read: the defaults, in the
+                # browser's colour scheme; the notice was recorded dark.
+                browser.cdp(
+                    "Emulation.setEmulatedMedia",
+                    {"features": [{"name": "prefers-color-scheme", "value": "dark"}]},
+                )
                 browser.open(f"http://127.0.0.1:{page_port}/index.html#v7/ray/e30")
                 wait_for_app(browser)
                 shot = browser.screenshot()
@@ -504,6 +537,28 @@ def main():
                 )
             finally:
                 browser.close()
+            # A first visit (no link, nothing saved) takes the browser's
+            # colour scheme: the topic list's background is light or dark.
+            if backend == "webgl2":
+                for scheme in ("light", "dark"):
+                    browser = Browser(driver_port, flags)
+                    try:
+                        browser.cdp(
+                            "Emulation.setEmulatedMedia",
+                            {"features": [{"name": "prefers-color-scheme", "value": scheme}]},
+                        )
+                        browser.open(f"http://127.0.0.1:{page_port}/index.html")
+                        wait_for_app(browser)
+                        _, height, rows = read_png(browser.screenshot())
+                        panel = rows[height - 20][4 * 40 : 4 * 40 + 3]
+                        level = sum(panel) / 3
+                        check(
+                            (level > 160) if scheme == "light" else (level < 90),
+                            f"{backend}: a first visit with prefers-color-scheme {scheme} "
+                            f"starts {scheme} (the topic list's grey {level:.0f})",
+                        )
+                    finally:
+                        browser.close()
     finally:
         driver.terminate()
         server.shutdown()

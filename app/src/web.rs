@@ -3,7 +3,7 @@
 //! Settings persist in the browser's local storage through eframe, as the
 //! desktop app persists them in its settings file.
 
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 
 use wasm_bindgen::JsCast as _;
 
@@ -70,6 +70,48 @@ pub fn start() {
 thread_local! {
     /// Frames drawn since the page started.
     static FRAMES: Cell<u64> = const { Cell::new(0) };
+    /// The fragment last put in the page's address.
+    static ADDRESS: RefCell<String> = const { RefCell::new(String::new()) };
+}
+
+/// The theme of a first start: the page's preferred colour scheme
+/// (`prefers-color-scheme`), dark when the browser does not say.
+pub fn preferred_theme() -> crate::theme::ThemeChoice {
+    let light = web_sys::window()
+        .and_then(|window| {
+            window
+                .match_media("(prefers-color-scheme: light)")
+                .ok()
+                .flatten()
+        })
+        .is_some_and(|query| query.matches());
+    if light {
+        crate::theme::ThemeChoice::Light
+    } else {
+        crate::theme::ThemeChoice::Dark
+    }
+}
+
+/// Keeps the page's address a link to the scene on screen: `#fragment`,
+/// put there with `history.replaceState` when it changed. Replacing adds
+/// no history entry, so Back leaves the page instead of stepping through
+/// every edit.
+pub fn show_in_address(fragment: &str) {
+    ADDRESS.with_borrow_mut(|last| {
+        if last == fragment {
+            return;
+        }
+        let Some(history) = web_sys::window().and_then(|window| window.history().ok()) else {
+            return;
+        };
+        let url = format!("#{fragment}");
+        if history
+            .replace_state_with_url(&wasm_bindgen::JsValue::NULL, "", Some(&url))
+            .is_ok()
+        {
+            fragment.clone_into(last);
+        }
+    });
 }
 
 /// After each frame's UI pass (its painting follows in the same task): the

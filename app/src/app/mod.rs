@@ -51,7 +51,23 @@ struct Loading {
 pub fn restore_state(storage: Option<&dyn eframe::Storage>) -> AppState {
     storage
         .and_then(|storage| eframe::get_value::<AppState>(storage, eframe::APP_KEY))
-        .unwrap_or_default()
+        .unwrap_or_else(first_state)
+}
+
+/// The state of a first start: the defaults (in the browser, in the page's
+/// preferred colour scheme).
+fn first_state() -> AppState {
+    #[cfg(target_arch = "wasm32")]
+    {
+        AppState {
+            theme: crate::web::preferred_theme(),
+            ..AppState::default()
+        }
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        AppState::default()
+    }
 }
 
 /// The theme, and projector mode's scale and contrast, on `ctx`.
@@ -769,7 +785,14 @@ impl eframe::App for GfxApp {
         let started = web_time::Instant::now();
         self.frame_ui(ui);
         #[cfg(target_arch = "wasm32")]
-        crate::web::frame_done(started.elapsed());
+        {
+            crate::web::frame_done(started.elapsed());
+            // Not in the middle of a drag: the address follows each edit
+            // once it is made.
+            if !ui.ctx().input(|i| i.pointer.any_down()) {
+                crate::web::show_in_address(&self.link().fragment());
+            }
+        }
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
