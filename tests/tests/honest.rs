@@ -8,14 +8,15 @@
 
 use gfxlab_tests::{OTHER_RASTERISER, Tolerance, compare, snapshot_options};
 
-/// The reference, copied to a folder of this test's own so no recorded
-/// picture is ever written.
-fn reference() -> (image::RgbaImage, egui_kittest::SnapshotOptions) {
+/// The reference, copied to a folder of the calling test's own (`test`
+/// names it: the tests of this file run at once in one process) so no
+/// recorded picture is ever written.
+fn reference(test: &str) -> (image::RgbaImage, egui_kittest::SnapshotOptions) {
     let recorded = gfxlab_tests::snapshot_dir().join("ray_preset_outside.png");
     let image = image::open(&recorded)
         .expect("the recorded picture")
         .to_rgba8();
-    let dir = std::env::temp_dir().join(format!("gfxlab-honest-{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("gfxlab-honest-{}-{test}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp folder");
     image.save(dir.join("honest.png")).expect("copy");
     (image, snapshot_options().output_path(dir))
@@ -31,7 +32,7 @@ fn a_changed_frame_fails_the_comparison() {
         // Recording writes whatever it is given; there is nothing to check.
         return;
     }
-    let (image, options) = reference();
+    let (image, options) = reference("changed");
     assert!(!differs(&image, &options), "the same picture passes");
 
     // The ray's line in the cross-section (the row at y = 255 across the
@@ -106,7 +107,7 @@ fn within(recorded: &image::RgbaImage, frame: &image::RgbaImage) -> bool {
 
 #[test]
 fn the_other_rasteriser_tolerance_is_what_was_measured() {
-    let (image, _) = reference();
+    let (image, _) = reference("tolerance");
     assert_eq!(compare(&image, &image, Tolerance::Exact), Ok(()));
     // What Mesa 25.0.7's lavapipe did to the reference pictures at most:
     // 192 pixels of 700,000 off by one level (here in a 610 × 675
