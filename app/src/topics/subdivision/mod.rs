@@ -1,6 +1,8 @@
 //! Subdivision topic (exam part c): the interpolating 4-point quad scheme,
 //! its extraordinary-vertex rules edited live, and Catmull–Clark beside it.
 
+mod build;
+mod dialogs;
 mod panels;
 pub mod practice_view;
 mod spectrum;
@@ -13,13 +15,12 @@ use std::sync::atomic::{AtomicU32, Ordering};
 
 use egui::Color32;
 use gfxlab_core::Mesh;
-use gfxlab_core::subdivision::{self, Params, Refiner, RuleSet, Scheme, faces_after, prepare};
+use gfxlab_core::subdivision::{Params, Refiner, RuleSet, Scheme};
 use glam::Vec3;
 
-use crate::files::{self, Dialog, DialogPoll, FileKind};
+use crate::files::Dialog;
 use crate::history::History;
 use crate::meshes::{self, Input, MeshSource};
-use crate::notices::plain;
 use crate::state::AppState;
 use crate::state::subdivision::{
     Compare, DEFAULT_ASSET, DetailsTab, MAX_LEVEL, SavedParams, SubdivisionState, View,
@@ -27,10 +28,14 @@ use crate::state::subdivision::{
 use crate::topic::{OpensMeshes, Topic, TopicContext};
 use crate::viewport::{
     Label, LineSet, Material, MeshColors, PointSet, Scene, SceneMesh, Shading, Surface, Viewport,
-    Wireframe, scene::next_mesh_key,
+    Wireframe,
 };
-use crate::worker::{Checkpoint, LatestWorker};
+use crate::worker::LatestWorker;
 
+pub use build::Built;
+use build::{BuildKey, Request, build_in_background, build_with, planned};
+use dialogs::FileResult;
+pub use dialogs::encode_level;
 pub use stencil::mirror_index;
 
 /// Results up to this many faces are computed on the UI thread at once, so
@@ -54,36 +59,6 @@ fn material(view: View, stripes: f32) -> Material {
         View::Normals => Material::Normals,
     }
 }
-
-/// One computed surface, ready to draw.
-pub struct Built {
-    pub params: Params,
-    pub level: u32,
-    pub faces: usize,
-    pub vertices: usize,
-    pub edges: usize,
-    /// The mesh to draw.
-    pub mesh: Option<Arc<Mesh>>,
-    pub key: u64,
-    /// Extraordinary vertices (interior, valence ≠ 4): position on the
-    /// shown level and valence.
-    pub extraordinary: Vec<(Vec3, usize)>,
-    /// Control net (level 0, after any linear split).
-    pub net: Vec<[Vec3; 2]>,
-    /// The input was split linearly into quads first.
-    pub split: bool,
-}
-
-/// Inputs a surface is built for, to know when to rebuild.
-#[derive(Clone, PartialEq)]
-struct BuildKey {
-    input: u64,
-    params: Params,
-    level: u32,
-}
-
-/// A background build: the input mesh, the parameters and the level.
-type Request = (Mesh, Params, u32);
 
 /// The editable model that undo/redo steps through.
 pub type Edit = SavedParams;
@@ -131,112 +106,10 @@ pub struct SubdivisionTopic {
     pub(crate) tune: tune::TuneJob,
 }
 
-/// What the work after a file dialog gives back.
-enum FileResult {
-    /// A file was written (or not): the message for a notice.
-    Written(Result<String, String>),
-    /// A rule set was read (or not) from the named file.
-    Rules(String, Result<RuleSet, String>),
-}
-
-impl From<Result<String, String>> for FileResult {
-    fn from(written: Result<String, String>) -> Self {
-        Self::Written(written)
-    }
-}
-
 fn next_input_id() -> u64 {
     use std::sync::atomic::AtomicU64;
     static NEXT: AtomicU64 = AtomicU64::new(1);
     NEXT.fetch_add(1, Ordering::Relaxed)
-}
-
-/// Subdivide `mesh` in `refiner`'s buffers (kept by the caller between
-/// builds, on the UI thread) and prepare what the view draws.
-fn build_with(
-    refiner: &mut Refiner,
-    mesh: &Mesh,
-    params: &Params,
-    level: u32,
-) -> Result<Built, String> {
-    let prepared = prepare(mesh, params.scheme).map_err(|e| plain(&e.into()))?;
-    let base = &prepared.mesh;
-    let last = refiner
-        .subdivide(base, params, level)
-        .map_err(|e| plain(&e))?;
-    finish_built(base, last, prepared.split, params, level)
-}
-
-/// The background build: the same levels as [`build_with`] (bit for bit:
-/// one [`subdivision::step`] each, in fresh buffers, so that the largest
-/// surface's memory is not kept after it is shown), pausing after each
-/// level (`progress` counts them) and stopping when a newer request
-/// overtook it.
-async fn build_in_background(
-    mesh: &Mesh,
-    params: &Params,
-    level: u32,
-    checkpoint: &Checkpoint,
-    progress: &AtomicU32,
-) -> Result<Built, String> {
-    let prepared = prepare(mesh, params.scheme).map_err(|e| plain(&e.into()))?;
-    let base = &prepared.mesh;
-    params.validate().map_err(|e| plain(&e))?;
-    subdivision::check_size(base, level).map_err(|e| plain(&e))?;
-    let mut last = None;
-    for done in 1..=level {
-        let next = subdivision::step(last.as_ref().unwrap_or(base), params);
-        last = Some(next);
-        progress.store(done, Ordering::Relaxed);
-        if checkpoint.pause().await {
-            return Err(plain(&subdivision::SubdivisionError::Cancelled));
-        }
-    }
-    finish_built(
-        base,
-        last.as_ref().unwrap_or(base),
-        prepared.split,
-        params,
-        level,
-    )
-}
-
-/// What the view draws of `last`, level `level` of `base`.
-fn finish_built(
-    base: &subdivision::PolyMesh,
-    last: &subdivision::PolyMesh,
-    split: bool,
-    params: &Params,
-    level: u32,
-) -> Result<Built, String> {
-    let net = base
-        .edge_segments()
-        .into_iter()
-        .filter_map(|[a, b]| {
-            Some([
-                *base.positions().get(a as usize)?,
-                *base.positions().get(b as usize)?,
-            ])
-        })
-        .collect();
-    let extraordinary = base
-        .extraordinary_vertices()
-        .into_iter()
-        .filter_map(|(v, n)| Some((*last.positions().get(v as usize)?, n)))
-        .collect();
-    let mesh = Some(Arc::new(last.to_mesh().map_err(|e| plain(&e.into()))?));
-    Ok(Built {
-        params: params.clone(),
-        level,
-        faces: last.face_count(),
-        vertices: last.vertex_count(),
-        edges: last.edge_count(),
-        mesh,
-        key: next_mesh_key(),
-        extraordinary,
-        net,
-        split,
-    })
 }
 
 impl SubdivisionTopic {
@@ -392,43 +265,6 @@ impl SubdivisionTopic {
         }
     }
 
-    /// True while a heavy level is computed in the background.
-    pub fn is_busy(&self) -> bool {
-        self.building.is_some()
-    }
-
-    /// How many background builds have started; requests replaced before
-    /// the worker reached them are skipped and not counted.
-    pub fn builds_started(&self) -> u64 {
-        self.worker.builds_started()
-    }
-
-    /// Finished levels of the background build and its target level.
-    pub fn progress(&self) -> Option<(u32, u32)> {
-        self.building.as_ref().map(|key| {
-            (
-                self.progress.load(Ordering::Relaxed).min(key.level),
-                key.level,
-            )
-        })
-    }
-
-    /// Stops the background build (at its next level). The surface on
-    /// screen stays, and nothing more is asked for these settings.
-    pub fn cancel_job(&mut self) {
-        if let Some(key) = self.building.take() {
-            self.worker.cancel();
-            self.cancelled = Some(key.level);
-            self.built_for = Some(key);
-        }
-    }
-
-    /// Faces the current settings will produce.
-    pub fn planned_faces(&self) -> Option<u64> {
-        let prepared = prepare(&self.input.mesh, self.state.params.scheme).ok()?;
-        Some(faces_after(&prepared.mesh, self.state.level))
-    }
-
     /// Bring the shown surface (and the comparison) up to date.
     pub fn update(&mut self, ctx: &egui::Context) {
         let params = self.params();
@@ -476,145 +312,6 @@ impl SubdivisionTopic {
                 None
             };
             self.compare_for = Some(key);
-        }
-    }
-
-    fn start_build(&mut self, ctx: &egui::Context, key: BuildKey) {
-        self.cancelled = None;
-        if let Err(e) = key.params.validate() {
-            self.build_error = Some(plain(&e));
-            self.built_for = Some(key);
-            return;
-        }
-        if planned(&self.input.mesh, &key) <= SYNC_FACES {
-            self.worker.cancel();
-            self.building = None;
-            let result = build_with(&mut self.refiner, &self.input.mesh, &key.params, key.level);
-            self.finish(result);
-            self.built_for = Some(key);
-            return;
-        }
-        // A build still running is replaced: the worker tells it to stop.
-        self.progress.store(0, Ordering::Relaxed);
-        let request = (self.input.mesh.clone(), key.params.clone(), key.level);
-        match self.worker.submit(request, Some(ctx)) {
-            Ok(()) => self.building = Some(key),
-            Err(error) => {
-                self.building = None;
-                self.build_error = Some(format!("The surface could not be built: {error}."));
-                self.built_for = Some(key);
-            }
-        }
-        ctx.request_repaint_after(std::time::Duration::from_millis(50));
-    }
-
-    fn poll_job(&mut self, ctx: &egui::Context) {
-        if self.building.is_none() {
-            return;
-        }
-        match self.worker.poll() {
-            Some(Ok(result)) => {
-                self.built_for = self.building.take();
-                self.finish(result);
-            }
-            Some(Err(error)) => {
-                // Not asked again for these settings: the thread is gone.
-                self.built_for = self.building.take();
-                self.build_error = Some(format!("The surface could not be built: {error}."));
-            }
-            None => ctx.request_repaint_after(std::time::Duration::from_millis(50)),
-        }
-    }
-
-    fn finish(&mut self, result: Result<Built, String>) {
-        match result {
-            Ok(built) => {
-                self.built = Some(built);
-                self.build_error = None;
-            }
-            Err(message) => self.build_error = Some(message),
-        }
-    }
-
-    /// Ask where to save the shown surface, then write it (GLB, glTF or OBJ by
-    /// the name's ending) on a worker thread.
-    pub fn start_export(&mut self) {
-        if self.dialogs.is_some() {
-            return;
-        }
-        let (mesh, params, level) = (self.input.mesh.clone(), self.params(), self.state.level);
-        let name = format!(
-            "{}-{}-level{level}.glb",
-            self.input
-                .source
-                .display_name()
-                .replace(' ', "-")
-                .to_lowercase(),
-            params.scheme.id()
-        );
-        self.dialogs = Some(Dialog::save(
-            "Export the subdivided mesh",
-            &name,
-            FileKind::MeshExport,
-            move |name| encode_level(&mesh, &params, level, name),
-        ));
-    }
-
-    /// Ask where to save the rule set, then write it.
-    pub fn start_save_rules(&mut self) {
-        if self.dialogs.is_some() {
-            return;
-        }
-        let rules = self.state.params.rules.clone();
-        self.dialogs = Some(Dialog::save(
-            "Save the extraordinary-vertex rules",
-            &format!("{}-rules.json", rules.id()),
-            FileKind::Rules,
-            move |_| Ok(files::encode_rules(&rules)),
-        ));
-    }
-
-    /// Ask for a rule-set file, read it, and use it.
-    pub fn start_load_rules(&mut self) {
-        if self.dialogs.is_some() {
-            return;
-        }
-        self.dialogs = Some(Dialog::open(
-            "Load extraordinary-vertex rules",
-            FileKind::Rules,
-            |chosen| FileResult::Rules(chosen.name(), chosen.read_rules()),
-        ));
-    }
-
-    /// Load a rule set from `path`; a bad file changes nothing.
-    pub fn load_rules(&mut self, path: &Path) -> Result<String, String> {
-        let rules = files::read_rules(path)?;
-        Ok(self.use_rules(&path.display().to_string(), rules))
-    }
-
-    fn use_rules(&mut self, name: &str, rules: RuleSet) -> String {
-        self.edit(|p| p.rules = rules);
-        format!("Loaded the rules from {name}.")
-    }
-
-    fn poll_dialogs(&mut self, ctx: &egui::Context, notices: &mut crate::notices::Notices) {
-        let Some(mut dialog) = self.dialogs.take() else {
-            return;
-        };
-        let message = match dialog.poll(ctx) {
-            DialogPoll::Waiting => {
-                self.dialogs = Some(dialog);
-                return;
-            }
-            DialogPoll::Closed => return,
-            DialogPoll::Done(FileResult::Written(message)) => message,
-            DialogPoll::Done(FileResult::Rules(name, rules)) => {
-                rules.map(|rules| self.use_rules(&name, rules))
-            }
-        };
-        match message {
-            Ok(m) => notices.info(m),
-            Err(m) => notices.error(m),
         }
     }
 
@@ -773,12 +470,6 @@ impl SubdivisionTopic {
     }
 }
 
-/// Faces a build will make (0 when the mesh cannot be subdivided; the build
-/// then reports why at once).
-fn planned(mesh: &Mesh, key: &BuildKey) -> u64 {
-    prepare(mesh, key.params.scheme).map_or(0, |p| faces_after(&p.mesh, key.level))
-}
-
 /// Colour of an extraordinary-vertex marker by valence.
 pub fn valence_color(n: usize) -> Color32 {
     match n {
@@ -787,22 +478,6 @@ pub fn valence_color(n: usize) -> Color32 {
         6 => Color32::from_rgb(190, 130, 255),
         _ => Color32::from_rgb(255, 220, 90),
     }
-}
-
-/// Subdivide and write the result to `path` in the format its name asks for.
-/// Level `level` of `mesh` under `params`, in the format `name` asks for.
-pub fn encode_level(
-    mesh: &Mesh,
-    params: &Params,
-    level: u32,
-    name: &str,
-) -> Result<files::Encoded, String> {
-    let format = files::format_for_name(name)?;
-    let result = subdivision::subdivide(mesh, params, level).map_err(|e| plain(&e))?;
-    Ok(files::Encoded {
-        bytes: gfxlab_core::io::encode_mesh(&result.mesh, format),
-        what: format!("level {level} ({} quads)", result.mesh.face_count()),
-    })
 }
 
 /// An edge or face point question shows its points in the view in place of
