@@ -338,16 +338,22 @@ fn clicking_an_extraordinary_vertex_opens_its_stencil() {
     assert_eq!(topic.state.editor_valence, 5);
 }
 
+/// The stencil editor at valence 5 of the valence-5 patch, on its Tune
+/// tab, in a window tall enough for the result's table under the settings.
+fn tune_tab() -> egui_kittest::Harness<'static, gfxlab::GfxApp> {
+    let mut s = editor_state("patch_v5", 5, Part::Straight);
+    s.subdivision.details_tab = DetailsTab::Tune;
+    let mut harness = app_harness(s, egui::vec2(1280.0, 1000.0));
+    harness.run();
+    harness
+}
+
 /// The Tune tab: Tune the weights runs the tuner on its worker, the
 /// result (the regular spectrum at valence 5, from the exam's proposal)
 /// becomes the rules in one edit, and Ctrl+Z gives the exam's back.
 #[test]
 fn tuning_in_the_editor_is_one_undoable_edit() {
-    let mut s = editor_state("patch_v5", 5, Part::Straight);
-    s.subdivision.details_tab = DetailsTab::Tune;
-    // Tall enough for the result's table under the settings.
-    let mut harness = app_harness(s, egui::vec2(1280.0, 1000.0));
-    harness.run();
+    let mut harness = tune_tab();
     harness.get_by_label("Tune the weights").click();
     harness.step();
     assert!(harness.state().topic::<SubdivisionTopic>().is_tuning());
@@ -661,10 +667,7 @@ fn frame_times_during_a_tune() {
             frames.len(),
         )
     }
-    let mut s = editor_state("patch_v5", 5, Part::Straight);
-    s.subdivision.details_tab = DetailsTab::Tune;
-    let mut harness = app_harness(s, egui::vec2(1280.0, 1000.0));
-    harness.run();
+    let mut harness = tune_tab();
     // The start: the current weights, the exam's.
     harness.get_by_label("Even curvature").click();
     harness.run();

@@ -31,14 +31,16 @@ pub fn stencil(args: &StencilArgs) -> Result<(), Failure> {
         )));
     }
     let params = args.scheme.params()?;
-    let report = analysis::analyse(args.valence, &params).map_err(|e| match e {
+    let failure = |e: AnalysisError| match e {
         AnalysisError::Valence(_) | AnalysisError::Params(_) | AnalysisError::Rings { .. } => {
             Failure::input(e.to_string())
         }
         _ => Failure::other(e.to_string()),
-    })?;
-    let levels = analysis::curvature_by_level(args.valence, &params)
-        .map_err(|e| Failure::other(e.to_string()))?;
+    };
+    // One local matrix for the analysis and the ring's curvature.
+    let m = analysis::local_matrix(args.valence, &params).map_err(failure)?;
+    let report = analysis::analyse_matrix(&m, &params).map_err(failure)?;
+    let levels = analysis::by_level(&m, analysis::LEVELS).map_err(failure)?;
     if args.json {
         let mut json = to_json(&report);
         if let Some(object) = json.as_object_mut() {

@@ -5,8 +5,8 @@
 use egui::{Color32, RichText};
 use egui_plot::{Legend, Line, Plot, PlotPoints, Points, VLine};
 use gfxlab_core::subdivision::analysis::{
-    CurvatureByLevel, StencilAnalysis, StencilPart, SweepParameter, SweepSample, Trend, WeightSlot,
-    analyse, curvature_by_level, sweep,
+    CurvatureByLevel, LEVELS, StencilAnalysis, StencilPart, SweepParameter, SweepSample, Trend,
+    WeightSlot, analyse_matrix, by_level, local_matrix, sweep,
 };
 use gfxlab_core::subdivision::{Params, Preset};
 
@@ -37,8 +37,13 @@ impl SpectrumCache {
     ) -> &Result<StencilAnalysis, String> {
         let key = (valence, params.clone());
         if self.key.as_ref() != Some(&key) || self.analysis.is_none() {
-            self.analysis = Some(analyse(valence, params).map_err(|e| e.to_string()));
-            self.levels = Some(curvature_by_level(valence, params).map_err(|e| e.to_string()));
+            // One local matrix for both.
+            let m = local_matrix(valence, params).map_err(|e| e.to_string());
+            self.analysis = Some(
+                m.clone()
+                    .and_then(|m| analyse_matrix(&m, params).map_err(|e| e.to_string())),
+            );
+            self.levels = Some(m.and_then(|m| by_level(&m, LEVELS).map_err(|e| e.to_string())));
             self.key = Some(key);
         }
         self.analysis
@@ -258,7 +263,7 @@ fn levels_ui(ui: &mut egui::Ui, a: &StencilAnalysis, levels: &CurvatureByLevel, 
         .allow_drag(false)
         .allow_zoom(false)
         .include_x(0.5)
-        .include_x(f64::from(gfxlab_core::subdivision::analysis::LEVELS) + 0.5)
+        .include_x(f64::from(LEVELS) + 0.5)
         .include_y(0.0)
         .x_axis_label("level")
         .y_axis_label("K")

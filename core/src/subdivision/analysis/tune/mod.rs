@@ -270,7 +270,13 @@ impl Problem {
         if params.rules.validate().is_err() {
             return None;
         }
-        let scored = score(self.tuning.valence, &params).ok()?;
+        let target = self.tuning.target;
+        let scored = score(
+            self.tuning.valence,
+            &params,
+            target == Target::CurvatureVariation,
+        )
+        .ok()?;
         Some((params, scored))
     }
 }
@@ -478,7 +484,7 @@ impl Tuner {
             .rules
             .validate()
             .map_err(|e| TuneError::Start(AnalysisError::Params(SubdivisionError::Rules(e))))?;
-        let start = score(n, &written).map_err(TuneError::Start)?;
+        let start = score(n, &written, true).map_err(TuneError::Start)?;
         let best = objective(&start, tuning.target);
         let modes = if free.mode_directions(1, tuning.symmetry).is_some() {
             mode_order(n, tuning.target)
@@ -699,7 +705,9 @@ impl Tuner {
         let p = &self.problem;
         let params = p.free.write(&p.tuning.start, &self.x);
         let found = if params.rules.validate().is_ok() {
-            score(p.tuning.valence, &params).map_or(REFUSED, |s| objective(&s, p.tuning.target))
+            let with_variation = p.tuning.target == Target::CurvatureVariation;
+            score(p.tuning.valence, &params, with_variation)
+                .map_or(REFUSED, |s| objective(&s, p.tuning.target))
         } else {
             REFUSED
         };
@@ -742,7 +750,7 @@ impl Tuner {
                       beat it, which the search scored (refused weights score REFUSED, never \
                       better)"
         )]
-        let scored = score(tuning.valence, &params)
+        let scored = score(tuning.valence, &params, true)
             .expect("the best weights were analysed during the search");
         let objective = objective(&scored, tuning.target);
         let before = misses(&self.start, tuning.target);
@@ -756,6 +764,7 @@ impl Tuner {
                 unmoved: (d - was).abs() < 1e-12,
             })
             .collect();
+        let variation = scored.variation();
         let analysis = scored.analysis;
         if !analysis.c1() {
             missed.push(Miss {
@@ -769,10 +778,9 @@ impl Tuner {
                 what: format!(
                     "a settled minimum of the curvature variation (the search used its \
                      {MAX_ITERATIONS} iterations or {MAX_RESTARTS} restarts while still gaining; \
-                     V = {:.6e})",
-                    scored.variation
+                     V = {variation:.6e})"
                 ),
-                by: scored.variation,
+                by: variation,
                 unmoved: false,
             });
         }
@@ -784,8 +792,8 @@ impl Tuner {
             objective,
             iterations: self.done,
             evaluations: self.problem.evaluations.get(),
-            variation: scored.variation,
-            start_variation: self.start.variation,
+            variation,
+            start_variation: self.start.variation(),
             misses: missed,
         }
     }

@@ -27,21 +27,47 @@ fn quadratic_mode(n: usize, k: usize) -> bool {
     k == 0 || k == 2 % n || k == (n - 2) % n
 }
 
-/// The analysis of a choice of weights and its curvature variation.
+/// The analysis of a choice of weights and, where asked for, its
+/// curvature variation.
 #[derive(Clone, Debug, PartialEq)]
 pub(super) struct Scored {
     pub(super) analysis: StencilAnalysis,
-    /// [`variation`] over [`VARIATION_LEVELS`] levels.
-    pub(super) variation: f64,
+    /// [`variation`] over [`VARIATION_LEVELS`] levels: measured for the
+    /// curvature-variation target and for the start and the result (as
+    /// reported), not for every weight the other targets try.
+    pub(super) variation: Option<f64>,
 }
 
-/// Analyses `params` at `valence`, with its curvature variation.
-pub(super) fn score(valence: usize, params: &Params) -> Result<Scored, AnalysisError> {
+/// Analyses `params` at `valence`, with its curvature variation when
+/// `with_variation` (always for the curvature-variation target).
+pub(super) fn score(
+    valence: usize,
+    params: &Params,
+    with_variation: bool,
+) -> Result<Scored, AnalysisError> {
     let m = local_matrix(valence, params)?;
+    let variation = if with_variation {
+        Some(variation(&m, VARIATION_LEVELS)?)
+    } else {
+        None
+    };
     Ok(Scored {
         analysis: analyse_matrix(&m, params)?,
-        variation: variation(&m, VARIATION_LEVELS)?,
+        variation,
     })
+}
+
+impl Scored {
+    /// The curvature variation, measured because the target needs it.
+    #[expect(
+        clippy::expect_used,
+        reason = "every score for the curvature-variation target, and of the start and the \
+                  result, is made with its variation"
+    )]
+    pub(super) fn variation(&self) -> f64 {
+        self.variation
+            .expect("scored with its variation for this target")
+    }
 }
 
 /// What is off in `scored` for `target`, term by term (each term a
@@ -74,7 +100,7 @@ pub(super) fn misses(scored: &Scored, target: Target) -> Vec<(Term, f64)> {
                 }
             }
         }
-        Target::CurvatureVariation => out.push((Term::Variation, scored.variation.sqrt())),
+        Target::CurvatureVariation => out.push((Term::Variation, scored.variation().sqrt())),
     }
     out
 }
@@ -181,7 +207,7 @@ pub(super) fn describe(term: Term, scored: &Scored) -> String {
         ),
         Term::Variation => format!(
             "the curvature variation over {VARIATION_LEVELS} levels as small as it goes (V = {:.6e})",
-            scored.variation
+            scored.variation()
         ),
     }
 }

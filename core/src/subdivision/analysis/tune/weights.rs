@@ -203,20 +203,15 @@ impl FreeWeights {
                     (false, false) => -0.5,
                     (true, true) => 0.5,
                 };
+                let wave =
+                    |i: usize| (std::f64::consts::TAU * k as f64 * (i as f64 - centre) / n).cos();
                 let direction: Vec<f64> = self
                     .classes
                     .iter()
                     .map(|class| match class.first() {
-                        Some(&Slot::Q(d, i)) if d == diagonal && list_q => i as f64,
-                        Some(&Slot::R(d, i)) if d == diagonal && !list_q => i as f64,
-                        _ => f64::NAN,
-                    })
-                    .map(|i| {
-                        if i.is_nan() {
-                            0.0
-                        } else {
-                            (std::f64::consts::TAU * k as f64 * (i - centre) / n).cos()
-                        }
+                        Some(&Slot::Q(d, i)) if d == diagonal && list_q => wave(i),
+                        Some(&Slot::R(d, i)) if d == diagonal && !list_q => wave(i),
+                        _ => 0.0,
                     })
                     .collect();
                 if direction.iter().any(|v| v.abs() > 1e-9) {
