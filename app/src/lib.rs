@@ -13,6 +13,7 @@ pub mod files;
 pub mod headless;
 pub mod history;
 pub mod labels;
+pub mod layout;
 pub mod meshes;
 pub mod notices;
 pub mod practice;
@@ -29,6 +30,6 @@ pub mod web;
 pub mod widgets;
 pub mod worker;
 
-pub use app::GfxApp;
+pub use app::{GfxApp, Tab};
 pub use state::AppState;
 pub use theme::ThemeChoice;

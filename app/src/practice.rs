@@ -290,8 +290,7 @@ impl PracticePanel {
                 "Score {} of {} \u{b7} clean {} \u{b7} streak {} (best {})",
                 s.right, s.answered, s.clean, s.streak, s.best_streak
             ));
-            if ui
-                .small_button("Reset score")
+            if crate::widgets::small_button(ui, "Reset score")
                 .on_hover_text("Start counting again; the question on screen stays")
                 .clicked()
             {

@@ -13,6 +13,9 @@ pub struct TopicContext<'a> {
     pub render_state: Option<&'a egui_wgpu::RenderState>,
     pub notices: &'a mut Notices,
     pub theme: ThemeChoice,
+    /// How the window is laid out: in the compact layout the topic's own
+    /// panels ([`Topic::sheets`]) are the shell's sheets, not beside the view.
+    pub layout: crate::layout::Layout,
 }
 
 /// One teaching topic: a controls/explanation panel and a central view.
@@ -65,6 +68,25 @@ pub trait Topic: std::any::Any {
     fn diagram_ui(&mut self, id: &str, ui: &mut egui::Ui, cx: &mut TopicContext<'_>) -> bool {
         let _ = (id, ui, cx);
         false
+    }
+    /// The names of the topic's own panels around its view that are shown
+    /// now (the f(t) plot, the stencil editor): beside the view in the wide
+    /// and medium layouts, drawn by [`Topic::central_ui`]; in the compact
+    /// layout sheets of the shell's, drawn by [`Topic::sheet_ui`].
+    fn sheets(&self) -> Vec<&'static str> {
+        Vec::new()
+    }
+    /// Draw the panel `name` of [`Topic::sheets`] as a sheet filling `ui`.
+    fn sheet_ui(&mut self, name: &str, ui: &mut egui::Ui, cx: &mut TopicContext<'_>) {
+        let _ = (name, ui, cx);
+    }
+    /// The draggable handles as drawn in the frame `ctx` finished last, by
+    /// name, with their centres in points (the ray's E, D, C and r in the
+    /// cross-section; the stencil's nodes by their labels). Empty when none
+    /// were on screen.
+    fn handles(&self, ctx: &egui::Context) -> Vec<(String, egui::Pos2)> {
+        let _ = ctx;
+        Vec::new()
     }
 }
 

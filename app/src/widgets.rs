@@ -2,6 +2,19 @@
 
 use egui::Color32;
 
+/// A button in small text: as small as its text on a desktop, as tall as
+/// the layout's controls where it asks for taller ones (a fingertip's in
+/// the compact layout).
+pub fn small_button(ui: &mut egui::Ui, text: &str) -> egui::Response {
+    let tall = ui.spacing().interact_size.y;
+    let button = egui::Button::new(text).small();
+    if tall > egui::style::Spacing::default().interact_size.y {
+        ui.add(button.min_size(egui::vec2(0.0, tall)))
+    } else {
+        ui.add(button)
+    }
+}
+
 /// A small coloured square, as a legend key.
 pub fn swatch(ui: &mut egui::Ui, color: Color32) {
     let (rect, _) = ui.allocate_exact_size(egui::vec2(10.0, 10.0), egui::Sense::hover());

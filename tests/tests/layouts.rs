@@ -171,7 +171,10 @@ fn every_topic_at_1280x720() {
 fn every_topic_at_2x_on_a_1080p_laptop() {
     for topic in TOPICS {
         let mut harness = on(topic, egui::vec2(960.0, 540.0), 2.0);
-        gfxlab_tests::snapshot(&mut harness, format!("layout_{topic}_960x540_2x"));
+        // The controls, where twice the pixels change the text and the
+        // rows (the view is the 1× picture at twice the pixels).
+        let controls = gfxlab_tests::controls_region(&harness);
+        gfxlab_tests::snapshot_region(&mut harness, format!("layout_{topic}_960x540_2x"), controls);
     }
 }
 

@@ -20,7 +20,10 @@ use crate::topic::{Topic, TopicContext};
 use crate::walkthrough::{self, Part};
 
 mod chrome;
+mod frame;
 mod opening;
+
+pub use frame::Tab;
 
 /// Files up to this size load on the UI thread (instantly); larger ones on a
 /// worker thread with a progress notice and a Cancel button.
@@ -110,6 +113,16 @@ pub struct GfxApp {
     bar_drawn: Option<egui::Rect>,
     /// Projector mode and the side panels shown (saved).
     display: DisplayState,
+    /// The layout of the last frame, for the room the window has.
+    layout: crate::layout::Layout,
+    /// The medium layout's side panel and the compact layout's sheet.
+    sheets: frame::Sheets,
+    /// Where the side panel or sheet was drawn last frame, if it was.
+    sheet_drawn: Option<egui::Rect>,
+    /// A walkthrough asked for from the sheet's controls.
+    sheet_start: Option<Part>,
+    /// The panels and bars drawn last frame, by name.
+    panels_drawn: Vec<(&'static str, egui::Rect)>,
     /// File > Export figure: its window and the figure being written.
     #[cfg(not(target_arch = "wasm32"))]
     figure_export: crate::figure_export::FigureExport,
@@ -310,6 +323,11 @@ impl GfxApp {
             practice_panel: None,
             bar_drawn: None,
             display,
+            layout: crate::layout::Layout::Wide,
+            sheets: frame::Sheets::default(),
+            sheet_drawn: None,
+            sheet_start: None,
+            panels_drawn: Vec::new(),
             #[cfg(not(target_arch = "wasm32"))]
             figure_export: crate::figure_export::FigureExport::default(),
         }
@@ -531,6 +549,8 @@ impl GfxApp {
             render_state: render_state.as_ref(),
             notices: &mut notices,
             theme: self.theme,
+            // A diagram alone is drawn as the wide layout draws it.
+            layout: crate::layout::Layout::Wide,
         };
         let topic = self
             .topics
@@ -613,123 +633,6 @@ impl GfxApp {
         link.state.theme = self.theme;
         self.show_link(ctx, &link);
     }
-
-    /// One frame of the whole app inside `ui` (the window's root, kittest's or
-    /// the headless renderer's).
-    pub fn frame_ui(&mut self, ui: &mut egui::Ui) {
-        let ctx = ui.ctx().clone();
-        self.poll_background(&ctx);
-        self.handle_dropped_files(&ctx);
-        self.shortcuts(&ctx);
-
-        egui::Panel::top("menu bar").show(ui, |ui| self.menu_ui(ui));
-        self.walkthrough_bar(ui);
-        if self.display.topic_list {
-            egui::Panel::left("topics")
-                .resizable(false)
-                .exact_size(170.0)
-                .show(ui, |ui| self.topic_list_ui(ui));
-        }
-
-        let render_state = self.render_state.clone();
-        let theme = self.theme;
-        let mut notices = std::mem::take(&mut self.notices);
-        self.sync_practice();
-        let central;
-        let walkthrough_part = self.walkthrough.part;
-        let show_controls = self.display.controls;
-        let mut start = None;
-        let mut practice_panel = None;
-        {
-            let practice_open = self.practice_open;
-            let practice = &mut self.practice;
-            let topic = self
-                .topics
-                .get_mut(self.current)
-                .expect("`current` is only ever set to an index of the topic list")
-                .as_mut();
-            let mut cx = TopicContext {
-                render_state: render_state.as_ref(),
-                notices: &mut notices,
-                theme,
-            };
-            if show_controls {
-                egui::Panel::right("controls")
-                    .resizable(true)
-                    .default_size(320.0)
-                    .min_size(240.0)
-                    .show(ui, |ui| {
-                        if let Some(part) = Part::of_topic(topic.id())
-                            && walkthrough_part != Some(part)
-                            && ui
-                                .button(format!("Walkthrough of part ({})", part.id()))
-                                .on_hover_text(
-                                    "The exam's model answer for this topic, step by step",
-                                )
-                                .clicked()
-                        {
-                            start = Some(part);
-                        }
-                        egui::ScrollArea::vertical().show(ui, |ui| topic.controls_ui(ui, &mut cx));
-                    });
-            }
-            if practice_open && let Some(view) = topic.practises() {
-                let which = view.practice_topic();
-                if let Some(panel) = practice.iter_mut().find(|p| p.topic() == which) {
-                    let shown = egui::Panel::right("practice")
-                        .resizable(true)
-                        .default_size(300.0)
-                        .min_size(240.0)
-                        .show(ui, |ui| {
-                            egui::ScrollArea::vertical()
-                                .id_salt("practice scroll")
-                                .show(ui, |ui| panel.ui(ui, view));
-                        });
-                    practice_panel = Some(shown.response.rect);
-                }
-            }
-            central = egui::CentralPanel::no_frame()
-                .show(ui, |ui| {
-                    topic.central_ui(ui, &mut cx);
-                })
-                .response
-                .rect;
-        }
-        self.central = central;
-        self.practice_panel = practice_panel;
-        if let Some(part) = start {
-            self.start_walkthrough(&ctx, part);
-        }
-        // Notices float over the top of the central view.
-        if !notices.list().is_empty() {
-            let width = (central.width() - 24.0).clamp(200.0, 560.0);
-            egui::Area::new(egui::Id::unique("notices"))
-                .pivot(egui::Align2::CENTER_TOP)
-                .fixed_pos(central.center_top() + egui::vec2(0.0, 10.0))
-                .order(egui::Order::Foreground)
-                .show(&ctx, |ui| {
-                    ui.set_width(width);
-                    notices.ui(ui);
-                });
-        }
-        self.notices = notices;
-
-        if self.show_keys {
-            self.keys_ui(&ctx);
-        }
-        #[cfg(not(target_arch = "wasm32"))]
-        self.figure_export_ui(&ctx);
-        if self.show_about {
-            egui::Window::new("About gfxlab")
-                .collapsible(false)
-                .resizable(false)
-                .open(&mut self.show_about)
-                .show(&ctx, |ui| {
-                    ui.label(format!("gfxlab {}", env!("CARGO_PKG_VERSION")));
-                    ui.label("An interactive companion to an Advanced Graphics exam: ray\u{2013}sphere intersection, sphere tessellation and interpolating subdivision.");
-                });
-        }
-    }
 }
 
 impl GfxApp {
@@ -757,6 +660,40 @@ impl GfxApp {
 
     /// In the browser: remember the page's address, and open a link that was
     /// put into the address bar since the last frame.
+    /// In the browser, before a frame: the page's pixels a point takes
+    /// (see [`crate::web::canvas_correction`]), and the links the page set
+    /// through the embedding API, opened.
+    #[cfg(target_arch = "wasm32")]
+    fn page_before_frame(&mut self, ctx: &egui::Context) {
+        let zoom = self.display.zoom() * crate::web::canvas_correction();
+        if (ctx.zoom_factor() - zoom).abs() > 1e-4 {
+            ctx.set_zoom_factor(zoom);
+        }
+        for link in crate::web::embed::take_links() {
+            self.open_link(ctx, &link);
+        }
+    }
+
+    /// In the browser, after a frame: its time, what it showed for the
+    /// embedding API, and the address (not in the middle of a drag: the
+    /// address follows each edit once it is made).
+    #[cfg(target_arch = "wasm32")]
+    fn page_after_frame(&mut self, ctx: &egui::Context, work: web_time::Duration) {
+        crate::web::frame_done(work);
+        let fragment = self.link().fragment();
+        if !ctx.input(|i| i.pointer.any_down()) {
+            crate::web::show_in_address(&fragment);
+        }
+        crate::web::embed::publish(crate::web::embed::Frame {
+            fragment,
+            layout: self.layout().name(),
+            view: self.view_rect(),
+            panels: self.panels(),
+            handles: self.handles(ctx),
+            css_per_point: crate::web::css_per_point(ctx),
+        });
+    }
+
     #[cfg(target_arch = "wasm32")]
     fn follow_address(&mut self, ctx: &egui::Context, location: &eframe::Location) {
         if self.page_url.as_deref() != Some(location.url.as_str()) {
@@ -783,16 +720,11 @@ impl eframe::App for GfxApp {
         let _ = frame;
         #[cfg(target_arch = "wasm32")]
         let started = web_time::Instant::now();
+        #[cfg(target_arch = "wasm32")]
+        self.page_before_frame(ui.ctx());
         self.frame_ui(ui);
         #[cfg(target_arch = "wasm32")]
-        {
-            crate::web::frame_done(started.elapsed());
-            // Not in the middle of a drag: the address follows each edit
-            // once it is made.
-            if !ui.ctx().input(|i| i.pointer.any_down()) {
-                crate::web::show_in_address(&self.link().fragment());
-            }
-        }
+        self.page_after_frame(ui.ctx(), started.elapsed());
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {

@@ -81,6 +81,9 @@ pub struct RayTopic {
     pub(crate) practice: section::PracticeMarks,
 }
 
+/// The f(t) plot's sheet in the compact layout.
+const PLOT_SHEET: &str = "Plot";
+
 impl RayTopic {
     pub fn new(state: &RayState) -> Self {
         let query = if state.query.validate().is_ok() && fits_view(&state.query).is_ok() {
@@ -566,6 +569,20 @@ impl Topic for RayTopic {
         Some(self)
     }
 
+    fn sheets(&self) -> Vec<&'static str> {
+        vec![PLOT_SHEET]
+    }
+
+    fn handles(&self, ctx: &egui::Context) -> Vec<(String, egui::Pos2)> {
+        self.section.handles_drawn(ctx)
+    }
+
+    fn sheet_ui(&mut self, name: &str, ui: &mut egui::Ui, _cx: &mut TopicContext<'_>) {
+        if name == PLOT_SHEET {
+            panels::plot_ui(self, ui);
+        }
+    }
+
     fn central_ui(&mut self, ui: &mut egui::Ui, cx: &mut TopicContext<'_>) {
         let mut edit = self.edit;
         if self.history.handle_shortcuts(ui.ctx(), &mut edit) {
@@ -573,23 +590,36 @@ impl Topic for RayTopic {
             self.recompute();
         }
         egui::Panel::top("ray view bar").show(ui, |ui| panels::view_bar_ui(self, ui));
-        egui::Panel::bottom("ray plot")
-            .resizable(true)
-            .default_size(190.0)
-            .min_size(120.0)
-            .show(ui, |ui| panels::plot_ui(self, ui));
+        if !cx.layout.sheets_topic_panels() {
+            egui::Panel::bottom("ray plot")
+                .resizable(true)
+                .default_size(190.0)
+                .min_size(120.0)
+                .show(ui, |ui| panels::plot_ui(self, ui));
+        }
         egui::CentralPanel::no_frame().show(ui, |ui| match self.layout {
             Layout::CrossSection => self.section_ui(ui),
             Layout::ThreeD => self.viewport_ui(ui, cx),
             Layout::Both => {
                 let width = ui.available_width();
                 let height = ui.available_height();
-                ui.horizontal(|ui| {
-                    ui.spacing_mut().item_spacing.x = 2.0;
-                    let half = ((width - 2.0) * 0.5).max(16.0);
-                    ui.allocate_ui(egui::vec2(half, height), |ui| self.section_ui(ui));
-                    ui.allocate_ui(egui::vec2(half, height), |ui| self.viewport_ui(ui, cx));
-                });
+                // (A view taller than wide on a desktop keeps them side by side.)
+                if height > width && cx.layout != crate::layout::Layout::Wide {
+                    // A view taller than wide (a phone upright): one above the other.
+                    ui.vertical(|ui| {
+                        ui.spacing_mut().item_spacing.y = 2.0;
+                        let half = ((height - 2.0) * 0.5).max(16.0);
+                        ui.allocate_ui(egui::vec2(width, half), |ui| self.section_ui(ui));
+                        ui.allocate_ui(egui::vec2(width, half), |ui| self.viewport_ui(ui, cx));
+                    });
+                } else {
+                    ui.horizontal(|ui| {
+                        ui.spacing_mut().item_spacing.x = 2.0;
+                        let half = ((width - 2.0) * 0.5).max(16.0);
+                        ui.allocate_ui(egui::vec2(half, height), |ui| self.section_ui(ui));
+                        ui.allocate_ui(egui::vec2(half, height), |ui| self.viewport_ui(ui, cx));
+                    });
+                }
             }
         });
     }

@@ -153,9 +153,12 @@ pub struct SectionView {
     selected: Option<usize>,
     /// Screen positions of the handles (E, E + D, C, radius) in the last frame.
     last_handles: Vec<Pos2>,
+    /// The frame they were drawn in.
+    drawn_frame: Option<u64>,
 }
 
 const HANDLE_RADIUS: f32 = 7.0;
+/// How far from a handle a press picks it (further in the compact layout).
 const PICK_RADIUS: f32 = 11.0;
 /// The handles by number, as the arrow keys move them.
 const NUDGED: [&str; 4] = ["E", "the tip of D", "C", "r"];
@@ -166,6 +169,19 @@ impl SectionView {
     /// Screen positions of the handles (E, E + D, C, radius) in the last frame.
     pub fn last_handles(&self) -> &[Pos2] {
         &self.last_handles
+    }
+
+    /// The handles by name (E, D for the tip of D, C, r) where the frame
+    /// `ctx` finished last drew them; none when it did not draw the view.
+    pub fn handles_drawn(&self, ctx: &egui::Context) -> Vec<(String, Pos2)> {
+        if self.drawn_frame.map(|f| f + 1) != Some(ctx.cumulative_frame_nr()) {
+            return Vec::new();
+        }
+        ["E", "D", "C", "r"]
+            .iter()
+            .zip(&self.last_handles)
+            .map(|(name, at)| ((*name).to_owned(), *at))
+            .collect()
     }
 
     /// The handle the arrow keys move, if one is selected.
@@ -276,7 +292,9 @@ impl SectionView {
         let handles = RayTopic::handles(query, self.radius_direction(query));
         let screen: Vec<Pos2> = handles.iter().map(|h| view.screen_of(*h)).collect();
         let pointer = response.hover_pos();
-        let hovered = pointer.and_then(|p| nearest(&screen, p));
+        // A fingertip's reach where the layout asks for taller controls.
+        let reach = PICK_RADIUS.max(ui.spacing().interact_size.y * 0.5);
+        let hovered = pointer.and_then(|p| nearest(&screen, p, reach));
 
         // Gestures: a drag that starts on a handle moves it; the view stays
         // fixed while dragging so the handle follows the pointer exactly.
@@ -284,7 +302,7 @@ impl SectionView {
         // Pick where the button went down: a drag only "starts" after the
         // pointer has already moved a few pixels.
         let press = ui.input(|i| i.pointer.press_origin());
-        let pressed_on = press.and_then(|p| nearest(&screen, p));
+        let pressed_on = press.and_then(|p| nearest(&screen, p, reach));
         if response.drag_started()
             && let (Some(handle), Some(p)) = (pressed_on, press)
         {
@@ -359,7 +377,8 @@ impl SectionView {
                 response.id.with(("handle", i)),
                 egui::accesskit::Role::Button,
                 said,
-                Rect::from_center_size(*at, Vec2::splat(2.0 * HANDLE_RADIUS)),
+                // Where a press picks it (the nearest handle wins where two reach).
+                Rect::from_center_size(*at, Vec2::splat(2.0 * reach)),
             );
         }
         if let Some(hint) = hint {
@@ -372,6 +391,7 @@ impl SectionView {
             );
         }
         self.last_handles = screen;
+        self.drawn_frame = Some(ui.ctx().cumulative_frame_nr());
         change
     }
 
@@ -556,12 +576,12 @@ impl SectionView {
 }
 
 /// The handle nearest to `p` within the pick radius.
-fn nearest(handles: &[Pos2], p: Pos2) -> Option<usize> {
+fn nearest(handles: &[Pos2], p: Pos2, reach: f32) -> Option<usize> {
     handles
         .iter()
         .enumerate()
         .map(|(i, s)| (i, s.distance(p)))
-        .filter(|(_, d)| *d <= PICK_RADIUS)
+        .filter(|(_, d)| *d <= reach)
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .map(|(i, _)| i)
 }

@@ -91,7 +91,20 @@ pub const ATTEMPT_DRAWN_UP_TO: u64 = 100_000;
 /// How far to the side of the right sphere the student's is drawn.
 const ATTEMPT_OFFSET: f32 = 2.6 * RADIUS;
 
+/// The comparison's sheet in the compact layout.
+const COMPARISON_SHEET: &str = "Compare";
+
 impl SphereTopic {
+    /// The comparison of every method (`stacked` in a phone's sheet), the
+    /// walkthrough's highlight around it.
+    fn comparison_section(&mut self, ui: &mut egui::Ui, stacked: bool) {
+        crate::walkthrough::highlight::section(
+            ui,
+            crate::walkthrough::highlight::SPHERE_COMPARISON,
+            |ui| panels::comparison_ui(self, ui, stacked),
+        );
+    }
+
     pub fn new(state: SphereState) -> Self {
         let mut viewport = Viewport::new(state.camera.unwrap_or_default());
         if state.camera.is_none() {
@@ -790,6 +803,18 @@ impl Topic for SphereTopic {
         Some(self)
     }
 
+    fn sheets(&self) -> Vec<&'static str> {
+        vec![COMPARISON_SHEET]
+    }
+
+    fn sheet_ui(&mut self, name: &str, ui: &mut egui::Ui, _cx: &mut TopicContext<'_>) {
+        if name == COMPARISON_SHEET {
+            egui::ScrollArea::vertical()
+                .id_salt("comparison sheet")
+                .show(ui, |ui| self.comparison_section(ui, true));
+        }
+    }
+
     fn central_ui(&mut self, ui: &mut egui::Ui, cx: &mut TopicContext<'_>) {
         if !ui.ctx().egui_wants_keyboard_input() {
             if ui.input(|i| i.key_pressed(egui::Key::ArrowRight)) {
@@ -807,18 +832,14 @@ impl Topic for SphereTopic {
         // (Of the window, not of what is left: a panel keeps the size of
         // its first frame, when the layout is not settled yet.)
         let room = ui.ctx().content_rect().height();
-        egui::Panel::bottom("sphere comparison")
-            .resizable(true)
-            .default_size((room * 0.3).clamp(100.0, 230.0))
-            .min_size(100.0)
-            .max_size((room * 0.45).max(100.0))
-            .show(ui, |ui| {
-                crate::walkthrough::highlight::section(
-                    ui,
-                    crate::walkthrough::highlight::SPHERE_COMPARISON,
-                    |ui| panels::comparison_ui(self, ui),
-                );
-            });
+        if !cx.layout.sheets_topic_panels() {
+            egui::Panel::bottom("sphere comparison")
+                .resizable(true)
+                .default_size((room * 0.3).clamp(100.0, 230.0))
+                .min_size(100.0)
+                .max_size((room * 0.45).max(100.0))
+                .show(ui, |ui| self.comparison_section(ui, false));
+        }
         egui::CentralPanel::no_frame().show(ui, |ui| {
             let scene = self.scene(cx);
             self.viewport.background = cx.theme.viewport_background();

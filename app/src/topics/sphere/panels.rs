@@ -481,7 +481,9 @@ fn method_color(method: Method) -> Color32 {
     }
 }
 
-pub fn comparison_ui(topic: &mut SphereTopic, ui: &mut egui::Ui) {
+/// The comparison of every method: the table beside the chart, or
+/// `stacked` one above the other (a phone's sheet).
+pub fn comparison_ui(topic: &mut SphereTopic, ui: &mut egui::Ui, stacked: bool) {
     if topic.answer_hidden {
         ui.label(RichText::new("Every method at this budget").strong());
         ui.label(HIDDEN);
@@ -490,7 +492,7 @@ pub fn comparison_ui(topic: &mut SphereTopic, ui: &mut egui::Ui) {
     let budget = topic.state.budget;
     let fit = topic.state.fit;
     topic.comparison.refresh(budget, fit, ui.ctx());
-    ui.horizontal(|ui| {
+    let heading = |ui: &mut egui::Ui, topic: &mut SphereTopic| {
         ui.label(RichText::new(format!("Every method at D = {budget}")).strong());
         egui::ComboBox::from_label("best by")
             .selected_text(criterion_title(topic.comparison.criterion))
@@ -499,69 +501,81 @@ pub fn comparison_ui(topic: &mut SphereTopic, ui: &mut egui::Ui) {
                     ui.selectable_value(&mut topic.comparison.criterion, c, criterion_title(c));
                 }
             });
-    });
-    let current = topic.current_spec();
+    };
+    if stacked {
+        heading(ui, topic);
+        table_ui(topic, ui);
+        let size = egui::vec2(ui.available_width(), 220.0);
+        ui.allocate_ui(size, |ui| chart_ui(topic, ui, false));
+        return;
+    }
+    ui.horizontal(|ui| heading(ui, topic));
     ui.columns(2, |columns| {
         let [left, right] = columns else { return };
-        egui::ScrollArea::both()
-            .id_salt("comparison table")
-            .show(left, |ui| match &topic.comparison.table {
-                None => {
-                    ui.horizontal(|ui| {
-                        ui.spinner();
-                        ui.label("Measuring every method\u{2026}");
-                    });
-                }
-                Some(Err(error)) => {
-                    ui.colored_label(Color32::from_rgb(230, 120, 100), error);
-                }
-                Some(Ok(table)) => {
-                    egui::Grid::new("comparison grid")
-                        .striped(true)
-                        .num_columns(6)
-                        .show(ui, |ui| {
-                            for head in [
-                                "method",
-                                "triangles",
-                                "max dist",
-                                "mean dist",
-                                "area ratio",
-                                "min angle",
-                            ] {
-                                ui.label(RichText::new(head).strong());
-                            }
-                            ui.end_row();
-                            for (i, (spec, m)) in table.rows.iter().enumerate() {
-                                let best = table.best == Some(i);
-                                ui.horizontal(|ui| {
-                                    crate::widgets::swatch(ui, method_color(spec.method()));
-                                    let mut name = RichText::new(spec.label());
-                                    if best {
-                                        name =
-                                            name.strong().color(Color32::from_rgb(120, 220, 120));
-                                    }
-                                    if Some(*spec) == current {
-                                        name = name.underline();
-                                    }
-                                    let response = ui.label(name);
-                                    if best {
-                                        response.on_hover_text(
-                                            "best for this budget by the chosen measure",
-                                        );
-                                    }
-                                });
-                                ui.label(m.faces.to_string());
-                                ui.label(format!("{:.5}", m.max_deviation));
-                                ui.label(format!("{:.5}", m.mean_deviation));
-                                ui.label(format!("{:.2}", m.area_ratio));
-                                ui.label(format!("{:.1}\u{b0}", m.min_angle_deg));
-                                ui.end_row();
-                            }
-                        });
-                }
-            });
+        table_ui(topic, left);
         chart_ui(topic, right, false);
     });
+}
+
+/// The table of every method's measures at the budget, scrolling.
+fn table_ui(topic: &mut SphereTopic, ui: &mut egui::Ui) {
+    let current = topic.current_spec();
+    egui::ScrollArea::both()
+        .id_salt("comparison table")
+        .show(ui, |ui| match &topic.comparison.table {
+            None => {
+                ui.horizontal(|ui| {
+                    ui.spinner();
+                    ui.label("Measuring every method\u{2026}");
+                });
+            }
+            Some(Err(error)) => {
+                ui.colored_label(Color32::from_rgb(230, 120, 100), error);
+            }
+            Some(Ok(table)) => {
+                egui::Grid::new("comparison grid")
+                    .striped(true)
+                    .num_columns(6)
+                    .show(ui, |ui| {
+                        for head in [
+                            "method",
+                            "triangles",
+                            "max dist",
+                            "mean dist",
+                            "area ratio",
+                            "min angle",
+                        ] {
+                            ui.label(RichText::new(head).strong());
+                        }
+                        ui.end_row();
+                        for (i, (spec, m)) in table.rows.iter().enumerate() {
+                            let best = table.best == Some(i);
+                            ui.horizontal(|ui| {
+                                crate::widgets::swatch(ui, method_color(spec.method()));
+                                let mut name = RichText::new(spec.label());
+                                if best {
+                                    name = name.strong().color(Color32::from_rgb(120, 220, 120));
+                                }
+                                if Some(*spec) == current {
+                                    name = name.underline();
+                                }
+                                let response = ui.label(name);
+                                if best {
+                                    response.on_hover_text(
+                                        "best for this budget by the chosen measure",
+                                    );
+                                }
+                            });
+                            ui.label(m.faces.to_string());
+                            ui.label(format!("{:.5}", m.max_deviation));
+                            ui.label(format!("{:.5}", m.mean_deviation));
+                            ui.label(format!("{:.2}", m.area_ratio));
+                            ui.label(format!("{:.1}\u{b0}", m.min_angle_deg));
+                            ui.end_row();
+                        }
+                    });
+            }
+        });
 }
 
 /// The chart of every method's largest distance against its triangles

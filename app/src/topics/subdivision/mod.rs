@@ -631,6 +631,26 @@ impl Topic for SubdivisionTopic {
         Some(&mut self.viewport)
     }
 
+    fn handles(&self, ctx: &egui::Context) -> Vec<(String, egui::Pos2)> {
+        self.editor.nodes_drawn(ctx)
+    }
+
+    fn sheets(&self) -> Vec<&'static str> {
+        if self.state.editor_open {
+            vec![EDITOR_SHEET]
+        } else {
+            Vec::new()
+        }
+    }
+
+    fn sheet_ui(&mut self, name: &str, ui: &mut egui::Ui, _cx: &mut TopicContext<'_>) {
+        if name == EDITOR_SHEET {
+            egui::ScrollArea::vertical()
+                .id_salt("stencil sheet")
+                .show(ui, |ui| self.editor_panel_ui(ui, true));
+        }
+    }
+
     fn central_ui(&mut self, ui: &mut egui::Ui, cx: &mut TopicContext<'_>) {
         let mut params = self.state.params.clone();
         if self.history.handle_shortcuts(ui.ctx(), &mut params) {
@@ -653,35 +673,13 @@ impl Topic for SubdivisionTopic {
         self.update(ui.ctx());
         self.poll_dialogs(ui.ctx(), cx.notices);
         egui::Panel::top("subdivision view bar").show(ui, |ui| panels::view_bar_ui(self, ui));
-        if self.state.editor_open {
+        if self.state.editor_open && !cx.layout.sheets_topic_panels() {
             let height = (ui.available_height() * 0.5).max(310.0);
             egui::Panel::bottom("stencil editor")
                 .resizable(true)
                 .default_size(height)
                 .min_size(220.0)
-                .show(ui, |ui| {
-                    ui.horizontal(|ui| {
-                        ui.strong(format!(
-                            "Stencil editor \u{b7} valence {}",
-                            self.state.editor_valence
-                        ));
-                        if ui.small_button("Close").clicked() {
-                            self.state.editor_open = false;
-                        }
-                    });
-                    if self.practice_rules.as_ref().is_some_and(|p| p.hidden) {
-                        ui.label(
-                            "The weights are hidden while a practice question asks for them: \
-                             check your answer or show the working first.",
-                        );
-                    } else {
-                        crate::walkthrough::highlight::section(
-                            ui,
-                            crate::walkthrough::highlight::SUBDIVISION_EDITOR,
-                            |ui| stencil::editor_ui(self, ui),
-                        );
-                    }
-                });
+                .show(ui, |ui| self.editor_panel_ui(ui, false));
         }
         egui::CentralPanel::no_frame().show(ui, |ui| {
             let b_title = match (self.practice_b(), self.state.compare) {
@@ -733,7 +731,36 @@ impl Topic for SubdivisionTopic {
     }
 }
 
+/// The stencil editor's sheet in the compact layout.
+const EDITOR_SHEET: &str = "Stencil";
+
 impl SubdivisionTopic {
+    /// The stencil editor's panel: its title and Close, then the editor
+    /// (or why the weights are hidden); `stacked` in a phone's sheet.
+    fn editor_panel_ui(&mut self, ui: &mut egui::Ui, stacked: bool) {
+        ui.horizontal(|ui| {
+            ui.strong(format!(
+                "Stencil editor \u{b7} valence {}",
+                self.state.editor_valence
+            ));
+            if crate::widgets::small_button(ui, "Close").clicked() {
+                self.state.editor_open = false;
+            }
+        });
+        if self.practice_rules.as_ref().is_some_and(|p| p.hidden) {
+            ui.label(
+                "The weights are hidden while a practice question asks for them: \
+                 check your answer or show the working first.",
+            );
+        } else {
+            crate::walkthrough::highlight::section(
+                ui,
+                crate::walkthrough::highlight::SUBDIVISION_EDITOR,
+                |ui| stencil::editor_ui(self, ui, stacked),
+            );
+        }
+    }
+
     /// A weights question at `valence`: a patch (two rings) around one
     /// such vertex, subdivided three levels with the exam's rules and shown
     /// with reflection lines, the stencil editor's weights hidden until the

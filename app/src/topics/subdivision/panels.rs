@@ -288,8 +288,7 @@ fn scheme_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
             let started = response.drag_started() || !response.dragged();
             topic.edit_continuing(started, |p| p.tension = w);
         }
-        if ui
-            .small_button("w = 1/16")
+        if crate::widgets::small_button(ui, "w = 1/16")
             .on_hover_text(
                 "Back to the standard tension: weights \u{2212}1/16, 9/16, 9/16, \u{2212}1/16",
             )

@@ -60,6 +60,20 @@ fn weight(s: &Stencil, slot: Slot) -> f64 {
 #[derive(Default)]
 pub struct EditorState {
     pub selected: Option<Slot>,
+    /// The ring diagram's nodes by label where the frame drew them, and
+    /// that frame's number.
+    pub drawn_nodes: Option<(u64, Vec<(String, Pos2)>)>,
+}
+
+impl EditorState {
+    /// The nodes where the frame `ctx` finished last drew them; none when
+    /// it did not draw the diagram.
+    pub fn nodes_drawn(&self, ctx: &egui::Context) -> Vec<(String, Pos2)> {
+        match &self.drawn_nodes {
+            Some((frame, nodes)) if frame + 1 == ctx.cumulative_frame_nr() => nodes.clone(),
+            _ => Vec::new(),
+        }
+    }
 }
 
 /// `x` as a short fraction when it is one (denominators up to 4096), else a decimal.
@@ -114,23 +128,22 @@ pub fn set_weight(topic: &mut SubdivisionTopic, v: usize, part: Part, slot: Slot
 
 /// The editor for the valence chosen in the state: the ring diagram on the
 /// left, the sum, buttons and effective weights on the right.
-pub fn editor_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
-    let v = topic.state.editor_valence.max(3);
+/// The editor: the ring diagram beside its details, or `stacked` (a
+/// phone's sheet) the diagram above them, in the sheet's own scrolling.
+pub fn editor_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui, stacked: bool) {
     let height = ui.available_height();
+    if stacked {
+        ui.vertical(|ui| {
+            diagram_column_ui(topic, ui, true);
+            ui.separator();
+            details_column_ui(topic, ui);
+        });
+        return;
+    }
     ui.horizontal_top(|ui| {
         ui.vertical(|ui| {
             ui.set_width(320.0_f32.min(ui.available_width() * 0.55));
-            selectors_ui(topic, ui, v);
-            let v = topic.state.editor_valence.max(3);
-            let part = topic.state.editor_part;
-            let rule = topic
-                .tune_preview(v)
-                .unwrap_or_else(|| topic.state.params.rules.rule(v));
-            let size = Vec2::new(
-                ui.available_width().min(320.0),
-                ui.available_height().clamp(200.0, 300.0),
-            );
-            diagram_ui(topic, ui, v, part, &rule, size);
+            diagram_column_ui(topic, ui, false);
         });
         ui.separator();
         ui.vertical(|ui| {
@@ -139,29 +152,49 @@ pub fn editor_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
                 .id_salt("stencil details")
                 .max_height(height)
                 .auto_shrink([false, false])
-                .show(ui, |ui| {
-                    ui.horizontal_wrapped(|ui| {
-                        let tab = &mut topic.state.details_tab;
-                        ui.selectable_value(tab, super::DetailsTab::Weights, "Weights");
-                        ui.selectable_value(
-                            tab,
-                            super::DetailsTab::Spectrum,
-                            "Spectrum (C1 check)",
-                        );
-                        ui.selectable_value(tab, super::DetailsTab::Tune, "Tune");
-                    });
-                    match topic.state.details_tab {
-                        super::DetailsTab::Weights => details_ui(topic, ui),
-                        super::DetailsTab::Spectrum => crate::walkthrough::highlight::section(
-                            ui,
-                            crate::walkthrough::highlight::SUBDIVISION_SPECTRUM,
-                            |ui| super::spectrum::spectrum_ui(topic, ui),
-                        ),
-                        super::DetailsTab::Tune => super::tune::tune_ui(topic, ui),
-                    }
-                });
+                .show(ui, |ui| details_column_ui(topic, ui));
         });
     });
+}
+
+/// The valence and part selectors above the ring diagram.
+fn diagram_column_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui, stacked: bool) {
+    let v = topic.state.editor_valence.max(3);
+    selectors_ui(topic, ui, v);
+    let v = topic.state.editor_valence.max(3);
+    let part = topic.state.editor_part;
+    let rule = topic
+        .tune_preview(v)
+        .unwrap_or_else(|| topic.state.params.rules.rule(v));
+    let size = if stacked {
+        // Stacked: the screen's width, and as tall, for fingertip-sized nodes.
+        Vec2::splat(ui.available_width().min(420.0))
+    } else {
+        Vec2::new(
+            ui.available_width().min(320.0),
+            ui.available_height().clamp(200.0, 300.0),
+        )
+    };
+    diagram_ui(topic, ui, v, part, &rule, size);
+}
+
+/// The Weights, Spectrum and Tune tabs beside (or under) the diagram.
+fn details_column_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui) {
+    ui.horizontal_wrapped(|ui| {
+        let tab = &mut topic.state.details_tab;
+        ui.selectable_value(tab, super::DetailsTab::Weights, "Weights");
+        ui.selectable_value(tab, super::DetailsTab::Spectrum, "Spectrum (C1 check)");
+        ui.selectable_value(tab, super::DetailsTab::Tune, "Tune");
+    });
+    match topic.state.details_tab {
+        super::DetailsTab::Weights => details_ui(topic, ui),
+        super::DetailsTab::Spectrum => crate::walkthrough::highlight::section(
+            ui,
+            crate::walkthrough::highlight::SUBDIVISION_SPECTRUM,
+            |ui| super::spectrum::spectrum_ui(topic, ui),
+        ),
+        super::DetailsTab::Tune => super::tune::tune_ui(topic, ui),
+    }
 }
 
 fn selectors_ui(topic: &mut SubdivisionTopic, ui: &mut egui::Ui, v: usize) {
@@ -355,10 +388,28 @@ fn diagram_ui(
     let mut nodes: Vec<(Slot, Pos2)> = vec![(Slot::Centre, p)];
     nodes.extend(q.iter().enumerate().map(|(i, &x)| (Slot::Q(i), x)));
     nodes.extend(r.iter().enumerate().map(|(i, &x)| (Slot::R(i), x)));
+    let reach = ui.spacing().interact_size.y.max(22.0);
+    let places: Vec<Pos2> = nodes.iter().map(|(_, pos)| *pos).collect();
+    topic.editor.drawn_nodes = Some((
+        ui.ctx().cumulative_frame_nr(),
+        nodes
+            .iter()
+            .map(|(slot, pos)| (slot.name(), *pos))
+            .collect(),
+    ));
     for (slot, pos) in nodes {
         let w = weight(&stencil, slot);
         let id = ui.scope_id().with(("stencil node", slot.name()));
-        let hit = Rect::from_center_size(pos, Vec2::splat(22.0));
+        // A fingertip's reach where the layout asks for taller controls,
+        // short of a neighbour's: squares of side d/√2 about points d apart
+        // never overlap.
+        let room = places
+            .iter()
+            .map(|other| other.distance(pos))
+            .filter(|d| *d > 0.0)
+            .fold(f32::INFINITY, f32::min)
+            / std::f32::consts::SQRT_2;
+        let hit = Rect::from_center_size(pos, Vec2::splat(reach.min(room).max(22.0_f32.min(room))));
         let response = ui
             .interact(hit, id, Sense::click_and_drag())
             .on_hover_text(format!(

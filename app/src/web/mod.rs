@@ -7,6 +7,8 @@ use std::cell::{Cell, RefCell};
 
 use wasm_bindgen::JsCast as _;
 
+pub mod embed;
+
 /// The id of the canvas in `index.html`.
 pub(crate) const CANVAS_ID: &str = "gfxlab_canvas";
 /// The id of the element that says the page is loading (or why it failed).
@@ -38,6 +40,7 @@ pub fn start() {
                 canvas,
                 options,
                 Box::new(|cc| {
+                    embed::attach(&cc.egui_ctx);
                     // Which of wgpu's backends the browser gave (WebGPU or
                     // WebGL2), on the page for the browser test to read.
                     if let (Some(render_state), Some(body)) = (
@@ -95,13 +98,17 @@ pub fn preferred_theme() -> crate::theme::ThemeChoice {
 /// Keeps the page's address a link to the scene on screen: `#fragment`,
 /// put there with `history.replaceState` when it changed. Replacing adds
 /// no history entry, so Back leaves the page instead of stepping through
-/// every edit.
+/// every edit. The page's `data-state` follows too: the embedding API's
+/// `onChange` watches it.
 pub fn show_in_address(fragment: &str) {
     ADDRESS.with_borrow_mut(|last| {
         if last == fragment {
             return;
         }
-        let Some(history) = web_sys::window().and_then(|window| window.history().ok()) else {
+        let Some(window) = web_sys::window() else {
+            return;
+        };
+        let Ok(history) = window.history() else {
             return;
         };
         let url = format!("#{fragment}");
@@ -111,7 +118,50 @@ pub fn show_in_address(fragment: &str) {
         {
             fragment.clone_into(last);
         }
+        if let Some(body) = window.document().and_then(|d| d.body()) {
+            let _ = body.dataset().set("state", fragment);
+        }
     });
+}
+
+/// The page's canvas.
+fn canvas() -> Option<web_sys::HtmlCanvasElement> {
+    web_sys::window()?
+        .document()?
+        .get_element_by_id(CANVAS_ID)?
+        .dyn_into()
+        .ok()
+}
+
+/// How far the canvas's pixels are from what `devicePixelRatio` says they
+/// are: 1 on a real device. eframe sizes the canvas from its
+/// `devicePixelContentBoxSize` and scales the UI by `devicePixelRatio`;
+/// Chromium's device emulation with a pixel ratio unlike the screen's
+/// changes the second and not the first, so the UI was drawn twice its
+/// size (a 1280-pixel-wide phone page laid out like a 640-point window).
+/// The app zooms by this much to lay out in CSS pixels again.
+pub fn canvas_correction() -> f32 {
+    let Some(canvas) = canvas() else {
+        return 1.0;
+    };
+    let ratio = web_sys::window().map_or(1.0, |w| w.device_pixel_ratio()) as f32;
+    let css = canvas.client_width() as f32;
+    let correction = canvas.width() as f32 / (css * ratio);
+    // (A device's own rounding of the canvas to whole pixels is no reason.)
+    if correction.is_finite() && css > 0.0 && (correction - 1.0).abs() > 0.02 {
+        correction
+    } else {
+        1.0
+    }
+}
+
+/// The CSS pixels a point of the UI takes on the page now.
+pub fn css_per_point(ctx: &egui::Context) -> f32 {
+    let points = ctx.content_rect().width();
+    match canvas() {
+        Some(canvas) if points > 0.0 => canvas.client_width() as f32 / points,
+        _ => 1.0,
+    }
 }
 
 /// After each frame's UI pass (its painting follows in the same task): the
@@ -141,5 +191,7 @@ pub fn frame_done(ui_pass: web_time::Duration) {
         let _ = dataset.set("lastFrameMs", &now);
     }
     let _ = dataset.set("frames", &frames.to_string());
-    let _ = dataset.set("uiMs", &format!("{:.2}", ui_pass.as_secs_f64() * 1000.0));
+    let work_ms = ui_pass.as_secs_f64() * 1000.0;
+    let _ = dataset.set("uiMs", &format!("{work_ms:.2}"));
+    embed::count_frame(work_ms);
 }

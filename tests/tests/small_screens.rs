@@ -1,0 +1,278 @@
+//! Phones and tablets: every topic at 390×844 and 844×390 points (a phone
+//! upright and on its side: the compact layout, the view first and a sheet
+//! of tabs) and at 820×1180 and 1024×768 (a tablet upright, the medium
+//! layout's one side panel, and on its side), nothing off the screen and
+//! no overlaps, in each tab of the sheet; the snapshots have been looked at.
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::{NodeT as _, Queryable as _};
+use gfxlab::layout::Layout;
+use gfxlab::state::subdivision::SubdivisionState;
+use gfxlab::{AppState, GfxApp, Tab};
+use gfxlab_tests::app_builder;
+
+const TOPICS: [&str; 4] = ["viewer", "ray", "sphere", "subdivision"];
+
+const PHONE: egui::Vec2 = egui::vec2(390.0, 844.0);
+const PHONE_ON_ITS_SIDE: egui::Vec2 = egui::vec2(844.0, 390.0);
+const TABLET: egui::Vec2 = egui::vec2(820.0, 1180.0);
+const TABLET_ON_ITS_SIDE: egui::Vec2 = egui::vec2(1024.0, 768.0);
+
+fn state_on(topic: &str) -> AppState {
+    AppState {
+        topic: topic.to_owned(),
+        subdivision: SubdivisionState {
+            editor_open: topic == "subdivision",
+            editor_valence: 5,
+            ..SubdivisionState::default()
+        },
+        ..AppState::default()
+    }
+}
+
+/// The app on `topic` at `size` points, settled; the subdivision topic
+/// with its stencil editor open.
+fn on(topic: &str, size: egui::Vec2) -> Harness<'static, GfxApp> {
+    let state = state_on(topic);
+    let mut harness = app_builder(size).build_eframe(move |cc| {
+        gfxlab_tests::name_adapter_once(cc.wgpu_render_state.as_ref());
+        GfxApp::from_state(&cc.egui_ctx, cc.wgpu_render_state.clone(), state)
+    });
+    settle(&mut harness, topic);
+    harness
+}
+
+fn settle(harness: &mut Harness<'static, GfxApp>, topic: &str) {
+    harness.run();
+    gfxlab_tests::step_while_busy(harness, |app| app.busy().is_some(), topic);
+    harness.run();
+}
+
+/// Every control's role, label and box in points (scroll bars left out:
+/// they sit on their area's edge by design).
+fn controls(harness: &Harness<'_, GfxApp>) -> Vec<(String, egui::Rect)> {
+    harness
+        .root()
+        .children_recursive()
+        .filter_map(|node| {
+            let node = node.accesskit_node();
+            let role = node.role();
+            if node.is_hidden()
+                || !egui::accessibility::is_input(role)
+                || role == egui::accesskit::Role::ScrollBar
+                || role == egui::accesskit::Role::Splitter
+            {
+                return None;
+            }
+            let b = node.bounding_box()?;
+            let rect = egui::Rect::from_min_max(
+                egui::pos2(b.x0 as f32, b.y0 as f32),
+                egui::pos2(b.x1 as f32, b.y1 as f32),
+            );
+            Some((
+                format!("{role:?} {:?}", node.label().unwrap_or_default()),
+                rect,
+            ))
+        })
+        .collect()
+}
+
+/// A draggable handle of the ray's cross-section.
+fn is_handle(control: &str) -> bool {
+    ["eye E", "tip of D", "centre C", "radius r"]
+        .iter()
+        .any(|name| control.starts_with(&format!("Button \"{name}")))
+}
+
+/// What is wrong with the frame: controls past the screen's sides, drawn
+/// over one another, or (in the compact layout) shorter than a fingertip.
+fn problems(harness: &Harness<'_, GfxApp>, size: egui::Vec2) -> Vec<String> {
+    let compact = harness.state().layout().is_compact();
+    let all = controls(harness);
+    let mut found = Vec::new();
+    for (i, (a, ra)) in all.iter().enumerate() {
+        if ra.min.x < -0.5 || ra.max.x > size.x + 0.5 {
+            found.push(format!(
+                "{a} off the screen at x {:.0}..{:.0}",
+                ra.min.x, ra.max.x
+            ));
+        }
+        // A control scrolled out of its area's sight has a box there too:
+        // only what is on screen can be tapped.
+        let on_screen = ra.min.y >= 0.0 && ra.max.y <= size.y;
+        if compact && on_screen && ra.height() < gfxlab::layout::TAP - 0.5 {
+            found.push(format!("{a} only {:.0} points tall", ra.height()));
+        }
+        for (b, rb) in all.iter().skip(i + 1) {
+            // Two handles of a view may reach over one another: a press
+            // picks the nearer.
+            if is_handle(a) && is_handle(b) {
+                continue;
+            }
+            if ra.shrink(1.0).intersects(rb.shrink(1.0)) {
+                found.push(format!("{a} and {b} overlap"));
+            }
+        }
+    }
+    found
+}
+
+/// The share of the screen the topic's view has.
+fn view_share(harness: &Harness<'_, GfxApp>, size: egui::Vec2) -> f32 {
+    harness.state().view_rect().area() / (size.x * size.y)
+}
+
+fn check(harness: &Harness<'_, GfxApp>, size: egui::Vec2, what: &str) {
+    let found = problems(harness, size);
+    assert!(
+        found.is_empty(),
+        "{what} at {}x{}: {found:#?}",
+        size.x,
+        size.y
+    );
+}
+
+/// Taps the sheet's tab `label`.
+fn tap_tab(harness: &mut Harness<'static, GfxApp>, label: &str, topic: &str) {
+    harness.get_by_label(label).click();
+    settle(harness, topic);
+}
+
+#[test]
+fn a_phone_gets_the_compact_layout_and_the_view_first() {
+    for (size, portrait) in [(PHONE, true), (PHONE_ON_ITS_SIDE, false)] {
+        for topic in TOPICS {
+            let harness = on(topic, size);
+            assert_eq!(harness.state().layout(), Layout::Compact { portrait });
+            // The sheet starts closed, the view on the screen (the
+            // stencil editor, open, waits in its tab).
+            assert!(
+                !harness.state().sheet().1,
+                "{topic}: the sheet starts closed"
+            );
+            let share = view_share(&harness, size);
+            assert!(share > 0.6, "{topic} at {size:?}: the view has {share:.2}");
+            check(&harness, size, topic);
+        }
+    }
+}
+
+#[test]
+fn every_tab_of_the_phones_sheet_fits() {
+    for size in [PHONE, PHONE_ON_ITS_SIDE] {
+        for topic in TOPICS {
+            let mut harness = on(topic, size);
+            let mut tabs = vec!["Topics", "Controls"];
+            tabs.extend(match topic {
+                "ray" => &["Plot", "Practice"][..],
+                "sphere" => &["Compare", "Practice"][..],
+                "subdivision" => &["Stencil", "Practice"][..],
+                _ => &[][..],
+            });
+            for tab in tabs {
+                tap_tab(&mut harness, tab, topic);
+                assert!(harness.state().sheet().1, "{topic}: {tab} opens the sheet");
+                check(&harness, size, &format!("{topic}, {tab} tab"));
+                // With the sheet open the view keeps more than half of the
+                // screen upright and the most of it on its side.
+                let share = view_share(&harness, size);
+                assert!(
+                    share > 0.45,
+                    "{topic} {tab} at {size:?}: the view has {share:.2}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_tablet_gets_one_side_panel_that_folds() {
+    for topic in TOPICS {
+        let mut harness = on(topic, TABLET);
+        assert_eq!(harness.state().layout(), Layout::Medium);
+        assert!(harness.state().sheet().1, "the side panel starts open");
+        check(&harness, TABLET, topic);
+        harness.get_by_label("Hide").click();
+        settle(&mut harness, topic);
+        assert!(
+            !harness.state().sheet().1,
+            "{topic}: the side panel folds away"
+        );
+        let share = view_share(&harness, TABLET);
+        assert!(share > 0.8, "{topic}: folded, the view has {share:.2}");
+        check(&harness, TABLET, &format!("{topic}, folded"));
+    }
+    for topic in TOPICS {
+        let harness = on(topic, TABLET_ON_ITS_SIDE);
+        assert_eq!(harness.state().layout(), Layout::Wide);
+        check(&harness, TABLET_ON_ITS_SIDE, topic);
+    }
+}
+
+#[test]
+fn turning_the_device_keeps_the_scene() {
+    let mut harness = on("ray", PHONE);
+    tap_tab(&mut harness, "Controls", "ray");
+    // The scene (the camera frames the view's new shape until it is moved).
+    let scene = |harness: &Harness<'static, GfxApp>| {
+        let ray = harness.state().state().ray;
+        (ray.query, ray.layout, ray.solver, ray.precision)
+    };
+    let before = scene(&harness);
+    harness.set_size(PHONE_ON_ITS_SIDE);
+    settle(&mut harness, "ray");
+    assert_eq!(
+        harness.state().layout(),
+        Layout::Compact { portrait: false }
+    );
+    assert_eq!(scene(&harness), before);
+    assert_eq!(harness.state().sheet(), (Tab::Controls, true));
+    harness.set_size(TABLET);
+    settle(&mut harness, "ray");
+    assert_eq!(harness.state().layout(), Layout::Medium);
+    assert_eq!(scene(&harness), before);
+}
+
+/// Where the panel `name` was drawn in the last frame.
+fn panel(harness: &Harness<'static, GfxApp>, name: &str) -> egui::Rect {
+    harness
+        .state()
+        .panels()
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map_or_else(|| panic!("no {name} drawn"), |(_, at)| *at)
+}
+
+/// The pictures (kept small: the whole screen where the layout is the
+/// point, the sheet where its page is): a phone upright with the sheet
+/// closed and open on the controls, each topic's controls in the sheet,
+/// the phone on its side with the sheet open, a tablet's side panel.
+#[test]
+fn snapshots_on_phones_and_tablets() {
+    let mut harness = on("ray", PHONE);
+    gfxlab_tests::snapshot(&mut harness, "small_ray_390x844");
+    for topic in TOPICS {
+        let mut harness = on(topic, PHONE);
+        tap_tab(&mut harness, "Controls", topic);
+        if topic == "ray" {
+            gfxlab_tests::snapshot(&mut harness, "small_ray_390x844_controls");
+        } else {
+            let sheet = panel(&harness, "sheet");
+            gfxlab_tests::snapshot_region(
+                &mut harness,
+                format!("small_{topic}_390x844_controls"),
+                sheet,
+            );
+        }
+    }
+    let mut harness = on("subdivision", PHONE);
+    tap_tab(&mut harness, "Stencil", "subdivision");
+    let sheet = panel(&harness, "sheet");
+    gfxlab_tests::snapshot_region(&mut harness, "small_subdivision_390x844_stencil", sheet);
+    let mut harness = on("sphere", PHONE_ON_ITS_SIDE);
+    tap_tab(&mut harness, "Compare", "sphere");
+    gfxlab_tests::snapshot(&mut harness, "small_sphere_844x390_compare");
+    let mut harness = on("ray", TABLET);
+    let side = panel(&harness, "side");
+    gfxlab_tests::snapshot_region(&mut harness, "small_ray_820x1180_side", side);
+}
