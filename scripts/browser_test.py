@@ -506,6 +506,19 @@ def main():
                                 f"{backend}: the address is a link to the frame on screen "
                                 f"({d:.2%} of pixels differ)",
                             )
+                        # The embedding API: setState shows a link's scene,
+                        # the frame `gfxlab screenshot --state` draws of it.
+                        browser.script(f"window.gfxlab.setState({json.dumps(fragment)});")
+                        settle(browser)
+                        shot = browser.screenshot()
+                        open(os.path.join(args.out, f"{backend}-set-state.png"), "wb").write(shot)
+                        d = difference(read_png(shot), native[topic])
+                        check(
+                            d <= MAX_DIFFERENT
+                            and browser.script("return window.gfxlab.getState();") == fragment,
+                            f"{backend}: setState shows the link's scene ({d:.2%} of pixels differ "
+                            "from the native frame) and getState gives the link back",
+                        )
                 finally:
                     browser.close()
             # File > Open from the viewer on a mesh whose panel is as wide as
@@ -537,6 +550,9 @@ def main():
                 )
             finally:
                 browser.close()
+            check_phone(driver_port, flags, page_port, links["ray"], check, backend, args.out)
+            check_tablet(driver_port, flags, page_port, links["ray"], check, backend, args.out)
+            check_offline(driver_port, flags, web, links["ray"], check, backend)
             # A first visit (no link, nothing saved) takes the browser's
             # colour scheme: the topic list's background is light or dark.
             if backend == "webgl2":
@@ -564,6 +580,181 @@ def main():
         server.shutdown()
     print(f"browser test: {len(failures)} failed; frames in {args.out}")
     return 1 if failures else 0
+
+
+# ------------------------------------------------------- phones and tablets
+
+
+def emulate(browser, width, height):
+    """A phone or tablet: `width`×`height` CSS pixels, two device pixels
+    to one (the browser started with --force-device-scale-factor=2, so the
+    canvas's pixels agree with devicePixelRatio as on a device), touch."""
+    browser.cdp(
+        "Emulation.setDeviceMetricsOverride",
+        {"width": width, "height": height, "deviceScaleFactor": 2, "mobile": True},
+    )
+    browser.cdp("Emulation.setTouchEmulationEnabled", {"enabled": True, "maxTouchPoints": 5})
+
+
+def touch(browser, kind, points):
+    """A touch event of `kind` (touchStart, touchMove, touchEnd) with
+    fingers at `points` (CSS pixels)."""
+    browser.cdp(
+        "Input.dispatchTouchEvent",
+        {
+            "type": kind,
+            "touchPoints": [{"x": x, "y": y, "id": i} for i, (x, y) in enumerate(points)],
+        },
+    )
+
+
+def touch_drag(browser, start, end, steps=8):
+    """One finger from `start` to `end`."""
+    touch(browser, "touchStart", [start])
+    for k in range(1, steps + 1):
+        t = k / steps
+        touch(browser, "touchMove", [(start[0] + (end[0] - start[0]) * t, start[1] + (end[1] - start[1]) * t)])
+        time.sleep(0.03)
+    touch(browser, "touchEnd", [])
+
+
+def pinch(browser, centre, start, end, steps=8):
+    """Two fingers about `centre`, `start` CSS pixels apart, to `end` apart."""
+    x, y = centre
+    touch(browser, "touchStart", [(x - start / 2, y), (x + start / 2, y)])
+    for k in range(1, steps + 1):
+        d = start + (end - start) * k / steps
+        touch(browser, "touchMove", [(x - d / 2, y), (x + d / 2, y)])
+        time.sleep(0.03)
+    touch(browser, "touchEnd", [])
+
+
+def share(rect, width, height):
+    return rect["w"] * rect["h"] / (width * height)
+
+
+def check_phone(driver_port, flags, page_port, ray, check, backend, out):
+    """On a phone (390×844): the compact layout, the view most of the
+    screen; a finger drags E where handles() says it is, the address
+    follows the drag; a pinch on the 3D view changes the camera."""
+    browser = Browser(driver_port, flags + ["--force-device-scale-factor=2"])
+    try:
+        emulate(browser, 390, 844)
+        browser.open(f"http://127.0.0.1:{page_port}/index.html#{ray}")
+        wait_for_app(browser)
+        name = browser.script("return window.gfxlab.layoutName();")
+        rects = browser.script("return window.gfxlab.layout();")
+        view = rects.get("view", {"w": 0, "h": 0})
+        check(
+            name == "compact-portrait" and share(view, 390, 844) >= 0.5,
+            f"{backend}: a phone gets the compact layout ({name}), the view "
+            f"{share(view, 390, 844):.0%} of the screen (layout(): {sorted(rects)})",
+        )
+        handles = browser.script("return window.gfxlab.handles();")
+        before = browser.script("return window.gfxlab.getState();")
+        eye = handles.get("E")
+        if eye is None:
+            check(False, f"{backend}: handles() names E ({handles})")
+            return
+        touch_drag(browser, (eye["x"], eye["y"]), (eye["x"], eye["y"] - 70))
+        settle(browser)
+        open(os.path.join(out, f"{backend}-phone-drag.png"), "wb").write(browser.screenshot())
+        after = browser.script("return window.gfxlab.getState();")
+        moved = browser.script("return window.gfxlab.handles();").get("E", eye)
+        check(
+            after != before and moved["y"] < eye["y"] - 40,
+            f"{backend}: a finger drags E up (from y {eye['y']} to {moved['y']}; getState changed)",
+        )
+        address = browser.script("return location.hash;").lstrip("#")
+        check(address == after, f"{backend}: after the drag the address is the scene's link")
+        # The 3D view is the lower half of the view (a tall view stacks them).
+        centre = (view["x"] + view["w"] / 2, view["y"] + view["h"] * 0.75)
+        pinch(browser, centre, 60, 180)
+        settle(browser)
+        pinched = browser.script("return window.gfxlab.getState();")
+        check(pinched != after, f"{backend}: a pinch on the 3D view changes the camera (the link)")
+    finally:
+        browser.close()
+
+
+def check_tablet(driver_port, flags, page_port, ray, check, backend, out):
+    """On a tablet (820×1180): the medium layout, one side panel; a long
+    press on a row of the quadratic shows its definition and changes
+    nothing."""
+    browser = Browser(driver_port, flags + ["--force-device-scale-factor=2"])
+    try:
+        emulate(browser, 820, 1180)
+        browser.open(f"http://127.0.0.1:{page_port}/index.html#{ray}")
+        wait_for_app(browser)
+        name = browser.script("return window.gfxlab.layoutName();")
+        rects = browser.script("return window.gfxlab.layout();")
+        view, side = rects.get("view", {"w": 0, "h": 0}), rects.get("side")
+        check(
+            name == "medium" and side is not None and share(view, 820, 1180) >= 0.5,
+            f"{backend}: a tablet gets the medium layout ({name}) with its side panel, "
+            f"the view {share(view, 820, 1180):.0%} of the screen",
+        )
+        if side is None:
+            return
+        before_state = browser.script("return window.gfxlab.getState();")
+        before = read_png(browser.screenshot())
+        row = (side["x"] + QUADRATIC_ROW[0], side["y"] + QUADRATIC_ROW[1])
+        touch(browser, "touchStart", [row])
+        time.sleep(1.5)
+        held = browser.screenshot()
+        touch(browser, "touchEnd", [])
+        open(os.path.join(out, f"{backend}-tablet-long-press.png"), "wb").write(held)
+        d = difference(read_png(held), before)
+        check(
+            d > 0.002 and browser.script("return window.gfxlab.getState();") == before_state,
+            f"{backend}: a long press on 'a = D·D' shows its definition ({d:.2%} of the frame "
+            "changed while held) and changes nothing",
+        )
+    finally:
+        browser.close()
+
+
+def check_offline(driver_port, flags, web, ray, check, backend):
+    """After one visit the page starts with no server at all: its service
+    worker's cache."""
+    port = free_port()
+    handler = functools.partial(QuietHandler, directory=web)
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", port), handler)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    browser = Browser(driver_port, flags)
+    try:
+        url = f"http://127.0.0.1:{port}/index.html#{ray}"
+        browser.open(url)
+        wait_for_app(browser)
+        deadline = time.time() + 60
+        while time.time() < deadline and not browser.script(
+            "return !!(navigator.serviceWorker && navigator.serviceWorker.controller);"
+        ):
+            # The worker takes over once it has cached the page's files.
+            time.sleep(0.5)
+        server.shutdown()
+        server.server_close()
+        browser.cdp("Network.enable", {})
+        browser.cdp(
+            "Network.emulateNetworkConditions",
+            {"offline": True, "latency": 0, "downloadThroughput": -1, "uploadThroughput": -1},
+        )
+        browser.open(url)
+        try:
+            wait_for_app(browser)
+            started = frames(browser) > 0
+        except RuntimeError as problem:
+            started = False
+            print(f"      {problem}")
+        check(started, f"{backend}: with the server gone and the network off, the page starts again")
+    finally:
+        browser.close()
+
+
+# Where the ray topic's "a = D·D" row is in the medium layout's side panel
+# from its top left corner, in CSS pixels (see tests/snapshots/
+# small_ray_820x1180_side.png when the panel changes).
+QUADRATIC_ROW = (40, 553)
 
 
 def check_open_dialog(browser, check, backend, out, native_opened):

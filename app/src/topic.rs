@@ -80,12 +80,12 @@ pub trait Topic: std::any::Any {
     fn sheet_ui(&mut self, name: &str, ui: &mut egui::Ui, cx: &mut TopicContext<'_>) {
         let _ = (name, ui, cx);
     }
-    /// The draggable handles as drawn in the frame `ctx` finished last, by
-    /// name, with their centres in points (the ray's E, D, C and r in the
-    /// cross-section; the stencil's nodes by their labels). Empty when none
-    /// were on screen.
-    fn handles(&self, ctx: &egui::Context) -> Vec<(String, egui::Pos2)> {
-        let _ = ctx;
+    /// The draggable handles as drawn in frame number `frame`
+    /// (`Context::cumulative_frame_nr`), by name, with their centres in
+    /// points (the ray's E, D, C and r in the cross-section; the stencil's
+    /// nodes by their labels). Empty when none were on screen.
+    fn handles(&self, frame: u64) -> Vec<(String, egui::Pos2)> {
+        let _ = frame;
         Vec::new()
     }
 }

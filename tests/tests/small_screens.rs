@@ -33,8 +33,13 @@ fn state_on(topic: &str) -> AppState {
 /// The app on `topic` at `size` points, settled; the subdivision topic
 /// with its stencil editor open.
 fn on(topic: &str, size: egui::Vec2) -> Harness<'static, GfxApp> {
+    on_with(topic, app_builder(size))
+}
+
+/// [`on`] with the harness `builder` makes.
+fn on_with(topic: &str, builder: egui_kittest::HarnessBuilder<GfxApp>) -> Harness<'static, GfxApp> {
     let state = state_on(topic);
-    let mut harness = app_builder(size).build_eframe(move |cc| {
+    let mut harness = builder.build_eframe(move |cc| {
         gfxlab_tests::name_adapter_once(cc.wgpu_render_state.as_ref());
         GfxApp::from_state(&cc.egui_ctx, cc.wgpu_render_state.clone(), state)
     });
@@ -275,4 +280,190 @@ fn snapshots_on_phones_and_tablets() {
     let mut harness = on("ray", TABLET);
     let side = panel(&harness, "side");
     gfxlab_tests::snapshot_region(&mut harness, "small_ray_820x1180_side", side);
+}
+
+/// Fingers at `at` in phase `phase`, then a frame: as eframe's page
+/// sends them, a touch event for each finger and the first finger as the
+/// pointer too.
+fn fingers(harness: &mut Harness<'static, GfxApp>, phase: egui::TouchPhase, at: &[egui::Pos2]) {
+    let first = at[0];
+    let button = |pressed| egui::Event::PointerButton {
+        pos: first,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: egui::Modifiers::NONE,
+    };
+    match phase {
+        egui::TouchPhase::Start => {
+            harness.event(egui::Event::PointerMoved(first));
+            harness.event(button(true));
+        }
+        egui::TouchPhase::Move => harness.event(egui::Event::PointerMoved(first)),
+        egui::TouchPhase::End | egui::TouchPhase::Cancel => {
+            harness.event(button(false));
+            harness.event(egui::Event::PointerGone);
+        }
+    }
+    for (id, pos) in at.iter().enumerate() {
+        harness.event(egui::Event::Touch {
+            device_id: egui::TouchDeviceId(1),
+            id: egui::TouchId(id as u64),
+            phase,
+            pos: *pos,
+            force: None,
+        });
+    }
+    harness.step();
+}
+
+/// Two fingers about `centre`, `from` points apart, spreading to `to`
+/// apart and moving by `shift` on the way.
+fn pinch(
+    harness: &mut Harness<'static, GfxApp>,
+    centre: egui::Pos2,
+    from: f32,
+    to: f32,
+    shift: egui::Vec2,
+) {
+    use egui::TouchPhase::{End, Move, Start};
+    let pair = |d: f32, moved: egui::Vec2| {
+        [
+            centre + moved - egui::vec2(d / 2.0, 0.0),
+            centre + moved + egui::vec2(d / 2.0, 0.0),
+        ]
+    };
+    fingers(harness, Start, &pair(from, egui::Vec2::ZERO));
+    for step in 1..=4 {
+        let t = step as f32 / 4.0;
+        fingers(harness, Move, &pair(from + (to - from) * t, shift * t));
+    }
+    fingers(harness, End, &pair(to, shift));
+    harness.run();
+}
+
+fn handle(harness: &Harness<'static, GfxApp>, name: &str) -> egui::Pos2 {
+    harness
+        .state()
+        .handles(&harness.ctx)
+        .into_iter()
+        .find(|(n, _)| n == name)
+        .map_or_else(|| panic!("no handle {name} on screen"), |(_, at)| at)
+}
+
+#[test]
+fn a_pinch_zooms_and_two_fingers_pan_the_3d_view() {
+    let mut harness = on("viewer", PHONE);
+    let view = harness.state().view_rect();
+    let before = harness
+        .state_mut()
+        .current_viewport_mut()
+        .expect("a 3D view")
+        .camera();
+    pinch(&mut harness, view.center(), 60.0, 180.0, egui::Vec2::ZERO);
+    let zoomed = harness
+        .state_mut()
+        .current_viewport_mut()
+        .expect("a 3D view")
+        .camera();
+    assert!(
+        zoomed.distance < before.distance * 0.6,
+        "spreading the fingers three times apart comes closer: {} to {}",
+        before.distance,
+        zoomed.distance
+    );
+    assert_eq!(
+        (zoomed.yaw, zoomed.pitch),
+        (before.yaw, before.pitch),
+        "a pinch does not orbit"
+    );
+    pinch(
+        &mut harness,
+        view.center(),
+        100.0,
+        100.0,
+        egui::vec2(80.0, 0.0),
+    );
+    let panned = harness
+        .state_mut()
+        .current_viewport_mut()
+        .expect("a 3D view")
+        .camera();
+    assert_ne!(
+        panned.target, zoomed.target,
+        "two fingers moving together pan"
+    );
+    assert_eq!(
+        (panned.yaw, panned.pitch),
+        (zoomed.yaw, zoomed.pitch),
+        "and do not orbit"
+    );
+}
+
+#[test]
+fn a_pinch_zooms_the_cross_section_and_a_double_tap_fits_it_again() {
+    // Frames a sixtieth of a second apart: a double tap's two taps come
+    // within egui's 0.3 s (one press or release a frame).
+    let builder = app_builder(PHONE).with_step_dt(1.0 / 60.0);
+    let mut harness = on_with("ray", builder);
+    let (e, c) = (handle(&harness, "E"), handle(&harness, "C"));
+    let query = harness.state().state().ray.query;
+    let between = e.distance(c);
+    pinch(&mut harness, c, 40.0, 80.0, egui::Vec2::ZERO);
+    let (e2, c2) = (handle(&harness, "E"), handle(&harness, "C"));
+    assert!(
+        (e2.distance(c2) / between - 2.0).abs() < 0.05,
+        "twice as far apart: {between} to {}",
+        e2.distance(c2)
+    );
+    assert!(
+        c2.distance(c) < 1.0,
+        "the point under the fingers stays: {c:?} to {c2:?}"
+    );
+    assert_eq!(
+        harness.state().state().ray.query,
+        query,
+        "zooming moves no handle"
+    );
+    // A double tap away from the handles fits the view again.
+    let empty = harness.state().view_rect().left_top() + egui::vec2(30.0, 120.0);
+    harness.event(egui::Event::PointerMoved(empty));
+    for pressed in [true, false, true, false] {
+        harness.event(egui::Event::PointerButton {
+            pos: empty,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: egui::Modifiers::NONE,
+        });
+    }
+    harness.run();
+    assert!(handle(&harness, "E").distance(e) < 1.0, "fitted again");
+}
+
+#[test]
+fn one_finger_drags_e_where_handles_says_it_is() {
+    let mut harness = on("ray", PHONE);
+    let e = handle(&harness, "E");
+    let before = harness.state().state().ray.query.eye;
+    // A fingertip's reach: pressed 15 points beside the handle's centre.
+    let start = e + egui::vec2(0.0, 15.0);
+    harness.drag_at(start);
+    harness.step();
+    for step in 1..=5 {
+        harness.hover_at(start + egui::vec2(0.0, -12.0 * step as f32));
+        harness.step();
+    }
+    harness.event(egui::Event::PointerButton {
+        pos: start + egui::vec2(0.0, -60.0),
+        button: egui::PointerButton::Primary,
+        pressed: false,
+        modifiers: egui::Modifiers::NONE,
+    });
+    harness.run();
+    let after = harness.state().state().ray.query.eye;
+    assert_ne!(after, before, "E moved");
+    let moved = handle(&harness, "E");
+    assert!(
+        moved.y < e.y - 40.0,
+        "E followed the finger up: {e:?} to {moved:?}"
+    );
 }

@@ -447,9 +447,16 @@ impl GfxApp {
         (self.sheets.tab, self.sheets.open(self.layout))
     }
 
-    /// The draggable handles of the topic on screen, as drawn last frame.
+    /// The draggable handles of the topic on screen, as drawn in the frame
+    /// `ctx` finished last.
     pub fn handles(&self, ctx: &egui::Context) -> Vec<(String, egui::Pos2)> {
-        self.current_topic().handles(ctx)
+        let last = ctx.cumulative_frame_nr().saturating_sub(1);
+        self.current_topic().handles(last)
+    }
+
+    /// The handles as drawn in the frame `ctx` is making (after its UI pass).
+    pub fn handles_this_frame(&self, ctx: &egui::Context) -> Vec<(String, egui::Pos2)> {
+        self.current_topic().handles(ctx.cumulative_frame_nr())
     }
 }
 

@@ -660,15 +660,10 @@ impl GfxApp {
 
     /// In the browser: remember the page's address, and open a link that was
     /// put into the address bar since the last frame.
-    /// In the browser, before a frame: the page's pixels a point takes
-    /// (see [`crate::web::canvas_correction`]), and the links the page set
-    /// through the embedding API, opened.
+    /// In the browser, before a frame: the links the page set through the
+    /// embedding API, opened.
     #[cfg(target_arch = "wasm32")]
     fn page_before_frame(&mut self, ctx: &egui::Context) {
-        let zoom = self.display.zoom() * crate::web::canvas_correction();
-        if (ctx.zoom_factor() - zoom).abs() > 1e-4 {
-            ctx.set_zoom_factor(zoom);
-        }
         for link in crate::web::embed::take_links() {
             self.open_link(ctx, &link);
         }
@@ -689,7 +684,7 @@ impl GfxApp {
             layout: self.layout().name(),
             view: self.view_rect(),
             panels: self.panels(),
-            handles: self.handles(ctx),
+            handles: self.handles_this_frame(ctx),
             css_per_point: crate::web::css_per_point(ctx),
         });
     }

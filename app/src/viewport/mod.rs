@@ -264,16 +264,25 @@ impl Viewport {
             camera.ray_through(glam::Vec2::new(uv.x, uv.y), aspect)
         };
         let clip_before = self.camera.clip_from_world(aspect);
-        let hovered_handle = pointer
-            .and_then(|p| nearest_on_screen(&clip_before, rect, handles, p, HANDLE_PICK_RADIUS));
+        // A fingertip's reach where the layout asks for taller controls.
+        let reach = HANDLE_PICK_RADIUS.max(ui.spacing().interact_size.y * 0.5);
+        let hovered_handle =
+            pointer.and_then(|p| nearest_on_screen(&clip_before, rect, handles, p, reach));
+        // Two fingers or more on the view: they pan and pinch, and the
+        // first finger's drag neither orbits nor moves a handle.
+        let touches = ui
+            .input(egui::InputState::multi_touch)
+            .filter(|touch| rect.contains(touch.center_pos));
+        if touches.is_some() {
+            self.grab = None;
+        }
 
-        if response.drag_started_by(egui::PointerButton::Primary) {
+        if touches.is_none() && response.drag_started_by(egui::PointerButton::Primary) {
             // Pick where the button went down: a drag only "starts" after the
             // pointer has already moved a few pixels.
             let press = ui.input(|i| i.pointer.press_origin());
-            let pressed_on = press.and_then(|p| {
-                nearest_on_screen(&clip_before, rect, handles, p, HANDLE_PICK_RADIUS)
-            });
+            let pressed_on =
+                press.and_then(|p| nearest_on_screen(&clip_before, rect, handles, p, reach));
             self.grab = pressed_on.and_then(|index| {
                 let start = *handles.get(index)?;
                 let pos = press?;
@@ -305,6 +314,10 @@ impl Viewport {
                     }
                 }
             }
+        } else if let Some(touch) = touches {
+            let delta = touch.translation_delta;
+            self.camera
+                .pan(glam::Vec2::new(delta.x, delta.y), rect.height());
         } else {
             let delta = response.drag_delta();
             let delta = glam::Vec2::new(delta.x, delta.y);
@@ -318,7 +331,15 @@ impl Viewport {
                 self.camera.orbit(delta);
             }
         }
-        if response.hovered() {
+        if let Some(touch) = touches {
+            // The pinch's spread: the scene under the fingers grows with it.
+            let spread = touch.zoom_delta;
+            if spread.is_finite() && spread > 0.0 && (spread - 1.0).abs() > 1e-6 {
+                let toward = ray_at(&self.camera, touch.center_pos)
+                    .hit_plane(self.camera.target, self.camera.backward());
+                self.camera.zoom_toward(1.0 / spread, toward);
+            }
+        } else if response.hovered() {
             let scroll = ui.input(|i| i.smooth_scroll_delta.y + i.zoom_delta().ln() * 400.0);
             if scroll.abs() > 0.0 {
                 let factor = (-scroll * 0.002).exp();

@@ -133,28 +133,6 @@ fn canvas() -> Option<web_sys::HtmlCanvasElement> {
         .ok()
 }
 
-/// How far the canvas's pixels are from what `devicePixelRatio` says they
-/// are: 1 on a real device. eframe sizes the canvas from its
-/// `devicePixelContentBoxSize` and scales the UI by `devicePixelRatio`;
-/// Chromium's device emulation with a pixel ratio unlike the screen's
-/// changes the second and not the first, so the UI was drawn twice its
-/// size (a 1280-pixel-wide phone page laid out like a 640-point window).
-/// The app zooms by this much to lay out in CSS pixels again.
-pub fn canvas_correction() -> f32 {
-    let Some(canvas) = canvas() else {
-        return 1.0;
-    };
-    let ratio = web_sys::window().map_or(1.0, |w| w.device_pixel_ratio()) as f32;
-    let css = canvas.client_width() as f32;
-    let correction = canvas.width() as f32 / (css * ratio);
-    // (A device's own rounding of the canvas to whole pixels is no reason.)
-    if correction.is_finite() && css > 0.0 && (correction - 1.0).abs() > 0.02 {
-        correction
-    } else {
-        1.0
-    }
-}
-
 /// The CSS pixels a point of the UI takes on the page now.
 pub fn css_per_point(ctx: &egui::Context) -> f32 {
     let points = ctx.content_rect().width();

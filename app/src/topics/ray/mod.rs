@@ -573,8 +573,8 @@ impl Topic for RayTopic {
         vec![PLOT_SHEET]
     }
 
-    fn handles(&self, ctx: &egui::Context) -> Vec<(String, egui::Pos2)> {
-        self.section.handles_drawn(ctx)
+    fn handles(&self, frame: u64) -> Vec<(String, egui::Pos2)> {
+        self.section.handles_drawn(frame)
     }
 
     fn sheet_ui(&mut self, name: &str, ui: &mut egui::Ui, _cx: &mut TopicContext<'_>) {

@@ -405,8 +405,10 @@ pub fn plot_ui(topic: &RayTopic, ui: &mut egui::Ui) {
         key.push((palette::PERPENDICULAR, KeyMark::Dot, "vertex \u{2212}b/2a"));
         crate::widgets::plot_key(ui, title, &key);
     }
+    // A pinch (or Ctrl+wheel) zooms, a double tap or click fits it again;
+    // the wheel alone scrolls the panel.
     plot.allow_scroll(false)
-        .allow_zoom(false)
+        .allow_zoom(true)
         .allow_drag(false)
         .x_axis_label("t")
         .include_x(window.t_min)

@@ -96,6 +96,15 @@ impl View {
         self.origin + self.frame.ex * x + self.frame.ey * y
     }
 
+    /// This view zoomed and moved by `closer` (none: as fitted).
+    fn closer(mut self, closer: Option<Closer>) -> Self {
+        if let Some(closer) = closer {
+            self.scale *= closer.zoom;
+            self.rect_centre += closer.pan;
+        }
+        self
+    }
+
     /// Fit the sphere, the eye and the direction tip into `rect`.
     fn fit(query: &RaySphereQuery, rect: Rect) -> Self {
         let frame = PlaneFrame::of(query);
@@ -145,6 +154,26 @@ pub struct SectionChange {
     pub starts_drag: bool,
 }
 
+/// The cross-section zoomed from its fit, and moved.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Closer {
+    zoom: f64,
+    /// Points the fitted centre moved on the screen.
+    pan: Vec2,
+}
+
+impl Default for Closer {
+    fn default() -> Self {
+        Self {
+            zoom: 1.0,
+            pan: Vec2::ZERO,
+        }
+    }
+}
+
+/// How far the cross-section zooms from its fit, in and out.
+const ZOOM_RANGE: (f64, f64) = (0.05, 1000.0);
+
 #[derive(Default)]
 pub struct SectionView {
     drag: Option<Drag>,
@@ -153,6 +182,9 @@ pub struct SectionView {
     selected: Option<usize>,
     /// Screen positions of the handles (E, E + D, C, radius) in the last frame.
     last_handles: Vec<Pos2>,
+    /// How far a pinch, Ctrl+wheel or a drag off the handles zoomed and
+    /// moved the view from its fit; a double tap or click fits it again.
+    closer: Option<Closer>,
     /// The frame they were drawn in.
     drawn_frame: Option<u64>,
 }
@@ -171,10 +203,10 @@ impl SectionView {
         &self.last_handles
     }
 
-    /// The handles by name (E, D for the tip of D, C, r) where the frame
-    /// `ctx` finished last drew them; none when it did not draw the view.
-    pub fn handles_drawn(&self, ctx: &egui::Context) -> Vec<(String, Pos2)> {
-        if self.drawn_frame.map(|f| f + 1) != Some(ctx.cumulative_frame_nr()) {
+    /// The handles by name (E, D for the tip of D, C, r) where frame
+    /// number `frame` drew them; none when it did not draw the view.
+    pub fn handles_drawn(&self, frame: u64) -> Vec<(String, Pos2)> {
+        if self.drawn_frame != Some(frame) {
             return Vec::new();
         }
         ["E", "D", "C", "r"]
@@ -268,6 +300,42 @@ impl SectionView {
         (frame.ex + frame.ey).normalize_or(DVec3::X)
     }
 
+    /// Two fingers pan and pinch the view (about their centre), and
+    /// Ctrl+wheel zooms it about the pointer; a handle drag in progress
+    /// ends when a second finger comes down.
+    fn zoom_and_pan(&mut self, ui: &egui::Ui, response: &egui::Response, rect: Rect, fit: Pos2) {
+        let touch = ui
+            .input(egui::InputState::multi_touch)
+            .filter(|touch| rect.contains(touch.center_pos));
+        let (spread, about, moved) = match touch {
+            Some(touch) => {
+                self.drag = None;
+                (touch.zoom_delta, touch.center_pos, touch.translation_delta)
+            }
+            None => match response.hover_pos() {
+                Some(pointer) => (ui.input(egui::InputState::zoom_delta), pointer, Vec2::ZERO),
+                None => return,
+            },
+        };
+        if !spread.is_finite()
+            || spread <= 0.0
+            || ((spread - 1.0).abs() < 1e-6 && moved == Vec2::ZERO)
+        {
+            return;
+        }
+        let closer = self.closer.unwrap_or_default();
+        let zoom = (closer.zoom * f64::from(spread)).clamp(ZOOM_RANGE.0, ZOOM_RANGE.1);
+        let applied = (zoom / closer.zoom) as f32;
+        // What was under the fingers' centre stays under it as it moves.
+        let centre = fit + closer.pan;
+        let was = about - moved;
+        let moved_to = about + (centre - was) * applied;
+        self.closer = Some(Closer {
+            zoom,
+            pan: moved_to - fit,
+        });
+    }
+
     pub fn ui(
         &mut self,
         ui: &mut egui::Ui,
@@ -288,7 +356,11 @@ impl SectionView {
                 Color32::from_rgb(236, 237, 240)
             },
         );
-        let view = self.drag.map_or_else(|| View::fit(query, rect), |d| d.view);
+        let fitted = View::fit(query, rect);
+        self.zoom_and_pan(ui, &response, rect, fitted.rect_centre);
+        let view = self
+            .drag
+            .map_or_else(|| fitted.closer(self.closer), |d| d.view);
         let handles = RayTopic::handles(query, self.radius_direction(query));
         let screen: Vec<Pos2> = handles.iter().map(|h| view.screen_of(*h)).collect();
         let pointer = response.hover_pos();
@@ -303,7 +375,10 @@ impl SectionView {
         // pointer has already moved a few pixels.
         let press = ui.input(|i| i.pointer.press_origin());
         let pressed_on = press.and_then(|p| nearest(&screen, p, reach));
+        // Two fingers zoom and pan (above): neither picks up a handle.
+        let touching = ui.input(egui::InputState::multi_touch).is_some();
         if response.drag_started()
+            && !touching
             && let (Some(handle), Some(p)) = (pressed_on, press)
         {
             self.drag = Some(Drag {
@@ -317,6 +392,17 @@ impl SectionView {
         if response.clicked() {
             // A click selects the handle under it, or lets the selection go.
             self.selected = pressed_on;
+        }
+        if pressed_on.is_none() && self.drag.is_none() {
+            if response.double_clicked() {
+                self.closer = None;
+            } else if response.dragged() && !touching {
+                let closer = self.closer.unwrap_or_default();
+                self.closer = Some(Closer {
+                    pan: closer.pan + response.drag_delta(),
+                    ..closer
+                });
+            }
         }
         let mut change = self.nudge(ui, query, &handles);
         if response.dragged()

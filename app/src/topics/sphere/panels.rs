@@ -594,9 +594,10 @@ pub fn chart_ui(topic: &mut SphereTopic, ui: &mut egui::Ui, legend: bool) {
     } else {
         Color32::BLACK
     };
+    // A pinch (or Ctrl+wheel) zooms, a double tap or click fits it again.
     let mut plot = Plot::new("sphere error chart")
         .allow_scroll(false)
-        .allow_zoom(false)
+        .allow_zoom(true)
         .allow_drag(false)
         .x_axis_label("log10 triangles")
         .y_axis_label("log10 largest distance");

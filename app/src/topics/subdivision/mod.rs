@@ -631,8 +631,8 @@ impl Topic for SubdivisionTopic {
         Some(&mut self.viewport)
     }
 
-    fn handles(&self, ctx: &egui::Context) -> Vec<(String, egui::Pos2)> {
-        self.editor.nodes_drawn(ctx)
+    fn handles(&self, frame: u64) -> Vec<(String, egui::Pos2)> {
+        self.editor.nodes_drawn(frame)
     }
 
     fn sheets(&self) -> Vec<&'static str> {

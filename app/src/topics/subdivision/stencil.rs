@@ -66,11 +66,11 @@ pub struct EditorState {
 }
 
 impl EditorState {
-    /// The nodes where the frame `ctx` finished last drew them; none when
-    /// it did not draw the diagram.
-    pub fn nodes_drawn(&self, ctx: &egui::Context) -> Vec<(String, Pos2)> {
+    /// The nodes where frame number `frame` drew them; none when it did
+    /// not draw the diagram.
+    pub fn nodes_drawn(&self, frame: u64) -> Vec<(String, Pos2)> {
         match &self.drawn_nodes {
-            Some((frame, nodes)) if frame + 1 == ctx.cumulative_frame_nr() => nodes.clone(),
+            Some((drawn, nodes)) if *drawn == frame => nodes.clone(),
             _ => Vec::new(),
         }
     }
