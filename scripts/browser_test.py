@@ -710,8 +710,56 @@ def check_tablet(driver_port, flags, page_port, ray, check, backend, out):
             f"{backend}: a long press on 'a = D·D' shows its definition ({d:.2%} of the frame "
             "changed while held) and changes nothing",
         )
+        check_typing(browser, side, check, backend, out)
     finally:
         browser.close()
+
+
+def tap(browser, at):
+    touch(browser, "touchStart", [at])
+    time.sleep(0.05)
+    touch(browser, "touchEnd", [])
+    time.sleep(0.3)
+
+
+def key(browser, name, code):
+    """A key of the on-screen keyboard that is not text (Backspace)."""
+    for kind in ("rawKeyDown", "keyUp"):
+        browser.cdp(
+            "Input.dispatchKeyEvent",
+            {"type": kind, "key": name, "code": name, "windowsVirtualKeyCode": code},
+        )
+    time.sleep(0.1)
+
+
+def check_typing(browser, side, check, backend, out):
+    """Practice with the on-screen keyboard (text as Input.insertText sends
+    it, as a phone's keyboard does): the seed typed, the question loaded,
+    each answer typed (a fraction, a minus sign, a Backspace mending a
+    slip) and Check: the score counts it right."""
+    x, y = side["x"], side["y"]
+    tap(browser, (x + PRACTICE_TAB[0], y + PRACTICE_TAB[1]))
+    tap(browser, (x + SEED_FIELD[0], y + SEED_FIELD[1]))
+    browser.cdp("Input.insertText", {"text": PRACTICE_SEED})
+    tap(browser, (x + LOAD_BUTTON[0], y + LOAD_BUTTON[1]))
+    settle(browser)
+    for row, answer in enumerate(PRACTICE_ANSWERS):
+        tap(browser, (x + ANSWER_FIELDS[0], y + ANSWER_FIELDS[1] + ANSWER_STEP * row))
+        if row == 1:
+            # A slip mended: "99", two Backspaces, then the answer.
+            browser.cdp("Input.insertText", {"text": "99"})
+            key(browser, "Backspace", 8)
+            key(browser, "Backspace", 8)
+        browser.cdp("Input.insertText", {"text": answer})
+    tap(browser, (x + CHECK_BUTTON[0], y + CHECK_BUTTON[1]))
+    settle(browser)
+    open(os.path.join(out, f"{backend}-tablet-practice.png"), "wb").write(browser.screenshot())
+    score = browser.script("return window.gfxlab.score();") or {}
+    check(
+        score.get("answered") == 1 and score.get("right") == 1,
+        f"{backend}: practice answers typed with the on-screen keyboard are checked right "
+        f"(score() {score})",
+    )
 
 
 def check_offline(driver_port, flags, web, ray, check, backend):
@@ -755,6 +803,21 @@ def check_offline(driver_port, flags, web, ray, check, backend):
 # from its top left corner, in CSS pixels (see tests/snapshots/
 # small_ray_820x1180_side.png when the panel changes).
 QUADRATIC_ROW = (40, 553)
+
+# The practice page of the same side panel (see the frame
+# target/browser-test/webgl2-tablet-practice.png when it changes): its tab,
+# the seed field and Load, the answer fields (the first, and the step to
+# the next) and Check, from the panel's top left corner.
+PRACTICE_TAB = (189, 16)
+SEED_FIELD = (190, 146)
+LOAD_BUTTON = (263, 146)
+ANSWER_FIELDS = (100, 310)
+ANSWER_STEP = 41
+CHECK_BUTTON = (34, 662)
+# `gfxlab practice --topic ray --seed 7 --count 1 --json`: the ray misses
+# (a = 6 typed as a fraction, b = 8, c = 47, b² − 4ac = −1064).
+PRACTICE_SEED = "7"
+PRACTICE_ANSWERS = ["12/2", "8", "47", "-1064", "none", "none", "miss", "none", "none"]
 
 
 def check_open_dialog(browser, check, backend, out, native_opened):

@@ -679,6 +679,7 @@ impl GfxApp {
         if !ctx.input(|i| i.pointer.any_down()) {
             crate::web::show_in_address(&fragment);
         }
+        let score = self.with_practice(|panel, _| (panel.topic().id(), panel.state().score));
         crate::web::embed::publish(crate::web::embed::Frame {
             fragment,
             layout: self.layout().name(),
@@ -686,6 +687,7 @@ impl GfxApp {
             panels: self.panels(),
             handles: self.handles_this_frame(ctx),
             css_per_point: crate::web::css_per_point(ctx),
+            score,
         });
     }
 

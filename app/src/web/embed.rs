@@ -28,6 +28,8 @@ struct OnScreen {
     layout_name: &'static str,
     /// `{"E": {x, y}, …}`: the topic's draggable handles.
     handles: String,
+    /// The practice score of the topic on screen (`null` for one without).
+    score: String,
 }
 
 thread_local! {
@@ -69,6 +71,8 @@ pub struct Frame<'a> {
     pub panels: &'a [(&'static str, egui::Rect)],
     pub handles: Vec<(String, egui::Pos2)>,
     pub css_per_point: f32,
+    /// The exam topic's id and its practice score, for a topic that practises.
+    pub score: Option<(&'static str, crate::state::practice::Score)>,
 }
 
 /// Publishes what the frame showed, for the page to read.
@@ -100,6 +104,17 @@ pub fn publish(frame: Frame<'_>) {
         on_screen.layout = serde_json::Value::Object(layout).to_string();
         on_screen.layout_name = frame.layout;
         on_screen.handles = serde_json::Value::Object(handles).to_string();
+        on_screen.score = match frame.score {
+            Some((topic, score)) => serde_json::json!({
+                "topic": topic,
+                "answered": score.answered,
+                "right": score.right,
+                "clean": score.clean,
+                "streak": score.streak,
+            })
+            .to_string(),
+            None => "null".to_owned(),
+        };
     });
 }
 
@@ -147,6 +162,15 @@ pub fn embed_layout_name() -> String {
 #[wasm_bindgen]
 pub fn embed_handles() -> String {
     ON_SCREEN.with_borrow(|s| s.handles.clone())
+}
+
+/// `score()`: `{topic, answered, right, clean, streak}`, the practice
+/// score of the topic on screen (questions checked, all right, right at the
+/// first check with no hint, right in a row); `null` for a topic without
+/// practice.
+#[wasm_bindgen]
+pub fn embed_score() -> String {
+    ON_SCREEN.with_borrow(|s| s.score.clone())
 }
 
 /// `frameStats()`: `{last_ms, p95_ms, frames}`: the app's own work in the
