@@ -519,6 +519,7 @@ def main():
                             f"{backend}: setState shows the link's scene ({d:.2%} of pixels differ "
                             "from the native frame) and getState gives the link back",
                         )
+                        check_figures(browser, check, backend)
                 finally:
                     browser.close()
             # File > Open from the viewer on a mesh whose panel is as wide as
@@ -877,6 +878,53 @@ def check_download(browser, check, backend):
     )
     check(whole, f"{backend}: Export mesh downloads {EXPORTED_NAME} ({len(data)} bytes, a whole GLB)")
 
+
+def download(browser, name, seconds=30):
+    """The bytes of the download `name` once it is whole (empty if none came)."""
+    path = os.path.join(browser.downloads, name)
+    deadline = time.time() + seconds
+    while time.time() < deadline:
+        if os.path.isfile(path) and not os.path.exists(path + ".crdownload"):
+            return open(path, "rb").read()
+        time.sleep(0.25)
+    return b""
+
+
+def check_figures(browser, check, backend):
+    """File > Export figure (Ctrl+Shift+E) in the browser: the view as a
+    PNG download, read back from the page's frame, as large as the view; the
+    cross-section as an SVG download with its labels as text."""
+    centre = (SIZE[0] // 2, SIZE[1] // 2)
+    view = browser.script("return window.gfxlab.layout().view;")
+    browser.press("\ue009", "\ue008", "e")
+    settle(browser, quiet=0.5)
+    browser.click(centre[0] + VIEW_PNG[0], centre[1] + VIEW_PNG[1])
+    browser.click_element(browser.element("#rfd-output"))
+    data = download(browser, "ray-view.png")
+    size = read_png(data)[:2] if data[:8] == b"\x89PNG\r\n\x1a\n" else (0, 0)
+    check(
+        size == (round(view["w"]), round(view["h"])),
+        f"{backend}: Export figure saves the view as a PNG download ({size[0]}x{size[1]} "
+        f"pixels, the view {view['w']}x{view['h']})",
+    )
+    settle(browser, quiet=0.5)
+    browser.press("\ue009", "\ue008", "e")
+    settle(browser, quiet=0.5)
+    browser.click(centre[0] + SECTION_SVG[0], centre[1] + SECTION_SVG[1])
+    browser.click_element(browser.element("#rfd-output"))
+    svg = download(browser, "ray-section.svg").decode("utf-8", "replace")
+    check(
+        "<svg" in svg[:400] and "t1 = 3" in svg,
+        f"{backend}: Export figure saves the cross-section as SVG with its labels as text "
+        f"({len(svg)} characters)",
+    )
+
+
+# The Export figure window's "The view (PNG)" and cross-section (SVG)
+# buttons from the window's centre, where it opens (see
+# target/browser-test/webgl2-ray.png's frame with the window open).
+VIEW_PNG = (-112, 15)
+SECTION_SVG = (-10, 38)
 
 # What File > Open opens in the browser test, and the file the sphere
 # topic's export downloads for its scene.

@@ -20,14 +20,18 @@ impl GfxApp {
         if ctx.input_mut(|i| i.consume_shortcut(&copy_link)) {
             self.copy_link(ctx);
         }
-        #[cfg(not(target_arch = "wasm32"))]
-        {
-            let export = egui::KeyboardShortcut::new(
-                egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
-                egui::Key::E,
-            );
-            if ctx.input_mut(|i| i.consume_shortcut(&export)) {
+        let export = egui::KeyboardShortcut::new(
+            egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
+            egui::Key::E,
+        );
+        if ctx.input_mut(|i| i.consume_shortcut(&export)) {
+            #[cfg(not(target_arch = "wasm32"))]
+            {
                 self.figure_export.open = !self.figure_export.open;
+            }
+            #[cfg(target_arch = "wasm32")]
+            {
+                self.page_figures.open = !self.page_figures.open;
             }
         }
         if ctx.input_mut(|i| i.consume_shortcut(&open)) {
@@ -92,6 +96,16 @@ impl GfxApp {
                     .clicked()
                 {
                     self.figure_export.open = true;
+                }
+                #[cfg(target_arch = "wasm32")]
+                if ui
+                    .add(egui::Button::new("Export figure\u{2026}").shortcut_text("Ctrl+Shift+E"))
+                    .on_hover_text(
+                        "The window or the view as PNG, or a diagram as SVG, saved as a download",
+                    )
+                    .clicked()
+                {
+                    self.page_figures.open = true;
                 }
                 ui.menu_button("Built-in meshes", |ui| {
                     for asset in gfxlab_core::assets::ASSETS {

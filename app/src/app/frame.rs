@@ -418,6 +418,8 @@ impl GfxApp {
         }
         #[cfg(not(target_arch = "wasm32"))]
         self.figure_export_ui(ctx);
+        #[cfg(target_arch = "wasm32")]
+        self.page_figures_ui(ctx);
         if self.show_about {
             egui::Window::new("About gfxlab")
                 .collapsible(false)

@@ -126,6 +126,9 @@ pub struct GfxApp {
     /// File > Export figure: its window and the figure being written.
     #[cfg(not(target_arch = "wasm32"))]
     figure_export: crate::figure_export::FigureExport,
+    /// File > Export figure in the browser.
+    #[cfg(target_arch = "wasm32")]
+    page_figures: crate::web::figure::PageFigures,
 }
 
 /// A dropped file's bytes as the browser delivers them: for the topic at
@@ -330,6 +333,8 @@ impl GfxApp {
             panels_drawn: Vec::new(),
             #[cfg(not(target_arch = "wasm32"))]
             figure_export: crate::figure_export::FigureExport::default(),
+            #[cfg(target_arch = "wasm32")]
+            page_figures: crate::web::figure::PageFigures::default(),
         }
     }
 
@@ -660,6 +665,26 @@ impl GfxApp {
 
     /// In the browser: remember the page's address, and open a link that was
     /// put into the address bar since the last frame.
+    /// File > Export figure in the browser, with the scene on screen.
+    #[cfg(target_arch = "wasm32")]
+    fn page_figures_ui(&mut self, ctx: &egui::Context) {
+        if !self.page_figures.open && !self.page_figures.busy() {
+            return;
+        }
+        let scene = crate::web::figure::Scene {
+            link: self.link(),
+            topic: self.topic_id(),
+            diagrams: self.diagrams(),
+            view: self.view_rect(),
+        };
+        let notices = &mut self.notices;
+        self.page_figures
+            .ui(ctx, &scene, &mut |result| match result {
+                Ok(message) => notices.info(message),
+                Err(message) => notices.error(message),
+            });
+    }
+
     /// In the browser, before a frame: the links the page set through the
     /// embedding API, opened.
     #[cfg(target_arch = "wasm32")]

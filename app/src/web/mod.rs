@@ -8,6 +8,7 @@ use std::cell::{Cell, RefCell};
 use wasm_bindgen::JsCast as _;
 
 pub mod embed;
+pub mod figure;
 
 /// The id of the canvas in `index.html`.
 pub(crate) const CANVAS_ID: &str = "gfxlab_canvas";
