@@ -513,11 +513,11 @@ def main():
                         shot = browser.screenshot()
                         open(os.path.join(args.out, f"{backend}-set-state.png"), "wb").write(shot)
                         d = difference(read_png(shot), native[topic])
+                        got = scene_of(browser.script("return window.gfxlab.getState();"))
                         check(
-                            d <= MAX_DIFFERENT
-                            and browser.script("return window.gfxlab.getState();") == fragment,
+                            d <= MAX_DIFFERENT and got == scene_of(fragment),
                             f"{backend}: setState shows the link's scene ({d:.2%} of pixels differ "
-                            "from the native frame) and getState gives the link back",
+                            "from the native frame) and getState gives its scene back",
                         )
                         check_figures(browser, check, backend)
                 finally:
@@ -554,6 +554,7 @@ def main():
             check_phone(driver_port, flags, page_port, links["ray"], check, backend, args.out)
             check_tablet(driver_port, flags, page_port, links["ray"], check, backend, args.out)
             check_offline(driver_port, flags, web, links["ray"], check, backend)
+            check_embedded(driver_port, flags, page_port, check, backend)
             # A first visit (no link, nothing saved) takes the browser's
             # colour scheme: the topic list's background is light or dark.
             if backend == "webgl2":
@@ -717,10 +718,12 @@ def check_tablet(driver_port, flags, page_port, ray, check, backend, out):
 
 
 def tap(browser, at):
+    """A finger's tap at `at`, then until the page has drawn what it did
+    (a field focused: the next text goes there)."""
     touch(browser, "touchStart", [at])
-    time.sleep(0.05)
+    time.sleep(0.1)
     touch(browser, "touchEnd", [])
-    time.sleep(0.3)
+    settle(browser, quiet=0.5, seconds=10)
 
 
 def key(browser, name, code):
@@ -796,6 +799,43 @@ def check_offline(driver_port, flags, web, ray, check, backend):
             started = False
             print(f"      {problem}")
         check(started, f"{backend}: with the server gone and the network off, the page starts again")
+    finally:
+        browser.close()
+
+
+def check_embedded(driver_port, flags, page_port, check, backend):
+    """web/embed-example.html: a course page with gfxlab in an <iframe>,
+    asking it through postMessage what is on screen, and setting a scene."""
+    browser = Browser(driver_port, flags)
+    try:
+        browser.open(f"http://127.0.0.1:{page_port}/embed-example.html")
+        deadline = time.time() + 90
+        while time.time() < deadline and not browser.script(
+            "const f = document.getElementById('gfxlab').contentWindow;"
+            "return !!(f.document.body && f.document.body.dataset.frames);"
+        ):
+            time.sleep(0.5)
+        time.sleep(2)
+        browser.click_element(browser.element("#state"))
+        time.sleep(1)
+        answer = browser.script("return document.getElementById('out').textContent;")
+        inside = browser.script(
+            "return document.getElementById('gfxlab').contentWindow.gfxlab.getState();"
+        )
+        check(
+            answer.strip('"\n ') == inside and inside.startswith("v1/ray/"),
+            f"{backend}: a course page asks the embedded app what is on screen by postMessage "
+            f"({answer[:30]}…)",
+        )
+        browser.script(
+            "document.getElementById('gfxlab').contentWindow.postMessage("
+            "{gfxlab: {id: 99, method: 'setState', args: ['v7/ray/e30']}}, '*');"
+        )
+        time.sleep(1)
+        refused = browser.script(
+            "return document.getElementById('gfxlab').contentWindow.gfxlab.getState();"
+        )
+        check(refused == inside, f"{backend}: a link it cannot read changes nothing")
     finally:
         browser.close()
 
@@ -877,6 +917,16 @@ def check_download(browser, check, backend):
         and int.from_bytes(data[8:12], "little") == len(data)
     )
     check(whole, f"{backend}: Export mesh downloads {EXPORTED_NAME} ({len(data)} bytes, a whole GLB)")
+
+
+def scene_of(fragment):
+    """The ray topic's scene in a link (`v1/ray/<base64 JSON>`): its query,
+    solver and precision, without the camera (which frames the view it
+    is shown in until it is moved)."""
+    payload = fragment.split("/", 2)[2]
+    state = json.loads(base64.urlsafe_b64decode(payload + "=" * (-len(payload) % 4)))
+    ray = state.get("ray", {})
+    return {key: ray.get(key) for key in ("query", "solver", "precision", "layout")}
 
 
 def download(browser, name, seconds=30):

@@ -17,6 +17,9 @@ Prints one table (measure, ours, baseline, ratio, target, pass/fail):
   floor); and the app's own work per frame (the UI pass the page reports
   as `data-ui-ms`: layout, the maths, the eye view, the scene), which is
   what the app, not the browser's software rasteriser, costs;
+- the same drag with the CPU throttled 4× (a phone-class processor): the
+  95th percentile of the app's work over the last 120 frames, as the page's
+  `window.gfxlab.frameStats()` gives it, against the unthrottled one;
 - the longest frame while a level-8 icosphere (1,310,720 triangles) and the
   comparison of every method at that budget are built and first drawn, and
   how many frames the page drew meanwhile; baseline: the time from the link
@@ -43,6 +46,12 @@ import browser_test as bt  # noqa: E402
 TARGET_GZIP_BYTES = 4_000_000
 TARGET_LOAD_MS = 3000
 TARGET_FPS = 30
+# A phone: the CPU throttled this many times (CDP's setCPUThrottlingRate),
+# and the 95th percentile of the app's work per frame it must keep to.
+THROTTLE = 4
+TARGET_THROTTLED_P95_MS = 16
+# How long the throttled drag lasts: well over 120 frames at its frame rate.
+THROTTLED_SECONDS = 30.0
 # Where the ray topic's eye E is in the cross-section of its default scene
 # (1100×700), how far the drag moves it, and an empty part of the topic list.
 EYE = (443, 280)
@@ -163,6 +172,16 @@ def main():
             drag(browser, EYE, DRAG, 1.0)  # warm-up
             bt.settle(browser)
             fps, ui = drag(browser, EYE, DRAG, 5.0)
+            # The embedding API's own figure: the app's work in the last 120 frames.
+            p95 = browser.script("return window.gfxlab.frameStats();")["p95_ms"]
+            bt.settle(browser)
+            # A phone-class processor: the same drag with the CPU four
+            # times slower, one drag long enough for 120 frames of it (the
+            # frame that lets go, which draws the whole eye view, is one).
+            browser.cdp("Emulation.setCPUThrottlingRate", {"rate": THROTTLE})
+            drag(browser, EYE, DRAG, THROTTLED_SECONDS)
+            throttled = browser.script("return window.gfxlab.frameStats();")["p95_ms"]
+            browser.cdp("Emulation.setCPUThrottlingRate", {"rate": 1})
             bt.settle(browser)
             # The same moves over the empty part of the topic list: only
             # egui's panels change, nothing is traced or drawn in 3D.
@@ -173,6 +192,11 @@ def main():
             ("ray drag with the eye view (320×240)", f"{fps:.1f} frames/s",
              f"panels only {floor:.1f} frames/s", f"{fps / floor:.2f}×",
              f"≥ {TARGET_FPS} frames/s", fps >= TARGET_FPS)
+        )
+        rows.append(
+            (f"the app's work per drag frame at {THROTTLE}× CPU throttling (frameStats p95)",
+             f"{throttled:.1f} ms", f"unthrottled {p95:.1f} ms", f"{throttled / p95:.1f}×",
+             f"≤ {TARGET_THROTTLED_P95_MS} ms", throttled <= TARGET_THROTTLED_P95_MS)
         )
         rows.append(
             ("the app's own work per drag frame (UI pass, median)", f"{ui:.1f} ms",

@@ -467,3 +467,39 @@ fn one_finger_drags_e_where_handles_says_it_is() {
         "E followed the finger up: {e:?} to {moved:?}"
     );
 }
+
+/// The app at step `step` of walkthrough `part` on a screen of `size`.
+fn at_step(
+    part: gfxlab::walkthrough::Part,
+    step: usize,
+    size: egui::Vec2,
+) -> Harness<'static, GfxApp> {
+    let mut harness = app_builder(size).build_eframe(move |cc| {
+        gfxlab_tests::name_adapter_once(cc.wgpu_render_state.as_ref());
+        GfxApp::at_walkthrough_step(&cc.egui_ctx, cc.wgpu_render_state.clone(), part, step)
+            .expect("every step exists")
+    });
+    settle(&mut harness, "the step's scene");
+    harness
+}
+
+#[test]
+fn every_walkthrough_step_fits_a_phone() {
+    use gfxlab::walkthrough::Part;
+    for size in [PHONE, PHONE_ON_ITS_SIDE] {
+        for part in Part::ALL {
+            let steps = part.walkthrough().expect("the file reads").steps.len();
+            for step in 0..steps {
+                let harness = at_step(part, step, size);
+                let what = format!("walkthrough ({}) step {}", part.id(), step + 1);
+                check(&harness, size, &what);
+                // The bar says the step over the view, which keeps a third
+                // of the screen or more.
+                let share = view_share(&harness, size);
+                assert!(share > 0.3, "{what} at {size:?}: the view has {share:.2}");
+            }
+        }
+    }
+    let mut harness = at_step(Part::A, 2, PHONE);
+    gfxlab_tests::snapshot(&mut harness, "small_walkthrough_a_03_390x844");
+}

@@ -45,6 +45,18 @@ pub fn keys(ctx: &egui::Context, state: &WalkthroughState, steps: usize) -> Opti
 
 /// The bar for `walkthrough` at `state`'s step, with the formula for the
 /// scene in `live` (what is on screen, so its numbers follow changes).
+/// The bar's buttons.
+#[derive(Clone, Copy)]
+enum Button {
+    Back,
+    Next,
+    Try,
+    Leave,
+}
+
+/// Below this width the bar's title goes above its buttons.
+const NARROW: f32 = 640.0;
+
 pub fn bar_ui(
     ui: &mut egui::Ui,
     walkthrough: &Walkthrough,
@@ -57,55 +69,87 @@ pub fn bar_ui(
         return Some(Action::Leave);
     };
     ui.add_space(4.0);
-    ui.horizontal(|ui| {
-        ui.label(
-            RichText::new(format!(
-                "Walkthrough ({}) {} \u{b7} step {} of {count}",
-                walkthrough.part.id(),
-                walkthrough.title,
-                state.step + 1
-            ))
-            .color(super::highlight::COLOR),
-        );
-        ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
-            if ui
-                .button("Leave")
-                .on_hover_text("Leave the walkthrough; the view stays as it is (Esc)")
-                .clicked()
-            {
-                action = Some(Action::Leave);
-            }
-            if state.trying {
-                if ui
-                    .button("Set the step up again")
-                    .on_hover_text("Back to this step's scene")
-                    .clicked()
-                {
-                    action = Some(Action::Again);
+    let title = RichText::new(format!(
+        "Walkthrough ({}) {} \u{b7} step {} of {count}",
+        walkthrough.part.id(),
+        walkthrough.title,
+        state.step + 1
+    ))
+    .color(super::highlight::COLOR);
+    // The buttons in the order they read, left to right.
+    let buttons = |ui: &mut egui::Ui, action: &mut Option<Action>, order: &[Button]| {
+        for button in order {
+            match button {
+                Button::Back => {
+                    let back = ui.add_enabled(state.step > 0, egui::Button::new("< Back"));
+                    if back
+                        .on_hover_text("Previous step (Left or Page Up)")
+                        .clicked()
+                    {
+                        *action = state.step.checked_sub(1).map(Action::Go);
+                    }
                 }
-            } else if ui
-                .button("Try it")
-                .on_hover_text("The controls are yours; the walkthrough waits on this step")
-                .clicked()
-            {
-                action = Some(Action::Try);
+                Button::Next => {
+                    let next = ui.add_enabled(state.step + 1 < count, egui::Button::new("Next >"));
+                    if next
+                        .on_hover_text("Next step (Right or Page Down)")
+                        .clicked()
+                    {
+                        *action = Some(Action::Go(state.step + 1));
+                    }
+                }
+                Button::Try if state.trying => {
+                    if ui
+                        .button("Set the step up again")
+                        .on_hover_text("Back to this step's scene")
+                        .clicked()
+                    {
+                        *action = Some(Action::Again);
+                    }
+                }
+                Button::Try => {
+                    if ui
+                        .button("Try it")
+                        .on_hover_text("The controls are yours; the walkthrough waits on this step")
+                        .clicked()
+                    {
+                        *action = Some(Action::Try);
+                    }
+                }
+                Button::Leave => {
+                    if ui
+                        .button("Leave")
+                        .on_hover_text("Leave the walkthrough; the view stays as it is (Esc)")
+                        .clicked()
+                    {
+                        *action = Some(Action::Leave);
+                    }
+                }
             }
-            let next = ui.add_enabled(state.step + 1 < count, egui::Button::new("Next >"));
-            if next
-                .on_hover_text("Next step (Right or Page Down)")
-                .clicked()
-            {
-                action = Some(Action::Go(state.step + 1));
-            }
-            let back = ui.add_enabled(state.step > 0, egui::Button::new("< Back"));
-            if back
-                .on_hover_text("Previous step (Left or Page Up)")
-                .clicked()
-            {
-                action = state.step.checked_sub(1).map(Action::Go);
-            }
+        }
+    };
+    if ui.available_width() < NARROW {
+        // A phone: the title on its own lines, the buttons under it.
+        ui.label(title);
+        ui.horizontal_wrapped(|ui| {
+            buttons(
+                ui,
+                &mut action,
+                &[Button::Back, Button::Next, Button::Try, Button::Leave],
+            );
         });
-    });
+    } else {
+        ui.horizontal(|ui| {
+            ui.label(title);
+            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                buttons(
+                    ui,
+                    &mut action,
+                    &[Button::Leave, Button::Try, Button::Next, Button::Back],
+                );
+            });
+        });
+    }
     ui.label(RichText::new(&step.title).heading().strong());
     ui.label(&step.text);
     if let Some(formula) = &step.formula {

@@ -42,9 +42,18 @@ fn to_color_image(image: &EyeImage) -> ColorImage {
     ColorImage::new([image.width as usize, image.height as usize], pixels)
 }
 
+/// While a handle is being dragged the eye view is traced at a quarter of
+/// its width and height (a sixteenth of the rays) and drawn smoothly over
+/// the same area; the whole image follows once the drag ends. A phone's
+/// processor keeps up with the drag this way.
+pub const PREVIEW_DIVISOR: u32 = 4;
+
 #[derive(Default)]
 pub struct EyeView {
-    key: Option<(RaySphereQuery, Solver, Precision)>,
+    /// The scene traced, and whether at the whole resolution.
+    key: Option<(RaySphereQuery, Solver, Precision, bool)>,
+    /// The pixels traced (for the shares of each case).
+    traced: usize,
     texture: Option<TextureHandle>,
     counts: [usize; 4],
     error: Option<String>,
@@ -59,22 +68,37 @@ impl EyeView {
         solver: Solver,
         precision: Precision,
     ) {
-        let key = (*query, solver, precision);
+        // A preview while anything is held down and the scene moves; the
+        // whole image once it is let go (or when nothing moved).
+        let held = ui.input(|i| i.pointer.any_down() || i.any_touches());
+        let moving = self
+            .key
+            .is_some_and(|(q, s, p, _)| (q, s, p) != (*query, solver, precision));
+        let previewing = self.key.is_some_and(|k| !k.3);
+        let whole = !(held && (moving || previewing));
+        let key = (*query, solver, precision, whole);
         if self.key != Some(key) {
             self.key = Some(key);
             // Light from above and slightly behind the eye.
             let light = DVec3::new(0.3, 1.0, 0.0) - query.direction.normalize_or_zero() * 0.6;
+            let divisor = if whole { 1 } else { PREVIEW_DIVISOR };
+            let filter = if whole {
+                TextureOptions::NEAREST
+            } else {
+                TextureOptions::LINEAR
+            };
             match render_eye_view(
                 query,
                 FOV_Y_DEGREES.to_radians(),
-                WIDTH,
-                HEIGHT,
+                WIDTH / divisor,
+                HEIGHT / divisor,
                 light,
                 solver,
                 precision,
             ) {
                 Ok(image) => {
                     self.counts = [0; 4];
+                    self.traced = image.samples.len();
                     for s in &image.samples {
                         let slot = match s.case {
                             Case::Outside => 0,
@@ -88,13 +112,10 @@ impl EyeView {
                     }
                     let color_image = to_color_image(&image);
                     match &mut self.texture {
-                        Some(texture) => texture.set(color_image, TextureOptions::NEAREST),
+                        Some(texture) => texture.set(color_image, filter),
                         None => {
-                            self.texture = Some(ui.ctx().load_texture(
-                                "eye view",
-                                color_image,
-                                TextureOptions::NEAREST,
-                            ));
+                            self.texture =
+                                Some(ui.ctx().load_texture("eye view", color_image, filter));
                         }
                     }
                     self.error = None;
@@ -119,8 +140,8 @@ impl EyeView {
                 );
             });
         }
-        let total = (WIDTH * HEIGHT) as f32;
-        if self.counts.get(3).copied() == Some((WIDTH * HEIGHT) as usize) {
+        let total = self.traced.max(1) as f32;
+        if self.counts.get(3).copied() == Some(self.traced) {
             ui.label(egui::RichText::new("No pixel's ray meets the sphere: from E it looks smaller than a pixel, or it is out of view.").small());
         }
         ui.horizontal_wrapped(|ui| {
