@@ -701,9 +701,14 @@ fn state_fragment(args: &[&str]) -> String {
 
 /// A screenshot's pixels.
 fn screenshot_pixels(args: &[&str], name: &str) -> image::RgbaImage {
+    screenshot_pixels_at("800x500", args, name)
+}
+
+/// [`screenshot_pixels`] at `size`.
+fn screenshot_pixels_at(size: &str, args: &[&str], name: &str) -> image::RgbaImage {
     let out = temp_path(name);
     let output = gfxlab()
-        .args(["screenshot", "--size", "800x500"])
+        .args(["screenshot", "--size", size])
         .args(args)
         .arg("--out")
         .arg(&out)
@@ -843,9 +848,13 @@ fn a_figure_waits_for_the_meshes_built_in_the_background() {
         "--level",
         "6",
     ];
-    let built = screenshot_pixels(&heavy, "sphere-level8.png");
-    let reference = screenshot_pixels(&light, "sphere-level6.png");
-    let (a, b) = (view_centre(&built), view_centre(&reference));
+    // At 650×500 (the medium layout) the view is 310 points wide, as the
+    // wide layout's was at 800×500 when this test was written: level 6's
+    // wireframe is as dense as level 8's there, so the two look alike at
+    // the point sampled, 130 points into the view (where the sphere is).
+    let built = screenshot_pixels_at("650x500", &heavy, "sphere-level8.png");
+    let reference = screenshot_pixels_at("650x500", &light, "sphere-level6.png");
+    let (a, b) = (built.get_pixel(130, 240).0, reference.get_pixel(130, 240).0);
     assert!(close(a, b, 12), "level 8 {a:?}, level 6 {b:?}");
     // A background-built subdivision level (the torus's 295 k quads of
     // level 5; level 3 is built on the UI thread): the same smooth torus,
