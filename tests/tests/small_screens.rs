@@ -503,3 +503,35 @@ fn every_walkthrough_step_fits_a_phone() {
     let mut harness = at_step(Part::A, 2, PHONE);
     gfxlab_tests::snapshot(&mut harness, "small_walkthrough_a_03_390x844");
 }
+
+#[test]
+fn the_eye_view_is_a_preview_while_e_is_dragged() {
+    // The tablet's side panel shows the eye view beside the cross-section.
+    let mut harness = on("ray", TABLET);
+    let ray = |h: &Harness<'static, GfxApp>| {
+        h.state()
+            .topic::<gfxlab::topics::ray::RayTopic>()
+            .eye_view_pixels()
+    };
+    assert_eq!(ray(&harness), 320 * 240, "the whole image at rest");
+    let e = handle(&harness, "E");
+    harness.drag_at(e);
+    harness.step();
+    for step in 1..=4 {
+        harness.hover_at(e + egui::vec2(0.0, -10.0 * step as f32));
+        harness.step();
+    }
+    assert_eq!(
+        ray(&harness),
+        80 * 60,
+        "a quarter of the width and height while dragged"
+    );
+    harness.event(egui::Event::PointerButton {
+        pos: e + egui::vec2(0.0, -40.0),
+        button: egui::PointerButton::Primary,
+        pressed: false,
+        modifiers: egui::Modifiers::NONE,
+    });
+    harness.run();
+    assert_eq!(ray(&harness), 320 * 240, "the whole image once let go");
+}

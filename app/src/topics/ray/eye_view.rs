@@ -60,6 +60,11 @@ pub struct EyeView {
 }
 
 impl EyeView {
+    /// The pixels traced for the image on screen.
+    pub fn traced(&self) -> usize {
+        self.traced
+    }
+
     /// Re-render when the scene or solver changed, then show the image.
     pub fn ui(
         &mut self,

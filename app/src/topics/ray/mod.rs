@@ -150,6 +150,12 @@ impl RayTopic {
         self.section.select(handle);
     }
 
+    /// How many pixels the eye view traced for the image on screen (a
+    /// sixteenth of them while a handle is dragged).
+    pub fn eye_view_pixels(&self) -> usize {
+        self.eye_view.traced()
+    }
+
     /// Screen positions of the cross-section's handles (E, E + D, C, radius).
     pub fn section_handles(&self) -> &[egui::Pos2] {
         self.section.last_handles()

@@ -668,13 +668,24 @@ impl ViewportRenderer {
                  depth: Depth,
                  pipeline: &wgpu::RenderPipeline| {
                     let Some(buffer) = &buffer.buffer else { return };
-                    for (draw_depth, range) in draws {
-                        if *draw_depth != depth || range.is_empty() {
-                            continue;
+                    // One draw for each run of this depth's instances that
+                    // lie next to each other (instances draw in order, so
+                    // the picture is the same as one draw a set): each
+                    // draw costs the browser's WebGL a round of calls.
+                    let mut runs: Vec<std::ops::Range<u32>> = Vec::new();
+                    for (_, range) in draws.iter().filter(|(d, r)| *d == depth && !r.is_empty()) {
+                        match runs.last_mut() {
+                            Some(run) if run.end == range.start => run.end = range.end,
+                            _ => runs.push(range.clone()),
                         }
-                        pass.set_pipeline(pipeline);
-                        pass.set_vertex_buffer(0, buffer.slice(..));
-                        pass.draw(0..6, range.clone());
+                    }
+                    if runs.is_empty() {
+                        return;
+                    }
+                    pass.set_pipeline(pipeline);
+                    pass.set_vertex_buffer(0, buffer.slice(..));
+                    for run in runs {
+                        pass.draw(0..6, run);
                     }
                 };
 
