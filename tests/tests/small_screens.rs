@@ -535,3 +535,26 @@ fn the_eye_view_is_a_preview_while_e_is_dragged() {
     harness.run();
     assert_eq!(ray(&harness), 320 * 240, "the whole image once let go");
 }
+
+#[test]
+fn the_practice_tab_opens_practice_and_closing_practice_leaves_it() {
+    let mut harness = on("ray", PHONE);
+    assert!(!harness.state().practice_open());
+    tap_tab(&mut harness, "Practice", "ray");
+    assert!(harness.state().practice_open(), "the tab opens practice");
+    assert_eq!(harness.state().sheet(), (Tab::Practice, true));
+    assert_eq!(
+        harness.state().practice_rect(),
+        Some(panel(&harness, "sheet")),
+        "the sheet is the practice panel"
+    );
+    // Closed from the View menu (or Ctrl+P): the sheet turns to the controls.
+    harness.state_mut().toggle_practice();
+    settle(&mut harness, "ray");
+    assert_eq!(harness.state().sheet(), (Tab::Controls, true));
+    assert_eq!(harness.state().practice_rect(), None);
+    // Ctrl+P opens it again on its tab.
+    harness.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::P);
+    settle(&mut harness, "ray");
+    assert_eq!(harness.state().sheet(), (Tab::Practice, true));
+}

@@ -123,6 +123,7 @@ impl GfxApp {
         let layout = self.lay_out(&ctx);
         self.layout = layout;
         self.panels_drawn.clear();
+        self.sheet_drawn = None;
 
         let menu = egui::Panel::top("menu bar").show(ui, |ui| self.menu_ui(ui));
         self.panels_drawn.push(("menu", menu.response.rect));
@@ -219,7 +220,7 @@ impl GfxApp {
     /// Keeps the tabs in step with the app: Practice opened (Ctrl+P, the
     /// View menu) turns to its tab, a panel of the topic's that appears (the
     /// stencil editor opened) to its own, and a tab whose panel went away
-    /// back to the controls.
+    /// (or Practice, closed) back to the controls.
     fn follow_tabs(&mut self, layout: Layout) {
         let practises = self.current_topic_mut().practises().is_some();
         if self.practice_open && !self.sheets.practice_was_open && practises {
@@ -237,9 +238,10 @@ impl GfxApp {
         {
             self.sheets.show(layout, Tab::Topic(new));
         }
+        // (Practice closed from the View menu closes its tab too.)
         let gone = match self.sheets.tab {
             Tab::Topic(name) => !now.contains(&name),
-            Tab::Practice => !practises,
+            Tab::Practice => !practises || !self.practice_open,
             Tab::Topics | Tab::Controls => false,
         };
         if gone {
@@ -267,6 +269,12 @@ impl GfxApp {
         let tabs = self.tabs(layout);
         let open = self.sheets.open(layout);
         let along_bottom = layout == Layout::Compact { portrait: true };
+        // Its name for the embedding API's layout().
+        let name = if layout == Layout::Medium {
+            "side"
+        } else {
+            "sheet"
+        };
         let mut picked = None;
         let mut toggle = false;
         let mut tab_strip = |ui: &mut egui::Ui, sheets: &Sheets, vertical: bool| {
@@ -318,12 +326,7 @@ impl GfxApp {
                 (true, Layout::Medium) => layout::SIDE_WIDTH,
                 (true, _) => (screen.x * layout::SHEET_LANDSCAPE).round().max(300.0),
             };
-            let id = if layout == Layout::Medium {
-                "side"
-            } else {
-                "sheet"
-            };
-            egui::Panel::right(id)
+            egui::Panel::right(name)
                 .resizable(false)
                 .exact_size(width)
                 .show(ui, |ui| {
@@ -335,11 +338,6 @@ impl GfxApp {
         };
         let rect = shown.response.rect;
         self.sheet_drawn = Some(rect);
-        let name = if layout == Layout::Medium {
-            "side"
-        } else {
-            "sheet"
-        };
         self.panels_drawn.push((name, rect));
         if let Some(tab) = picked {
             if tab == Tab::Practice && !self.practice_open {
