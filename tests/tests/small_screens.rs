@@ -484,9 +484,9 @@ fn at_step(
 }
 
 #[test]
-fn every_walkthrough_step_fits_a_phone() {
+fn every_walkthrough_step_fits_a_phone_and_a_tablet() {
     use gfxlab::walkthrough::Part;
-    for size in [PHONE, PHONE_ON_ITS_SIDE] {
+    for size in [PHONE, PHONE_ON_ITS_SIDE, TABLET, TABLET_ON_ITS_SIDE] {
         for part in Part::ALL {
             let steps = part.walkthrough().expect("the file reads").steps.len();
             for step in 0..steps {
