@@ -635,17 +635,27 @@ def share(rect, width, height):
     return rect["w"] * rect["h"] / (width * height)
 
 
+def on_device(driver_port, flags, page_port, ray, width, height):
+    """A browser emulating a `width`×`height` device, on the ray link, and
+    the layout the page chose there: (browser, its name, its rectangles)."""
+    browser = Browser(driver_port, flags + ["--force-device-scale-factor=2"])
+    try:
+        emulate(browser, width, height)
+        browser.open(f"http://127.0.0.1:{page_port}/index.html#{ray}")
+        wait_for_app(browser)
+        name = browser.script("return window.gfxlab.layoutName();")
+        return browser, name, browser.script("return window.gfxlab.layout();")
+    except BaseException:
+        browser.close()
+        raise
+
+
 def check_phone(driver_port, flags, page_port, ray, check, backend, out):
     """On a phone (390×844): the compact layout, the view most of the
     screen; a finger drags E where handles() says it is, the address
     follows the drag; a pinch on the 3D view changes the camera."""
-    browser = Browser(driver_port, flags + ["--force-device-scale-factor=2"])
+    browser, name, rects = on_device(driver_port, flags, page_port, ray, 390, 844)
     try:
-        emulate(browser, 390, 844)
-        browser.open(f"http://127.0.0.1:{page_port}/index.html#{ray}")
-        wait_for_app(browser)
-        name = browser.script("return window.gfxlab.layoutName();")
-        rects = browser.script("return window.gfxlab.layout();")
         view = rects.get("view", {"w": 0, "h": 0})
         check(
             name == "compact-portrait" and share(view, 390, 844) >= 0.5,
@@ -683,13 +693,8 @@ def check_tablet(driver_port, flags, page_port, ray, check, backend, out):
     """On a tablet (820×1180): the medium layout, one side panel; a long
     press on a row of the quadratic shows its definition and changes
     nothing."""
-    browser = Browser(driver_port, flags + ["--force-device-scale-factor=2"])
+    browser, name, rects = on_device(driver_port, flags, page_port, ray, 820, 1180)
     try:
-        emulate(browser, 820, 1180)
-        browser.open(f"http://127.0.0.1:{page_port}/index.html#{ray}")
-        wait_for_app(browser)
-        name = browser.script("return window.gfxlab.layoutName();")
-        rects = browser.script("return window.gfxlab.layout();")
         view, side = rects.get("view", {"w": 0, "h": 0}), rects.get("side")
         check(
             name == "medium" and side is not None and share(view, 820, 1180) >= 0.5,

@@ -33,6 +33,15 @@ impl Notices {
         self.push(Level::Info, text.into());
     }
 
+    /// What a piece of work said: its message as information, or why it
+    /// failed as an error.
+    pub fn report(&mut self, said: Result<String, String>) {
+        match said {
+            Ok(message) => self.info(message),
+            Err(problem) => self.error(problem),
+        }
+    }
+
     fn push(&mut self, level: Level, text: String) {
         // The same message twice in a row is shown once.
         if self.list.last().is_some_and(|n| n.text == text) {

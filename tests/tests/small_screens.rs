@@ -282,17 +282,41 @@ fn snapshots_on_phones_and_tablets() {
     gfxlab_tests::snapshot_region(&mut harness, "small_ray_820x1180_side", side);
 }
 
+/// The primary button pressed or let go at `pos`.
+fn primary(pos: egui::Pos2, pressed: bool) -> egui::Event {
+    egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: egui::Modifiers::NONE,
+    }
+}
+
+/// Presses at `from` and moves up by `step` points `steps` times, a frame
+/// each, without letting go; where it ends.
+fn press_and_move_up(
+    harness: &mut Harness<'static, GfxApp>,
+    from: egui::Pos2,
+    step: f32,
+    steps: usize,
+) -> egui::Pos2 {
+    harness.drag_at(from);
+    harness.step();
+    let mut at = from;
+    for _ in 0..steps {
+        at.y -= step;
+        harness.hover_at(at);
+        harness.step();
+    }
+    at
+}
+
 /// Fingers at `at` in phase `phase`, then a frame: as eframe's page
 /// sends them, a touch event for each finger and the first finger as the
 /// pointer too.
 fn fingers(harness: &mut Harness<'static, GfxApp>, phase: egui::TouchPhase, at: &[egui::Pos2]) {
     let first = at[0];
-    let button = |pressed| egui::Event::PointerButton {
-        pos: first,
-        button: egui::PointerButton::Primary,
-        pressed,
-        modifiers: egui::Modifiers::NONE,
-    };
+    let button = |pressed| primary(first, pressed);
     match phase {
         egui::TouchPhase::Start => {
             harness.event(egui::Event::PointerMoved(first));
@@ -428,12 +452,7 @@ fn a_pinch_zooms_the_cross_section_and_a_double_tap_fits_it_again() {
     let empty = harness.state().view_rect().left_top() + egui::vec2(30.0, 120.0);
     harness.event(egui::Event::PointerMoved(empty));
     for pressed in [true, false, true, false] {
-        harness.event(egui::Event::PointerButton {
-            pos: empty,
-            button: egui::PointerButton::Primary,
-            pressed,
-            modifiers: egui::Modifiers::NONE,
-        });
+        harness.event(primary(empty, pressed));
     }
     harness.run();
     assert!(handle(&harness, "E").distance(e) < 1.0, "fitted again");
@@ -446,18 +465,8 @@ fn one_finger_drags_e_where_handles_says_it_is() {
     let before = harness.state().state().ray.query.eye;
     // A fingertip's reach: pressed 15 points beside the handle's centre.
     let start = e + egui::vec2(0.0, 15.0);
-    harness.drag_at(start);
-    harness.step();
-    for step in 1..=5 {
-        harness.hover_at(start + egui::vec2(0.0, -12.0 * step as f32));
-        harness.step();
-    }
-    harness.event(egui::Event::PointerButton {
-        pos: start + egui::vec2(0.0, -60.0),
-        button: egui::PointerButton::Primary,
-        pressed: false,
-        modifiers: egui::Modifiers::NONE,
-    });
+    let end = press_and_move_up(&mut harness, start, 12.0, 5);
+    harness.event(primary(end, false));
     harness.run();
     let after = harness.state().state().ray.query.eye;
     assert_ne!(after, before, "E moved");
@@ -515,23 +524,13 @@ fn the_eye_view_is_a_preview_while_e_is_dragged() {
     };
     assert_eq!(ray(&harness), 320 * 240, "the whole image at rest");
     let e = handle(&harness, "E");
-    harness.drag_at(e);
-    harness.step();
-    for step in 1..=4 {
-        harness.hover_at(e + egui::vec2(0.0, -10.0 * step as f32));
-        harness.step();
-    }
+    let end = press_and_move_up(&mut harness, e, 10.0, 4);
     assert_eq!(
         ray(&harness),
         80 * 60,
         "a quarter of the width and height while dragged"
     );
-    harness.event(egui::Event::PointerButton {
-        pos: e + egui::vec2(0.0, -40.0),
-        button: egui::PointerButton::Primary,
-        pressed: false,
-        modifiers: egui::Modifiers::NONE,
-    });
+    harness.event(primary(end, false));
     harness.run();
     assert_eq!(ray(&harness), 320 * 240, "the whole image once let go");
 }

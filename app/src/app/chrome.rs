@@ -25,14 +25,8 @@ impl GfxApp {
             egui::Key::E,
         );
         if ctx.input_mut(|i| i.consume_shortcut(&export)) {
-            #[cfg(not(target_arch = "wasm32"))]
-            {
-                self.figure_export.open = !self.figure_export.open;
-            }
-            #[cfg(target_arch = "wasm32")]
-            {
-                self.page_figures.open = !self.page_figures.open;
-            }
+            let open = self.figure_export_open();
+            *open = !*open;
         }
         if ctx.input_mut(|i| i.consume_shortcut(&open)) {
             self.start_open_dialog();
@@ -71,6 +65,15 @@ impl GfxApp {
         }
     }
 
+    /// Whether the Export figure window is open: the desktop's, or the
+    /// browser's.
+    fn figure_export_open(&mut self) -> &mut bool {
+        #[cfg(not(target_arch = "wasm32"))]
+        return &mut self.figure_export.open;
+        #[cfg(target_arch = "wasm32")]
+        &mut self.page_figures.open
+    }
+
     pub(super) fn menu_ui(&mut self, ui: &mut egui::Ui) {
         egui::MenuBar::new().ui(ui, |ui| {
             ui.menu_button("File", |ui| {
@@ -88,24 +91,15 @@ impl GfxApp {
                     self.copy_link(ui.ctx());
                 }
                 #[cfg(not(target_arch = "wasm32"))]
-                if ui
-                    .add(egui::Button::new("Export figure\u{2026}").shortcut_text("Ctrl+Shift+E"))
-                    .on_hover_text(
-                        "The window, the view or a diagram as PNG at 1\u{d7}, 2\u{d7} or 4\u{d7}, or a diagram as SVG",
-                    )
-                    .clicked()
-                {
-                    self.figure_export.open = true;
-                }
+                let what = "The window, the view or a diagram as PNG at 1\u{d7}, 2\u{d7} or 4\u{d7}, or a diagram as SVG";
                 #[cfg(target_arch = "wasm32")]
+                let what = "The window or the view as PNG, or a diagram as SVG, saved as a download";
                 if ui
                     .add(egui::Button::new("Export figure\u{2026}").shortcut_text("Ctrl+Shift+E"))
-                    .on_hover_text(
-                        "The window or the view as PNG, or a diagram as SVG, saved as a download",
-                    )
+                    .on_hover_text(what)
                     .clicked()
                 {
-                    self.page_figures.open = true;
+                    *self.figure_export_open() = true;
                 }
                 ui.menu_button("Built-in meshes", |ui| {
                     for asset in gfxlab_core::assets::ASSETS {

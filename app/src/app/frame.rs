@@ -6,8 +6,15 @@
 
 use super::GfxApp;
 use crate::layout::{self, Layout};
+use crate::practice::PracticePanel;
 use crate::topic::{Topic, TopicContext};
 use crate::walkthrough::Part;
+
+/// The wide layout's side panels: the topic list's width, and the controls'
+/// and practice panels' widths at first (they can be dragged wider).
+const TOPIC_LIST_WIDTH: f32 = 170.0;
+const CONTROLS_WIDTH: f32 = 320.0;
+const PRACTICE_WIDTH: f32 = 300.0;
 
 /// A tab of the medium layout's side panel or of the compact layout's sheet.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -34,11 +41,11 @@ impl Tab {
 /// is open. Not saved: a page opened again starts with the view first.
 #[derive(Debug)]
 pub struct Sheets {
-    pub tab: Tab,
+    tab: Tab,
     /// The compact layout's sheet is open (it starts closed: the view first).
-    pub compact_open: bool,
+    compact_open: bool,
     /// The medium layout's side panel is open (it starts open).
-    pub side_open: bool,
+    side_open: bool,
     /// The topic's own panels last frame, to open a sheet that appears
     /// (`None` before the first frame).
     seen: Option<Vec<&'static str>>,
@@ -87,13 +94,13 @@ impl GfxApp {
     fn wide_panels(&mut self) -> f32 {
         let mut room = 0.0;
         if self.display.topic_list {
-            room += 170.0;
+            room += TOPIC_LIST_WIDTH;
         }
         if self.display.controls {
-            room += 320.0;
+            room += CONTROLS_WIDTH;
         }
         if self.practice_open && self.current_topic_mut().practises().is_some() {
-            room += 300.0;
+            room += PRACTICE_WIDTH;
         }
         room
     }
@@ -136,7 +143,7 @@ impl GfxApp {
             if self.display.topic_list {
                 let list = egui::Panel::left("topics")
                     .resizable(false)
-                    .exact_size(170.0)
+                    .exact_size(TOPIC_LIST_WIDTH)
                     .show(ui, |ui| self.topic_list_ui(ui));
                 self.panels_drawn.push(("topics", list.response.rect));
             }
@@ -145,75 +152,51 @@ impl GfxApp {
             self.sheet_ui(ui, layout);
         }
 
-        let render_state = self.render_state.clone();
-        let theme = self.theme;
-        let mut notices = std::mem::take(&mut self.notices);
         let walkthrough_part = self.walkthrough.part;
+        let (show_controls, practice_open) = (self.display.controls, self.practice_open);
         let mut start = None;
-        let mut practice_panel = None;
-        let central;
-        {
-            let practice_open = self.practice_open;
-            let practice = &mut self.practice;
-            let panels_drawn = &mut self.panels_drawn;
-            let topic = self
-                .topics
-                .get_mut(self.current)
-                .expect("`current` is only ever set to an index of the topic list")
-                .as_mut();
-            let mut cx = TopicContext {
-                render_state: render_state.as_ref(),
-                notices: &mut notices,
-                theme,
-                layout,
-            };
+        let mut drawn = Vec::new();
+        let central = self.with_topic(layout, |topic, practice, cx| {
             if layout == Layout::Wide {
-                if self.display.controls {
+                if show_controls {
                     let shown = egui::Panel::right("controls")
                         .resizable(true)
-                        .default_size(320.0)
+                        .default_size(CONTROLS_WIDTH)
                         .min_size(240.0)
                         .show(ui, |ui| {
-                            controls_ui(topic, ui, &mut cx, walkthrough_part, &mut start);
+                            controls_ui(topic, ui, cx, walkthrough_part, &mut start);
                         });
-                    panels_drawn.push(("controls", shown.response.rect));
+                    drawn.push(("controls", shown.response.rect));
                 }
-                if practice_open && let Some(view) = topic.practises() {
-                    let which = view.practice_topic();
-                    if let Some(panel) = practice.iter_mut().find(|p| p.topic() == which) {
-                        let shown = egui::Panel::right("practice")
-                            .resizable(true)
-                            .default_size(300.0)
-                            .min_size(240.0)
-                            .show(ui, |ui| {
-                                egui::ScrollArea::vertical()
-                                    .id_salt("practice scroll")
-                                    .show(ui, |ui| panel.ui(ui, view));
-                            });
-                        practice_panel = Some(shown.response.rect);
-                        panels_drawn.push(("practice", shown.response.rect));
-                    }
+                if practice_open && topic.practises().is_some() {
+                    let shown = egui::Panel::right("practice")
+                        .resizable(true)
+                        .default_size(PRACTICE_WIDTH)
+                        .min_size(240.0)
+                        .show(ui, |ui| practice_page(practice, topic, ui));
+                    drawn.push(("practice", shown.response.rect));
                 }
             }
-            central = egui::CentralPanel::no_frame()
-                .show(ui, |ui| {
-                    topic.central_ui(ui, &mut cx);
-                })
+            egui::CentralPanel::no_frame()
+                .show(ui, |ui| topic.central_ui(ui, cx))
                 .response
-                .rect;
-        }
-        if let Some(sheet) = self.sheet_drawn
-            && self.sheets.tab == Tab::Practice
-            && self.sheets.open(layout)
-        {
-            practice_panel = Some(sheet);
-        }
+                .rect
+        });
+        self.panels_drawn.extend(drawn);
+        // The practice panel: beside the view, or the sheet on its tab.
+        let practice_panel = self
+            .panels_drawn
+            .iter()
+            .find(|(name, _)| *name == "practice")
+            .map(|(_, at)| *at)
+            .or(self
+                .sheet_drawn
+                .filter(|_| self.sheets.tab == Tab::Practice && self.sheets.open(layout)));
         self.central = central;
         self.practice_panel = practice_panel;
         if let Some(part) = start.or(self.sheet_start.take()) {
             self.start_walkthrough(&ctx, part);
         }
-        self.notices = notices;
         self.overlays_ui(&ctx, central);
     }
 
@@ -359,41 +342,42 @@ impl GfxApp {
                 .show(ui, |ui| self.topic_list_ui(ui));
             return;
         }
-        let render_state = self.render_state.clone();
-        let mut notices = std::mem::take(&mut self.notices);
         let walkthrough_part = self.walkthrough.part;
-        let mut start = None;
-        {
-            let practice = &mut self.practice;
-            let topic = self
-                .topics
-                .get_mut(self.current)
-                .expect("`current` is only ever set to an index of the topic list")
-                .as_mut();
-            let mut cx = TopicContext {
-                render_state: render_state.as_ref(),
-                notices: &mut notices,
-                theme: self.theme,
-                layout,
-            };
+        self.sheet_start = self.with_topic(layout, |topic, practice, cx| {
+            let mut start = None;
             match tab {
                 Tab::Topics => {}
-                Tab::Controls => controls_ui(topic, ui, &mut cx, walkthrough_part, &mut start),
-                Tab::Practice => {
-                    if let Some(view) = topic.practises() {
-                        let which = view.practice_topic();
-                        if let Some(panel) = practice.iter_mut().find(|p| p.topic() == which) {
-                            egui::ScrollArea::vertical()
-                                .id_salt("practice scroll")
-                                .show(ui, |ui| panel.ui(ui, view));
-                        }
-                    }
-                }
-                Tab::Topic(name) => topic.sheet_ui(name, ui, &mut cx),
+                Tab::Controls => controls_ui(topic, ui, cx, walkthrough_part, &mut start),
+                Tab::Practice => practice_page(practice, topic, ui),
+                Tab::Topic(name) => topic.sheet_ui(name, ui, cx),
             }
-        }
+            start
+        });
+    }
+
+    /// Runs `draw` with the topic on screen, the practice panels and what
+    /// the shell lends a topic (the notices it adds kept).
+    fn with_topic<T>(
+        &mut self,
+        layout: Layout,
+        draw: impl FnOnce(&mut dyn Topic, &mut [PracticePanel], &mut TopicContext<'_>) -> T,
+    ) -> T {
+        let render_state = self.render_state.clone();
+        let mut notices = std::mem::take(&mut self.notices);
+        let mut cx = TopicContext {
+            render_state: render_state.as_ref(),
+            notices: &mut notices,
+            theme: self.theme,
+            layout,
+        };
+        let topic = self
+            .topics
+            .get_mut(self.current)
+            .expect("`current` is only ever set to an index of the topic list")
+            .as_mut();
+        let out = draw(topic, &mut self.practice, &mut cx);
         self.notices = notices;
-        self.sheet_start = start;
+        out
     }
 
     /// What floats over the frame: notices over the top of the view, the
@@ -457,6 +441,20 @@ impl GfxApp {
     /// The handles as drawn in the frame `ctx` is making (after its UI pass).
     pub fn handles_this_frame(&self, ctx: &egui::Context) -> Vec<(String, egui::Pos2)> {
         self.current_topic().handles(ctx.cumulative_frame_nr())
+    }
+}
+
+/// The practice panel of the topic on screen, scrolling (nothing for a
+/// topic without practice).
+fn practice_page(practice: &mut [PracticePanel], topic: &mut dyn Topic, ui: &mut egui::Ui) {
+    let Some(view) = topic.practises() else {
+        return;
+    };
+    let which = view.practice_topic();
+    if let Some(panel) = practice.iter_mut().find(|p| p.topic() == which) {
+        egui::ScrollArea::vertical()
+            .id_salt("practice scroll")
+            .show(ui, |ui| panel.ui(ui, view));
     }
 }
 

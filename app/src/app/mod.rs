@@ -657,14 +657,9 @@ impl GfxApp {
         };
         let notices = &mut self.notices;
         self.figure_export
-            .ui(ctx, &scene, &mut |result| match result {
-                Ok(message) => notices.info(message),
-                Err(message) => notices.error(message),
-            });
+            .ui(ctx, &scene, &mut |result| notices.report(result));
     }
 
-    /// In the browser: remember the page's address, and open a link that was
-    /// put into the address bar since the last frame.
     /// File > Export figure in the browser, with the scene on screen.
     #[cfg(target_arch = "wasm32")]
     fn page_figures_ui(&mut self, ctx: &egui::Context) {
@@ -679,10 +674,7 @@ impl GfxApp {
         };
         let notices = &mut self.notices;
         self.page_figures
-            .ui(ctx, &scene, &mut |result| match result {
-                Ok(message) => notices.info(message),
-                Err(message) => notices.error(message),
-            });
+            .ui(ctx, &scene, &mut |result| notices.report(result));
     }
 
     /// In the browser, before a frame: the links the page set through the
@@ -711,11 +703,14 @@ impl GfxApp {
             view: self.view_rect(),
             panels: self.panels(),
             handles: self.handles_this_frame(ctx),
-            css_per_point: crate::web::css_per_point(ctx),
+            // eframe lays the page out at this many CSS pixels a point.
+            css_per_point: ctx.zoom_factor(),
             score,
         });
     }
 
+    /// In the browser: remember the page's address, and open a link that was
+    /// put into the address bar since the last frame.
     #[cfg(target_arch = "wasm32")]
     fn follow_address(&mut self, ctx: &egui::Context, location: &eframe::Location) {
         if self.page_url.as_deref() != Some(location.url.as_str()) {

@@ -125,24 +125,6 @@ pub fn show_in_address(fragment: &str) {
     });
 }
 
-/// The page's canvas.
-fn canvas() -> Option<web_sys::HtmlCanvasElement> {
-    web_sys::window()?
-        .document()?
-        .get_element_by_id(CANVAS_ID)?
-        .dyn_into()
-        .ok()
-}
-
-/// The CSS pixels a point of the UI takes on the page now.
-pub fn css_per_point(ctx: &egui::Context) -> f32 {
-    let points = ctx.content_rect().width();
-    match canvas() {
-        Some(canvas) if points > 0.0 => canvas.client_width() as f32 / points,
-        _ => 1.0,
-    }
-}
-
 /// After each frame's UI pass (its painting follows in the same task): the
 /// page's `data-frames` counts the frames, and `data-first-frame-ms` and
 /// `data-last-frame-ms` say when the first and the latest were made, in

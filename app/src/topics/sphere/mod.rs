@@ -217,8 +217,7 @@ impl SphereTopic {
         match dialog.poll(ctx) {
             DialogPoll::Waiting => self.export = Some(dialog),
             DialogPoll::Closed => {}
-            DialogPoll::Done(Ok(message)) => notices.info(message),
-            DialogPoll::Done(Err(message)) => notices.error(message),
+            DialogPoll::Done(said) => notices.report(said),
         }
     }
 

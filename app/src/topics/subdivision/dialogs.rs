@@ -121,9 +121,6 @@ impl SubdivisionTopic {
                 rules.map(|rules| self.use_rules(&name, rules))
             }
         };
-        match message {
-            Ok(m) => notices.info(m),
-            Err(m) => notices.error(m),
-        }
+        notices.report(message);
     }
 }

@@ -409,7 +409,7 @@ fn diagram_ui(
             .filter(|d| *d > 0.0)
             .fold(f32::INFINITY, f32::min)
             / std::f32::consts::SQRT_2;
-        let hit = Rect::from_center_size(pos, Vec2::splat(reach.min(room).max(22.0_f32.min(room))));
+        let hit = Rect::from_center_size(pos, Vec2::splat(reach.min(room)));
         let response = ui
             .interact(hit, id, Sense::click_and_drag())
             .on_hover_text(format!(
