@@ -10,16 +10,21 @@
 
 use egui::{Color32, RichText};
 use gfxlab_core::practice::{
-    self, Difficulty, Field, Given, Grade, Kind, Question, Solution, Topic, Value,
+    self, Difficulty, Field, Given, Grade, Kind, Question, Solution, Topic, Value, Verdict,
 };
 
-use crate::state::practice::{SavedQuestion, Score, TopicPractice};
+use std::collections::{BTreeMap, BTreeSet};
+
+use crate::state::practice::{KindHistory, SavedQuestion, Score, TopicPractice};
 
 /// Green for a right field, red for a wrong one.
 const RIGHT: Color32 = Color32::from_rgb(90, 200, 110);
 /// The student's own answer where a view draws it beside the right one.
 pub const STUDENT: Color32 = Color32::from_rgb(255, 90, 220);
 const WRONG: Color32 = Color32::from_rgb(235, 100, 100);
+/// A field that is wrong against the working but follows from the
+/// student's own earlier values (follow-through).
+const FOLLOWS: Color32 = Color32::from_rgb(230, 180, 60);
 
 /// A topic whose view can pose a practice question.
 pub trait Practises {
@@ -62,6 +67,11 @@ struct Attempt {
     checks: u32,
     /// Counted as right in the score.
     counted_right: bool,
+    /// The marks counted in the score: the best check's before the working
+    /// was shown.
+    counted_marks: u32,
+    /// The mistakes already counted in the kind's record.
+    counted_mistakes: BTreeSet<&'static str>,
 }
 
 /// One exam topic's practice panel.
@@ -70,6 +80,8 @@ pub struct PracticePanel {
     difficulty: Difficulty,
     kind: Option<Kind>,
     score: Score,
+    /// Each kind's record, by [`Kind::id`].
+    history: BTreeMap<String, KindHistory>,
     attempt: Option<Attempt>,
     /// The seed field's text.
     seed_text: String,
@@ -91,6 +103,7 @@ impl PracticePanel {
             difficulty: Difficulty::from_id(&saved.difficulty).unwrap_or_default(),
             kind: saved.kind.as_deref().and_then(Kind::from_id),
             score: saved.score,
+            history: saved.history.clone(),
             attempt: None,
             seed_text: String::new(),
             seed_problem: None,
@@ -115,6 +128,7 @@ impl PracticePanel {
                 difficulty: a.difficulty.id().to_owned(),
                 seed: a.seed,
             }),
+            history: self.history.clone(),
         }
     }
 
@@ -187,6 +201,8 @@ impl PracticePanel {
             working_shown: false,
             checks: 0,
             counted_right: false,
+            counted_marks: 0,
+            counted_mistakes: BTreeSet::new(),
         });
         true
     }
@@ -205,18 +221,48 @@ impl PracticePanel {
         }
     }
 
-    /// Reads the student's fields (those that read) and grades them.
+    /// Each kind's record so far, by [`Kind::id`].
+    pub fn history(&self) -> &BTreeMap<String, KindHistory> {
+        &self.history
+    }
+
+    /// Counts a question of `kind` worth `out_of` marks as answered.
+    fn count_answered(score: &mut Score, history: &mut KindHistory, out_of: u32) {
+        score.answered += 1;
+        score.out_of += out_of;
+        history.answered += 1;
+        history.out_of += out_of;
+    }
+
+    /// Reads the student's fields (those that read) and grades them: the
+    /// score counts the question once, with the marks of its best check
+    /// before the working is shown, and the kind's record the mistakes
+    /// named.
     pub fn check(&mut self) {
         let Some(a) = &mut self.attempt else { return };
         let (answers, unreadable) = Self::read_inputs(a);
         a.unreadable = unreadable;
-        let grade = practice::grade(&a.solution, &answers);
+        let grade = practice::grade(&a.question, &a.solution, &answers);
         a.checks += 1;
+        let kind = a.question.kind();
+        let history = self.history.entry(kind.id().to_owned()).or_default();
         if a.checks == 1 && !a.working_shown {
-            self.score.answered += 1;
+            Self::count_answered(&mut self.score, history, kind.out_of());
+        }
+        if !a.working_shown {
+            let gained = grade.marks().saturating_sub(a.counted_marks);
+            self.score.marks += gained;
+            history.marks += gained;
+            a.counted_marks += gained;
+            for mistake in grade.mistakes() {
+                if a.counted_mistakes.insert(mistake) {
+                    *history.mistakes.entry(mistake.to_owned()).or_default() += 1;
+                }
+            }
         }
         if grade.correct && !a.working_shown && !a.counted_right {
             a.counted_right = true;
+            history.right += 1;
             self.score.right += 1;
             if a.checks == 1 && a.hints == 0 {
                 self.score.clean += 1;
@@ -264,7 +310,9 @@ impl PracticePanel {
         let Some(a) = &mut self.attempt else { return };
         if !a.working_shown && !a.counted_right {
             if a.checks == 0 {
-                self.score.answered += 1;
+                let kind = a.question.kind();
+                let history = self.history.entry(kind.id().to_owned()).or_default();
+                Self::count_answered(&mut self.score, history, kind.out_of());
             }
             self.score.streak = 0;
         }
@@ -273,9 +321,11 @@ impl PracticePanel {
         view.show_attempt(Some(&answers));
     }
 
-    /// Clears the score (not the question on screen).
+    /// Clears the score and each kind's record (not the question on
+    /// screen).
     pub fn reset_score(&mut self) {
         self.score = Score::default();
+        self.history.clear();
     }
 
     /// The panel. `view` is the topic on screen.
@@ -287,16 +337,27 @@ impl PracticePanel {
         let s = self.score;
         ui.horizontal_wrapped(|ui| {
             ui.label(format!(
-                "Score {} of {} \u{b7} clean {} \u{b7} streak {} (best {})",
-                s.right, s.answered, s.clean, s.streak, s.best_streak
+                "Score {} of {} \u{b7} {} of {} marks ({}) \u{b7} clean {} \u{b7} streak {} (best {})",
+                s.right,
+                s.answered,
+                s.marks,
+                s.out_of,
+                percent(s.marks, s.out_of),
+                s.clean,
+                s.streak,
+                s.best_streak
             ));
             if crate::widgets::small_button(ui, "Reset score")
-                .on_hover_text("Start counting again; the question on screen stays")
+                .on_hover_text(
+                    "Start counting again (the score and each kind's record); the question on \
+                     screen stays",
+                )
                 .clicked()
             {
                 self.reset_score();
             }
         });
+        self.history_ui(ui);
         ui.separator();
         self.choice_ui(ui, view);
         ui.separator();
@@ -309,6 +370,46 @@ impl PracticePanel {
                  where there is no value) and press Check.",
             );
         }
+    }
+
+    /// Each kind's record: answered, right, marks, and the mistakes that
+    /// came up most (folded away until opened).
+    fn history_ui(&self, ui: &mut egui::Ui) {
+        if self.history.is_empty() {
+            return;
+        }
+        egui::CollapsingHeader::new("By kind")
+            .id_salt(("practice history", self.topic.id()))
+            .show(ui, |ui| {
+                for kind in self.topic.kinds() {
+                    let Some(h) = self.history.get(kind.id()) else {
+                        continue;
+                    };
+                    ui.label(RichText::new(kind.title()).strong());
+                    ui.label(format!(
+                        "{} answered, {} right, {} of {} marks ({})",
+                        h.answered,
+                        h.right,
+                        h.marks,
+                        h.out_of,
+                        percent(h.marks, h.out_of)
+                    ));
+                    let mut mistakes: Vec<(&String, &u32)> = h.mistakes.iter().collect();
+                    mistakes.sort_by(|a, b| b.1.cmp(a.1).then(a.0.cmp(b.0)));
+                    if !mistakes.is_empty() {
+                        let listed: Vec<String> = mistakes
+                            .iter()
+                            .take(3)
+                            .map(|(id, n)| format!("{id} \u{d7}{n}"))
+                            .collect();
+                        ui.label(
+                            RichText::new(format!("Most common: {}", listed.join(", ")))
+                                .small()
+                                .color(WRONG),
+                        );
+                    }
+                }
+            });
     }
 
     /// Difficulty, kind, seed and New question.
@@ -371,7 +472,14 @@ impl PracticePanel {
     /// The question, the fields, Check / Hint / Show working and the working.
     fn question_ui(&mut self, ui: &mut egui::Ui, view: &mut dyn Practises) {
         let Some(a) = &mut self.attempt else { return };
-        ui.label(RichText::new(a.question.kind().title()).strong());
+        ui.label(
+            RichText::new(format!(
+                "{} ({} marks)",
+                a.question.kind().title(),
+                a.question.kind().out_of()
+            ))
+            .strong(),
+        );
         ui.label(a.question.prompt());
         ui.add_space(4.0);
         let fields = a.question.kind().fields();
@@ -398,20 +506,30 @@ impl PracticePanel {
                     (Some(_), _) => {
                         ui.colored_label(WRONG, "unreadable");
                     }
-                    (None, Some(m)) if m.correct => {
-                        ui.colored_label(RIGHT, "right");
-                    }
-                    (None, Some(m)) if m.given.is_none() => {
-                        ui.colored_label(WRONG, "not answered");
-                    }
-                    (None, Some(_)) => {
-                        ui.colored_label(WRONG, "wrong");
+                    (None, Some(m)) => {
+                        let (colour, word) = match m.verdict {
+                            Verdict::Right => (RIGHT, "right"),
+                            Verdict::Follows => (FOLLOWS, "ft"),
+                            Verdict::Wrong => (WRONG, "wrong"),
+                            Verdict::Missing => (WRONG, "not answered"),
+                        };
+                        ui.colored_label(colour, format!("{word} {}/{}", m.marks, m.out_of()))
+                            .on_hover_text(verdict_help(m.verdict));
                     }
                     (None, None) => {}
                 }
             });
             if let Some(problem) = problem {
                 ui.label(RichText::new(problem).small().color(WRONG));
+            } else if let Some(m) = mark
+                && let Some(feedback) = &m.feedback
+            {
+                let named = m.mistake.map_or(String::new(), |id| format!(" ({id})"));
+                ui.label(
+                    RichText::new(format!("{feedback}{named}"))
+                        .small()
+                        .color(WRONG),
+                );
             }
         }
         let steps = a.solution.steps.len();
@@ -457,10 +575,32 @@ impl PracticePanel {
         let Some(a) = &self.attempt else { return };
         if let Some(grade) = &a.grade {
             let right = grade.fields.iter().filter(|f| f.correct).count();
+            let marks = format!(
+                "{} of {} marks ({})",
+                grade.marks(),
+                grade.out_of(),
+                percent(grade.marks(), grade.out_of())
+            );
             if grade.correct {
-                ui.colored_label(RIGHT, RichText::new("All right.").strong());
+                ui.colored_label(
+                    RIGHT,
+                    RichText::new(format!("All right: {marks}.")).strong(),
+                );
             } else {
-                ui.colored_label(WRONG, format!("{right} of {} right.", grade.fields.len()));
+                let follows = grade
+                    .fields
+                    .iter()
+                    .filter(|f| f.verdict == Verdict::Follows)
+                    .count();
+                let ft = if follows > 0 {
+                    format!(" and {follows} follow-through (ft)")
+                } else {
+                    String::new()
+                };
+                ui.colored_label(
+                    WRONG,
+                    format!("{right} of {} right{ft}: {marks}.", grade.fields.len()),
+                );
                 if let Some(step) = &grade.first_wrong_step {
                     ui.label(RichText::new(format!("First wrong step: {step}")).color(WRONG));
                 }
@@ -490,9 +630,16 @@ impl PracticePanel {
                 .solution
                 .answer
                 .iter()
-                .map(|(f, v)| format!("{} = {}", f.name, v.text()))
+                .map(|(f, v)| format!("{} = {} [{}]", f.name, v.text(), f.marks))
                 .collect();
             ui.label(RichText::new(format!("Answer: {}", answer.join("; "))).strong());
+            ui.label(
+                RichText::new(
+                    "[n]: the marks a field is worth; ft: follow-through on your own values",
+                )
+                .small()
+                .weak(),
+            );
         }
         ui.label(
             RichText::new(format!(
@@ -504,6 +651,32 @@ impl PracticePanel {
             .small()
             .weak(),
         );
+    }
+}
+
+/// `marks` of `out_of` as a whole percentage: "85 %" ("no marks" yet).
+fn percent(marks: u32, out_of: u32) -> String {
+    if out_of == 0 {
+        return "no marks yet".to_owned();
+    }
+    format!(
+        "{} %",
+        (f64::from(marks) * 100.0 / f64::from(out_of)).round()
+    )
+}
+
+/// What a field's verdict means, for its hover.
+fn verdict_help(verdict: Verdict) -> &'static str {
+    match verdict {
+        Verdict::Right => "Agrees with the working: the field's marks",
+        Verdict::Follows => {
+            "Follow-through: not the working's value, but what the working gives from your own \
+             earlier answers, so it earns its marks"
+        }
+        Verdict::Wrong => {
+            "Neither the working's value nor one that follows from your earlier answers"
+        }
+        Verdict::Missing => "Not answered",
     }
 }
 

@@ -435,7 +435,9 @@ fn num(x: f32) -> String {
     }
 }
 
-fn escape(text: &str) -> String {
+/// `text` with `&`, `<`, `>` and `"` as entities, for XML and HTML text and
+/// attribute values.
+pub fn escape(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     for c in text.chars() {
         match c {

@@ -182,10 +182,31 @@ fn grading_marks_each_field_and_names_the_first_wrong_step() {
     assert_eq!(fields["b"]["given"], json!(b / 2.0 + 1.0));
     let step = results[1]["first_wrong_step"].as_str().unwrap();
     assert!(step.starts_with("b = 2(E − C)·D: you have "), "{step}");
+    // The later fields are the working's, so nothing follows from the b.
     assert!(
-        step.ends_with("everything after it follows from it"),
+        step.ends_with(&format!("the working gives {}", fmt(b))),
         "{step}"
     );
+    // The marks: each field and result, and in all (ray.solve is worth 13;
+    // b's 2 marks are lost).
+    assert_eq!(
+        (graded["marks"].as_u64(), graded["out_of"].as_u64()),
+        (Some(24), Some(26))
+    );
+    assert_eq!(
+        (results[1]["marks"].as_u64(), results[1]["out_of"].as_u64()),
+        (Some(11), Some(13))
+    );
+    assert_eq!(fields["b"]["verdict"], "wrong");
+    assert_eq!(
+        (
+            fields["b"]["marks"].as_u64(),
+            fields["b"]["out_of"].as_u64()
+        ),
+        (Some(0), Some(2))
+    );
+    assert_eq!(fields["a"]["verdict"], "right");
+    assert_eq!(fields["a"]["marks"], 1);
 
     // Without --json: a report a student reads.
     let output = run(&["practice", "grade", "--questions", &q, "--answers", &a]);
@@ -193,7 +214,75 @@ fn grading_marks_each_field_and_names_the_first_wrong_step() {
     assert!(output.status.success());
     assert!(text.contains("q2 (ray.solve): wrong"), "{text}");
     assert!(text.contains("First wrong step: b = 2(E − C)·D"), "{text}");
-    assert!(text.trim_end().ends_with("Score: 1 of 2"), "{text}");
+    assert!(
+        text.trim_end()
+            .ends_with("Score: 1 of 2 right; 24 of 26 marks (92 %)"),
+        "{text}"
+    );
+}
+
+/// A number as the working writes it, for the whole and half numbers of
+/// the exam's draws.
+fn fmt(x: f64) -> String {
+    let text = if x.fract() == 0.0 {
+        format!("{x:.0}")
+    } else {
+        format!("{x}")
+    };
+    text.replace('-', "\u{2212}")
+}
+
+#[test]
+fn grading_gives_follow_through_and_names_the_mistake() {
+    // E = (0, 0, −8), D = (0, 0, 1), C = 0, r = 7: b = −16. A student who
+    // drops the 2 (b = −8) and works on from it: the discriminant 4, the
+    // roots 3 and 5 and the point (0, 0, −5) follow.
+    let q = write(
+        "ft-questions.json",
+        &json!({"questions": [{"id": "q1", "kind": "ray.solve", "given": {
+            "eye": [0, 0, -8], "dir": [0, 0, 1], "center": [0, 0, 0], "radius": 7}}]}),
+    );
+    let a = write(
+        "ft-answers.json",
+        &json!({"answers": {"q1": {"a": 1, "b": -8, "c": 15, "discriminant": 4, "t1": 3,
+            "t2": 5, "case": "outside", "point": [0, 0, -5], "normal": [0, 0, -1]}}}),
+    );
+    let graded = json_of(&[
+        "practice",
+        "grade",
+        "--questions",
+        &q,
+        "--answers",
+        &a,
+        "--json",
+    ]);
+    let fields = &graded["results"][0]["fields"];
+    for (name, verdict) in [
+        ("b", "wrong"),
+        ("discriminant", "follows"),
+        ("t1", "follows"),
+        ("t2", "follows"),
+        ("point", "follows"),
+        ("normal", "right"),
+    ] {
+        assert_eq!(fields[name]["verdict"], verdict, "{name}");
+    }
+    assert_eq!(fields["b"]["mistake"], "ray.b_factor");
+    assert!(
+        fields["b"]["feedback"]
+            .as_str()
+            .unwrap()
+            .contains("2(E − C)·D")
+    );
+    assert_eq!(fields["point"]["marks"], 2);
+    assert_eq!(
+        (graded["marks"].as_u64(), graded["out_of"].as_u64()),
+        (Some(11), Some(13))
+    );
+    let output = run(&["practice", "grade", "--questions", &q, "--answers", &a]);
+    let text = String::from_utf8_lossy(&output.stdout);
+    assert!(text.contains("t1             ft      1/1"), "{text}");
+    assert!(text.contains("[ray.b_factor]"), "{text}");
 }
 
 #[test]
@@ -323,4 +412,100 @@ fn the_worksheet_puts_the_worked_answers_on_a_page_of_their_own() {
     for line in text.lines() {
         assert!(line.chars().count() <= 78, "too long: {line}");
     }
+}
+
+/// The labels of an SVG's text elements.
+fn svg_texts(svg: &str) -> Vec<String> {
+    let mut texts = Vec::new();
+    let mut rest = svg;
+    while let Some(start) = rest.find("<text") {
+        let after = &rest[start..];
+        let open_end = after.find('>').expect("a text element's tag ends") + 1;
+        let close = after.find("</text>").expect("a text element is closed");
+        texts.push(after[open_end..close].to_owned());
+        rest = &after[close..];
+    }
+    texts
+}
+
+#[test]
+fn the_html_sheet_has_each_question_its_figure_and_the_worked_answers_after() {
+    let path = std::env::temp_dir().join(format!("gfxlab-sheet-{}.html", std::process::id()));
+    let out = path.to_str().unwrap();
+    let output = run(&[
+        "practice", "--topic", "ray", "--seed", "3", "--count", "3", "--format", "html", "--out",
+        out,
+    ]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let html = std::fs::read_to_string(&path).unwrap();
+    std::fs::remove_file(&path).unwrap();
+    assert!(html.starts_with("<!DOCTYPE html>"));
+    assert_eq!(html.matches("<section class=\"question\">").count(), 3);
+    assert_eq!(html.matches("<figure><svg").count(), 3);
+    assert_eq!(
+        html.matches("[13 marks]").count(),
+        6,
+        "each question and its worked answer"
+    );
+    // The answers come after every question, from a page of their own.
+    let answers = html.find("<section class=\"answers\">").unwrap();
+    assert!(html.rfind("<section class=\"question\">").unwrap() < answers);
+    assert!(html.contains(".answers { break-before: page;"));
+    // The questions are the JSON's, and each worked answer gives its values.
+    let questions = json_of(&[
+        "practice", "--topic", "ray", "--seed", "3", "--count", "3", "--json",
+    ]);
+    for q in questions["questions"].as_array().unwrap() {
+        let prompt = q["prompt"].as_str().unwrap().replace('"', "&quot;");
+        assert!(html[..answers].contains(&prompt), "{prompt}");
+    }
+    // The figure hides what the question asks, as the practice panel does:
+    // the same scene drawn by `gfxlab figure` labels the roots, the sheet's
+    // does not.
+    let figure = html[..answers].split("<figure>").nth(1).unwrap();
+    let figure = &figure[..figure.find("</figure>").unwrap()];
+    let labels = svg_texts(figure);
+    assert!(labels.iter().any(|t| t == "E + D"), "{labels:?}");
+    let given = &questions["questions"][0]["given"];
+    let v = |key: &str| {
+        let p = given[key].as_array().unwrap();
+        format!("{},{},{}", p[0], p[1], p[2])
+    };
+    let svg_path = std::env::temp_dir().join(format!("gfxlab-sheet-{}.svg", std::process::id()));
+    let output = run(&[
+        "figure",
+        "--topic",
+        "ray",
+        "--eye",
+        &v("eye"),
+        "--dir",
+        &v("dir"),
+        "--center",
+        &v("center"),
+        "--radius",
+        &given["radius"].to_string(),
+        "--diagram",
+        "section",
+        "--out",
+        svg_path.to_str().unwrap(),
+    ]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let shown = svg_texts(&std::fs::read_to_string(&svg_path).unwrap());
+    std::fs::remove_file(&svg_path).unwrap();
+    let answer_labels = |labels: &[String]| {
+        labels
+            .iter()
+            .filter(|t| t.starts_with("t1") || t.starts_with("t2") || t.starts_with("N ="))
+            .count()
+    };
+    assert!(answer_labels(&shown) > 0, "{shown:?}");
+    assert_eq!(answer_labels(&labels), 0, "{labels:?}");
 }

@@ -406,3 +406,86 @@ fn subdivision_spectrum_practice() {
         region,
     );
 }
+
+/// Marking as an examiner: with b = 4 for 8 (the 2 of b dropped) and the
+/// discriminant worked from that 4, the panel marks b wrong and names the
+/// mistake, the discriminant "ft" with its mark, and the score counts 11 of
+/// 13 marks; a second check with b mended raises the question's marks to
+/// 13 without counting the mistake twice; the kind's record keeps it until
+/// Reset score.
+#[test]
+fn the_panel_marks_follow_through_and_names_the_mistake() {
+    let mut harness = harness_on("ray");
+    // Seed 7: a = 6, b = 8, c = 47, b² − 4ac = −1064, a miss.
+    pose(&mut harness, Kind::RaySolve, 7);
+    let mut answers = typed_answers(&mut harness);
+    assert_eq!(answers[..4], ["6", "8", "47", "\u{2212}1064"]);
+    answers[1] = "4".to_owned();
+    // 4² − 4·6·47 = −1112.
+    answers[3] = "-1112".to_owned();
+    type_in(&mut harness, &answers);
+    check(&mut harness);
+    assert!(
+        harness.query_by_label("ft 1/1").is_some(),
+        "the discriminant follows"
+    );
+    assert!(harness.query_by_label("wrong 0/2").is_some(), "b is wrong");
+    assert!(
+        harness
+            .query_by_label_contains("so b is twice (E \u{2212} C)\u{b7}D. (ray.b_factor)")
+            .is_some(),
+        "the mistake is named with its feedback"
+    );
+    assert!(
+        harness
+            .query_by_label_contains(
+                "7 of 9 right and 1 follow-through (ft): 11 of 13 marks (85 %)."
+            )
+            .is_some()
+    );
+    let region = gfxlab_tests::practice_region(&harness);
+    gfxlab_tests::snapshot_region(&mut harness, "practice_ray_follow_through", region);
+    let record = |harness: &mut Harness<'static, GfxApp>| {
+        harness
+            .state_mut()
+            .with_practice(|panel, _| {
+                (
+                    panel.score(),
+                    panel
+                        .history()
+                        .get("ray.solve")
+                        .cloned()
+                        .unwrap_or_default(),
+                )
+            })
+            .expect("practice")
+    };
+    let (score, history) = record(&mut harness);
+    assert_eq!((score.answered, score.marks, score.out_of), (1, 11, 13));
+    assert_eq!(
+        (history.answered, history.marks, history.out_of),
+        (1, 11, 13)
+    );
+    assert_eq!(history.mistakes.get("ray.b_factor"), Some(&1));
+
+    // Mended: all right, 13 marks, the mistake counted once.
+    answers[1] = "8".to_owned();
+    answers[3] = "-1064".to_owned();
+    type_in(&mut harness, &answers);
+    check(&mut harness);
+    let (score, history) = record(&mut harness);
+    assert_eq!(
+        (score.answered, score.right, score.marks, score.out_of),
+        (1, 1, 13, 13)
+    );
+    assert_eq!((history.right, history.marks), (1, 13));
+    assert_eq!(history.mistakes.get("ray.b_factor"), Some(&1));
+    // Saved with the app, and cleared with the score.
+    let saved = harness.state().state().practice.ray.clone();
+    assert_eq!(saved.history.get("ray.solve"), Some(&history));
+    assert_eq!(saved.score.marks, 13);
+    harness.get_by_label("Reset score").click();
+    harness.run();
+    let (score, history) = record(&mut harness);
+    assert_eq!((score.marks, score.out_of, history.answered), (0, 0, 0));
+}

@@ -839,6 +839,8 @@ mod tests {
             clean: 2,
             streak: 1,
             best_streak: 2,
+            marks: 41,
+            out_of: 52,
         };
         practice.sphere.difficulty = "harder".to_owned();
         practice.sphere.kind = Some("sphere.uv".to_owned());

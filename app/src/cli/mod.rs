@@ -13,6 +13,7 @@ mod info;
 mod practice;
 mod ray;
 mod screenshot;
+mod sheet;
 mod sphere;
 mod stencil;
 mod subdivide;

@@ -48,9 +48,19 @@ pub struct PracticeArgs {
     /// How many questions (1 … 1000).
     #[arg(long, default_value_t = 5)]
     pub count: usize,
-    /// Print `{"seed", "questions": [...]}` instead of a worksheet.
+    /// Print `{"seed", "questions": [...]}` instead of a worksheet (the
+    /// same as `--format json`).
     #[arg(long)]
     pub json: bool,
+    /// text: a worksheet to read (the default); json: as --json; html: a
+    /// problem sheet to print, each question with a figure of its scene
+    /// where the topic draws one, and the worked answers with their marks
+    /// from a new page.
+    #[arg(long, value_parser = ["text", "json", "html"], default_value = "text")]
+    pub format: String,
+    /// Write to this file instead of printing.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
 }
 
 #[derive(clap::Subcommand, Debug)]
@@ -98,13 +108,19 @@ pub fn practice(args: &PracticeArgs) -> Result<(), Failure> {
         .unwrap_or_else(|| crate::practice::seed_from_clock(0));
     let questions = practice::generate(topic, kind, difficulty, seed, args.count)
         .map_err(|e| Failure::input(format!("--kind: {}", e.message)))?;
-    let text = if args.json {
-        let json =
-            questions_to_json(seed, &questions).map_err(|e| Failure::other(e.to_string()))?;
-        pretty(&json)?
-    } else {
-        worksheet(topic, difficulty, seed, &questions)?
+    let text = match (args.json, args.format.as_str()) {
+        (true, _) | (false, "json") => {
+            let json =
+                questions_to_json(seed, &questions).map_err(|e| Failure::other(e.to_string()))?;
+            pretty(&json)?
+        }
+        (false, "html") => super::sheet::html_sheet(topic, difficulty, seed, &questions)?,
+        _ => worksheet(topic, difficulty, seed, &questions)?,
     };
+    if let Some(path) = &args.out {
+        return crate::files::write_atomically(path, text.as_bytes())
+            .map_err(|e| Failure::input(format!("could not write {}: {e}", path.display())));
+    }
     print(&text);
     Ok(())
 }
@@ -133,10 +149,21 @@ fn worksheet(
         difficulty.id()
     );
     for (i, q) in questions.iter().enumerate() {
-        let _ = writeln!(out, "{}. {} ({})", i + 1, q.kind().title(), q.id);
+        let _ = writeln!(
+            out,
+            "{}. {} ({}) [{} marks]",
+            i + 1,
+            q.kind().title(),
+            q.id,
+            q.kind().out_of()
+        );
         let _ = writeln!(out, "{}\n", textwrap::fill(&q.prompt(), WIDTH));
         for field in q.kind().fields() {
-            let _ = writeln!(out, "   {:<34} ____________________", field.label);
+            let _ = writeln!(
+                out,
+                "   {:<34} ____________________ [{}]",
+                field.label, field.marks
+            );
         }
         out.push('\n');
     }
@@ -158,7 +185,7 @@ fn worksheet(
         let answer: Vec<String> = solution
             .answer
             .iter()
-            .map(|(field, value)| format!("{} = {}", field.name, value.text()))
+            .map(|(field, value)| format!("{} = {} [{}]", field.name, value.text(), field.marks))
             .collect();
         let _ = writeln!(
             out,
@@ -217,7 +244,7 @@ fn grade_files(args: &GradeArgs) -> Result<(), Failure> {
     }
     let mut results = Vec::with_capacity(questions.len());
     let mut report = String::new();
-    let mut score = 0;
+    let (mut score, mut marks, mut out_of) = (0, 0, 0);
     for q in &questions {
         let given = match answers.get(&q.id) {
             Some(json) => answers_from_json(q.kind(), json).map_err(|e| {
@@ -231,48 +258,91 @@ fn grade_files(args: &GradeArgs) -> Result<(), Failure> {
         let solution = q
             .solve()
             .map_err(|e| Failure::input(format!("{}: {}: {e}", args.questions.display(), q.id)))?;
-        let grade = practice::grade(&solution, &given);
+        let grade = practice::grade(q, &solution, &given);
         if grade.correct {
             score += 1;
         }
+        marks += grade.marks();
+        out_of += grade.out_of();
         results.push(grade.to_json(&q.id));
+        report_grade(&mut report, q, &grade);
+    }
+    let total = questions.len();
+    let text = if args.json {
+        pretty(&json!({
+            "score": score, "total": total, "marks": marks, "out_of": out_of, "results": results,
+        }))?
+    } else {
+        format!(
+            "{report}Score: {score} of {total} right; {marks} of {out_of} marks ({})",
+            percent(marks, out_of)
+        )
+    };
+    print(&text);
+    Ok(())
+}
+
+/// `marks` of `out_of` as a whole percentage: "85 %".
+fn percent(marks: u32, out_of: u32) -> String {
+    if out_of == 0 {
+        return "no marks".to_owned();
+    }
+    format!(
+        "{} %",
+        (f64::from(marks) * 100.0 / f64::from(out_of)).round()
+    )
+}
+
+/// One question's lines of the report: its marks, each field's verdict
+/// and marks (ft for follow-through), the mistake recognised and the
+/// first wrong step.
+fn report_grade(report: &mut String, q: &Question, grade: &practice::Grade) {
+    let _ = writeln!(
+        report,
+        "{} ({}): {}, {} of {} marks",
+        q.id,
+        q.kind().id(),
+        if grade.correct { "right" } else { "wrong" },
+        grade.marks(),
+        grade.out_of()
+    );
+    for f in &grade.fields {
+        let given = f
+            .given
+            .as_ref()
+            .map_or("not answered".to_owned(), practice::Value::text);
+        let verdict = match f.verdict {
+            practice::Verdict::Follows => "ft",
+            other => other.id(),
+        };
         let _ = writeln!(
             report,
-            "{} ({}): {}",
-            q.id,
-            q.kind().id(),
-            if grade.correct { "right" } else { "wrong" }
+            "   {:<14} {verdict:<7} {}/{}  you: {given}; the working: {}",
+            f.field.name,
+            f.marks,
+            f.out_of(),
+            f.expected.text()
         );
-        for f in &grade.fields {
-            let given = f
-                .given
-                .as_ref()
-                .map_or("not answered".to_owned(), practice::Value::text);
-            let mark = if f.correct { "right" } else { "wrong" };
-            let _ = writeln!(
-                report,
-                "   {:<14} {mark:<6} you: {given}; the working: {}",
-                f.field.name,
-                f.expected.text()
-            );
-        }
-        if let Some(step) = &grade.first_wrong_step {
+        if let Some(feedback) = &f.feedback {
+            let named = f.mistake.map_or(String::new(), |m| format!("[{m}] "));
             let _ = writeln!(
                 report,
                 "{}",
                 textwrap::fill(
-                    &format!("   First wrong step: {step}"),
+                    &format!("      {named}{feedback}"),
                     textwrap::Options::new(WIDTH).subsequent_indent("      ")
                 )
             );
         }
     }
-    let total = questions.len();
-    let text = if args.json {
-        pretty(&json!({"score": score, "total": total, "results": results}))?
-    } else {
-        format!("{report}Score: {score} of {total}")
-    };
-    print(&text);
-    Ok(())
+    if let Some(step) = &grade.first_wrong_step {
+        let _ = writeln!(
+            report,
+            "{}",
+            textwrap::fill(
+                &format!("   First wrong step: {step}"),
+                textwrap::Options::new(WIDTH).subsequent_indent("      ")
+            )
+        );
+    }
 }

@@ -1,9 +1,12 @@
-//! What practice mode saves: each exam topic's score and streak, its chosen
+//! What practice mode saves: each exam topic's score (questions and marks)
+//! and streak, each kind's record of marks and mistakes, its chosen
 //! difficulty and kind, and the question on screen (by its seed, from which
 //! it is drawn again). Not part of any link: a link reproduces a scene, not a
 //! student's record.
 
-use gfxlab_core::practice::{Difficulty, Kind, Topic};
+use std::collections::BTreeMap;
+
+use gfxlab_core::practice::{Difficulty, Kind, Topic, marking::MISTAKE_IDS};
 
 /// A running score of one topic's questions.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -19,6 +22,28 @@ pub struct Score {
     pub streak: u32,
     /// The longest streak so far.
     pub best_streak: u32,
+    /// Marks earned: each question's best check before its working was
+    /// shown, by its kind's mark scheme.
+    pub marks: u32,
+    /// Marks the questions answered were worth.
+    pub out_of: u32,
+}
+
+/// What one kind of question has come to so far: for the panel's "by
+/// kind", which kinds go well and which mistakes come up most.
+#[derive(Clone, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct KindHistory {
+    /// Questions of the kind answered.
+    pub answered: u32,
+    /// Of them, answered all right.
+    pub right: u32,
+    /// Marks earned and the marks they were worth.
+    pub marks: u32,
+    pub out_of: u32,
+    /// How many questions each mistake (by its id, such as `ray.b_sign`)
+    /// was named in.
+    pub mistakes: BTreeMap<String, u32>,
 }
 
 /// A question by what draws it again.
@@ -44,6 +69,8 @@ pub struct TopicPractice {
     pub kind: Option<String>,
     /// The question on screen.
     pub question: Option<SavedQuestion>,
+    /// Each kind's record (by [`Kind::id`]), cleared with the score.
+    pub history: BTreeMap<String, KindHistory>,
 }
 
 impl Default for TopicPractice {
@@ -53,6 +80,7 @@ impl Default for TopicPractice {
             difficulty: Difficulty::Exam.id().to_owned(),
             kind: None,
             question: None,
+            history: BTreeMap::new(),
         }
     }
 }
@@ -77,6 +105,16 @@ impl TopicPractice {
         if let Some(q) = &self.question {
             kind_of_topic(&q.kind)?;
             difficulty(&q.difficulty)?;
+        }
+        for (kind, history) in &self.history {
+            kind_of_topic(kind)?;
+            if let Some(id) = history
+                .mistakes
+                .keys()
+                .find(|id| !MISTAKE_IDS.contains(&id.as_str()))
+            {
+                return Err(format!("there is no mistake called {id}"));
+            }
         }
         Ok(())
     }

@@ -111,6 +111,8 @@ pub fn publish(frame: Frame<'_>) {
                 "right": score.right,
                 "clean": score.clean,
                 "streak": score.streak,
+                "marks": score.marks,
+                "out_of": score.out_of,
             })
             .to_string(),
             None => "null".to_owned(),
@@ -164,9 +166,10 @@ pub fn embed_handles() -> String {
     ON_SCREEN.with_borrow(|s| s.handles.clone())
 }
 
-/// `score()`: `{topic, answered, right, clean, streak}`, the practice
-/// score of the topic on screen (questions checked, all right, right at the
-/// first check with no hint, right in a row); `null` for a topic without
+/// `score()`: `{topic, answered, right, clean, streak, marks, out_of}`,
+/// the practice score of the topic on screen (questions checked, all
+/// right, right at the first check with no hint, right in a row, the marks
+/// earned of those the questions were worth); `null` for a topic without
 /// practice.
 #[wasm_bindgen]
 pub fn embed_score() -> String {

@@ -13,11 +13,13 @@
 //!
 //! * [`generate`] — questions from a seed (`ChaCha8`, the same on every
 //!   machine).
-//! * [`grade`] — each field right or wrong against the working, and the
-//!   first step of the working that went wrong.
+//! * [`grade`] — each field right, follow-through, wrong (naming the
+//!   common mistake it matches) or missing, its marks, and the first step
+//!   of the working that went wrong ([`marking`]).
 //! * [`value`] — how answers are written, read and compared (decimals or
 //!   fractions; 1e-6 relative, at least 1e-9 absolute).
 
+pub mod marking;
 pub mod value;
 
 use glam::DVec3;
@@ -28,6 +30,7 @@ use serde_json::{Map, Value as Json, json};
 
 use crate::ray_sphere::RaySphereQuery;
 use crate::tessellation::Base;
+pub use marking::{Anticipated, FieldGrade, Grade, Verdict, grade};
 pub use value::{Shape, Value};
 
 /// The random generator every draw uses: `ChaCha8` gives the same numbers for
@@ -110,6 +113,8 @@ pub struct Field {
     pub shape: Shape,
     /// What it is, for a label: "the discriminant b² − 4ac".
     pub label: &'static str,
+    /// What it is worth in the kind's mark scheme.
+    pub marks: u32,
 }
 
 /// A kind of question.
@@ -201,6 +206,11 @@ impl Kind {
             Kind::EvWeights => crate::subdivision::practice::WEIGHT_FIELDS,
             Kind::Spectrum => crate::subdivision::practice::SPECTRUM_FIELDS,
         }
+    }
+
+    /// The marks a question of the kind is worth: its fields' marks.
+    pub fn out_of(self) -> u32 {
+        self.fields().iter().map(|f| f.marks).sum()
     }
 
     /// The field called `name`.
@@ -580,8 +590,8 @@ impl Question {
     }
 
     /// The question as the command line prints it: `id`, `topic`, `kind`,
-    /// `prompt`, `given`, `answer` and `steps` (each `text`, `value`,
-    /// `formula`).
+    /// `prompt`, `given`, `answer`, `steps` (each `text`, `value`,
+    /// `formula`), and the mark scheme: `marks` (field: marks) and `out_of`.
     pub fn to_json(&self) -> Result<Json, PracticeError> {
         let solution = self.solve()?;
         let answer: Map<String, Json> = solution
@@ -594,6 +604,12 @@ impl Question {
             .iter()
             .map(|s| json!({"text": s.text, "value": s.value.to_json(), "formula": s.formula}))
             .collect();
+        let marks: Map<String, Json> = self
+            .kind()
+            .fields()
+            .iter()
+            .map(|f| (f.name.to_owned(), Json::from(f.marks)))
+            .collect();
         Ok(json!({
             "id": self.id,
             "topic": self.kind().topic().id(),
@@ -602,20 +618,25 @@ impl Question {
             "given": self.given.to_json(),
             "answer": answer,
             "steps": steps,
+            "marks": marks,
+            "out_of": self.kind().out_of(),
         }))
     }
 
     /// Reads one question of a questions file: `id`, `kind` and `given` are
     /// needed; `topic`, `prompt`, `answer` and `steps` may be there and are
-    /// not trusted (the answer is always worked out again). Any other field
+    /// not trusted (the answer is always worked out again), nor are `marks`
+    /// and `out_of` (the kind's mark scheme is). Any other field
     /// is refused.
     pub fn from_json(json: &Json) -> Result<Question, PracticeError> {
         let object = json
             .as_object()
             .ok_or_else(|| PracticeError::new("", "is not a JSON object"))?;
         for key in object.keys() {
-            if !["id", "topic", "kind", "prompt", "given", "answer", "steps"]
-                .contains(&key.as_str())
+            if ![
+                "id", "topic", "kind", "prompt", "given", "answer", "steps", "marks", "out_of",
+            ]
+            .contains(&key.as_str())
             {
                 return Err(PracticeError::new(
                     key.clone(),
@@ -733,115 +754,6 @@ pub fn answers_from_json(kind: Kind, json: &Json) -> Result<Answers, PracticeErr
         answers.push((field.name, value));
     }
     Ok(answers)
-}
-
-/// How one field was answered.
-#[derive(Clone, Debug, PartialEq)]
-pub struct FieldGrade {
-    /// The field.
-    pub field: Field,
-    /// Right within the tolerance.
-    pub correct: bool,
-    /// The working's value.
-    pub expected: Value,
-    /// The student's value; `None` when the field was not answered (which
-    /// is wrong, even where the right answer is "no value").
-    pub given: Option<Value>,
-}
-
-/// How one question was answered.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Grade {
-    /// Every field right.
-    pub correct: bool,
-    /// Each asked field, in [`Kind::fields`] order.
-    pub fields: Vec<FieldGrade>,
-    /// The working's first step whose field is wrong, in words: "b = 2(E −
-    /// C)·D: you have −5, the working gives −10; everything after it
-    /// follows from it". `None` when all are right.
-    pub first_wrong_step: Option<String>,
-    /// The index in [`Solution::steps`] of that step.
-    pub first_wrong_index: Option<usize>,
-}
-
-/// Grades `answers` against the working `solution`.
-pub fn grade(solution: &Solution, answers: &[(&'static str, Value)]) -> Grade {
-    let fields: Vec<FieldGrade> = solution
-        .answer
-        .iter()
-        .map(|(field, expected)| {
-            let given = answers
-                .iter()
-                .find(|(name, _)| *name == field.name)
-                .map(|(_, v)| v.clone());
-            let correct = given
-                .as_ref()
-                .is_some_and(|g| expected.accepts(field.shape, g));
-            FieldGrade {
-                field: *field,
-                correct,
-                expected: expected.clone(),
-                given,
-            }
-        })
-        .collect();
-    let first_wrong = solution.steps.iter().enumerate().find_map(|(index, step)| {
-        step.fields
-            .iter()
-            .find_map(|name| fields.iter().find(|f| f.field.name == *name && !f.correct))
-            .map(|wrong| (index, step, wrong))
-    });
-    let first_wrong_step = first_wrong.map(|(index, step, wrong)| {
-        let you = match &wrong.given {
-            Some(v) => format!("you have {}", v.text()),
-            None => "you have not answered it".to_owned(),
-        };
-        let mut text = format!(
-            "{}: {you}, the working gives {}",
-            step.formula,
-            wrong.expected.text()
-        );
-        if index + 1 < solution.steps.len() {
-            text.push_str("; everything after it follows from it");
-        }
-        text
-    });
-    Grade {
-        correct: fields.iter().all(|f| f.correct),
-        first_wrong_index: first_wrong.map(|(index, _, _)| index),
-        first_wrong_step,
-        fields,
-    }
-}
-
-impl Grade {
-    /// The grade as `gfxlab practice grade` prints it for question `id`:
-    /// `{"id", "correct", "fields": {"<field>": {"correct", "expected",
-    /// "given"}}, "first_wrong_step"}` (`given` is `null` and `answered`
-    /// false for a field left out).
-    pub fn to_json(&self, id: &str) -> Json {
-        let fields: Map<String, Json> = self
-            .fields
-            .iter()
-            .map(|f| {
-                (
-                    f.field.name.to_owned(),
-                    json!({
-                        "correct": f.correct,
-                        "expected": f.expected.to_json(),
-                        "given": f.given.as_ref().map_or(Json::Null, Value::to_json),
-                        "answered": f.given.is_some(),
-                    }),
-                )
-            })
-            .collect();
-        json!({
-            "id": id,
-            "correct": self.correct,
-            "fields": fields,
-            "first_wrong_step": self.first_wrong_step,
-        })
-    }
 }
 
 /// Draws `count` questions of `topic` (of `kind` only, when given) at

@@ -253,13 +253,13 @@ fn the_working_grades_right_and_each_wrong_field_is_named_with_its_step() {
             .iter()
             .map(|(f, v)| (f.name, v.clone()))
             .collect();
-        let graded = grade(&solution, &right);
+        let graded = grade(&q, &solution, &right);
         assert!(graded.correct, "{:?}", q.given);
         assert_eq!(graded.first_wrong_step, None);
         for (i, (field, value)) in solution.answer.iter().enumerate() {
             let mut answers = right.clone();
             answers[i].1 = perturbed(field.shape, value);
-            let graded = grade(&solution, &answers);
+            let graded = grade(&q, &solution, &answers);
             let wrong: Vec<&str> = graded
                 .fields
                 .iter()
@@ -295,12 +295,12 @@ fn the_first_wrong_step_reads_as_the_exam_writes_it() {
         &json!({"a": 1, "b": -5, "c": 16, "discriminant": "-39", "t1": null}),
     )
     .unwrap();
-    let graded = grade(&q.solve().unwrap(), &answers);
+    let graded = grade(&q, &q.solve().unwrap(), &answers);
     assert_eq!(
         graded.first_wrong_step.as_deref(),
         Some(
-            "b = 2(E − C)·D: you have −5, the working gives −10; everything after it follows \
-             from it"
+            "b = 2(E − C)·D: you have −5, the working gives −10; the steps after it that follow \
+             from your value earn their marks (ft)"
         )
     );
     // Fields left out are wrong too, and read as not answered.
@@ -310,12 +310,10 @@ fn the_first_wrong_step_reads_as_the_exam_writes_it() {
         .find(|f| f.field.name == "case")
         .unwrap();
     assert!(!case.correct && case.given.is_none());
-    let graded = grade(&q.solve().unwrap(), &[]);
+    let graded = grade(&q, &q.solve().unwrap(), &[]);
     assert_eq!(
         graded.first_wrong_step.as_deref(),
-        Some(
-            "a = D·D: you have not answered it, the working gives 1; everything after it follows from it"
-        )
+        Some("a = D·D: you have not answered it, the working gives 1")
     );
 }
 
@@ -328,7 +326,7 @@ fn answers_as_fractions_decimals_and_case_names_are_graded_alike() {
         json!({"weights": ["0", "-1/48", "-2/96", "-1/48", "0/1"]}),
     ] {
         let answers = answers_from_json(Kind::EvWeights, &answer).unwrap();
-        assert!(grade(&solution, &answers).correct, "{answer}");
+        assert!(grade(&q, &solution, &answers).correct, "{answer}");
     }
     // 1e-6 relative is the line: −1/48 off by 2e-6 relative is wrong.
     let off = answers_from_json(
@@ -336,7 +334,7 @@ fn answers_as_fractions_decimals_and_case_names_are_graded_alike() {
         &json!({"weights": [0, -1.0 / 48.0 * (1.0 + 2e-6), "-1/48", "-1/48", 0]}),
     )
     .unwrap();
-    assert!(!grade(&solution, &off).correct);
+    assert!(!grade(&q, &solution, &off).correct);
 
     let q = question(
         Kind::RaySolve,
@@ -348,7 +346,7 @@ fn answers_as_fractions_decimals_and_case_names_are_graded_alike() {
                 "case": "Inside", "point": [0, 0, 3], "normal": [0, 0, "-1/2"]}),
     )
     .unwrap();
-    assert!(grade(&q.solve().unwrap(), &answers).correct);
+    assert!(grade(&q, &q.solve().unwrap(), &answers).correct);
 }
 
 #[test]
@@ -506,4 +504,457 @@ fn an_ev_weights_answer_stands_for_a_rule() {
         rule_from_weights(2, &[0.0]).unwrap_err().at,
         "given.valence"
     );
+}
+
+// ------------------------------------------------------------------ marking
+
+/// The right answers of `q`, with `changes` (JSON, field: value) made.
+fn answers_with(q: &Question, changes: &Json) -> Answers {
+    let mut answers: Answers = q
+        .solve()
+        .unwrap()
+        .answer
+        .iter()
+        .map(|(f, v)| (f.name, v.clone()))
+        .collect();
+    for (name, value) in changes.as_object().unwrap() {
+        let field = q.kind().field(name).unwrap();
+        let value = Value::from_json(field.shape, value).unwrap();
+        match answers.iter_mut().find(|(n, _)| *n == field.name) {
+            Some(slot) => slot.1 = value,
+            None => answers.push((field.name, value)),
+        }
+    }
+    answers.retain(|(_, v)| !matches!(v, Value::Name(n) if n == "(left out)"));
+    answers
+}
+
+/// Each field's verdict, by name.
+fn verdicts(graded: &Grade) -> Vec<(&'static str, &'static str)> {
+    graded
+        .fields
+        .iter()
+        .map(|f| (f.field.name, f.verdict.id()))
+        .collect()
+}
+
+/// E = (0, 0, −8), D = (0, 0, 1), C = 0, r = 7: a = 1, b = −16, c = 15,
+/// b² − 4ac = 196, t = 1 and 15, outside, P = (0, 0, −7), N = P − C.
+fn outside_ray() -> Question {
+    question(
+        Kind::RaySolve,
+        &json!({"eye": [0, 0, -8], "dir": [0, 0, 1], "center": [0, 0, 0], "radius": 7}),
+    )
+}
+
+#[test]
+fn every_kind_has_a_mark_scheme_and_right_answers_earn_every_mark() {
+    let out_of = |kind: Kind| kind.fields().iter().map(|f| f.marks).sum::<u32>();
+    let schemes: Vec<(&str, u32)> = Kind::ALL.iter().map(|k| (k.id(), out_of(*k))).collect();
+    assert_eq!(
+        schemes,
+        [
+            ("ray.solve", 13),
+            ("sphere.level", 3),
+            ("sphere.uv", 4),
+            ("sphere.counts", 3),
+            ("subdivision.edge_point", 2),
+            ("subdivision.face_point", 2),
+            ("subdivision.ev_weights", 3),
+            ("subdivision.spectrum", 4),
+        ]
+    );
+    for q in all_generated() {
+        let solution = q.solve().unwrap();
+        let graded = grade(&q, &solution, &answers_with(&q, &json!({})));
+        assert_eq!(graded.marks(), out_of(q.kind()), "{:?}", q.given);
+        assert_eq!(graded.out_of(), out_of(q.kind()));
+        assert!(graded.fields.iter().all(|f| f.verdict == Verdict::Right));
+        // Nothing answered: every field missing, no marks.
+        let graded = grade(&q, &solution, &[]);
+        assert_eq!(graded.marks(), 0);
+        assert!(graded.fields.iter().all(|f| f.verdict == Verdict::Missing));
+    }
+}
+
+#[test]
+fn later_steps_worked_from_a_wrong_b_follow_through_and_earn_their_marks() {
+    // b = −8 (the 2 dropped) and every later step worked from it: the
+    // discriminant 64 − 60 = 4, the roots (8 ± 2)/2 = 3 and 5, outside,
+    // P = E + 3D = (0, 0, −5), N = P − C (the same direction as the
+    // working's).
+    let q = outside_ray();
+    let answers = answers_with(
+        &q,
+        &json!({"b": -8, "discriminant": 4, "t1": 3, "t2": 5, "point": [0, 0, -5],
+                "normal": [0, 0, -5]}),
+    );
+    let graded = grade(&q, &q.solve().unwrap(), &answers);
+    assert_eq!(
+        verdicts(&graded),
+        [
+            ("a", "right"),
+            ("b", "wrong"),
+            ("c", "right"),
+            ("discriminant", "follows"),
+            ("t1", "follows"),
+            ("t2", "follows"),
+            ("case", "right"),
+            ("point", "follows"),
+            ("normal", "right"),
+        ]
+    );
+    // Only b's 2 marks are lost.
+    assert_eq!((graded.marks(), graded.out_of()), (11, 13));
+    let b = &graded.fields[1];
+    assert_eq!(b.mistake, Some("ray.b_factor"));
+    assert!(b.feedback.as_deref().unwrap().contains("twice (E − C)·D"));
+    assert_eq!(graded.first_wrong_index, Some(1));
+    // A later step that does not follow from b = −8 earns nothing.
+    let answers = answers_with(&q, &json!({"b": -8, "discriminant": 5}));
+    let graded = grade(&q, &q.solve().unwrap(), &answers);
+    assert_eq!(graded.fields[3].verdict, Verdict::Wrong);
+}
+
+#[test]
+fn an_earlier_value_that_leaves_nothing_to_work_earns_no_follow_through() {
+    let q = outside_ray();
+    let solution = q.solve().unwrap();
+    // a = 0: no quadratic. Its "discriminant" b² = 256 is not credited.
+    let graded = grade(
+        &q,
+        &solution,
+        &answers_with(&q, &json!({"a": 0, "discriminant": 256})),
+    );
+    let disc = &graded.fields[3];
+    assert_eq!(disc.verdict, Verdict::Wrong);
+    assert!(
+        disc.feedback.as_deref().unwrap().contains("a = 0"),
+        "{disc:?}"
+    );
+    // A b that makes the discriminant negative leaves no roots, no case but
+    // a miss and no hit: the discriminant follows, the rest earn nothing.
+    let graded = grade(
+        &q,
+        &solution,
+        &answers_with(
+            &q,
+            &json!({"b": 2, "discriminant": -56, "t1": null, "t2": null, "case": "miss",
+                    "point": null, "normal": null}),
+        ),
+    );
+    assert_eq!(
+        verdicts(&graded),
+        [
+            ("a", "right"),
+            ("b", "wrong"),
+            ("c", "right"),
+            ("discriminant", "follows"),
+            ("t1", "wrong"),
+            ("t2", "wrong"),
+            ("case", "wrong"),
+            ("point", "wrong"),
+            ("normal", "wrong"),
+        ]
+    );
+    assert!(
+        graded.fields[4]
+            .feedback
+            .as_deref()
+            .unwrap()
+            .contains("leaves no roots")
+    );
+    assert_eq!(graded.marks(), 1 + 2 + 1);
+    // So does c = 0 (a root of 0 for free), and an odd triangle count.
+    let graded = grade(
+        &q,
+        &solution,
+        &answers_with(&q, &json!({"c": 0, "discriminant": 256})),
+    );
+    assert_eq!(graded.fields[3].verdict, Verdict::Wrong);
+    let counts = question(
+        Kind::SphereCounts,
+        &json!({"base": "icosahedron", "level": 1}),
+    );
+    let graded = grade(
+        &counts,
+        &counts.solve().unwrap(),
+        &answers_with(
+            &counts,
+            &json!({"triangles": 81, "edges": 121, "vertices": 42}),
+        ),
+    );
+    assert_eq!(graded.fields[1].verdict, Verdict::Wrong);
+}
+
+#[test]
+fn follow_through_reaches_the_sphere_counts() {
+    // The icosahedron split twice: F = 320, E = 480, V = 162. With F = 80
+    // (one split), E = 120 and V = 42 follow.
+    let q = question(
+        Kind::SphereCounts,
+        &json!({"base": "icosahedron", "level": 2}),
+    );
+    let graded = grade(
+        &q,
+        &q.solve().unwrap(),
+        &answers_with(&q, &json!({"triangles": 80, "edges": 120, "vertices": 42})),
+    );
+    assert_eq!(
+        verdicts(&graded),
+        [
+            ("vertices", "follows"),
+            ("edges", "follows"),
+            ("triangles", "wrong")
+        ]
+    );
+    // The UV sphere for D = 100: m = 10, n = 7, F = 100. With m = 9: n = 2
+    // + floor(100/18) = 7 is right, F = 2·9·5 = 90 follows.
+    let q = question(Kind::SphereUv, &json!({"budget": 100}));
+    let graded = grade(
+        &q,
+        &q.solve().unwrap(),
+        &answers_with(&q, &json!({"segments": 9, "triangles": 90})),
+    );
+    assert_eq!(
+        verdicts(&graded),
+        [
+            ("segments", "wrong"),
+            ("rings", "right"),
+            ("triangles", "follows")
+        ]
+    );
+    // The level for D = 1000 from the octahedron: n = 3, F = 512; n = 4 is
+    // one too many, and its 2048 follows.
+    let q = question(
+        Kind::SphereLevel,
+        &json!({"base": "octahedron", "budget": 1000}),
+    );
+    let graded = grade(
+        &q,
+        &q.solve().unwrap(),
+        &answers_with(&q, &json!({"level": 4, "triangles": 2048})),
+    );
+    assert_eq!(
+        verdicts(&graded),
+        [("level", "wrong"), ("triangles", "follows")]
+    );
+    assert_eq!(graded.fields[0].mistake, Some("sphere.level_off_by_one"));
+    assert_eq!(graded.marks(), 1);
+}
+
+/// A question, a slip and the mistake it is named as.
+fn named(q: &Question, changes: &Json) -> Vec<(&'static str, &'static str)> {
+    let graded = grade(q, &q.solve().unwrap(), &answers_with(q, changes));
+    graded
+        .fields
+        .iter()
+        .filter_map(|f| f.mistake.map(|m| (f.field.name, m)))
+        .collect()
+}
+
+#[test]
+fn the_issues_common_slips_are_named() {
+    let out = outside_ray();
+    assert_eq!(named(&out, &json!({"b": 16})), [("b", "ray.b_sign")]);
+    assert_eq!(named(&out, &json!({"b": -8})), [("b", "ray.b_factor")]);
+    assert_eq!(named(&out, &json!({"c": 57})), [("c", "ray.c_radius")]);
+    assert_eq!(
+        named(&out, &json!({"t1": 2, "t2": 30})),
+        [("t1", "ray.roots_over_a"), ("t2", "ray.roots_over_a")]
+    );
+    assert_eq!(
+        named(&out, &json!({"t1": 15, "t2": 1})),
+        [("t1", "ray.roots_unsorted"), ("t2", "ray.roots_unsorted")]
+    );
+    // Outside, the far root's point E + 15D.
+    assert_eq!(
+        named(&out, &json!({"point": [0, 0, 7]})),
+        [("point", "ray.root_choice")]
+    );
+    // The eye inside: E = 0, D = (0, 0, 1), r = 2: t = −2 and 2, P = (0,
+    // 0, 2), N = C − P = (0, 0, −2).
+    let inside = question(
+        Kind::RaySolve,
+        &json!({"eye": [0, 0, 0], "dir": [0, 0, 1], "center": [0, 0, 0], "radius": 2}),
+    );
+    assert_eq!(
+        named(&inside, &json!({"normal": [0, 0, 2]})),
+        [("normal", "ray.normal_inside")]
+    );
+    assert_eq!(
+        named(&inside, &json!({"point": [0, 0, -2]})),
+        [("point", "ray.root_choice")]
+    );
+    // Behind: E = (0, 0, 5), D = (0, 0, 1), r = 3: t = −8 and −2.
+    let behind = question(
+        Kind::RaySolve,
+        &json!({"eye": [0, 0, 5], "dir": [0, 0, 1], "center": [0, 0, 0], "radius": 3}),
+    );
+    assert_eq!(
+        named(&behind, &json!({"point": [0, 0, 3]})),
+        [("point", "ray.behind_hit")]
+    );
+    assert_eq!(
+        named(&behind, &json!({"case": "outside"})),
+        [("case", "ray.behind_hit")]
+    );
+    // The UV sphere for D = 100 (m = 10, n = 7, F = 100).
+    let uv = question(Kind::SphereUv, &json!({"budget": 100}));
+    assert_eq!(
+        named(&uv, &json!({"triangles": 50})),
+        [("triangles", "sphere.uv_factor")]
+    );
+    assert_eq!(
+        named(&uv, &json!({"triangles": 140})),
+        [("triangles", "sphere.uv_poles")]
+    );
+    assert_eq!(
+        named(&uv, &json!({"rings": 5, "triangles": 60})),
+        [("rings", "sphere.uv_rings_poles")]
+    );
+    let counts = question(
+        Kind::SphereCounts,
+        &json!({"base": "icosahedron", "level": 2}),
+    );
+    assert_eq!(
+        named(&counts, &json!({"edges": 960})),
+        [("edges", "sphere.edges_not_halved")]
+    );
+    assert_eq!(
+        named(&counts, &json!({"vertices": 160})),
+        [("vertices", "sphere.vertices_euler")]
+    );
+    let level = question(
+        Kind::SphereLevel,
+        &json!({"base": "octahedron", "budget": 1000}),
+    );
+    assert_eq!(
+        named(&level, &json!({"level": 2, "triangles": 128})),
+        [("level", "sphere.level_off_by_one")]
+    );
+    // The 4-point rule on P0 … P3 = (0, 0, 0), (1, 0, 0), (2, 0, 0), (3, 16,
+    // 0): the working's point is (1.5, −1, 0); with 9/16 and −1/16
+    // exchanged, −1/16·(3, 0, 0) + 9/16·(3, 16, 0) = (1.5, 9, 0).
+    let edge = question(
+        Kind::EdgePoint,
+        &json!({"points": [[0, 0, 0], [1, 0, 0], [2, 0, 0], [3, 16, 0]]}),
+    );
+    assert_eq!(
+        named(&edge, &json!({"point": [1.5, 9, 0]})),
+        [("point", "subdivision.weights_swapped")]
+    );
+    // The face point of a grid flat but for one raised corner beyond the
+    // face: the tensor product gives it 1/256, the mean of the side points
+    // nothing.
+    let mut grid = [[[0.0; 3]; 4]; 4];
+    for (i, row) in grid.iter_mut().enumerate() {
+        for (j, p) in row.iter_mut().enumerate() {
+            *p = [j as f64, 0.0, i as f64];
+        }
+    }
+    grid[3][3][1] = 256.0;
+    let face = question(Kind::FacePoint, &json!({ "grid": grid }));
+    assert_eq!(
+        face.solve().unwrap().answer[0].1,
+        Value::Vector([1.5, 1.0, 1.5])
+    );
+    assert_eq!(
+        named(&face, &json!({"point": [1.5, 0, 1.5]})),
+        [("point", "subdivision.face_not_product")]
+    );
+    // The exam's weights at valence 5: 0, −1/32, −1/32, 0.
+    let v5 = question(Kind::EvWeights, &json!({"valence": 5}));
+    assert_eq!(
+        named(&v5, &json!({"weights": [0, "-1/80", "-1/80", 0]})),
+        [("weights", "subdivision.ev_valence")]
+    );
+    assert_eq!(
+        named(
+            &v5,
+            &json!({"weights": ["-1/64", "-1/64", "-1/64", "-1/64"]})
+        ),
+        [("weights", "subdivision.ev_all_neighbours")]
+    );
+    let v3 = question(Kind::EvWeights, &json!({"valence": 3}));
+    assert_eq!(
+        named(&v3, &json!({"weights": [0, 0]})),
+        [("weights", "subdivision.ev_valence3")]
+    );
+}
+
+#[test]
+fn every_anticipated_slip_is_named_when_made_alone_and_every_id_comes_up() {
+    let mut seen = std::collections::BTreeSet::new();
+    for q in all_generated() {
+        let solution = q.solve().unwrap();
+        let right = answers_with(&q, &json!({}));
+        let carried = marking::Carried::new(&solution, &right);
+        for slip in marking::anticipated(&q.given, &carried) {
+            let field = q.kind().field(slip.field).unwrap();
+            let expected = solution.value(slip.field).unwrap();
+            if expected.accepts(field.shape, &slip.value) {
+                continue; // The slip changes nothing in this question.
+            }
+            let mut answers = right.clone();
+            answers
+                .iter_mut()
+                .find(|(n, _)| *n == slip.field)
+                .unwrap()
+                .1 = slip.value.clone();
+            let graded = grade(&q, &solution, &answers);
+            let f = graded
+                .fields
+                .iter()
+                .find(|f| f.field.name == slip.field)
+                .unwrap();
+            assert_eq!(f.verdict, Verdict::Wrong, "{} {:?}", slip.id, q.given);
+            assert!(
+                f.mistake.is_some(),
+                "{} not named in {:?}",
+                slip.id,
+                q.given
+            );
+            assert!(marking::MISTAKE_IDS.contains(&f.mistake.unwrap()));
+            seen.insert(slip.id);
+        }
+    }
+    let ids: std::collections::BTreeSet<&str> = marking::MISTAKE_IDS.iter().copied().collect();
+    assert_eq!(
+        seen, ids,
+        "every mistake id comes up in the generated questions"
+    );
+}
+
+#[test]
+fn the_grades_json_gives_verdicts_marks_and_mistakes() {
+    let q = outside_ray();
+    let graded = grade(
+        &q,
+        &q.solve().unwrap(),
+        &answers_with(&q, &json!({"b": -8})),
+    );
+    let json = graded.to_json("q1");
+    // Only b is wrong: the later steps are the working's, right.
+    assert_eq!(json["marks"], 11);
+    assert_eq!(json["out_of"], 13);
+    let b = &json["fields"]["b"];
+    assert_eq!(b["verdict"], "wrong");
+    assert_eq!(
+        (b["marks"].as_u64(), b["out_of"].as_u64()),
+        (Some(0), Some(2))
+    );
+    assert_eq!(b["mistake"], "ray.b_factor");
+    assert!(b["feedback"].is_string());
+    let a = &json["fields"]["a"];
+    assert_eq!(
+        (a["verdict"].as_str(), a["marks"].as_u64()),
+        (Some("right"), Some(1))
+    );
+    assert!(a.get("mistake").is_none() && a.get("feedback").is_none());
+    // Today's fields keep their meaning.
+    assert_eq!(b["correct"], false);
+    assert_eq!(b["expected"], -16.0);
+    assert_eq!(b["given"], -8.0);
+    assert_eq!(b["answered"], true);
 }

@@ -8,6 +8,7 @@
 use glam::DVec3;
 
 use super::{Case, Precision, Quadratic, RayError, RaySphereQuery, Solver, exam_normal, intersect};
+use crate::practice::marking::{Anticipated, Carried, Rework};
 use crate::practice::value::{format_number, format_vector};
 use crate::practice::{Difficulty, Draw, Field, PracticeError, Shape, Solution, Step, Value};
 use crate::practice::{draw_number, draw_vector};
@@ -21,46 +22,55 @@ pub const FIELDS: &[Field] = &[
         name: "a",
         shape: Shape::Number,
         label: "a = D·D",
+        marks: 1,
     },
     Field {
         name: "b",
         shape: Shape::Number,
         label: "b = 2(E − C)·D",
+        marks: 2,
     },
     Field {
         name: "c",
         shape: Shape::Number,
         label: "c = |E − C|² − r²",
+        marks: 2,
     },
     Field {
         name: "discriminant",
         shape: Shape::Number,
         label: "discriminant b² − 4ac",
+        marks: 1,
     },
     Field {
         name: "t1",
         shape: Shape::Number,
         label: "t1, the smaller root",
+        marks: 1,
     },
     Field {
         name: "t2",
         shape: Shape::Number,
         label: "t2, the larger root",
+        marks: 1,
     },
     Field {
         name: "case",
         shape: Shape::Name(CASE_NAMES),
         label: "case",
+        marks: 1,
     },
     Field {
         name: "point",
         shape: Shape::Point,
         label: "hit point P",
+        marks: 2,
     },
     Field {
         name: "normal",
         shape: Shape::Direction,
         label: "normal N (any positive multiple)",
+        marks: 2,
     },
 ];
 
@@ -375,4 +385,243 @@ fn fallback(case: Case) -> RaySphereQuery {
         centre: DVec3::ZERO,
         radius: 3.0,
     }
+}
+
+/// `E + t·D`.
+fn along(q: &RaySphereQuery, t: f64) -> Value {
+    Value::Vector((q.eye + t * q.direction).to_array())
+}
+
+/// The roots `(−b ± √disc)/(2a)` sorted, from the student's `a`, `b` and
+/// discriminant (`None` for a negative discriminant).
+fn roots_from(a: f64, b: f64, disc: f64) -> Option<(f64, f64)> {
+    if disc < 0.0 {
+        return None;
+    }
+    let s = disc.sqrt();
+    let (r1, r2) = ((-b - s) / (2.0 * a), (-b + s) / (2.0 * a));
+    Some((r1.min(r2), r1.max(r2)))
+}
+
+/// The case the signs of `t1 ≤ t2` give (`None` for no roots: a miss).
+fn case_of(roots: Option<(f64, f64)>) -> Case {
+    match roots {
+        None => Case::Miss,
+        Some((_, t2)) if t2 < 0.0 => Case::Behind,
+        Some((t1, _)) if t1 >= 0.0 => Case::Outside,
+        Some(_) => Case::Inside,
+    }
+}
+
+/// Field `field` of `ray.solve` worked again from the student's own
+/// earlier values (see [`crate::practice::marking`]): the discriminant
+/// from their a, b, c; the roots from their a, b and discriminant; the
+/// case from their roots; the point from their case and roots; the normal
+/// from their case and point. A value that leaves no work — a = 0 (no
+/// quadratic), c = 0 (the eye on the sphere, a root of 0), no roots, no
+/// case with a hit, where the working has them — earns no follow-through.
+pub fn rework(q: &RaySphereQuery, field: &str, carried: &Carried) -> Option<Rework> {
+    let degenerate = |why: &str| Some(Rework::Degenerate(why.to_owned()));
+    let quadratic = || -> Option<Result<(f64, f64, f64), Rework>> {
+        let (a, b, c) = (
+            carried.number("a")?,
+            carried.number("b")?,
+            carried.number("c")?,
+        );
+        if a == 0.0 {
+            return Some(Err(Rework::Degenerate(
+                "With a = 0 there is no quadratic left to solve (a = D·D is never 0 for a ray), \
+                 so the later steps earn no follow-through."
+                    .to_owned(),
+            )));
+        }
+        let working_off_sphere = carried
+            .working("c")
+            .is_some_and(|w| *w != Value::Number(0.0));
+        if c == 0.0 && working_off_sphere {
+            return Some(Err(Rework::Degenerate(
+                "With c = 0 the eye would be on the sphere and a root is simply 0, so the later \
+                 steps earn no follow-through."
+                    .to_owned(),
+            )));
+        }
+        Some(Ok((a, b, c)))
+    };
+    let no_roots = "Your discriminant is negative, which leaves no roots to find where the \
+                    working has two, so the later steps earn no follow-through.";
+    let no_hit = "Your case has no hit, which leaves nothing to find where the working has a hit \
+                  point, so it earns no follow-through.";
+    match field {
+        "discriminant" => match quadratic()? {
+            Ok((a, b, c)) => Some(Rework::Value(Value::Number(b * b - 4.0 * a * c))),
+            Err(why) => Some(why),
+        },
+        "t1" | "t2" => {
+            let (a, b, _) = match quadratic()? {
+                Ok(abc) => abc,
+                Err(why) => return Some(why),
+            };
+            let disc = carried.number("discriminant")?;
+            match roots_from(a, b, disc) {
+                None if carried.working_has(field) => degenerate(no_roots),
+                None => Some(Rework::Value(Value::Nothing)),
+                Some((t1, t2)) => Some(Rework::Value(Value::Number(if field == "t1" {
+                    t1
+                } else {
+                    t2
+                }))),
+            }
+        }
+        "case" => {
+            let roots = match (carried.get("t1")?, carried.get("t2")?) {
+                (Value::Number(t1), Value::Number(t2)) => Some((t1.min(*t2), t1.max(*t2))),
+                (Value::Nothing, Value::Nothing) => None,
+                _ => return None,
+            };
+            let working_roots = carried.working_has("t1");
+            if roots.is_none() && working_roots {
+                return degenerate(
+                    "With no roots the case can only be a miss, where the working has roots, so \
+                     it earns no follow-through.",
+                );
+            }
+            Some(Rework::Value(Value::Name(case_of(roots).id().to_owned())))
+        }
+        "point" => {
+            let t = match carried.name("case")? {
+                "outside" => carried.number("t1")?,
+                "inside" => carried.number("t2")?,
+                _ if carried.working_has("point") => return degenerate(no_hit),
+                _ => return Some(Rework::Value(Value::Nothing)),
+            };
+            Some(Rework::Value(along(q, t)))
+        }
+        "normal" => {
+            let p = DVec3::from_array(match carried.name("case")? {
+                "outside" | "inside" => carried.vector("point")?,
+                _ if carried.working_has("normal") => return degenerate(no_hit),
+                _ => return Some(Rework::Value(Value::Nothing)),
+            });
+            let n = if carried.name("case")? == "outside" {
+                p - q.centre
+            } else {
+                q.centre - p
+            };
+            Some(Rework::Value(Value::Vector(n.to_array())))
+        }
+        _ => None,
+    }
+}
+
+/// The common slips of `ray.solve`, worked out for `q` (the later ones on
+/// the student's own earlier values in `carried`).
+pub fn mistakes(q: &RaySphereQuery, carried: &Carried) -> Vec<Anticipated> {
+    let f = q.eye - q.centre;
+    let b = 2.0 * f.dot(q.direction);
+    let mut slips = vec![
+        Anticipated::new(
+            "ray.b_sign",
+            "b",
+            Value::Number(-b),
+            "b = 2(E − C)·D, from the ray's start minus the centre: C − E flips b's sign (and the \
+             signs of the roots).",
+        ),
+        Anticipated::new(
+            "ray.b_factor",
+            "b",
+            Value::Number(b / 2.0),
+            "b = 2(E − C)·D: the 2 comes from expanding |E − C + tD|², so b is twice (E − C)·D.",
+        ),
+        Anticipated::new(
+            "ray.c_radius",
+            "c",
+            Value::Number(f.dot(f) - q.radius),
+            "c = |E − C|² − r²: it subtracts the radius squared, not the radius.",
+        ),
+    ];
+    if let (Some(a), Some(b), Some(disc)) = (
+        carried.number("a"),
+        carried.number("b"),
+        carried.number("discriminant"),
+    ) && disc >= 0.0
+        && a != 0.0
+    {
+        let s = disc.sqrt();
+        let (r1, r2) = ((-b - s) / a, (-b + s) / a);
+        for (field, t) in [("t1", r1.min(r2)), ("t2", r1.max(r2))] {
+            slips.push(Anticipated::new(
+                "ray.roots_over_a",
+                field,
+                Value::Number(t),
+                "The roots are (−b ± √(b² − 4ac))/2a: the division is by 2a, not a.",
+            ));
+        }
+        if let Some((t1, t2)) = roots_from(a, b, disc) {
+            for (field, t) in [("t1", t2), ("t2", t1)] {
+                slips.push(Anticipated::new(
+                    "ray.roots_unsorted",
+                    field,
+                    Value::Number(t),
+                    "Sort the roots: t1 is the smaller and t2 the larger (t1 ≤ t2), which the \
+                     case and the hit point rely on.",
+                ));
+            }
+        }
+    }
+    let (t1, t2) = (carried.number("t1"), carried.number("t2"));
+    match carried.name("case") {
+        Some("outside") => {
+            if let Some(t2) = t2 {
+                slips.push(Anticipated::new(
+                    "ray.root_choice",
+                    "point",
+                    along(q, t2),
+                    "From outside, the ray meets the sphere first at the smaller root: P = E + \
+                     t1·D (E + t2·D is where it leaves).",
+                ));
+            }
+        }
+        Some("inside") => {
+            if let Some(t1) = t1 {
+                slips.push(Anticipated::new(
+                    "ray.root_choice",
+                    "point",
+                    along(q, t1),
+                    "From inside, t1 < 0 is behind the eye: the hit ahead is P = E + t2·D.",
+                ));
+            }
+            if let Some(p) = carried.vector("point") {
+                let outward = DVec3::from_array(p) - q.centre;
+                slips.push(Anticipated::new(
+                    "ray.normal_inside",
+                    "normal",
+                    Value::Vector(outward.to_array()),
+                    "With the eye inside, the normal faces the eye: N = C − P, not the outward \
+                     P − C.",
+                ));
+            }
+        }
+        _ => {}
+    }
+    if carried.working("case") == Some(&Value::Name(Case::Behind.id().to_owned())) {
+        let behind = "Both roots are negative: the sphere is behind the eye and a ray only goes \
+                      forward (t ≥ 0), so there is no hit.";
+        for t in [t1, t2].into_iter().flatten() {
+            slips.push(Anticipated::new(
+                "ray.behind_hit",
+                "point",
+                along(q, t),
+                behind,
+            ));
+        }
+        for case in [Case::Outside, Case::Inside] {
+            slips.push(Anticipated::new(
+                "ray.behind_hit",
+                "case",
+                Value::Name(case.id().to_owned()),
+                behind,
+            ));
+        }
+    }
+    slips
 }

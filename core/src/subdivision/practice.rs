@@ -13,6 +13,7 @@ use rand::Rng;
 use super::DEFAULT_TENSION;
 use super::rules::{MAX_RULE_VALENCE, ValenceRule, by_share, exam_rule};
 use super::weights::FourPoint;
+use crate::practice::marking::Anticipated;
 use crate::practice::value::{format_number, format_vector};
 use crate::practice::{Difficulty, Draw, Field, PracticeError, Shape, Solution, Step, Value};
 use crate::practice::{draw_number, draw_vector};
@@ -22,6 +23,7 @@ pub const POINT_FIELDS: &[Field] = &[Field {
     name: "point",
     shape: Shape::Point,
     label: "new point",
+    marks: 2,
 }];
 
 /// The field of `subdivision.ev_weights`.
@@ -29,6 +31,7 @@ pub const WEIGHT_FIELDS: &[Field] = &[Field {
     name: "weights",
     shape: Shape::List,
     label: "weights on q1 … q(v−1)",
+    marks: 3,
 }];
 
 /// The valences a drawn `subdivision.ev_weights` question asks about.
@@ -348,11 +351,13 @@ pub const SPECTRUM_FIELDS: &[Field] = &[
         name: "c1",
         shape: Shape::Name(&["yes", "no"]),
         label: "C1 by the spectrum (yes or no)",
+        marks: 2,
     },
     Field {
         name: "curvature",
         shape: Shape::Name(&["bounded", "unbounded", "zero"]),
         label: "curvature (bounded, unbounded or zero)",
+        marks: 2,
     },
 ];
 
@@ -599,6 +604,94 @@ pub fn draw_spectrum(difficulty: Difficulty, draw: &mut Draw) -> (usize, Vec<[f6
         *next = pair;
     }
     (valence, eigenvalues)
+}
+
+/// The common slip of `subdivision.edge_point`: the inner and outer
+/// weights exchanged.
+pub fn edge_mistakes(points: &[DVec3; 4]) -> Vec<Anticipated> {
+    let r = rule();
+    let [p0, p1, p2, p3] = *points;
+    let swapped = r.outer * (p1 + p2) + r.inner * (p0 + p3);
+    vec![Anticipated::new(
+        "subdivision.weights_swapped",
+        "point",
+        Value::Vector(swapped.to_array()),
+        "9/16 goes to P1 and P2, the edge's own ends, and −1/16 to the outer P0 and P3: the new \
+         point lies between P1 and P2.",
+    )]
+}
+
+/// The common slips of `subdivision.face_point`: the face point as the
+/// mean of the four edge points of its sides (not the tensor product), and
+/// the 1-D weights exchanged in it.
+pub fn face_mistakes(grid: &[[DVec3; 4]; 4]) -> Vec<Anticipated> {
+    let r = rule();
+    let [g0, g1, g2, g3] = grid;
+    let column = |j: usize| [g0, g1, g2, g3].map(|row| row.get(j).copied().unwrap_or_default());
+    let sides = [apply(g1), apply(g2), apply(&column(1)), apply(&column(2))];
+    let mean = sides.iter().sum::<DVec3>() / 4.0;
+    let swap = |p: &[DVec3; 4]| r.outer * (p[1] + p[2]) + r.inner * (p[0] + p[3]);
+    let swapped = swap(&grid.map(|row| swap(&row)));
+    vec![
+        Anticipated::new(
+            "subdivision.face_not_product",
+            "point",
+            Value::Vector(mean.to_array()),
+            "The face point is the tensor product of the 4-point rule (weights w_i·w_j: 81/256 \
+             on the corners, −9/256 beside them, 1/256 diagonally beyond), not the mean of the \
+             points on its four edges.",
+        ),
+        Anticipated::new(
+            "subdivision.weights_swapped",
+            "point",
+            Value::Vector(swapped.to_array()),
+            "9/16 goes to the two middle points of each row and column and −1/16 to the outer \
+             two: the face point lies inside the face.",
+        ),
+    ]
+}
+
+/// The common slips of `subdivision.ev_weights`: `−1/(16v)` for
+/// `−1/(16(v − 3))`, the general rule at valence 3, and the weight shared
+/// among all of p's other neighbours.
+pub fn weight_mistakes(valence: usize) -> Vec<Anticipated> {
+    let outer = rule().outer;
+    let v = valence as f64;
+    let others = valence - 1;
+    let beside_zero = |w: f64| -> Vec<f64> {
+        (1..=others)
+            .map(|i| if i == 1 || i == others { 0.0 } else { w })
+            .collect()
+    };
+    let mut slips = vec![Anticipated::new(
+        "subdivision.ev_all_neighbours",
+        "weights",
+        Value::List(vec![outer / (v - 1.0); others]),
+        "The two neighbours beside the edge (q1 and the last) get 0: only the v − 3 away from \
+         it share the −1/16, −1/(16(v − 3)) each.",
+    )];
+    if valence == 3 {
+        let valence3 = "At valence 3 both other neighbours lie beside the edge and the general \
+                        rule would divide by v − 3 = 0: the exam shares the −1/16 between q1 and \
+                        q2, −1/32 each.";
+        for weights in [vec![0.0, 0.0], vec![outer, outer]] {
+            slips.push(Anticipated::new(
+                "subdivision.ev_valence3",
+                "weights",
+                Value::List(weights),
+                valence3,
+            ));
+        }
+    } else {
+        slips.push(Anticipated::new(
+            "subdivision.ev_valence",
+            "weights",
+            Value::List(beside_zero(outer / v)),
+            "The −1/16 is shared among the v − 3 neighbours away from the edge: −1/(16(v − 3)) \
+             each, not −1/(16v), so that the weights still sum to −1/16.",
+        ));
+    }
+    slips
 }
 
 #[cfg(test)]

@@ -8,6 +8,7 @@
 use rand::Rng;
 
 use super::{Base, MAX_TRIANGLES, Method, SphereSpec, TessError, plan};
+use crate::practice::marking::{Anticipated, Carried, Rework};
 use crate::practice::{Difficulty, Draw, Field, Given, Kind, PracticeError, Shape, Solution, Step};
 use crate::practice::{Value, value::superscript};
 
@@ -21,11 +22,13 @@ pub const LEVEL_FIELDS: &[Field] = &[
         name: "level",
         shape: Shape::Count,
         label: "level n (largest with N0·4^n ≤ D)",
+        marks: 2,
     },
     Field {
         name: "triangles",
         shape: Shape::Count,
         label: "triangles N0·4^n",
+        marks: 1,
     },
 ];
 
@@ -35,16 +38,19 @@ pub const UV_FIELDS: &[Field] = &[
         name: "segments",
         shape: Shape::Count,
         label: "segments m = floor(√D)",
+        marks: 1,
     },
     Field {
         name: "rings",
         shape: Shape::Count,
         label: "rings n = 2 + floor(D/2m)",
+        marks: 2,
     },
     Field {
         name: "triangles",
         shape: Shape::Count,
         label: "triangles 2m(n − 2)",
+        marks: 1,
     },
 ];
 
@@ -54,16 +60,19 @@ pub const COUNT_FIELDS: &[Field] = &[
         name: "vertices",
         shape: Shape::Count,
         label: "vertices V",
+        marks: 1,
     },
     Field {
         name: "edges",
         shape: Shape::Count,
         label: "edges E",
+        marks: 1,
     },
     Field {
         name: "triangles",
         shape: Shape::Count,
         label: "triangles F",
+        marks: 1,
     },
 ];
 
@@ -356,4 +365,172 @@ pub fn draw_counts(difficulty: Difficulty, draw: &mut Draw) -> Given {
         Difficulty::Harder => draw.random_range(0..=10),
     };
     Given::SphereCounts { base, level }
+}
+
+/// `N0·4ⁿ`, or `None` past what a count holds.
+fn split_triangles(base: Base, level: u64) -> Option<u64> {
+    4u64.checked_pow(u32::try_from(level).ok()?)?
+        .checked_mul(base.faces())
+}
+
+/// `sphere.level` worked again from the student's level (see
+/// [`crate::practice::marking`]): the triangles `N0·4ⁿ` of their `n`.
+pub fn rework_level(base: Base, field: &str, carried: &Carried) -> Option<Rework> {
+    if field != "triangles" {
+        return None;
+    }
+    match carried.get("level")? {
+        Value::Count(n) => split_triangles(base, *n).map(|f| Rework::Value(Value::Count(f))),
+        Value::Nothing if carried.working_has("triangles") => Some(Rework::Degenerate(
+            "With no level there is no count to work out, where the working has a level, so it \
+             earns no follow-through."
+                .to_owned(),
+        )),
+        _ => None,
+    }
+}
+
+/// `sphere.uv` worked again from the student's segments and rings:
+/// `n = 2 + floor(D/2m)` from their `m`, `2m(n − 2)` from their `m` and
+/// `n`.
+pub fn rework_uv(budget: u64, field: &str, carried: &Carried) -> Option<Rework> {
+    let m = carried.count("segments")?;
+    if m == 0 {
+        return Some(Rework::Degenerate(
+            "With m = 0 segments there is no sphere to count, so the later steps earn no \
+             follow-through."
+                .to_owned(),
+        ));
+    }
+    let value = match field {
+        "rings" => 2 + budget / (2 * m),
+        "triangles" => {
+            let n = carried.count("rings")?;
+            if n < 3 {
+                return Some(Rework::Degenerate(
+                    "With fewer than 3 rings (the two poles and one between) there are no \
+                     triangles to count, so it earns no follow-through."
+                        .to_owned(),
+                ));
+            }
+            2u64.checked_mul(m)?.checked_mul(n - 2)?
+        }
+        _ => return None,
+    };
+    Some(Rework::Value(Value::Count(value)))
+}
+
+/// `sphere.counts` worked again from the student's triangle count: `E =
+/// 3F/2` and `V = F/2 + 2` from their `F`.
+pub fn rework_counts(field: &str, carried: &Carried) -> Option<Rework> {
+    if !matches!(field, "edges" | "vertices") {
+        return None;
+    }
+    let f = carried.count("triangles")?;
+    if f % 2 == 1 {
+        return Some(Rework::Degenerate(
+            "A closed triangle mesh has an even number of triangles (3F/2 edges must be whole), \
+             so an odd F earns no follow-through."
+                .to_owned(),
+        ));
+    }
+    let value = if field == "edges" {
+        f.checked_mul(3)? / 2
+    } else {
+        f / 2 + 2
+    };
+    Some(Rework::Value(Value::Count(value)))
+}
+
+/// The common slips of `sphere.level`: one level too many or too few.
+pub fn level_mistakes(base: Base, carried: &Carried) -> Vec<Anticipated> {
+    let Some(Value::Count(n)) = carried.working("level") else {
+        return Vec::new();
+    };
+    let mut slips = vec![Anticipated::new(
+        "sphere.level_off_by_one",
+        "level",
+        Value::Count(n + 1),
+        format!(
+            "n is the largest level with N0·4^n ≤ D: level {} has {} triangles, over the budget.",
+            n + 1,
+            split_triangles(base, n + 1).map_or("too many".to_owned(), |f| f.to_string())
+        ),
+    )];
+    if *n > 0 {
+        slips.push(Anticipated::new(
+            "sphere.level_off_by_one",
+            "level",
+            Value::Count(n - 1),
+            format!(
+                "n is the largest level with N0·4^n ≤ D: level {n} still fits, so {} leaves a \
+                 level unused.",
+                n - 1
+            ),
+        ));
+    }
+    slips
+}
+
+/// The common slips of `sphere.uv` (on the student's own `m` and `n`):
+/// `m(n − 2)` (the quads not split), `2mn` (the poles as bands of quads),
+/// `n = floor(D/2m)` (the poles not counted).
+pub fn uv_mistakes(budget: u64, carried: &Carried) -> Vec<Anticipated> {
+    let mut slips = Vec::new();
+    let Some(m) = carried.count("segments").filter(|m| *m > 0) else {
+        return slips;
+    };
+    slips.push(Anticipated::new(
+        "sphere.uv_rings_poles",
+        "rings",
+        Value::Count(budget / (2 * m)),
+        "n counts both poles: the bands of quads between them number n − 2, so n = 2 + \
+         floor(D/2m).",
+    ));
+    if let Some(n) = carried.count("rings").filter(|n| *n >= 2) {
+        if let Some(f) = m.checked_mul(n - 2) {
+            slips.push(Anticipated::new(
+                "sphere.uv_factor",
+                "triangles",
+                Value::Count(f),
+                "Each of the m(n − 2) faces between the rings gives two triangles (the caps' \
+                 fans count the same way): F = 2m(n − 2).",
+            ));
+        }
+        if let Some(f) = m.checked_mul(n).and_then(|x| x.checked_mul(2)) {
+            slips.push(Anticipated::new(
+                "sphere.uv_poles",
+                "triangles",
+                Value::Count(f),
+                "The poles are points, not rings of quads: n rings bound n − 2 bands, so F = \
+                 2m(n − 2), not 2mn.",
+            ));
+        }
+    }
+    slips
+}
+
+/// The common slips of `sphere.counts` (on the student's own `F`): `E =
+/// 3F` (each edge counted by both its triangles), `V = F/2` (Euler's 2
+/// dropped).
+pub fn counts_mistakes(carried: &Carried) -> Vec<Anticipated> {
+    let Some(f) = carried.count("triangles") else {
+        return Vec::new();
+    };
+    let mut slips = Vec::new();
+    if let Some(e) = f.checked_mul(3) {
+        slips.push(Anticipated::new(
+            "sphere.edges_not_halved",
+            "edges",
+            Value::Count(e),
+            "Each triangle has 3 edges but each edge borders two triangles: E = 3F/2.",
+        ));
+    }
+    slips.push(Anticipated::new(
+        "sphere.vertices_euler",
+        "vertices",
+        Value::Count(f / 2),
+        "Euler's formula V − E + F = 2 with E = 3F/2 gives V = F/2 + 2: the 2 matters.",
+    ));
+    slips
 }
