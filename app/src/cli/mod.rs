@@ -8,6 +8,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand, ValueEnum};
 
 mod choice;
+mod export;
 mod figure;
 mod info;
 mod practice;

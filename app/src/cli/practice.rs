@@ -68,6 +68,9 @@ pub enum PracticeCommand {
     /// Grade answers against questions; every answer is worked out again
     /// from each question's `given`.
     Grade(GradeArgs),
+    /// Write questions for a learning management system: Moodle XML, GIFT
+    /// or an IMS QTI 2.1 package, with the grader's tolerances and marks.
+    Export(super::export::ExportArgs),
 }
 
 #[derive(clap::Args, Debug)]
@@ -86,8 +89,10 @@ pub struct GradeArgs {
 }
 
 pub fn practice(args: &PracticeArgs) -> Result<(), Failure> {
-    if let Some(PracticeCommand::Grade(grade)) = &args.grade {
-        return grade_files(grade);
+    match &args.grade {
+        Some(PracticeCommand::Grade(grade)) => return grade_files(grade),
+        Some(PracticeCommand::Export(export)) => return super::export::export(export),
+        None => {}
     }
     let topic = args
         .topic
