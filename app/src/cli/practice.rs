@@ -174,6 +174,16 @@ fn worksheet(
     }
     out.push('\u{c}');
     let _ = writeln!(out, "\nWorked answers (seed {seed})\n");
+    let _ = writeln!(
+        out,
+        "{}\n",
+        textwrap::fill(
+            "Marks: [n] after each answer is what it is worth. A step worked correctly from an \
+             earlier wrong value earns its marks (follow-through), unless that value leaves \
+             nothing to work (a = 0, or no roots where there are some).",
+            WIDTH
+        )
+    );
     for (i, q) in questions.iter().enumerate() {
         let solution = q.solve().map_err(|e| Failure::other(e.to_string()))?;
         let _ = writeln!(out, "{}. {} ({})", i + 1, q.kind().title(), q.id);

@@ -958,3 +958,94 @@ fn the_grades_json_gives_verdicts_marks_and_mistakes() {
     assert_eq!(b["given"], -8.0);
     assert_eq!(b["answered"], true);
 }
+
+/// The right answers with `slip` made, and every later field (in the
+/// working's step order) worked again from it where the kind's working
+/// does that, as a student who slips once and works on correctly writes.
+fn worked_on_from(q: &Question, solution: &Solution, slip: &Anticipated) -> Answers {
+    let mut answers = answers_with(q, &json!({}));
+    answers
+        .iter_mut()
+        .find(|(n, _)| *n == slip.field)
+        .unwrap()
+        .1 = slip.value.clone();
+    let slip_step = solution
+        .steps
+        .iter()
+        .position(|s| s.fields.contains(&slip.field))
+        .unwrap();
+    for step in solution.steps.iter().skip(slip_step + 1) {
+        for field in &step.fields {
+            let carried = marking::Carried::new(solution, &answers);
+            if let Some(marking::Rework::Value(value)) = marking::rework(&q.given, field, &carried)
+            {
+                answers.iter_mut().find(|(n, _)| n == field).unwrap().1 = value;
+            }
+        }
+    }
+    answers
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+
+    /// For random seeds of every kind at both difficulties: each
+    /// anticipated mistake, made and worked on from, is named on its field
+    /// (wrong, no marks), and each later field that then differs from the
+    /// working but follows from the slip is `follows` with its marks; a
+    /// later field whose rework is degenerate is wrong and says why.
+    #[test]
+    fn an_injected_mistake_is_named_and_what_follows_from_it_is_follows(
+        seed in proptest::prelude::any::<u64>(),
+        kind in 0..Kind::ALL.len(),
+        harder in proptest::prelude::any::<bool>(),
+    ) {
+        let kind = Kind::ALL[kind];
+        let difficulty = if harder { Difficulty::Harder } else { Difficulty::Exam };
+        let q = generate(kind.topic(), Some(kind), difficulty, seed, 1).unwrap().remove(0);
+        let solution = q.solve().unwrap();
+        let right = answers_with(&q, &json!({}));
+        for slip in marking::anticipated(&q.given, &marking::Carried::new(&solution, &right)) {
+            let field = q.kind().field(slip.field).unwrap();
+            if solution.value(slip.field).unwrap().accepts(field.shape, &slip.value) {
+                continue; // The slip changes nothing in this question.
+            }
+            let answers = worked_on_from(&q, &solution, &slip);
+            let graded = grade(&q, &solution, &answers);
+            let at = |name: &str| graded.fields.iter().find(|f| f.field.name == name).unwrap();
+            let slipped = at(slip.field);
+            proptest::prop_assert_eq!(slipped.verdict, Verdict::Wrong, "{} {:?}", slip.id, q.given);
+            proptest::prop_assert_eq!(slipped.marks, 0);
+            // Named as this mistake, or as another that gives the same value.
+            let named = slipped.mistake.expect("a mistake is named");
+            let carried = marking::Carried::new(&solution, &right);
+            proptest::prop_assert!(
+                named == slip.id
+                    || marking::anticipated(&q.given, &carried).iter().any(|other| {
+                        other.id == named
+                            && other.field == slip.field
+                            && other.value.accepts(field.shape, &slip.value)
+                    }),
+                "{} named {} in {:?}", slip.id, named, q.given
+            );
+            let slip_step = solution.steps.iter().position(|s| s.fields.contains(&slip.field)).unwrap();
+            for step in solution.steps.iter().skip(slip_step + 1) {
+                for name in &step.fields {
+                    let f = at(name);
+                    let carried = marking::Carried::new(&solution, &answers);
+                    match marking::rework(&q.given, name, &carried) {
+                        Some(marking::Rework::Value(_)) if !f.correct => {
+                            proptest::prop_assert_eq!(f.verdict, Verdict::Follows, "{} after {} in {:?}", name, slip.id, q.given);
+                            proptest::prop_assert_eq!(f.marks, f.field.marks);
+                        }
+                        Some(marking::Rework::Degenerate(_)) if !f.correct => {
+                            proptest::prop_assert_eq!(f.verdict, Verdict::Wrong);
+                            proptest::prop_assert!(f.feedback.is_some());
+                        }
+                        _ => proptest::prop_assert!(f.correct, "{} after {} in {:?}", name, slip.id, q.given),
+                    }
+                }
+            }
+        }
+    }
+}
