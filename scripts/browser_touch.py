@@ -139,6 +139,8 @@ def check_tablet(driver_port, flags, page_port, ray, check, backend, out):
         time.sleep(1.5)
         held = browser.screenshot()
         touch(browser, "touchEnd", [])
+        # The definition goes when the finger lifts; wait for that frame.
+        bt.settle(browser, quiet=0.5, seconds=10)
         open(os.path.join(out, f"{backend}-tablet-long-press.png"), "wb").write(held)
         d = bt.difference(bt.read_png(held), before)
         check(
@@ -168,6 +170,22 @@ def tap(browser, at):
     bt.settle(browser, quiet=0.5, seconds=10)
 
 
+def selected(browser, at):
+    """Whether the tab at `at` (CSS pixels) is drawn selected: most of the
+    pixels around it egui's selection blue (the dark theme's), not the
+    panel's grey."""
+    width, _, rows = bt.read_png(browser.screenshot())
+    scale = width / browser.script("return window.innerWidth;")
+    blue = total = 0
+    for dy in range(-3, 4):
+        for dx in range(-8, 9):
+            px, py = int((at[0] + dx) * scale), int((at[1] + dy) * scale)
+            r, _, b = rows[py][4 * px : 4 * px + 3]
+            total += 1
+            blue += b > 90 and b > r + 40
+    return blue > total * 0.3
+
+
 def key(browser, name, code):
     """A key of the on-screen keyboard that is not text (Backspace)."""
     for kind in ("rawKeyDown", "keyUp"):
@@ -184,7 +202,13 @@ def check_typing(browser, side, check, backend, out):
     each answer typed (a fraction, a minus sign, a Backspace mending a
     slip) and Check: the score counts it right."""
     x, y = side["x"], side["y"]
-    tap(browser, (x + PRACTICE_TAB[0], y + PRACTICE_TAB[1]))
+    tab = (x + PRACTICE_TAB[0], y + PRACTICE_TAB[1])
+    # The tab is tapped until it is the one selected (a tap right after the
+    # long press may go to closing what the long press opened).
+    for _ in range(3):
+        tap(browser, tab)
+        if selected(browser, tab):
+            break
     tap(browser, (x + SEED_FIELD[0], y + SEED_FIELD[1]))
     browser.cdp("Input.insertText", {"text": PRACTICE_SEED})
     tap(browser, (x + LOAD_BUTTON[0], y + LOAD_BUTTON[1]))

@@ -59,22 +59,50 @@ pub fn import_message(error: &gfxlab_core::ImportError) -> String {
 
 /// Read the mesh a source names.
 pub fn load_source(source: &MeshSource) -> Result<Mesh, String> {
+    load_source_noting(source).map(|(mesh, _)| mesh)
+}
+
+/// Read the mesh a source names, and say what of the file was left out
+/// because gfxlab does not use it (a glTF file's animations, materials…),
+/// for a notice.
+pub fn load_source_noting(source: &MeshSource) -> Result<(Mesh, Option<String>), String> {
     match source {
         MeshSource::Asset(id) => {
             let asset = assets::asset(id)
                 .ok_or_else(|| format!("There is no built-in mesh called \u{201c}{id}\u{201d}."))?;
-            asset.load().map_err(|e| import_message(&e))
+            asset
+                .load()
+                .map(|m| (m, None))
+                .map_err(|e| import_message(&e))
         }
-        MeshSource::File(path) => gfxlab_core::load_mesh_file(path).map_err(|e| import_message(&e)),
+        MeshSource::File(path) => {
+            let imported =
+                gfxlab_core::load_mesh_file_noting(path).map_err(|e| import_message(&e))?;
+            let name = path.file_name().map_or_else(
+                || path.display().to_string(),
+                |n| n.to_string_lossy().into_owned(),
+            );
+            let note = imported.skipped_note(&name);
+            Ok((imported.mesh, note))
+        }
         MeshSource::Dropped(name) => Err(format!(
             "{name} was dropped without a path and cannot be reopened."
         )),
     }
 }
 
+/// Read a dropped file's bytes (its name gives the format), and say what of
+/// it was left out.
+pub fn load_bytes_noting(name: &str, bytes: &[u8]) -> Result<(Mesh, Option<String>), String> {
+    let imported =
+        gfxlab_core::load_mesh_bytes_noting(name, bytes, None).map_err(|e| import_message(&e))?;
+    let note = imported.skipped_note(name);
+    Ok((imported.mesh, note))
+}
+
 /// Read a dropped file's bytes (its name gives the format).
 pub fn load_bytes(name: &str, bytes: &[u8]) -> Result<Mesh, String> {
-    gfxlab_core::load_mesh_bytes(name, bytes, None).map_err(|e| import_message(&e))
+    load_bytes_noting(name, bytes).map(|(mesh, _)| mesh)
 }
 
 /// A mesh made ready for quad subdivision, and what was done to it on the way in.
@@ -84,13 +112,18 @@ pub struct Input {
     /// Triangles paired back into quads (glTF from other tools): quads made
     /// and triangles left over.
     pub paired: Option<(usize, usize)>,
+    /// What of the file was left out because gfxlab does not use it.
+    pub skipped: Option<String>,
 }
 
 /// Load a mesh for subdivision: OBJ keeps its polygons; glTF triangles (from
 /// other tools; gfxlab's own files keep their quads) are paired into quads.
 pub fn load_input(source: &MeshSource) -> Result<Input, String> {
-    let mesh = load_source(source)?;
-    Ok(quad_input(source.clone(), mesh))
+    let (mesh, skipped) = load_source_noting(source)?;
+    Ok(Input {
+        skipped,
+        ..quad_input(source.clone(), mesh)
+    })
 }
 
 /// Pair a loaded mesh's triangles into quads unless it is an OBJ or has no triangles.
@@ -100,6 +133,7 @@ pub fn quad_input(source: MeshSource, mesh: Mesh) -> Input {
             source,
             mesh,
             paired: None,
+            skipped: None,
         };
     }
     let paired = gfxlab_core::io::pair_triangles(&mesh);
@@ -107,5 +141,6 @@ pub fn quad_input(source: MeshSource, mesh: Mesh) -> Input {
         source,
         mesh: paired.mesh,
         paired: Some((paired.quads_made, paired.unpaired_triangles)),
+        skipped: None,
     }
 }

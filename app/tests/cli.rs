@@ -1024,3 +1024,27 @@ fn figures_for_slides_scale_crop_and_clear_the_background() {
         assert_eq!(output.status.code(), Some(2), "--scale {bad}");
     }
 }
+
+/// A glTF file with parts gfxlab does not use, written as other tools write
+/// them (an animation channel without a `node`, which glTF 2.0 makes
+/// optional; a material): it opens, and stderr says what was left out.
+#[test]
+fn a_gltf_files_unused_parts_are_left_out_with_a_note() {
+    let output = gfxlab()
+        .args(["info", "--json"])
+        .arg(data_path("animation_without_node.gltf"))
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let info: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(info["faces"], 16);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        stderr.contains("left out what gfxlab does not use: 1 animation, 1 material"),
+        "{stderr}"
+    );
+}

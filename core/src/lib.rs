@@ -43,6 +43,9 @@ pub mod subdivision;
 pub mod tessellation;
 pub mod units;
 
-pub use io::{ImportError, MeshFormat, load_mesh_bytes, load_mesh_file};
+pub use io::{
+    ImportError, Imported, MeshFormat, load_mesh_bytes, load_mesh_bytes_noting, load_mesh_file,
+    load_mesh_file_noting,
+};
 pub use mesh::{Aabb, Mesh, MeshError};
 pub use stats::MeshStats;

@@ -549,6 +549,7 @@ fn big_torus_at_level_1() -> egui_kittest::Harness<'static, gfxlab::GfxApp> {
             source: MeshSource::Dropped("torus_10000.obj".to_owned()),
             mesh: gfxlab_core::shapes::torus(100, 100, 1.0, 0.35).expect("a valid torus"),
             paired: None,
+            skipped: None,
         });
     harness.step();
     let topic = harness.state().topic::<SubdivisionTopic>();

@@ -318,3 +318,26 @@ fn every_bad_file_leaves_the_current_mesh_and_explains_why() {
         );
     }
 }
+
+/// A glTF file with an animation without a `node` and a material opens in
+/// the viewer, and a notice says what of it was left out.
+#[test]
+fn a_gltf_files_unused_parts_are_left_out_with_a_notice() {
+    let mut harness = app_harness(
+        state_for(MeshSource::Asset("torus".to_owned())),
+        SMALL_WINDOW,
+    );
+    harness.run();
+    let path = data_path("animation_without_node.gltf");
+    harness.state_mut().open_path(path.clone());
+    harness.run();
+    let app = harness.state();
+    assert_eq!(app.topic::<MeshViewer>().source(), &MeshSource::File(path));
+    assert_eq!(app.topic::<MeshViewer>().stats().faces, 16);
+    let notices = app.notices().list();
+    assert_eq!(notices.len(), 1, "{notices:?}");
+    assert_eq!(
+        notices[0].text,
+        "animation_without_node.gltf: left out what gfxlab does not use: 1 animation, 1 material"
+    );
+}

@@ -46,7 +46,8 @@ const TOPIC_KEYS: [egui::Key; 9] = [
 struct Loading {
     path: PathBuf,
     topic: usize,
-    receiver: mpsc::Receiver<Result<Mesh, String>>,
+    /// The mesh, and what of the file was left out.
+    receiver: mpsc::Receiver<Result<(Mesh, Option<String>), String>>,
 }
 
 /// The state saved last time, or the defaults when there is none or it

@@ -34,6 +34,20 @@ impl GfxApp {
         }
     }
 
+    /// Shows a mesh, with a notice of what of its file was left out.
+    fn show_noted_mesh(
+        &mut self,
+        topic: usize,
+        source: MeshSource,
+        mesh: Mesh,
+        note: Option<String>,
+    ) {
+        self.show_mesh(topic, source, mesh);
+        if let Some(note) = note {
+            self.notices.info(note);
+        }
+    }
+
     /// Open a mesh file (small files at once, large ones in the background)
     /// in the topic on screen when it shows meshes, otherwise in the mesh
     /// viewer. A failure leaves the current mesh as it was.
@@ -42,8 +56,8 @@ impl GfxApp {
         let size = std::fs::metadata(&path).map_or(0, |m| m.len());
         if size <= SYNC_LOAD_LIMIT {
             let source = MeshSource::File(path);
-            match meshes::load_source(&source) {
-                Ok(mesh) => self.show_mesh(topic, source, mesh),
+            match meshes::load_source_noting(&source) {
+                Ok((mesh, note)) => self.show_noted_mesh(topic, source, mesh, note),
                 Err(message) => self.notices.error(message),
             }
             return;
@@ -51,7 +65,7 @@ impl GfxApp {
         let (sender, receiver) = mpsc::channel();
         let worker_path = path.clone();
         std::thread::spawn(move || {
-            let result = meshes::load_source(&MeshSource::File(worker_path));
+            let result = meshes::load_source_noting(&MeshSource::File(worker_path));
             // The receiver is gone when the user cancelled; nothing to do then.
             let _ = sender.send(result);
         });
@@ -105,7 +119,9 @@ impl GfxApp {
             return;
         };
         match loading.receiver.try_recv() {
-            Ok(Ok(mesh)) => self.show_mesh(loading.topic, MeshSource::File(loading.path), mesh),
+            Ok(Ok((mesh, note))) => {
+                self.show_noted_mesh(loading.topic, MeshSource::File(loading.path), mesh, note);
+            }
             Ok(Err(message)) => self.notices.error(message),
             Err(mpsc::TryRecvError::Disconnected) => self.notices.error(format!(
                 "Loading {} stopped unexpectedly; the current mesh is unchanged.",
@@ -160,8 +176,10 @@ impl GfxApp {
         bytes: Result<Vec<u8>, String>,
     ) {
         match bytes {
-            Ok(bytes) => match meshes::load_bytes(&name, &bytes) {
-                Ok(mesh) => self.show_mesh(topic, MeshSource::Dropped(name), mesh),
+            Ok(bytes) => match meshes::load_bytes_noting(&name, &bytes) {
+                Ok((mesh, note)) => {
+                    self.show_noted_mesh(topic, MeshSource::Dropped(name), mesh, note);
+                }
                 Err(message) => self.notices.error(message),
             },
             Err(reason) => self.notices.error(format!("cannot open {name}: {reason}")),

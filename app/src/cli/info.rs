@@ -14,8 +14,12 @@ pub struct InfoArgs {
 }
 
 pub fn info(args: &InfoArgs) -> Result<(), Failure> {
-    let mesh =
-        gfxlab_core::load_mesh_file(&args.file).map_err(|e| Failure::input(e.to_string()))?;
+    let imported = gfxlab_core::load_mesh_file_noting(&args.file)
+        .map_err(|e| Failure::input(e.to_string()))?;
+    if let Some(note) = imported.skipped_note(&args.file.display().to_string()) {
+        eprintln!("note: {note}");
+    }
+    let mesh = imported.mesh;
     let stats = gfxlab_core::MeshStats::of(&mesh);
     if args.json {
         let mut value = serde_json::to_value(&stats).map_err(|e| Failure::other(e.to_string()))?;

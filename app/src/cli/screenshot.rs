@@ -207,7 +207,11 @@ pub fn screenshot_state(args: &SceneArgs) -> Result<AppState, Failure> {
     }
     let source = if let Some(path) = &args.open {
         // Check the file now so a bad one is an input error with exit code 2.
-        gfxlab_core::load_mesh_file(path).map_err(|e| Failure::input(e.to_string()))?;
+        let imported =
+            gfxlab_core::load_mesh_file_noting(path).map_err(|e| Failure::input(e.to_string()))?;
+        if let Some(note) = imported.skipped_note(&path.display().to_string()) {
+            eprintln!("note: {note}");
+        }
         MeshSource::File(path.clone())
     } else if let Some(id) = &args.asset {
         if gfxlab_core::assets::asset(id).is_none() {

@@ -112,6 +112,9 @@ pub fn subdivide(args: &SubdivideArgs) -> Result<(), Failure> {
     let name = args.input.display().to_string();
     let input =
         meshes::load_input(&MeshSource::File(args.input.clone())).map_err(Failure::input)?;
+    if let Some(note) = &input.skipped {
+        eprintln!("note: {note}");
+    }
     let format = match &args.out {
         Some(out) => Some(files::mesh_format(out).map_err(Failure::input)?),
         None => None,

@@ -282,10 +282,37 @@ impl ImportReason {
     }
 }
 
+/// A mesh read from a file, and what of the file was left out because the
+/// app does not use it (a glTF file's animations, skins, cameras and
+/// materials: "1 animation", "2 materials"), for a notice.
+#[derive(Clone, Debug)]
+pub struct Imported {
+    pub mesh: Mesh,
+    pub skipped: Vec<String>,
+}
+
+impl Imported {
+    /// What was left out, in words ("left out what gfxlab does not use: 1
+    /// animation, 2 materials"), or `None` when nothing was.
+    pub fn skipped_note(&self, file: &str) -> Option<String> {
+        (!self.skipped.is_empty()).then(|| {
+            format!(
+                "{file}: left out what gfxlab does not use: {}",
+                self.skipped.join(", ")
+            )
+        })
+    }
+}
+
 /// Reads and imports a mesh file from disk. The format comes from the
 /// extension or, failing that, the content ([`MeshFormat::detect`]).
 /// External glTF buffers are only read from inside the file's own folder.
 pub fn load_mesh_file(path: &Path) -> Result<Mesh, ImportError> {
+    load_mesh_file_noting(path).map(|imported| imported.mesh)
+}
+
+/// [`load_mesh_file`], also saying what of the file was left out.
+pub fn load_mesh_file_noting(path: &Path) -> Result<Imported, ImportError> {
     let file = path.display().to_string();
     let error = |reason| ImportError {
         file: file.clone(),
@@ -309,13 +336,22 @@ pub fn load_mesh_bytes(
     bytes: &[u8],
     base_dir: Option<&Path>,
 ) -> Result<Mesh, ImportError> {
+    load_mesh_bytes_noting(name, bytes, base_dir).map(|imported| imported.mesh)
+}
+
+/// [`load_mesh_bytes`], also saying what of the file was left out.
+pub fn load_mesh_bytes_noting(
+    name: &str,
+    bytes: &[u8],
+    base_dir: Option<&Path>,
+) -> Result<Imported, ImportError> {
     import(name, bytes, base_dir).map_err(|reason| ImportError {
         file: name.to_owned(),
         reason,
     })
 }
 
-fn import(name: &str, bytes: &[u8], base_dir: Option<&Path>) -> Result<Mesh, ImportReason> {
+fn import(name: &str, bytes: &[u8], base_dir: Option<&Path>) -> Result<Imported, ImportReason> {
     if bytes.is_empty() {
         return Err(ImportReason::Empty);
     }
@@ -326,14 +362,19 @@ fn import(name: &str, bytes: &[u8], base_dir: Option<&Path>) -> Result<Mesh, Imp
             limit: MAX_FILE_BYTES,
         });
     }
+    let whole = |mesh| Imported {
+        mesh,
+        skipped: Vec::new(),
+    };
+    let gltf = |(mesh, skipped)| Imported { mesh, skipped };
     match MeshFormat::detect(name, bytes) {
         // A misnamed GLB is still read as GLB.
         Some(MeshFormat::Glb | MeshFormat::Gltf) if bytes.starts_with(b"glTF") => {
-            gltf::import(bytes, true, base_dir)
+            gltf::import(bytes, true, base_dir).map(gltf)
         }
         Some(MeshFormat::Glb) => Err(ImportReason::not_gltf(bytes)),
-        Some(MeshFormat::Gltf) => gltf::import(bytes, false, base_dir),
-        Some(MeshFormat::Obj) => obj::import(bytes),
+        Some(MeshFormat::Gltf) => gltf::import(bytes, false, base_dir).map(gltf),
+        Some(MeshFormat::Obj) => obj::import(bytes).map(whole),
         None => Err(ImportReason::UnknownFormat),
     }
 }

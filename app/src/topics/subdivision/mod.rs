@@ -132,6 +132,7 @@ impl SubdivisionTopic {
                     source: state.source.clone(),
                     mesh: gfxlab_core::shapes::cube(),
                     paired: None,
+                    skipped: None,
                 })
             }
         };

@@ -73,10 +73,30 @@ pub(super) fn parse_glb(bytes: &[u8]) -> Result<(&[u8], Option<&[u8]>), ImportRe
     }
 }
 
+/// The parts of a glTF file the app does not use, left out before the
+/// model is read, so that none of them can make a file fail: top-level
+/// lists, and the fields of nodes, meshes and primitives that point into
+/// them.
+const UNUSED: [&str; 7] = [
+    "animations",
+    "skins",
+    "cameras",
+    "materials",
+    "textures",
+    "images",
+    "samplers",
+];
+const UNUSED_NODE_FIELDS: [&str; 3] = ["camera", "skin", "weights"];
+const UNUSED_PRIMITIVE_FIELDS: [&str; 2] = ["material", "targets"];
+
 /// Parses the JSON text into the `gltf` crate's model, after an optional
 /// UTF-8 byte-order mark and without trailing white space or zero bytes
-/// (some writers pad the JSON chunk with zeros instead of spaces).
-pub(super) fn parse_root(json_bytes: &[u8]) -> Result<Root, ImportReason> {
+/// (some writers pad the JSON chunk with zeros instead of spaces). What the
+/// app does not use ([`UNUSED`]: animations, skins, cameras, materials and
+/// their textures) is left out first, so a malformed animation or a field
+/// the specification makes optional there never fails a file; the second
+/// value says what was left out ("1 animation", "2 materials").
+pub(super) fn parse_root(json_bytes: &[u8]) -> Result<(Root, Vec<String>), ImportReason> {
     let mut text = json_bytes
         .strip_prefix(b"\xEF\xBB\xBF")
         .unwrap_or(json_bytes);
@@ -85,7 +105,49 @@ pub(super) fn parse_root(json_bytes: &[u8]) -> Result<Root, ImportReason> {
     {
         text = rest;
     }
-    serde_json::from_slice::<Root>(text).map_err(|e| ImportReason::BadJson(e.to_string()))
+    let bad = |e: serde_json::Error| ImportReason::BadJson(e.to_string());
+    let mut value: serde_json::Value = serde_json::from_slice(text).map_err(bad)?;
+    let mut skipped = Vec::new();
+    if let Some(object) = value.as_object_mut() {
+        for key in UNUSED {
+            let Some(part) = object.remove(key) else {
+                continue;
+            };
+            let count = part.as_array().map_or(1, Vec::len);
+            if count > 0 {
+                // "animations" → "1 animation", "2 animations".
+                let one = key.strip_suffix('s').unwrap_or(key);
+                skipped.push(format!("{count} {}", if count == 1 { one } else { key }));
+            }
+        }
+        let strip = |list: Option<&mut serde_json::Value>, fields: &[&str]| {
+            for item in list.and_then(|l| l.as_array_mut()).into_iter().flatten() {
+                if let Some(item) = item.as_object_mut() {
+                    for field in fields {
+                        item.remove(*field);
+                    }
+                }
+            }
+        };
+        strip(object.get_mut("nodes"), &UNUSED_NODE_FIELDS);
+        for mesh in object
+            .get_mut("meshes")
+            .and_then(|m| m.as_array_mut())
+            .into_iter()
+            .flatten()
+        {
+            if let Some(mesh) = mesh.as_object_mut() {
+                mesh.remove("weights");
+                strip(mesh.get_mut("primitives"), &UNUSED_PRIMITIVE_FIELDS);
+            }
+        }
+    }
+    // Read from text again, not from the value: the text's reader refuses
+    // numbers beyond f32 (a part of a transform that is not finite), the
+    // value's would make them infinite.
+    let text = serde_json::to_vec(&value).map_err(bad)?;
+    let root = serde_json::from_slice::<Root>(&text).map_err(bad)?;
+    Ok((root, skipped))
 }
 
 /// Refuses glTF versions other than 2 and required extensions that

@@ -49,13 +49,13 @@ pub(super) fn import(
     bytes: &[u8],
     is_glb: bool,
     base_dir: Option<&Path>,
-) -> Result<Mesh, ImportReason> {
+) -> Result<(Mesh, Vec<String>), ImportReason> {
     let (json_bytes, bin) = if is_glb {
         parse_glb(bytes)?
     } else {
         (bytes, None)
     };
-    let root = parse_root(json_bytes)?;
+    let (root, skipped) = parse_root(json_bytes)?;
     check_root(&root)?;
     if root.meshes.is_empty() {
         return Err(ImportReason::NoMeshes);
@@ -82,7 +82,10 @@ pub(super) fn import(
             ImportReason::NoTriangles
         });
     }
-    Ok(Mesh::from_flat(out.positions, &out.sizes, out.indices)?)
+    Ok((
+        Mesh::from_flat(out.positions, &out.sizes, out.indices)?,
+        skipped,
+    ))
 }
 
 #[cfg(test)]
@@ -198,6 +201,50 @@ pub(super) mod tests {
         pub(super) fn load(&self) -> Result<Mesh, ImportError> {
             load_mesh_bytes("foreign.gltf", self.json().as_bytes(), None)
         }
+    }
+
+    /// A glTF file with what the app does not use, malformed or using what
+    /// the specification makes optional: an animation channel whose target
+    /// has no `node` (glTF 2.0 §5.5.2: when undefined, an extension may say
+    /// what is animated), a material that is not an object, a camera
+    /// without its type, a node pointing at a missing skin. It opens, and
+    /// says what was left out; without the leaving out the `gltf` crate's
+    /// model refused it ("missing field `node`").
+    #[test]
+    fn what_the_app_does_not_use_never_fails_a_file() {
+        let cube = crate::shapes::cube();
+        let mut json: serde_json::Value =
+            serde_json::from_str(&crate::io::write_gltf(&cube)).unwrap();
+        json["animations"] = serde_json::json!([{
+            "channels": [{"sampler": 0, "target": {"path": "translation"}}],
+            "samplers": [{"input": 0, "output": 0}],
+        }]);
+        json["materials"] = serde_json::json!(["not an object", {"name": 3}]);
+        json["cameras"] = serde_json::json!([{}]);
+        json["nodes"][0]["skin"] = serde_json::json!(7);
+        json["meshes"][0]["primitives"][0]["material"] = serde_json::json!("red");
+        let text = serde_json::to_vec(&json).unwrap();
+        let imported = crate::io::load_mesh_bytes_noting("animated.gltf", &text, None).unwrap();
+        assert_eq!(imported.mesh.face_count(), cube.face_count());
+        assert_eq!(imported.skipped, ["1 animation", "1 camera", "2 materials"]);
+        assert_eq!(
+            imported.skipped_note("animated.gltf").as_deref(),
+            Some(
+                "animated.gltf: left out what gfxlab does not use: 1 animation, 1 camera, 2 \
+                 materials"
+            )
+        );
+        // The same file straight into the crate's model is refused.
+        let refused = serde_json::from_slice::<::gltf::json::Root>(&text).unwrap_err();
+        assert!(
+            refused.to_string().contains("missing field `node`"),
+            "{refused}"
+        );
+        // A file of its own: nothing left out.
+        let own = crate::io::write_gltf(&cube);
+        let imported =
+            crate::io::load_mesh_bytes_noting("cube.gltf", own.as_bytes(), None).unwrap();
+        assert!(imported.skipped.is_empty() && imported.skipped_note("cube.gltf").is_none());
     }
 
     #[test]
