@@ -154,16 +154,16 @@ def check_tablet(driver_port, flags, page_port, ray, check, backend, out):
 
 
 def tap(browser, at):
-    """A finger's tap at `at`: the finger lifts only once the app has drawn
-    a frame with it down, as a finger held for a tenth of a second does on
-    a phone drawing 60 frames a second (when the press and the lift reach
-    egui in one frame, egui's pointer is gone before the widget under it
-    sees the click, which a slow machine makes likely); then until the page
-    has drawn what it did (a field focused: the next text goes there)."""
+    """A finger's tap at `at`: the finger lifts once the app has drawn a
+    frame with it down (when the press and the lift reach egui in one frame,
+    egui's pointer is gone before the widget under it sees the click, which
+    a slow machine makes likely), but within half a second (held longer,
+    egui takes it for a long press); then until the page has drawn what it
+    did (a field focused: the next text goes there)."""
     before = bt.frames(browser)
     touch(browser, "touchStart", [at])
     time.sleep(0.1)
-    deadline = time.time() + 5
+    deadline = time.time() + 0.4
     while bt.frames(browser) == before and time.time() < deadline:
         time.sleep(0.05)
     touch(browser, "touchEnd", [])
@@ -184,6 +184,21 @@ def selected(browser, at):
             total += 1
             blue += b > 90 and b > r + 40
     return blue > total * 0.3
+
+
+def focused(browser, at):
+    """Whether the text field at `at` (CSS pixels) has the keyboard: egui
+    draws a focused field's outline and cursor in the dark theme's
+    selection light blue (192, 222, 255), which nothing else near it is."""
+    width, _, rows = bt.read_png(browser.screenshot())
+    scale = width / browser.script("return window.innerWidth;")
+    light = 0
+    for dy in range(-16, 17, 2):
+        for dx in range(-90, 91, 1):
+            px, py = int((at[0] + dx) * scale), int((at[1] + dy) * scale)
+            r, g, b = rows[py][4 * px : 4 * px + 3]
+            light += 170 <= r <= 215 and 200 <= g <= 240 and b >= 235
+    return light >= 4
 
 
 def key(browser, name, code):
@@ -209,12 +224,25 @@ def check_typing(browser, side, check, backend, out):
         tap(browser, tab)
         if selected(browser, tab):
             break
-    tap(browser, (x + SEED_FIELD[0], y + SEED_FIELD[1]))
+    seed = (x + SEED_FIELD[0], y + SEED_FIELD[1])
+    for _ in range(3):
+        tap(browser, seed)
+        if focused(browser, seed):
+            break
     browser.cdp("Input.insertText", {"text": PRACTICE_SEED})
     tap(browser, (x + LOAD_BUTTON[0], y + LOAD_BUTTON[1]))
     bt.settle(browser)
+    unfocused = []
     for row, answer in enumerate(PRACTICE_ANSWERS):
-        tap(browser, (x + ANSWER_FIELDS[0], y + ANSWER_FIELDS[1] + ANSWER_STEP * row))
+        at = (x + ANSWER_FIELDS[0], y + ANSWER_FIELDS[1] + ANSWER_STEP * row)
+        # Tapped until it shows the keyboard's focus (on a loaded machine a
+        # tap can reach egui as a long press, which focuses nothing).
+        for _ in range(3):
+            tap(browser, at)
+            if focused(browser, at):
+                break
+        else:
+            unfocused.append(row + 1)
         if row == 1:
             # A slip mended: "99", two Backspaces, then the answer.
             browser.cdp("Input.insertText", {"text": "99"})
@@ -228,7 +256,9 @@ def check_typing(browser, side, check, backend, out):
     check(
         score.get("answered") == 1 and score.get("right") == 1,
         f"{backend}: practice answers typed with the on-screen keyboard are checked right "
-        f"(score() {score})",
+        f"(score() {score}"
+        + (f"; answer fields never focused: {unfocused}" if unfocused else "")
+        + ")",
     )
 
 

@@ -22,6 +22,9 @@ const RIGHT: Color32 = Color32::from_rgb(90, 200, 110);
 /// The student's own answer where a view draws it beside the right one.
 pub const STUDENT: Color32 = Color32::from_rgb(255, 90, 220);
 const WRONG: Color32 = Color32::from_rgb(235, 100, 100);
+/// Room beside each answer field for its verdict and marks ("not answered
+/// 0/2").
+const VERDICT_WIDTH: f32 = 130.0;
 /// A field that is wrong against the working but follows from the
 /// student's own earlier values (follow-through).
 const FOLLOWS: Color32 = Color32::from_rgb(230, 180, 60);
@@ -495,7 +498,7 @@ impl PracticePanel {
                 let response = ui
                     .add(
                         egui::TextEdit::singleline(input)
-                            .desired_width((ui.available_width() - 96.0).max(80.0))
+                            .desired_width((ui.available_width() - VERDICT_WIDTH).max(80.0))
                             .hint_text(hint_text(field)),
                     )
                     .labelled_by(label.id);
