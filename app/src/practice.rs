@@ -635,14 +635,34 @@ impl PracticePanel {
                 .iter()
                 .map(|(f, v)| format!("{} = {} [{}]", f.name, v.text(), f.marks))
                 .collect();
-            ui.label(RichText::new(format!("Answer: {}", answer.join("; "))).strong());
-            ui.label(
-                RichText::new(
-                    "[n]: the marks a field is worth; ft: follow-through on your own values",
-                )
-                .small()
-                .weak(),
-            );
+            let answer = format!("Answer: {}", answer.join("; "));
+            ui.label(RichText::new(&answer).strong());
+            ui.horizontal_wrapped(|ui| {
+                ui.label(
+                    RichText::new(
+                        "[n]: the marks a field is worth; ft: follow-through on your own values",
+                    )
+                    .small()
+                    .weak(),
+                );
+                if crate::widgets::small_button(ui, "Copy working")
+                    .on_hover_text("Put the question, its steps and the answer on the clipboard")
+                    .clicked()
+                {
+                    let steps: Vec<String> = a
+                        .solution
+                        .steps
+                        .iter()
+                        .enumerate()
+                        .map(|(n, step)| format!("{}. {}", n + 1, step.text))
+                        .collect();
+                    ui.ctx().copy_text(format!(
+                        "{}\n\n{}\n\n{answer}\n",
+                        a.question.prompt(),
+                        steps.join("\n")
+                    ));
+                }
+            });
         }
         ui.label(
             RichText::new(format!(

@@ -489,3 +489,44 @@ fn the_panel_marks_follow_through_and_names_the_mistake() {
     let (score, history) = record(&mut harness);
     assert_eq!((score.marks, score.out_of, history.answered), (0, 0, 0));
 }
+
+/// Copy working puts the question, its numbered steps and the answer with
+/// its marks on the clipboard (the desktop's own with eframe's clipboard).
+#[test]
+fn copy_working_puts_the_worked_answer_on_the_clipboard() {
+    // A short working, so that the button is in view.
+    let mut harness = harness_on("sphere");
+    pose(&mut harness, Kind::SphereLevel, 4);
+    harness.get_by_label("Show working").click();
+    harness.run();
+    harness.get_by_label("Copy working").click();
+    let mut copied: Vec<String> = Vec::new();
+    for _ in 0..3 {
+        harness.step();
+        copied.extend(
+            harness
+                .output()
+                .platform_output
+                .commands
+                .iter()
+                .filter_map(|c| match c {
+                    egui::OutputCommand::CopyText(text) => Some(text.clone()),
+                    _ => None,
+                }),
+        );
+    }
+    assert_eq!(copied.len(), 1, "{copied:?}");
+    let text = &copied[0];
+    assert!(
+        text.starts_with("A sphere is made from the icosahedron (20 faces)"),
+        "{text}"
+    );
+    assert!(
+        text.contains("\n1. N0 = 20, the faces of the icosahedron\n"),
+        "{text}"
+    );
+    assert!(
+        text.ends_with("\n\nAnswer: level = 1 [2]; triangles = 80 [1]\n"),
+        "{text}"
+    );
+}
