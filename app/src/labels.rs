@@ -102,6 +102,24 @@ impl Layout {
     }
 }
 
+impl Layout {
+    /// Places a label of `size` for `point` only where nothing is covered:
+    /// `wanted`, then around `point` at the first ring's distance (close
+    /// enough to read as its point's, with no leader); `None` when no such
+    /// place is free.
+    pub fn place_if_free(&mut self, point: Pos2, wanted: Rect) -> Option<Placed> {
+        let size = wanted.size();
+        let free = std::iter::once(wanted)
+            .chain(DIRECTIONS.iter().map(|dir| around(point, size, *dir, GAP)))
+            .find(|rect| self.clash(*rect) <= 0.0)?;
+        self.taken.push(free);
+        Some(Placed {
+            rect: free,
+            leader: None,
+        })
+    }
+}
+
 /// A box of `size` whose side (or corner) nearest `point` is `distance`
 /// away from it in direction `dir`.
 fn around(point: Pos2, size: Vec2, dir: Vec2, distance: f32) -> Rect {
@@ -188,6 +206,47 @@ mod tests {
                 .iter()
                 .all(|p| p.leader.is_some_and(|[from, _]| from == point))
         );
+    }
+
+    /// A busy mesh's labels (sixty points in a small cluster): each placed
+    /// only where it is free, so none overlaps another, a marked point or
+    /// the view's edge; the ones that would are left out.
+    #[test]
+    fn labels_placed_only_where_free_never_overlap_and_the_rest_are_left_out() {
+        let points: Vec<Pos2> = (0..60)
+            .map(|i| {
+                let (x, y) = ((i % 10) as f32, (i / 10) as f32);
+                Pos2::new(150.0 + x * 9.0 + y * 3.0, 120.0 + y * 8.0 + x * 1.5)
+            })
+            .collect();
+        let dots: Vec<Rect> = points.iter().map(|p| Layout::dot(*p, 1.5)).collect();
+        let mut layout = Layout::new(view(), dots.clone());
+        let mut placed = Vec::new();
+        for p in &points {
+            let wanted = Rect::from_min_size(*p + vec2(6.0, -20.0), vec2(12.0, 16.0));
+            if let Some(label) = layout.place_if_free(*p, wanted) {
+                assert!(label.leader.is_none(), "a thinned label stays by its point");
+                placed.push(label.rect);
+            }
+        }
+        assert!(
+            placed.len() >= 5 && placed.len() < points.len(),
+            "{} placed",
+            placed.len()
+        );
+        for (i, a) in placed.iter().enumerate() {
+            assert!(view().contains_rect(*a));
+            assert!(
+                dots.iter().all(|d| !a.intersects(*d)),
+                "label {i} covers a point"
+            );
+            for b in &placed[i + 1..] {
+                assert!(
+                    !a.expand(GAP - 0.01).intersects(*b),
+                    "{a:?} and {b:?} overlap"
+                );
+            }
+        }
     }
 
     #[test]

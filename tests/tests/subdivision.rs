@@ -701,3 +701,22 @@ fn frame_times_during_a_tune() {
         median / idle_median
     );
 }
+
+/// A mesh with 32 extraordinary vertices (the quad sphere: 20 of valence 3,
+/// 12 of valence 5) in a small view: every marker drawn in its valence's
+/// colour, labels only where they do not overlap, and the legend with the
+/// counts and how many labels were left out (a marker's hover says its
+/// valence).
+#[test]
+fn a_busy_meshs_valence_labels_never_overlap() {
+    let mut harness = app_harness(state("icosa_quads", 1, Preset::Exam), SMALL);
+    harness.run();
+    let markers = harness
+        .state()
+        .topic::<SubdivisionTopic>()
+        .markers_on_screen
+        .len();
+    assert_eq!(markers, 32);
+    let view = gfxlab_tests::view_region(&mut harness);
+    gfxlab_tests::snapshot_region(&mut harness, "subdivision_busy_labels", view);
+}

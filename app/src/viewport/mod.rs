@@ -58,6 +58,9 @@ pub struct ViewportResponse {
     /// [`Viewport::set_camera`] do not count. A view linked to this one copies
     /// [`Viewport::camera`] when it is set.
     pub camera_changed_by_user: bool,
+    /// How many of the scene's [`Scene::optional_labels`] were left out
+    /// because they would have overlapped.
+    pub labels_left_out: usize,
 }
 
 impl ViewportResponse {
@@ -406,7 +409,7 @@ impl Viewport {
                 );
         }
 
-        let result = ViewportResponse {
+        let mut result = ViewportResponse {
             response,
             rect,
             clip_from_world,
@@ -414,8 +417,9 @@ impl Viewport {
             hovered_handle: self.grab.map(|g| g.index).or(hovered_handle),
             handle_drag,
             camera_changed_by_user: self.camera_changed_by_user,
+            labels_left_out: 0,
         };
-        draw_labels(&painter, &result, scene, handles);
+        result.labels_left_out = draw_labels(&painter, &result, scene, handles);
         draw_axes_gizmo(&painter, rect, &self.camera);
         result
     }
@@ -423,13 +427,14 @@ impl Viewport {
 
 /// The labels of the scene, each up and to the right of its point unless
 /// that covers another label, a handle or a labelled point (then moved
-/// nearby with a leader line; see [`crate::labels`]).
+/// nearby with a leader line; see [`crate::labels`]); then the optional
+/// labels where they fit. How many optional labels were left out.
 fn draw_labels(
     painter: &egui::Painter,
     viewport: &ViewportResponse,
     scene: &Scene,
     handles: &[Vec3],
-) {
+) -> usize {
     /// The part of a handle or a labelled point a label must leave clear:
     /// its centre (a label may touch its own point's dot, as drawn before).
     const DOT: f32 = 1.5;
@@ -437,6 +442,7 @@ fn draw_labels(
     let points: Vec<Option<egui::Pos2>> = scene
         .labels
         .iter()
+        .chain(&scene.optional_labels)
         .map(|label| viewport.project(label.position))
         .collect();
     let obstacles = handles
@@ -445,7 +451,10 @@ fn draw_labels(
         .chain(points.iter().flatten().copied())
         .map(|p| crate::labels::Layout::dot(p, DOT));
     let mut layout = crate::labels::Layout::new(viewport.rect, obstacles);
-    for (label, point) in scene.labels.iter().zip(points) {
+    let required = scene.labels.len();
+    let mut left_out = 0;
+    let labels = scene.labels.iter().chain(&scene.optional_labels);
+    for (i, (label, point)) in labels.zip(points).enumerate() {
         let Some(point) = point else {
             continue;
         };
@@ -458,7 +467,14 @@ fn draw_labels(
             egui::Align2::LEFT_BOTTOM,
         );
         // The backdrop is part of the label.
-        let placed = layout.place(point, wanted.expand(2.0));
+        let placed = if i < required {
+            layout.place(point, wanted.expand(2.0))
+        } else if let Some(placed) = layout.place_if_free(point, wanted.expand(2.0)) {
+            placed
+        } else {
+            left_out += 1;
+            continue;
+        };
         let text_rect = placed.rect.shrink(2.0);
         if let Some(leader) = placed.leader {
             painter.line_segment(
@@ -469,6 +485,7 @@ fn draw_labels(
         painter.rect_filled(placed.rect, 3.0, Color32::from_black_alpha(150));
         painter.galley(text_rect.min, galley, label.color);
     }
+    left_out
 }
 
 /// Small X/Y/Z axes in the bottom-left corner showing the camera's orientation.

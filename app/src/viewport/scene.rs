@@ -17,6 +17,13 @@ pub struct Scene {
     pub lines: Vec<LineSet>,
     pub points: Vec<PointSet>,
     pub labels: Vec<Label>,
+    /// Labels drawn only where they fit, after [`Scene::labels`]: where one
+    /// would cover another label or a marked point it is left out (its
+    /// point should say the same on hover), so a busy mesh's labels never
+    /// overlap. [`ViewportResponse::labels_left_out`] counts them.
+    ///
+    /// [`ViewportResponse::labels_left_out`]: crate::viewport::ViewportResponse::labels_left_out
+    pub optional_labels: Vec<Label>,
 }
 
 impl Scene {

@@ -413,7 +413,9 @@ impl SubdivisionTopic {
                 scene
                     .points
                     .push(PointSet::new(vec![p], color, 6.0).on_top());
-                scene.labels.push(Label {
+                // Left out where it would overlap another: the marker's
+                // colour, the legend and its hover still say the valence.
+                scene.optional_labels.push(Label {
                     position: p,
                     text: n.to_string(),
                     color,
@@ -445,6 +447,9 @@ impl SubdivisionTopic {
         };
         viewport.background = cx.theme.viewport_background();
         let response = viewport.ui(ui, cx.render_state, &scene, &handles);
+        if self.state.mark_extraordinary && !extraordinary.is_empty() {
+            valence_legend(ui, response.rect, &extraordinary, response.labels_left_out);
+        }
         if !which_b {
             self.markers_on_screen = handles
                 .iter()
@@ -472,6 +477,53 @@ impl SubdivisionTopic {
 }
 
 /// Colour of an extraordinary-vertex marker by valence.
+/// The extraordinary vertices' legend in the view's bottom right corner: a
+/// marker of each valence's colour and how many vertices have it, and, when
+/// labels were left out so as not to overlap, that hovering a marker tells
+/// its valence. Only where it adds to the labels: for two valences or more,
+/// or when labels were left out.
+fn valence_legend(ui: &egui::Ui, view: egui::Rect, valences: &[usize], left_out: usize) {
+    let mut counts = std::collections::BTreeMap::new();
+    for &n in valences {
+        *counts.entry(n).or_insert(0_usize) += 1;
+    }
+    if counts.len() < 2 && left_out == 0 {
+        return;
+    }
+    let font = egui::FontId::proportional(12.0);
+    let painter = ui.painter_at(view);
+    let text_color = Color32::from_gray(230);
+    let mut rows: Vec<(Option<Color32>, String)> = counts
+        .iter()
+        .map(|(n, count)| (Some(valence_color(*n)), format!("valence {n}: {count}")))
+        .collect();
+    if left_out > 0 {
+        rows.push((None, format!("{left_out} labels left out (hover a marker)")));
+    }
+    let galleys: Vec<_> = rows
+        .into_iter()
+        .map(|(dot, text)| (dot, painter.layout_no_wrap(text, font.clone(), text_color)))
+        .collect();
+    let row_height = 16.0;
+    let width = galleys
+        .iter()
+        .map(|(dot, g)| g.size().x + if dot.is_some() { 16.0 } else { 0.0 })
+        .fold(0.0, f32::max);
+    let size = egui::vec2(width + 12.0, galleys.len() as f32 * row_height + 8.0);
+    let frame = egui::Rect::from_min_size(view.right_bottom() - size - egui::vec2(8.0, 8.0), size);
+    painter.rect_filled(frame, 4.0, Color32::from_black_alpha(150));
+    for (i, (dot, galley)) in galleys.into_iter().enumerate() {
+        let y = frame.top() + 4.0 + i as f32 * row_height;
+        let mut x = frame.left() + 6.0;
+        if let Some(color) = dot {
+            painter.circle_filled(egui::pos2(x + 5.0, y + row_height / 2.0), 4.5, color);
+            x += 16.0;
+        }
+        let top = y + (row_height - galley.size().y) / 2.0;
+        painter.galley(egui::pos2(x, top), galley, text_color);
+    }
+}
+
 pub fn valence_color(n: usize) -> Color32 {
     match n {
         3 => Color32::from_rgb(80, 200, 255),
