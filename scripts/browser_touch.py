@@ -217,6 +217,7 @@ def check_typing(browser, side, check, backend, out):
     each answer typed (a fraction, a minus sign, a Backspace mending a
     slip) and Check: the score counts it right."""
     x, y = side["x"], side["y"]
+    started, first = time.time(), bt.frames(browser)
     tab = (x + PRACTICE_TAB[0], y + PRACTICE_TAB[1])
     # The tab is tapped until it is the one selected (a tap right after the
     # long press may go to closing what the long press opened).
@@ -253,10 +254,14 @@ def check_typing(browser, side, check, backend, out):
     bt.settle(browser)
     open(os.path.join(out, f"{backend}-tablet-practice.png"), "wb").write(browser.screenshot())
     score = browser.script("return window.gfxlab.score();") or {}
+    # How fast the page drew meanwhile: a tap is a click to egui only when
+    # the frames that see its press and its lift are under 0.8 s apart.
+    drawn = bt.frames(browser) - first
+    pace = f"{(time.time() - started) / drawn * 1000:.0f} ms a frame" if drawn else "no frames"
     check(
         score.get("answered") == 1 and score.get("right") == 1,
         f"{backend}: practice answers typed with the on-screen keyboard are checked right "
-        f"(score() {score}"
+        f"(score() {score}; {pace}"
         + (f"; answer fields never focused: {unfocused}" if unfocused else "")
         + ")",
     )
