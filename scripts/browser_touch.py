@@ -213,44 +213,45 @@ def key(browser, name, code):
 
 def check_typing(browser, side, check, backend, out):
     """Practice with the on-screen keyboard (text as Input.insertText sends
-    it, as a phone's keyboard does): the seed typed, the question loaded,
+    it, as a phone's keyboard does, and its keys as key events): the seed
+    typed and Enter, the question loaded; the first answer field tapped,
     each answer typed (a fraction, a minus sign, a Backspace mending a
-    slip) and Check: the score counts it right."""
+    slip) and the keyboard's Next (Tab) to the next field; Enter in the last
+    checks it: the score counts it right."""
     x, y = side["x"], side["y"]
     started, first = time.time(), bt.frames(browser)
-    tab = (x + PRACTICE_TAB[0], y + PRACTICE_TAB[1])
-    # The tab is tapped until it is the one selected (a tap right after the
-    # long press may go to closing what the long press opened).
-    for _ in range(3):
-        tap(browser, tab)
-        if selected(browser, tab):
-            break
-    seed = (x + SEED_FIELD[0], y + SEED_FIELD[1])
-    for _ in range(3):
-        tap(browser, seed)
-        if focused(browser, seed):
-            break
-    browser.cdp("Input.insertText", {"text": PRACTICE_SEED})
-    tap(browser, (x + LOAD_BUTTON[0], y + LOAD_BUTTON[1]))
-    bt.settle(browser)
-    unfocused = []
-    for row, answer in enumerate(PRACTICE_ANSWERS):
-        at = (x + ANSWER_FIELDS[0], y + ANSWER_FIELDS[1] + ANSWER_STEP * row)
-        # Tapped until it shows the keyboard's focus (on a loaded machine a
-        # tap can reach egui as a long press, which focuses nothing).
+
+    def tap_until(at, shown):
+        """Taps `at` until `shown(browser, at)`: on a loaded machine a tap
+        can reach egui as a long press, which does nothing."""
         for _ in range(3):
             tap(browser, at)
-            if focused(browser, at):
-                break
-        else:
-            unfocused.append(row + 1)
+            if shown(browser, at):
+                return True
+        return False
+
+    missed = []
+    if not tap_until((x + PRACTICE_TAB[0], y + PRACTICE_TAB[1]), selected):
+        missed.append("the Practice tab")
+    if not tap_until((x + SEED_FIELD[0], y + SEED_FIELD[1]), focused):
+        missed.append("the seed field")
+    browser.cdp("Input.insertText", {"text": PRACTICE_SEED})
+    key(browser, "Enter", 13)
+    bt.settle(browser)
+    if not tap_until((x + ANSWER_FIELDS[0], y + ANSWER_FIELDS[1]), focused):
+        missed.append("the first answer field")
+    for row, answer in enumerate(PRACTICE_ANSWERS):
         if row == 1:
             # A slip mended: "99", two Backspaces, then the answer.
             browser.cdp("Input.insertText", {"text": "99"})
             key(browser, "Backspace", 8)
             key(browser, "Backspace", 8)
         browser.cdp("Input.insertText", {"text": answer})
-    tap(browser, (x + CHECK_BUTTON[0], y + CHECK_BUTTON[1]))
+        if row + 1 < len(PRACTICE_ANSWERS):
+            key(browser, "Tab", 9)
+        else:
+            key(browser, "Enter", 13)
+        bt.settle(browser, quiet=0.3, seconds=5)
     bt.settle(browser)
     open(os.path.join(out, f"{backend}-tablet-practice.png"), "wb").write(browser.screenshot())
     score = browser.script("return window.gfxlab.score();") or {}
@@ -262,7 +263,7 @@ def check_typing(browser, side, check, backend, out):
         score.get("answered") == 1 and score.get("right") == 1,
         f"{backend}: practice answers typed with the on-screen keyboard are checked right "
         f"(score() {score}; {pace}"
-        + (f"; answer fields never focused: {unfocused}" if unfocused else "")
+        + (f"; taps that did nothing: {', '.join(missed)}" if missed else "")
         + ")",
     )
 
@@ -274,14 +275,11 @@ QUADRATIC_ROW = (40, 553)
 
 # The practice page of the same side panel (see the frame
 # target/browser-test/webgl2-tablet-practice.png when it changes): its tab,
-# the seed field and Load, the answer fields (the first, and the step to
-# the next) and Check, from the panel's top left corner.
+# the seed field and the first answer field, from the panel's top left
+# corner.
 PRACTICE_TAB = (189, 16)
 SEED_FIELD = (190, 161)
-LOAD_BUTTON = (263, 161)
 ANSWER_FIELDS = (100, 325)
-ANSWER_STEP = 41
-CHECK_BUTTON = (34, 677)
 # `gfxlab practice --topic ray --seed 7 --count 1 --json`: the ray misses
 # (a = 6 typed as a fraction, b = 8, c = 47, b² − 4ac = −1064).
 PRACTICE_SEED = "7"
