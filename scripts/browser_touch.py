@@ -153,17 +153,18 @@ def check_tablet(driver_port, flags, page_port, ray, check, backend, out):
         browser.close()
 
 
-def tap(browser, at):
-    """A finger's tap at `at`: the finger lifts once the app has drawn a
-    frame with it down (when the press and the lift reach egui in one frame,
-    egui's pointer is gone before the widget under it sees the click, which
-    a slow machine makes likely), but within half a second (held longer,
-    egui takes it for a long press); then until the page has drawn what it
-    did (a field focused: the next text goes there)."""
+def tap(browser, at, hold=False):
+    """A finger's tap at `at`, then until the page has drawn what it did.
+    Quick (lifted a tenth of a second later, as a finger does), or with
+    `hold`, lifted once the app has drawn a frame with it down but within
+    half a second. egui sees a click only when the frames that see the
+    press and the lift start under 0.8 s apart; on a slow page a quick tap
+    reaches it in one frame, on a quicker one the press and the lift may
+    reach it in two."""
     before = bt.frames(browser)
     touch(browser, "touchStart", [at])
     time.sleep(0.1)
-    deadline = time.time() + 0.4
+    deadline = time.time() + (0.4 if hold else 0.0)
     while bt.frames(browser) == before and time.time() < deadline:
         time.sleep(0.05)
     touch(browser, "touchEnd", [])
@@ -224,8 +225,8 @@ def check_typing(browser, side, check, backend, out):
     def tap_until(at, shown):
         """Taps `at` until `shown(browser, at)`: on a loaded machine a tap
         can reach egui as a long press, which does nothing."""
-        for _ in range(3):
-            tap(browser, at)
+        for hold in (False, True, False, True):
+            tap(browser, at, hold)
             if shown(browser, at):
                 return True
         return False

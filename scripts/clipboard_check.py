@@ -97,7 +97,7 @@ def main():
         )
         run("xdotool", "search", "--sync", "--onlyvisible", "--name", "gfxlab",
             capture_output=True)
-        time.sleep(4)  # the first frames
+        time.sleep(8)  # the first frames (a debug build on a software rasteriser)
         window = run("xdotool", "search", "--onlyvisible", "--name", "gfxlab",
                      capture_output=True, text=True).stdout.split()[0]
         # No window manager gives the window the keyboard: give it.
@@ -106,12 +106,12 @@ def main():
 
         def click(at):
             run("xdotool", "mousemove", str(at[0]), str(at[1]), "click", "1")
-            time.sleep(0.7)
+            time.sleep(1.0)
 
         def keys(*names):
             for name in names:
                 run("xdotool", "key", name)
-                time.sleep(0.4)
+                time.sleep(0.6)
 
         def clipboard():
             return run("xclip", "-o", "-selection", "clipboard", capture_output=True,

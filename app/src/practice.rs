@@ -677,8 +677,9 @@ impl PracticePanel {
     }
 }
 
-/// `marks` of `out_of` as a whole percentage: "85 %" ("no marks" yet).
-fn percent(marks: u32, out_of: u32) -> String {
+/// `marks` of `out_of` as a whole percentage: "85 %" ("no marks yet"
+/// before any question is worth some).
+pub fn percent(marks: u32, out_of: u32) -> String {
     if out_of == 0 {
         return "no marks yet".to_owned();
     }

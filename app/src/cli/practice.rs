@@ -290,22 +290,11 @@ fn grade_files(args: &GradeArgs) -> Result<(), Failure> {
     } else {
         format!(
             "{report}Score: {score} of {total} right; {marks} of {out_of} marks ({})",
-            percent(marks, out_of)
+            crate::practice::percent(marks, out_of)
         )
     };
     print(&text);
     Ok(())
-}
-
-/// `marks` of `out_of` as a whole percentage: "85 %".
-fn percent(marks: u32, out_of: u32) -> String {
-    if out_of == 0 {
-        return "no marks".to_owned();
-    }
-    format!(
-        "{} %",
-        (f64::from(marks) * 100.0 / f64::from(out_of)).round()
-    )
 }
 
 /// One question's lines of the report: its marks, each field's verdict
