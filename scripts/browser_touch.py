@@ -171,34 +171,32 @@ def tap(browser, at, hold=False):
     bt.settle(browser, quiet=0.5, seconds=10)
 
 
+def around(browser, at, dxs, dys):
+    """The (r, g, b) of the screenshot's pixels at `at` (CSS pixels) moved
+    by each of `dxs` across and `dys` down."""
+    width, _, rows = bt.read_png(browser.screenshot())
+    scale = width / browser.script("return window.innerWidth;")
+    for dy in dys:
+        for dx in dxs:
+            px, py = int((at[0] + dx) * scale), int((at[1] + dy) * scale)
+            yield tuple(rows[py][4 * px : 4 * px + 3])
+
+
 def selected(browser, at):
     """Whether the tab at `at` (CSS pixels) is drawn selected: most of the
     pixels around it egui's selection blue (the dark theme's), not the
     panel's grey."""
-    width, _, rows = bt.read_png(browser.screenshot())
-    scale = width / browser.script("return window.innerWidth;")
-    blue = total = 0
-    for dy in range(-3, 4):
-        for dx in range(-8, 9):
-            px, py = int((at[0] + dx) * scale), int((at[1] + dy) * scale)
-            r, _, b = rows[py][4 * px : 4 * px + 3]
-            total += 1
-            blue += b > 90 and b > r + 40
-    return blue > total * 0.3
+    pixels = list(around(browser, at, range(-8, 9), range(-3, 4)))
+    blue = sum(b > 90 and b > r + 40 for r, _, b in pixels)
+    return blue > len(pixels) * 0.3
 
 
 def focused(browser, at):
     """Whether the text field at `at` (CSS pixels) has the keyboard: egui
     draws a focused field's outline and cursor in the dark theme's
     selection light blue (192, 222, 255), which nothing else near it is."""
-    width, _, rows = bt.read_png(browser.screenshot())
-    scale = width / browser.script("return window.innerWidth;")
-    light = 0
-    for dy in range(-16, 17, 2):
-        for dx in range(-90, 91, 1):
-            px, py = int((at[0] + dx) * scale), int((at[1] + dy) * scale)
-            r, g, b = rows[py][4 * px : 4 * px + 3]
-            light += 170 <= r <= 215 and 200 <= g <= 240 and b >= 235
+    pixels = around(browser, at, range(-90, 91), range(-16, 17, 2))
+    light = sum(170 <= r <= 215 and 200 <= g <= 240 and b >= 235 for r, g, b in pixels)
     return light >= 4
 
 

@@ -51,10 +51,20 @@ impl MeshSource {
 /// An import error in the words shown in the app: the file by its name (the
 /// full path is in the Mesh panel's tooltip), then the reason.
 pub fn import_message(error: &gfxlab_core::ImportError) -> String {
-    let name = Path::new(&error.file)
-        .file_name()
-        .map_or_else(|| error.file.clone(), |n| n.to_string_lossy().into_owned());
-    format!("cannot open {name}: {}", error.reason)
+    format!(
+        "cannot open {}: {}",
+        file_name(Path::new(&error.file)),
+        error.reason
+    )
+}
+
+/// A file by its name, as messages in the app name it (the whole path when
+/// it has no name).
+fn file_name(path: &Path) -> String {
+    path.file_name().map_or_else(
+        || path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    )
 }
 
 /// Read the mesh a source names.
@@ -78,11 +88,7 @@ pub fn load_source_noting(source: &MeshSource) -> Result<(Mesh, Option<String>),
         MeshSource::File(path) => {
             let imported =
                 gfxlab_core::load_mesh_file_noting(path).map_err(|e| import_message(&e))?;
-            let name = path.file_name().map_or_else(
-                || path.display().to_string(),
-                |n| n.to_string_lossy().into_owned(),
-            );
-            let note = imported.skipped_note(&name);
+            let note = imported.skipped_note(&file_name(path));
             Ok((imported.mesh, note))
         }
         MeshSource::Dropped(name) => Err(format!(

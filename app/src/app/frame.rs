@@ -357,7 +357,7 @@ impl GfxApp {
 
     /// Runs `draw` with the topic on screen, the practice panels and what
     /// the shell lends a topic (the notices it adds kept).
-    fn with_topic<T>(
+    pub(super) fn with_topic<T>(
         &mut self,
         layout: Layout,
         draw: impl FnOnce(&mut dyn Topic, &mut [PracticePanel], &mut TopicContext<'_>) -> T,

@@ -16,7 +16,7 @@ use crate::state::display::DisplayState;
 use crate::state::link::Link;
 use crate::state::walkthrough::WalkthroughState;
 use crate::theme::ThemeChoice;
-use crate::topic::{Topic, TopicContext};
+use crate::topic::Topic;
 use crate::walkthrough::{self, Part};
 
 mod chrome;
@@ -549,25 +549,14 @@ impl GfxApp {
         } else {
             egui::Frame::NONE.inner_margin(egui::Margin::same(8))
         };
-        let render_state = self.render_state.clone();
-        let mut notices = std::mem::take(&mut self.notices);
-        let mut cx = TopicContext {
-            render_state: render_state.as_ref(),
-            notices: &mut notices,
-            theme: self.theme,
-            // A diagram alone is drawn as the wide layout draws it.
-            layout: crate::layout::Layout::Wide,
-        };
-        let topic = self
-            .topics
-            .get_mut(self.current)
-            .expect("`current` is only ever set to an index of the topic list");
-        let mut drawn = false;
-        egui::CentralPanel::default()
-            .frame(frame)
-            .show(ui, |ui| drawn = topic.diagram_ui(id, ui, &mut cx));
-        self.notices = notices;
-        drawn
+        // A diagram alone is drawn as the wide layout draws it.
+        self.with_topic(crate::layout::Layout::Wide, |topic, _, cx| {
+            let mut drawn = false;
+            egui::CentralPanel::default()
+                .frame(frame)
+                .show(ui, |ui| drawn = topic.diagram_ui(id, ui, cx));
+            drawn
+        })
     }
 
     /// Where the topic's 3D view was drawn in the frame `ctx` finished
@@ -697,7 +686,7 @@ impl GfxApp {
         if !ctx.input(|i| i.pointer.any_down()) {
             crate::web::show_in_address(&fragment);
         }
-        let score = self.with_practice(|panel, _| (panel.topic().id(), panel.state().score));
+        let score = self.with_practice(|panel, _| (panel.topic().id(), panel.score()));
         crate::web::embed::publish(crate::web::embed::Frame {
             fragment,
             layout: self.layout().name(),

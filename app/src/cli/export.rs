@@ -17,7 +17,7 @@ use std::io::Write as _;
 use std::path::PathBuf;
 
 use gfxlab_core::practice::value::{ABSOLUTE_TOLERANCE, RELATIVE_TOLERANCE, format_number};
-use gfxlab_core::practice::{self, Difficulty, Kind, Question, Shape, Topic, Value};
+use gfxlab_core::practice::{self, Difficulty, Kind, Question, Shape, Solution, Topic, Value};
 
 use super::Failure;
 use crate::svg::escape;
@@ -82,11 +82,13 @@ pub fn tolerance(x: f64) -> f64 {
     (RELATIVE_TOLERANCE * x.abs()).max(ABSOLUTE_TOLERANCE)
 }
 
-/// The parts a question's working asks for, field by field.
-pub fn parts(question: &Question) -> Result<Vec<Part>, Failure> {
-    let solution = question
-        .solve()
-        .map_err(|e| Failure::other(e.to_string()))?;
+/// A question's worked answer.
+fn solve(question: &Question) -> Result<Solution, Failure> {
+    question.solve().map_err(|e| Failure::other(e.to_string()))
+}
+
+/// The parts `question`'s working `solution` asks for, field by field.
+pub fn parts(question: &Question, solution: &Solution) -> Result<Vec<Part>, Failure> {
     let mut parts = Vec::new();
     for (field, value) in &solution.answer {
         let number = |x: f64| Answer::Number {
@@ -161,11 +163,8 @@ fn marks_text(marks: f64) -> String {
 }
 
 /// The worked answer's steps, one a line.
-fn working(question: &Question) -> Result<Vec<String>, Failure> {
-    let solution = question
-        .solve()
-        .map_err(|e| Failure::other(e.to_string()))?;
-    Ok(solution.steps.iter().map(|s| s.text.clone()).collect())
+fn working(solution: &Solution) -> Vec<&str> {
+    solution.steps.iter().map(|s| s.text.as_str()).collect()
 }
 
 /// The name a learning system shows: kind, seed and id, so that the
@@ -217,7 +216,8 @@ pub fn export(args: &ExportArgs) -> Result<(), Failure> {
 pub fn moodle_xml(questions: &[Question], seed: u64) -> Result<String, Failure> {
     let mut out = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<quiz>\n");
     for q in questions {
-        let parts = parts(q)?;
+        let solution = solve(q)?;
+        let parts = parts(q, &solution)?;
         // Cloze weights are whole numbers: the marks times the least common
         // multiple of the numbers of coordinates or entries that share a
         // field's marks.
@@ -262,7 +262,7 @@ pub fn moodle_xml(questions: &[Question], seed: u64) -> Result<String, Failure> 
             "<p><small>Write \u{201c}none\u{201d} where there is no value. [{} marks]</small></p>",
             q.kind().out_of()
         );
-        let feedback: Vec<String> = working(q)?.iter().map(|s| escape(s)).collect();
+        let feedback: Vec<String> = working(&solution).into_iter().map(escape).collect();
         let _ = write!(
             out,
             "  <question type=\"cloze\">\n    <name><text>{}</text></name>\n    \
@@ -312,8 +312,9 @@ pub fn gift(questions: &[Question], seed: u64) -> Result<String, Failure> {
         questions.len()
     );
     for q in questions {
-        let feedback = gift_escape(&working(q)?.join(" "));
-        for part in parts(q)? {
+        let solution = solve(q)?;
+        let feedback = gift_escape(&working(&solution).join(" "));
+        for part in parts(q, &solution)? {
             let answer = match &part.answer {
                 Answer::Number { value, tolerance } => {
                     format!("#{}:{}", decimal(*value), decimal(*tolerance))
@@ -369,7 +370,8 @@ fn qti_identifier(q: &Question, seed: u64) -> String {
 /// tolerance, a choice, or the string `none`), SCORE summed over the parts'
 /// marks, MAXSCORE the question's, and the worked answer as feedback.
 pub fn qti_item(q: &Question, seed: u64) -> Result<String, Failure> {
-    let parts = parts(q)?;
+    let solution = solve(q)?;
+    let parts = parts(q, &solution)?;
     let mut declarations = String::new();
     let mut body = format!("    <p>{}</p>\n", escape(&q.prompt()));
     let mut processing = String::new();
@@ -438,10 +440,12 @@ pub fn qti_item(q: &Question, seed: u64) -> Result<String, Failure> {
             }
         }
     }
-    let steps = working(q)?.iter().fold(String::new(), |mut all, s| {
-        let _ = write!(all, "<li>{}</li>", escape(s));
-        all
-    });
+    let steps = working(&solution)
+        .into_iter()
+        .fold(String::new(), |mut all, s| {
+            let _ = write!(all, "<li>{}</li>", escape(s));
+            all
+        });
     Ok(format!(
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
          <assessmentItem xmlns=\"{QTI_NS}\" xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\" \

@@ -8,7 +8,7 @@
 
 use std::fmt::Write as _;
 
-use gfxlab_core::practice::{Difficulty, Kind, Question, Topic};
+use gfxlab_core::practice::{Difficulty, Kind, Question, Solution, Topic};
 
 use super::Failure;
 use crate::app::GfxApp;
@@ -49,6 +49,11 @@ pub fn html_sheet(
     seed: u64,
     questions: &[Question],
 ) -> Result<String, Failure> {
+    let solutions = questions
+        .iter()
+        .map(|q| q.solve().map_err(|e| Failure::other(e.to_string())))
+        .collect::<Result<Vec<Solution>, Failure>>()?;
+    let mut figures = Figures::default();
     let title = format!("gfxlab practice: {} questions", topic.id());
     let out_of: u32 = questions.iter().map(|q| q.kind().out_of()).sum();
     let mut out = String::new();
@@ -64,7 +69,7 @@ pub fn html_sheet(
         difficulty.id(),
         topic.id(),
     );
-    for (i, q) in questions.iter().enumerate() {
+    for (i, (q, solution)) in questions.iter().zip(&solutions).enumerate() {
         let _ = write!(
             out,
             "<section class=\"question\">\n<h2>{}. {} <span class=\"meta\">({}, {})</span>\
@@ -76,7 +81,7 @@ pub fn html_sheet(
             q.kind().out_of(),
             escape(&q.prompt())
         );
-        if let Some(svg) = scene_figure(q)? {
+        if let Some(svg) = figures.scene(q, solution)? {
             let _ = writeln!(out, "<figure>{svg}</figure>");
         }
         out.push_str("<table class=\"fields\">\n");
@@ -96,8 +101,7 @@ pub fn html_sheet(
          \u{b7} [n]: the marks a field is worth. Follow-through: a step worked correctly from an \
          earlier wrong value earns its marks, unless that value leaves nothing to work.</p>"
     );
-    for (i, q) in questions.iter().enumerate() {
-        let solution = q.solve().map_err(|e| Failure::other(e.to_string()))?;
+    for (i, (q, solution)) in questions.iter().zip(&solutions).enumerate() {
         let _ = write!(
             out,
             "<div class=\"question\">\n<h2>{}. {} <span class=\"meta\">({})</span>\
@@ -132,44 +136,57 @@ pub fn html_sheet(
     Ok(out)
 }
 
-/// The SVG figure of `question`'s scene with its answer hidden, for the
-/// kinds whose topic draws a 2D diagram of it (the ray's cross-section);
-/// `None` for the others, whose questions are all in their words.
-fn scene_figure(question: &Question) -> Result<Option<String>, Failure> {
-    let (topic, diagram) = match question.kind() {
-        Kind::RaySolve => ("ray", "section"),
-        _ => return Ok(None),
-    };
-    let solution = question
-        .solve()
-        .map_err(|e| Failure::other(e.to_string()))?;
-    let ctx = egui::Context::default();
-    // Light, as on paper.
-    let state = AppState {
-        topic: topic.to_owned(),
-        theme: crate::theme::ThemeChoice::Light,
-        ..AppState::default()
-    };
-    let mut app = GfxApp::from_state(&ctx, None, state);
-    app.with_practice(|_, view| {
-        view.pose(&question.given, &solution);
-        view.hide_answer(true);
-    })
-    .ok_or_else(|| Failure::other(format!("the {topic} topic takes no practice questions")))?;
-    let figure = Figure {
-        size: FIGURE_SIZE,
-        scale: 1.0,
-        transparent: false,
-    };
-    let wait = std::time::Duration::from_mins(1);
-    let output = headless::diagram_output(&mut app, &ctx, None, diagram, figure, wait)
-        .map_err(|e| Failure::other(e.to_string()))?;
-    let size = egui::vec2(FIGURE_SIZE[0] as f32, FIGURE_SIZE[1] as f32);
-    let svg = crate::svg::document(&output.shapes, size);
-    // Inline in HTML: no XML declaration.
-    let svg = match svg.find("<svg") {
-        Some(start) => svg[start..].to_owned(),
-        None => svg,
-    };
-    Ok(Some(svg))
+/// The figures of the questions' scenes, drawn by one app (made at the
+/// first figure) that each question is posed in in turn.
+#[derive(Default)]
+struct Figures {
+    app: Option<(egui::Context, GfxApp)>,
+}
+
+impl Figures {
+    /// The SVG figure of `question`'s scene with its answer hidden, for the
+    /// kinds whose topic draws a 2D diagram of it (the ray's cross-section);
+    /// `None` for the others, whose questions are all in their words.
+    fn scene(
+        &mut self,
+        question: &Question,
+        solution: &Solution,
+    ) -> Result<Option<String>, Failure> {
+        let (topic, diagram) = match question.kind() {
+            Kind::RaySolve => ("ray", "section"),
+            _ => return Ok(None),
+        };
+        let (ctx, app) = self.app.get_or_insert_with(|| {
+            let ctx = egui::Context::default();
+            // Light, as on paper.
+            let state = AppState {
+                topic: topic.to_owned(),
+                theme: crate::theme::ThemeChoice::Light,
+                ..AppState::default()
+            };
+            let app = GfxApp::from_state(&ctx, None, state);
+            (ctx, app)
+        });
+        app.with_practice(|_, view| {
+            view.pose(&question.given, solution);
+            view.hide_answer(true);
+        })
+        .ok_or_else(|| Failure::other(format!("the {topic} topic takes no practice questions")))?;
+        let figure = Figure {
+            size: FIGURE_SIZE,
+            scale: 1.0,
+            transparent: false,
+        };
+        let wait = std::time::Duration::from_mins(1);
+        let output = headless::diagram_output(app, ctx, None, diagram, figure, wait)
+            .map_err(|e| Failure::other(e.to_string()))?;
+        let size = egui::vec2(FIGURE_SIZE[0] as f32, FIGURE_SIZE[1] as f32);
+        let svg = crate::svg::document(&output.shapes, size);
+        // Inline in HTML: no XML declaration.
+        let svg = match svg.find("<svg") {
+            Some(start) => svg[start..].to_owned(),
+            None => svg,
+        };
+        Ok(Some(svg))
+    }
 }

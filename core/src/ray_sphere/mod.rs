@@ -373,7 +373,7 @@ pub fn intersect(
 }
 
 /// The exam's case for sorted roots.
-fn classify(roots: Option<(f64, f64)>) -> Case {
+pub(super) fn classify(roots: Option<(f64, f64)>) -> Case {
     match roots {
         None => Case::Miss,
         Some((_, t2)) if t2 < 0.0 => Case::Behind,

@@ -403,16 +403,6 @@ fn roots_from(a: f64, b: f64, disc: f64) -> Option<(f64, f64)> {
     Some((r1.min(r2), r1.max(r2)))
 }
 
-/// The case the signs of `t1 ≤ t2` give (`None` for no roots: a miss).
-fn case_of(roots: Option<(f64, f64)>) -> Case {
-    match roots {
-        None => Case::Miss,
-        Some((_, t2)) if t2 < 0.0 => Case::Behind,
-        Some((t1, _)) if t1 >= 0.0 => Case::Outside,
-        Some(_) => Case::Inside,
-    }
-}
-
 /// Field `field` of `ray.solve` worked again from the student's own
 /// earlier values (see [`crate::practice::marking`]): the discriminant
 /// from their a, b, c; the roots from their a, b and discriminant; the
@@ -485,7 +475,9 @@ pub fn rework(q: &RaySphereQuery, field: &str, carried: &Carried) -> Option<Rewo
                      it earns no follow-through.",
                 );
             }
-            Some(Rework::Value(Value::Name(case_of(roots).id().to_owned())))
+            Some(Rework::Value(Value::Name(
+                super::classify(roots).id().to_owned(),
+            )))
         }
         "point" => {
             let t = match carried.name("case")? {

@@ -44,6 +44,7 @@ use serde::{Deserialize, Serialize};
 pub use metrics::{Metrics, edge_deviation, metrics, metrics_f64};
 pub use planner::{
     Comparison, Criterion, Fit, budget_share, compare, comparison_of, comparison_row, plan,
+    uv_rings,
 };
 pub use platonic::platonic;
 pub use split::{SplitStep, split_step};

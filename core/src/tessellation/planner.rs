@@ -92,6 +92,16 @@ fn isqrt(n: u64) -> u32 {
     n.isqrt() as u32
 }
 
+/// The most rings (lines of latitude, both poles counted) a UV sphere of
+/// `segments ≥ 1` lines of longitude has within `budget` triangles.
+///
+/// # Equation
+///
+/// `n = 2 + ⌊D/(2m)⌋`, so that `2m(n − 2) ≤ D`.
+pub fn uv_rings(budget: u64, segments: u64) -> u64 {
+    2 + budget / (2 * segments)
+}
+
 /// Chooses the parameter of `method` for a budget of `budget` triangles.
 ///
 /// With [`Fit::Under`] the result has at most `budget` triangles:
@@ -155,7 +165,7 @@ pub fn plan(method: Method, budget: u64, fit: Fit) -> Result<SphereSpec, TessErr
         }
         Method::Uv => {
             let segments = isqrt(budget).max(3);
-            let rings = 2 + (budget / (2 * u64::from(segments))) as u32;
+            let rings = uv_rings(budget, u64::from(segments)) as u32;
             (
                 SphereSpec::Uv { rings, segments },
                 SphereSpec::Uv {

@@ -7,7 +7,7 @@
 
 use rand::Rng;
 
-use super::{Base, MAX_TRIANGLES, Method, SphereSpec, TessError, plan};
+use super::{Base, MAX_TRIANGLES, Method, SphereSpec, TessError, plan, uv_rings};
 use crate::practice::marking::{Anticipated, Carried, Rework};
 use crate::practice::{Difficulty, Draw, Field, Given, Kind, PracticeError, Shape, Solution, Step};
 use crate::practice::{Value, value::superscript};
@@ -403,7 +403,7 @@ pub fn rework_uv(budget: u64, field: &str, carried: &Carried) -> Option<Rework> 
         ));
     }
     let value = match field {
-        "rings" => 2 + budget / (2 * m),
+        "rings" => uv_rings(budget, m),
         "triangles" => {
             let n = carried.count("rings")?;
             if n < 3 {
